@@ -1,0 +1,19 @@
+"""Inverse dynamics of the crinoid arm (thesis Sec 4.4; SPEC §5)."""
+
+from .inverse import (
+    JointLoads,
+    added_mass,
+    cross2,
+    inverse_dynamics,
+    joint_angular_velocity,
+    moment_of_inertia,
+)
+
+__all__ = [
+    "JointLoads",
+    "added_mass",
+    "cross2",
+    "inverse_dynamics",
+    "joint_angular_velocity",
+    "moment_of_inertia",
+]

@@ -1,0 +1,214 @@
+"""Blade-element forces on the brachials and pinnules of one arm (thesis Sec 4.3.5-4.3.6,
+Eq 4.49-4.55; SPEC §4), and the automatic pinnule pose (Sec 4.2.3).
+
+Arrays are shaped (n_frames, n_seg) or (n_frames, n_seg, 2); pinnulars add an axis
+(n_frames, n_seg, n_pinnulars). Nothing loops over frames, segments or pinnulars.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from ..kinematics import ArmKinematics
+from ..morphology import VirtualCrinoid
+from .drag import RE_LAMINAR_MAX, cylinder_axial_force, cylinder_cross_flow_force
+
+PINNULE_Z = ("drop", "thesis")
+PINNULE_NORMAL = ("separate", "combined")
+
+
+@dataclass(frozen=True)
+class HydroOptions:
+    """Switches of the hydrodynamic model (SPEC §4).
+
+    Attributes
+    ----------
+    pinnule_z : {"drop", "thesis"}
+        ``"drop"`` discards the out-of-plane force components of opposing pinnules (they
+        cancel); ``"thesis"`` applies Eq 4.55 as printed, rotating them into the arm plane.
+    pinnule_normal : {"separate", "combined"}
+        ``"separate"`` (thesis, Eq 4.53) takes the cross-flow drag of a pinnular from the
+        pinnule-normal part of the brachial's axial flow and from the brachial's radial flow
+        separately; ``"combined"`` uses the magnitude of the full normal velocity.
+    unfold_ratio : float
+        Pinnules unfold when the backward speed relative to the fluid exceeds this fraction
+        of the lateral speed (Sec 4.2.3: 0.6).
+    """
+
+    pinnule_z: str = "drop"
+    pinnule_normal: str = "separate"
+    unfold_ratio: float = 0.6
+
+    def __post_init__(self):
+        if self.pinnule_z not in PINNULE_Z:
+            raise InputError(f"unknown value {self.pinnule_z!r}", variable="pinnule_z",
+                             fix=f"use one of {', '.join(PINNULE_Z)}")
+        if self.pinnule_normal not in PINNULE_NORMAL:
+            raise InputError(f"unknown value {self.pinnule_normal!r}", variable="pinnule_normal",
+                             fix=f"use one of {', '.join(PINNULE_NORMAL)}")
+        if not 0 <= self.unfold_ratio < 10:
+            raise InputError("must be in 0...10", variable="unfold_ratio")
+
+
+def relative_velocity(kin: ArmKinematics, swim_speed: float) -> np.ndarray:
+    """Segment velocity relative to still water [m s-1]: body-frame velocity plus the
+    swimming velocity (0, v) (SPEC §4). Shape (n_frames, n_seg, 2)."""
+    w = kin.velocity.copy()
+    w[..., 1] += swim_speed
+    return w
+
+
+def pinnule_pose(kin: ArmKinematics, swim_speed: float, unfold_ratio: float = 0.6) -> np.ndarray:
+    """Pinnule state of each segment and frame (Sec 4.2.3, SPEC §4).
+
+    Unfolded (True) where the backward speed relative to the fluid is positive and exceeds
+    ``unfold_ratio`` times the lateral speed; folded (fused cylinder) otherwise.
+
+    Parameters
+    ----------
+    kin : ArmKinematics
+    swim_speed : float
+        Swimming speed along +y [m s-1].
+    unfold_ratio : float
+        0.6 in the thesis.
+    """
+    w = relative_velocity(kin, swim_speed)
+    backward = -w[..., 1]
+    return (backward > 0) & (backward > unfold_ratio * np.abs(w[..., 0]))
+
+
+@dataclass(frozen=True)
+class ArmForces:
+    """Fluid forces on one arm over the cycle.
+
+    Attributes
+    ----------
+    brachial, pinnule : ndarray (n_frames, n_seg, 2)
+        Force [N] on the brachial (or fused cylinder) and on its pinnules (in-plane).
+    pose : ndarray of bool (n_frames, n_seg)
+        True where the pinnules are unfolded.
+    reynolds : ndarray
+        Cross-flow Reynolds numbers of every brachial, fused cylinder and pinnular element
+        in every frame (flat).
+    """
+
+    brachial: np.ndarray
+    pinnule: np.ndarray
+    pose: np.ndarray
+    reynolds: np.ndarray
+
+    @property
+    def total(self) -> np.ndarray:
+        """Force on each segment (brachial + pinnules) [N], (n_frames, n_seg, 2)."""
+        return self.brachial + self.pinnule
+
+    @property
+    def thrust_per_segment(self) -> np.ndarray:
+        """y-component of the segment forces [N] (positive = thrust), (n_frames, n_seg)."""
+        return self.total[..., 1]
+
+    @property
+    def cycle_mean_y(self) -> float:
+        """Cycle mean of the arm's y-force [N] (Eq 4.58-4.59, 4.62)."""
+        return float(self.total[..., 1].sum(axis=1).mean())
+
+
+def arm_forces(kin: ArmKinematics, crinoid: VirtualCrinoid, swim_speed: float,
+               pose: np.ndarray | None = None,
+               options: HydroOptions | None = None) -> ArmForces:
+    """Drag of every brachial and pinnular of one arm in every frame (Eq 4.48-4.55).
+
+    Parameters
+    ----------
+    kin : ArmKinematics
+        Segment kinematics (segments must match the crinoid's brachials).
+    crinoid : VirtualCrinoid
+        Geometry and water properties.
+    swim_speed : float
+        Swimming speed along +y [m s-1].
+    pose : ndarray of bool (n_frames, n_seg), optional
+        Pinnule state; default from :func:`pinnule_pose` at *swim_speed*.
+    options : HydroOptions, optional
+        Model switches.
+
+    Returns
+    -------
+    ArmForces
+    """
+    opt = options or HydroOptions()
+    if kin.n_segments != crinoid.n_brachials:
+        raise InputError(f"kinematics has {kin.n_segments} segments but the crinoid "
+                         f"{crinoid.n_brachials} brachials", variable="segments")
+    rho, nu = crinoid.water_density, crinoid.kinematic_viscosity
+    if pose is None:
+        pose = pinnule_pose(kin, swim_speed, opt.unfold_ratio)
+    if crinoid.pinnules_per_brachial == 0:
+        pose = np.zeros_like(pose)
+    w = relative_velocity(kin, swim_speed)
+    e_a = kin.axis
+    e_r = np.stack([-e_a[..., 1], e_a[..., 0]], axis=-1)
+    u_a = np.einsum("fsc,fsc->fs", w, e_a)  # Eq 4.50
+    u_r = np.einsum("fsc,fsc->fs", w, e_r)
+    length = crinoid.brachial_length
+    dia = np.where(pose, crinoid.brachial_diameter, crinoid.fused_diameter)
+    f_a = cylinder_axial_force(u_a, dia, length, rho, nu)
+    f_r = cylinder_cross_flow_force(u_r, dia, length, rho, nu)
+    brachial = f_a[..., None] * e_a + f_r[..., None] * e_r  # Eq 4.51-4.52
+    re = [np.abs(u_r) * dia / nu]
+
+    # pinnules: every pinnular moves with its brachial's centre (Eq 4.53-4.55); evaluated on
+    # the unfolded segment-frames only
+    psi = crinoid.pinnule_angle
+    n_pin = crinoid.pinnules_per_brachial
+    fa_sum = np.zeros_like(u_a)
+    fr_sum = np.zeros_like(u_a)
+    if n_pin and pose.any():
+        idx_f, idx_s = np.nonzero(pose)
+        lp = crinoid.pinnular_length[None, :]
+        dp = crinoid.pinnular_diameter[idx_s]
+        ua = u_a[idx_f, idx_s][:, None]
+        ur = u_r[idx_f, idx_s][:, None]
+        u_pa = ua * np.cos(psi)
+        u_pr = ua * np.sin(psi)
+        f_pa = cylinder_axial_force(u_pa, dp, lp, rho, nu)
+        if opt.pinnule_normal == "separate":
+            f_pr = cylinder_cross_flow_force(u_pr, dp, lp, rho, nu)
+            f_prr = cylinder_cross_flow_force(ur, dp, lp, rho, nu)
+            q = np.hypot(u_pr, ur)
+        else:
+            q = np.hypot(u_pr, ur)
+            f_q = cylinder_cross_flow_force(q, dp, lp, rho, nu)  # signed against +q
+            safe = np.where(q > 0, q, 1.0)
+            f_pr = f_q * u_pr / safe
+            f_prr = f_q * ur / safe
+        # back-rotation by -psi (Eq 4.54): along the brachial axis, and out of plane (z)
+        along = f_pa * np.cos(psi) + f_pr * np.sin(psi)
+        radial = f_prr
+        if opt.pinnule_z == "thesis":
+            radial = radial + (-f_pa * np.sin(psi) + f_pr * np.cos(psi))  # Eq 4.55 as printed
+        fa_sum[idx_f, idx_s] = n_pin * along.sum(axis=-1)
+        fr_sum[idx_f, idx_s] = n_pin * radial.sum(axis=-1)
+        re.append(q * dp / nu)
+    pinnule = fa_sum[..., None] * e_a + fr_sum[..., None] * e_r
+    reynolds = np.concatenate([r.ravel() for r in re])
+    return ArmForces(brachial=brachial, pinnule=pinnule, pose=pose, reynolds=reynolds)
+
+
+def reynolds_statistics(reynolds) -> dict:
+    """Summary of cross-flow Reynolds numbers (Sec 5.3, Fig 5.10).
+
+    Returns mean, max, share below 1, share below 20 and share above 2000 (where the laminar
+    formulas stop applying), over all elements and frames.
+    """
+    re = np.asarray(reynolds, dtype=float)
+    return {
+        "mean": float(re.mean()),
+        "max": float(re.max()),
+        "share_below_1": float((re < 1.0).mean()),
+        "share_below_20": float((re < 20.0).mean()),
+        "share_above_2000": float((re > RE_LAMINAR_MAX).mean()),
+        "n": int(re.size),
+    }

@@ -1,0 +1,47 @@
+"""Drag of the passive body parts: calyx, cirri and primibrachials (thesis Sec 4.3.7-4.3.8,
+Eq 4.56-4.57, 4.60; SPEC §2, §4)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..morphology import VirtualCrinoid
+from .drag import cylinder_axial_force, cylinder_cross_flow_force, stokes_sphere_drag
+
+
+def calyx_drag(crinoid: VirtualCrinoid, speed):
+    """Stokes drag of the calyx sphere [N], positive magnitude against motion (Eq 4.56)."""
+    return -stokes_sphere_drag(speed, crinoid.calyx_diameter, crinoid.dynamic_viscosity)
+
+
+def cirri_drag(crinoid: VirtualCrinoid, speed):
+    """Drag of all cirri [N] along the swimming axis (Eq 4.60).
+
+    Each cirral is a cylinder at ``cirri_angle`` to the oral-aboral axis: the flow splits into
+    an axial part ``v cos(angle)`` (flat-plate friction) and a normal part ``v sin(angle)``
+    (Lamb/Kuemmel); lateral components of the ring of cirri cancel.
+    """
+    v = np.asarray(speed, dtype=float)[..., None]
+    b = crinoid.cirri_angle
+    rho, nu = crinoid.water_density, crinoid.kinematic_viscosity
+    l, d = crinoid.cirral_length, crinoid.cirral_diameter
+    axial = -cylinder_axial_force(v * np.cos(b), d, l, rho, nu) * np.cos(b)
+    normal = -cylinder_cross_flow_force(v * np.sin(b), d, l, rho, nu) * np.sin(b)
+    return crinoid.cirri * (axial + normal).sum(axis=-1)
+
+
+def primibrachial_drag(crinoid: VirtualCrinoid, speed):
+    """Drag of the primibrachials [N]: cylinders lying across the flow (Eq 4.57, 6 F_pri)."""
+    f = cylinder_cross_flow_force(speed, crinoid.primibrachial_diameter,
+                                  crinoid.primibrachial_length, crinoid.water_density,
+                                  crinoid.kinematic_viscosity)
+    return -crinoid.primibrachials * f
+
+
+def body_drag(crinoid: VirtualCrinoid, speed):
+    """Total passive-body drag [N] (calyx + cirri + primibrachials) at swimming speed [m s-1].
+
+    Positive for positive speed (it opposes the motion).
+    """
+    return calyx_drag(crinoid, speed) + cirri_drag(crinoid, speed) + primibrachial_drag(
+        crinoid, speed)

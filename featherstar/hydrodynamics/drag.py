@@ -1,0 +1,133 @@
+"""Drag coefficients and drag forces of cylinders and spheres at low Reynolds number
+(thesis Sec 4.3.3-4.3.4, 4.3.7; SPEC §4).
+
+Force functions return the *signed* force component opposing a signed velocity component,
+``F = -1/2 rho c_d A |u| u`` (Eq 4.48 read as SPEC §4 prescribes), and are safe at u = 0.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Upper Reynolds number of the analytic laminar formulas (Kuemmel 2007).
+RE_LAMINAR_MAX = 2000.0
+
+
+def reynolds_number(speed, length, kinematic_viscosity):
+    """Reynolds number Re = |u| L / nu (Eq 3.1).
+
+    Parameters
+    ----------
+    speed : array_like
+        Flow speed [m s-1] (sign ignored).
+    length : array_like
+        Characteristic length [m]: diameter for cross flow, length for axial flow.
+    kinematic_viscosity : float
+        [m2 s-1].
+    """
+    return np.abs(speed) * length / kinematic_viscosity
+
+
+def lamb_drag_coefficient(re):
+    """Lamb (1932) drag coefficient of a cylinder in cross flow, Re < 1 (Eq 4.45).
+
+    ``c_d = 8 pi / (Re (2 - ln Re))`` with the natural logarithm (SPEC §4).
+
+    Parameters
+    ----------
+    re : array_like
+        Reynolds number based on the diameter (> 0).
+    """
+    re = np.asarray(re, dtype=float)
+    return 8.0 * np.pi / (re * (2.0 - np.log(re)))
+
+
+def kummel_drag_coefficient(re):
+    """Kuemmel (2007, p. 233) drag coefficient of a cylinder in cross flow, 1 <= Re <= 2000
+    (Eq 4.46): ``c_d = 0.94 + 10 Re^(-2/3)``.
+
+    Parameters
+    ----------
+    re : array_like
+        Reynolds number based on the diameter (> 0).
+    """
+    re = np.asarray(re, dtype=float)
+    return 0.94 + 10.0 * re ** (-2.0 / 3.0)
+
+
+def cylinder_cross_flow_drag_coefficient(re):
+    """Cross-flow drag coefficient: Lamb below Re = 1, Kuemmel above (Eq 4.45-4.46)."""
+    re = np.asarray(re, dtype=float)
+    safe = np.where(re > 0, re, 1.0)
+    return np.where(safe < 1.0, lamb_drag_coefficient(np.minimum(safe, 0.999999)),
+                    kummel_drag_coefficient(safe))
+
+
+def flat_plate_drag_coefficient(re):
+    """Laminar flat-plate skin-friction coefficient ``c_d = 1.328 / sqrt(Re)`` (Eq 4.47;
+    Schlichting et al. 2006, Eq 6.59), Re based on the length along the flow."""
+    return 1.328 / np.sqrt(np.asarray(re, dtype=float))
+
+
+def cylinder_cross_flow_force(u_normal, diameter, length, density, kinematic_viscosity):
+    """Signed drag [N] on a cylinder from the velocity component normal to its axis.
+
+    ``F = -1/2 rho c_d (l d) |u| u`` with Re = |u| d / nu and c_d from Lamb (Re < 1) or
+    Kuemmel (Re >= 1) (Eq 4.45, 4.46, 4.48; SPEC §4). Written as
+    ``c_d u^2 = (c_d Re) u nu / d`` so that it is exact and finite at u = 0.
+
+    Parameters
+    ----------
+    u_normal : array_like
+        Signed velocity of the cylinder relative to the fluid, normal to its axis [m s-1].
+    diameter, length : array_like
+        Cylinder diameter and length [m].
+    density : float
+        Fluid density [kg m-3].
+    kinematic_viscosity : float
+        [m2 s-1].
+    """
+    u = np.asarray(u_normal, dtype=float)
+    re = np.abs(u) * diameter / kinematic_viscosity
+    safe = np.where(re > 0, re, 1e-300)
+    lamb = 8.0 * np.pi / (2.0 - np.log(np.minimum(safe, 1.0)))  # c_d * Re, Re < 1
+    kummel = 0.94 * safe + 10.0 * safe ** (1.0 / 3.0)  # c_d * Re, Re >= 1
+    cd_re = np.where(safe < 1.0, lamb, kummel)
+    return -0.5 * density * length * kinematic_viscosity * cd_re * u
+
+
+def cylinder_axial_force(u_axial, diameter, length, density, kinematic_viscosity):
+    """Signed skin-friction drag [N] on a cylinder from the velocity along its axis.
+
+    Flat-plate law (Eq 4.47) on the wetted area pi d l with Re = |u| l / nu:
+    ``F = -1/2 rho (1.328 / sqrt(Re)) (pi d l) |u| u = -0.664 pi rho d sqrt(l nu) |u|^(1/2) u``.
+
+    Parameters
+    ----------
+    u_axial : array_like
+        Signed velocity relative to the fluid along the cylinder axis [m s-1].
+    diameter, length : array_like
+        [m].
+    density : float
+        [kg m-3].
+    kinematic_viscosity : float
+        [m2 s-1].
+    """
+    u = np.asarray(u_axial, dtype=float)
+    return -0.664 * np.pi * density * diameter * np.sqrt(length * kinematic_viscosity) * np.sqrt(
+        np.abs(u)) * u
+
+
+def stokes_sphere_drag(speed, diameter, dynamic_viscosity):
+    """Stokes (1851) drag of a sphere, ``F = 3 pi mu u d`` [N] (Eq 4.56), signed against u.
+
+    Parameters
+    ----------
+    speed : array_like
+        Signed velocity relative to the fluid [m s-1].
+    diameter : float
+        Sphere diameter [m].
+    dynamic_viscosity : float
+        [Pa s].
+    """
+    return -3.0 * np.pi * dynamic_viscosity * np.asarray(speed, dtype=float) * diameter

@@ -1,0 +1,251 @@
+"""The reference stroke: a parametric arm model fitted to the published kinematic descriptors
+(SPEC §3 "Reference stroke"; thesis Sec 5.2, Fig 5.7-5.9).
+
+The thesis's tracked points are not published. The tangent angle of the arm along its arc
+length s at time t is
+
+    theta(s, t) = theta_m + c0 s/L + A(s) cos(2 pi (w(t/T) - lambda (s/L)^q)),
+    A(s) = A0 + (A1 - A0) (s/L)^r,
+
+with w a smooth monotone phase warp that gives the backward sweep (w in [0, 1/2]) a
+fraction p of the cycle: w is the inverse of tau(w) = w + beta (1 - cos 2 pi w) / (2 pi),
+beta = pi (p - 1/2), which is smooth and periodic and monotone for |p - 1/2| < 1/pi.
+The arm is integrated from the base, sampled at 15 fps over one cycle of 29 frames, written
+out as a tracked-points file, and analysed through the same pipeline as a user's tracks.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, fields
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from ..errors import InputError
+from .points import TrackedArm
+
+#: Published descriptors of the mean stroke (thesis Sec 5.2; SPEC §3), SI units.
+DESCRIPTORS = {
+    "lateral_velocity_max": 0.05,  # m s-1, outward extension
+    "lateral_velocity_min": -0.08,  # m s-1, inward retraction
+    "backward_velocity_min": -0.14,  # m s-1, power stroke
+    "forward_velocity_max": 0.12,  # m s-1, recovery stroke
+    "acceleration_max": 0.40,  # m s-2, "within about +-40 cm s-2"
+    "angular_velocity_max": 4.0,  # rad s-1, near the tip
+    "power_stroke_fraction": 0.40,  # share of the cycle
+    "non_thrusting_fraction": 0.10,  # proximal share of the arm that never thrusts
+}
+#: Scale of each descriptor's residual in the fit.
+DESCRIPTOR_SCALES = {
+    "lateral_velocity_max": 0.01,
+    "lateral_velocity_min": 0.01,
+    "backward_velocity_min": 0.01,
+    "forward_velocity_max": 0.01,
+    "acceleration_max": 0.05,
+    "angular_velocity_max": 0.5,
+    "power_stroke_fraction": 0.03,
+    "non_thrusting_fraction": 0.03,
+}
+#: Swimming speed at which the thrust-related descriptors are evaluated (Tab 5.3) [m s-1].
+REFERENCE_SPEED = 0.0363
+FRAMES = 29
+FPS = 15.0
+ARM_LENGTH = 0.140
+N_POINTS = 21
+
+
+@dataclass(frozen=True)
+class StrokeParameters:
+    """Parameters of the parametric stroke (angles in rad)."""
+
+    theta_m: float = -0.3
+    c0: float = -0.6
+    A0: float = 0.8
+    A1: float = 1.1
+    lam: float = 0.25
+    q: float = 1.0
+    r: float = 1.0
+    p: float = 0.4
+
+    def as_array(self) -> np.ndarray:
+        return np.array([getattr(self, f.name) for f in fields(self)])
+
+    @classmethod
+    def from_array(cls, x) -> StrokeParameters:
+        return cls(*map(float, x))
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+LOWER = StrokeParameters(-1.5, -3.0, 0.05, 0.05, -1.0, 0.3, 0.2, 0.5 - 0.95 / np.pi)
+UPPER = StrokeParameters(1.5, 3.0, 2.0, 2.5, 1.0, 4.0, 5.0, 0.5 + 0.95 / np.pi)
+
+
+def phase_warp(tau, p: float, iterations: int = 30):
+    """Monotone periodic phase warp w(tau) with w(p) = 1/2 (see module docstring).
+
+    Parameters
+    ----------
+    tau : array_like
+        Phase of the cycle, t / T.
+    p : float
+        Fraction of the cycle spent in w in [0, 1/2] (the backward sweep at the arm base).
+    """
+    if abs(p - 0.5) >= 1.0 / np.pi:
+        raise InputError(f"power-stroke fraction {p} outside the warp's range", variable="p")
+    beta = np.pi * (p - 0.5)
+    tau = np.asarray(tau, dtype=float)
+    base = np.floor(tau)
+    frac = tau - base
+    w = frac.copy()
+    for _ in range(iterations):  # Newton on tau(w) - frac = 0; tau'(w) >= 1 - |beta| > 0
+        g = w + beta * (1.0 - np.cos(2 * np.pi * w)) / (2 * np.pi) - frac
+        w = w - g / (1.0 + beta * np.sin(2 * np.pi * w))
+    return base + w
+
+
+def tangent_angle(params: StrokeParameters, s_frac, tau):
+    """Tangent angle theta(s, t) [rad] of the parametric arm (SPEC §3).
+
+    Parameters
+    ----------
+    params : StrokeParameters
+    s_frac : array_like
+        Position along the arm s / L.
+    tau : array_like
+        Phase t / T; broadcast against s_frac.
+    """
+    x = np.asarray(s_frac, dtype=float)
+    amp = params.A0 + (params.A1 - params.A0) * x**params.r
+    phase = phase_warp(tau, params.p) - params.lam * x**params.q
+    return params.theta_m + params.c0 * x + amp * np.cos(2 * np.pi * phase)
+
+
+def stroke_points(params: StrokeParameters, *, frames: int = FRAMES, arm_length: float = ARM_LENGTH,
+                  n_points: int = N_POINTS, substeps: int = 40) -> np.ndarray:
+    """Arm points [m] of the parametric stroke, shape (frames, n_points, 2), base at origin.
+
+    The tangent angle is integrated along the arc length with the trapezoidal rule on
+    ``substeps`` sub-intervals between tracked points.
+    """
+    n_fine = (n_points - 1) * substeps + 1
+    s = np.linspace(0.0, 1.0, n_fine)
+    tau = np.arange(frames)[:, None] / frames
+    theta = tangent_angle(params, s[None, :], tau)
+    ds = arm_length / (n_fine - 1)
+    dx = 0.5 * (np.cos(theta[:, 1:]) + np.cos(theta[:, :-1])) * ds
+    dy = 0.5 * (np.sin(theta[:, 1:]) + np.sin(theta[:, :-1])) * ds
+    xy = np.stack([np.concatenate([np.zeros((frames, 1)), np.cumsum(dx, 1)], 1),
+                   np.concatenate([np.zeros((frames, 1)), np.cumsum(dy, 1)], 1)], axis=-1)
+    return xy[:, ::substeps]
+
+
+def stroke_arm(params: StrokeParameters, *, fps: float = FPS, **kwargs) -> TrackedArm:
+    """The parametric stroke as a :class:`TrackedArm` (one right arm, id "R")."""
+    xy = stroke_points(params, **kwargs)
+    return TrackedArm(arm="R", frames=np.arange(xy.shape[0]), xy=xy, fps=float(fps))
+
+
+def _soft_step(x, width):
+    return 0.5 * (1.0 + np.tanh(x / width))
+
+
+def stroke_descriptors(kin, *, speed: float = REFERENCE_SPEED, unfold_ratio: float = 0.6,
+                       soft: bool = False) -> dict:
+    """Kinematic descriptors of an arm's kinematics, comparable with :data:`DESCRIPTORS`.
+
+    Parameters
+    ----------
+    kin : ArmKinematics
+    speed : float
+        Swimming speed [m s-1] for the thrust-related descriptors (power-stroke fraction:
+        frames where more than 40 % of the brachials can thrust, Sec 5.2; non-thrusting
+        fraction: the proximal share of the arm that never meets the unfold condition).
+    soft : bool
+        Smooth (tanh) versions of the counting descriptors, for fitting.
+    """
+    u = kin.velocity
+    rel_back = -(u[..., 1] + speed)
+    margin = rel_back - unfold_ratio * np.abs(u[..., 0])
+    pos = kin.arm_position
+    if soft:
+        thrusting = _soft_step(margin, 0.004)
+        share = thrusting.mean(axis=1)
+        power_fraction = float(_soft_step(share - 0.4, 0.03).mean())
+        best = margin.max(axis=0)  # best margin of each segment over the cycle
+        never = _soft_step(-best, 0.004)
+        non_thrusting = float((never * kin.length).sum() / kin.length.sum())
+    else:
+        thrusting = margin > 0
+        power_fraction = float((thrusting.mean(axis=1) > 0.4).mean())
+        ever = thrusting.any(axis=0)
+        first = int(np.argmax(ever)) if ever.any() else ever.size
+        non_thrusting = float(kin.length[:first].sum() / kin.length.sum())
+    k_peak = np.unravel_index(np.argmax(np.abs(kin.omega)), kin.omega.shape)
+    return {
+        "lateral_velocity_max": float(u[..., 0].max()),
+        "lateral_velocity_min": float(u[..., 0].min()),
+        "backward_velocity_min": float(u[..., 1].min()),
+        "forward_velocity_max": float(u[..., 1].max()),
+        "acceleration_max": float(np.abs(kin.acceleration).max()),
+        "angular_velocity_max": float(np.abs(kin.omega).max()),
+        "angular_velocity_peak_position": float(pos[k_peak[1]]),
+        "power_stroke_fraction": power_fraction,
+        "non_thrusting_fraction": non_thrusting,
+    }
+
+
+def _kinematics(params: StrokeParameters, brachial_lengths):
+    from .model import arm_kinematics
+
+    return arm_kinematics(stroke_arm(params), brachial_lengths)
+
+
+def fit_reference_stroke(brachial_lengths, initial: StrokeParameters | None = None, *,
+                         max_nfev: int = 400):
+    """Fit the stroke parameters to :data:`DESCRIPTORS` by least squares (SPEC §3).
+
+    The descriptors are measured through the full kinematics pipeline (spline fit, slicing
+    into the given brachials, smoothing, derivatives) on the points the model generates.
+
+    Parameters
+    ----------
+    brachial_lengths : array_like
+        Brachial lengths of the mean arm [m].
+    initial : StrokeParameters, optional
+        Starting point.
+
+    Returns
+    -------
+    params : StrokeParameters
+    residuals : dict
+        Hard (un-smoothed) descriptors minus targets.
+    """
+    x0 = (initial or StrokeParameters()).as_array()
+    lo, hi = LOWER.as_array(), UPPER.as_array()
+    names = list(DESCRIPTORS)
+
+    def resid(x):
+        try:
+            kin = _kinematics(StrokeParameters.from_array(x), brachial_lengths)
+        except InputError:
+            return np.full(len(names) + 1, 1e3)
+        d = stroke_descriptors(kin, soft=True)
+        r = [(d[n] - DESCRIPTORS[n]) / DESCRIPTOR_SCALES[n] for n in names]
+        r.append(min(d["angular_velocity_peak_position"] - 0.75, 0.0) / 0.1)  # "near the tip"
+        return np.array(r)
+
+    sol = least_squares(resid, np.clip(x0, lo, hi), bounds=(lo, hi), x_scale="jac",
+                        diff_step=1e-3, max_nfev=max_nfev)
+    params = StrokeParameters.from_array(sol.x)
+    return params, descriptor_residuals(_kinematics(params, brachial_lengths))
+
+
+def descriptor_residuals(kin) -> dict:
+    """Measured descriptors next to their published targets."""
+    d = stroke_descriptors(kin)
+    return {n: {"target": DESCRIPTORS[n], "model": d[n], "residual": d[n] - DESCRIPTORS[n]}
+            for n in DESCRIPTORS} | {
+        "angular_velocity_peak_position": {"target": ">= 0.75", "model":
+                                           d["angular_velocity_peak_position"]}}

@@ -1,0 +1,167 @@
+"""Swimming performance: thrust, vertical and horizontal speed, maximum payload
+(thesis Sec 4.3.8-4.3.9, Eq 4.57-4.66; SPEC §4).
+
+Forces are cycle means (Eq 4.62) of ``arms`` identical arms (Eq 4.57), y-components only.
+The pinnule pose depends on the swimming speed; pose and speed are solved together by a
+fixed-point iteration whose inner step is a bracketing root finder (``scipy.optimize.brentq``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ..errors import ConvergenceError
+from ..hydrodynamics import ArmForces, HydroOptions, arm_forces, body_drag, pinnule_pose
+from ..kinematics import ArmKinematics
+from ..morphology import VirtualCrinoid
+from ..units import GRAVITY
+
+#: Upper bracket of the speed search [m s-1] (two orders above crinoid swimming speeds).
+SPEED_MAX = 2.0
+
+
+@dataclass(frozen=True)
+class SwimmingModel:
+    """A crinoid with one arm's kinematics, replicated ``crinoid.arms`` times."""
+
+    crinoid: VirtualCrinoid
+    kinematics: ArmKinematics
+    options: HydroOptions = HydroOptions()
+
+    def pose(self, speed: float) -> np.ndarray:
+        """Pinnule pose at swimming speed [m s-1] (Sec 4.2.3)."""
+        return pinnule_pose(self.kinematics, speed, self.options.unfold_ratio)
+
+    def forces(self, speed: float, pose=None) -> ArmForces:
+        """Forces on one arm at swimming speed [m s-1] (pose from the speed by default)."""
+        return arm_forces(self.kinematics, self.crinoid, speed, pose, self.options)
+
+    def arm_force(self, speed: float, pose=None) -> float:
+        """Net cycle-mean y-force of all arms [N] (Eq 4.57-4.59, 4.62)."""
+        return self.crinoid.arms * self.forces(speed, pose).cycle_mean_y
+
+    def body_drag(self, speed: float) -> float:
+        """Passive-body drag [N] at speed [m s-1]."""
+        return float(body_drag(self.crinoid, speed))
+
+    @property
+    def weight(self) -> float:
+        """Weight in water [N]."""
+        return self.crinoid.weight_in_water
+
+    def total_thrust(self) -> float:
+        """T0: net arm force at zero swimming speed [N] (SPEC §4; Tab 5.5)."""
+        return self.arm_force(0.0)
+
+    def solve_speed(self, residual, *, tol: float = 1e-5, max_iter: int = 60) -> float:
+        """Solve ``residual(v, pose) = 0`` for v with the pose solved together (SPEC §4).
+
+        Parameters
+        ----------
+        residual : callable (speed, pose) -> float [N]
+            Positive when the arms out-pull the load at that speed.
+        tol : float
+            Relative change of the speed that ends the iteration (1e-5, Sec 4.2.3).
+
+        Returns
+        -------
+        float
+            Speed [m s-1]; NaN when the crinoid cannot move even at zero speed.
+        """
+        pose0 = self.pose(0.0)
+        if residual(0.0, pose0) <= 0:
+            return float("nan")
+        v = None
+        seen = []
+        pose = pose0
+        for _ in range(max_iter):
+            f = lambda s, p=pose: residual(s, p)  # noqa: E731
+            hi = 0.05
+            while f(hi) > 0:
+                hi *= 2
+                if hi > SPEED_MAX:
+                    raise ConvergenceError("no swimming speed below 2 m/s balances the forces")
+            lo = 0.0 if f(0.0) > 0 else None
+            if lo is None:  # this pose cannot move at all: fall back to the coupled function
+                break
+            v_new = brentq(f, lo, hi, xtol=1e-12, rtol=1e-12)
+            if v is not None and abs(v_new - v) <= tol * max(abs(v_new), 1e-12):
+                return float(v_new)
+            v = v_new
+            new_pose = self.pose(v)
+            key = new_pose.tobytes()
+            if key in seen:  # the pose cycles between states: solve the coupled problem
+                break
+            seen.append(key)
+            pose = new_pose
+        # the pose alternates between states: the balance sits on a pose switch. Solve the
+        # coupled residual (pose follows speed; piecewise continuous) by bracketing.
+        g = lambda s: residual(s, self.pose(s))  # noqa: E731
+        lo, hi = 0.0, 0.05
+        while g(hi) > 0:
+            lo, hi = hi, hi * 2
+            if hi > SPEED_MAX:
+                raise ConvergenceError("no swimming speed below 2 m/s balances the forces")
+        return float(brentq(g, lo, hi, xtol=1e-9 * hi))
+
+    def vertical_speed(self) -> float:
+        """Vertical swimming speed v [m s-1]: F_arm(v) = W + D_body(v) (Eq 4.64, SPEC §4)."""
+        W = self.weight
+        return self.solve_speed(lambda s, p: self.arm_force(s, p) - W - self.body_drag(s))
+
+    def horizontal_speed(self, total_thrust: float | None = None) -> float:
+        """Horizontal speed u [m s-1] (Eq 4.65-4.66 with arm drag, SPEC §4).
+
+        ``sqrt(T0^2 - W^2) = (T0 - F_arm(u)) + D_body(u)``.
+        """
+        T0 = self.total_thrust() if total_thrust is None else total_thrust
+        W = self.weight
+        if T0 <= W:
+            return float("nan")
+        fx = np.sqrt(T0**2 - W**2)
+        return self.solve_speed(lambda s, p: fx - (T0 - self.arm_force(s, p)) - self.body_drag(s))
+
+    def max_payload(self) -> float:
+        """Maximum lift-off mass in water [kg] = T0 / g (Sec 4.3.9, Tab 5.4-5.5)."""
+        return self.total_thrust() / GRAVITY
+
+
+@dataclass(frozen=True)
+class SwimmingPerformance:
+    """Swimming performance of one model (SI units).
+
+    total_thrust T0 [N], arm_drag at v [N], body_drag at v [N], weight in water [N],
+    vertical_speed v and horizontal_speed u [m s-1], payload (in-water mass) [kg].
+    """
+
+    total_thrust: float
+    arm_drag: float
+    body_drag: float
+    weight: float
+    vertical_speed: float
+    horizontal_speed: float
+    payload: float
+    forces: ArmForces  # at the vertical speed (zero speed when it cannot lift off)
+
+
+def swimming_performance(model: SwimmingModel) -> SwimmingPerformance:
+    """Solve the vertical speed, horizontal speed and payload of a model (Sec 4.3.9)."""
+    T0 = model.total_thrust()
+    v = model.vertical_speed()
+    u = model.horizontal_speed(T0)
+    at = 0.0 if not np.isfinite(v) else v
+    forces = model.forces(at)
+    f_arm = model.crinoid.arms * forces.cycle_mean_y
+    return SwimmingPerformance(
+        total_thrust=T0,
+        arm_drag=T0 - f_arm,
+        body_drag=model.body_drag(at),
+        weight=model.weight,
+        vertical_speed=v,
+        horizontal_speed=u,
+        payload=T0 / GRAVITY,
+        forces=forces,
+    )
