@@ -89,10 +89,11 @@ def cylinder_cross_flow_force(u_normal, diameter, length, density, kinematic_vis
     """
     u = np.asarray(u_normal, dtype=float)
     re = np.abs(u) * diameter / kinematic_viscosity
-    safe = np.where(re > 0, re, 1e-300)
-    lamb = 8.0 * np.pi / (2.0 - np.log(np.minimum(safe, 1.0)))  # c_d * Re, Re < 1
-    kummel = 0.94 * safe + 10.0 * safe ** (1.0 / 3.0)  # c_d * Re, Re >= 1
-    cd_re = np.where(safe < 1.0, lamb, kummel)
+    cd_re = 0.94 * re + 10.0 * np.cbrt(re)  # Kuemmel: c_d * Re for Re >= 1
+    low = re < 1.0
+    if np.any(low):
+        with np.errstate(divide="ignore"):  # Re = 0 gives log 0 = -inf and c_d * Re = 0
+            cd_re = np.where(low, 8.0 * np.pi / (2.0 - np.log(np.where(low, re, 1.0))), cd_re)
     return -0.5 * density * length * kinematic_viscosity * cd_re * u
 
 

@@ -110,7 +110,8 @@ def _parse_header(lines: list[str]) -> dict:
             meta[key] = float(value) if key == "fps" else value
         except ValueError:
             raise InputError(
-                f"header value {value!r} is not a number", variable=key, fix="write e.g. '# fps: 15'"
+                f"header value {value!r} is not a number", variable=key,
+                fix="write e.g. '# fps: 15'",
             ) from None
     return meta
 

@@ -46,6 +46,10 @@ DESCRIPTOR_SCALES = {
     "power_stroke_fraction": 0.03,
     "non_thrusting_fraction": 0.03,
 }
+#: Published net thrust of the mean stroke at zero speed (Sec 5.3, Tab 5.5) [N]; an optional
+#: calibration target of the fit (``calibrate_thrust``), see docs/decisions.md.
+THRUST_TARGET = 13.72e-3
+THRUST_SCALE = 0.2e-3
 #: Swimming speed at which the thrust-related descriptors are evaluated (Tab 5.3) [m s-1].
 REFERENCE_SPEED = 0.0363
 FRAMES = 29
@@ -203,7 +207,7 @@ def _kinematics(params: StrokeParameters, brachial_lengths):
 
 
 def fit_reference_stroke(brachial_lengths, initial: StrokeParameters | None = None, *,
-                         max_nfev: int = 400):
+                         calibrate_thrust: bool = True, crinoid=None, max_nfev: int = 400):
     """Fit the stroke parameters to :data:`DESCRIPTORS` by least squares (SPEC §3).
 
     The descriptors are measured through the full kinematics pipeline (spline fit, slicing
@@ -215,31 +219,56 @@ def fit_reference_stroke(brachial_lengths, initial: StrokeParameters | None = No
         Brachial lengths of the mean arm [m].
     initial : StrokeParameters, optional
         Starting point.
+    calibrate_thrust : bool
+        Also fit the published net thrust at zero speed (:data:`THRUST_TARGET`, Tab 5.5).
+        The kinematic descriptors alone leave the stroke's thrust free within about +-30 %.
+    crinoid : VirtualCrinoid, optional
+        Needed when ``calibrate_thrust`` is set.
+    max_nfev : int
+        Maximum number of model evaluations.
 
     Returns
     -------
     params : StrokeParameters
     residuals : dict
-        Hard (un-smoothed) descriptors minus targets.
+        Hard (un-smoothed) descriptors next to their targets.
     """
     x0 = (initial or StrokeParameters()).as_array()
     lo, hi = LOWER.as_array(), UPPER.as_array()
     names = list(DESCRIPTORS)
+    if calibrate_thrust and crinoid is None:
+        raise InputError("calibrate_thrust needs the crinoid", variable="crinoid")
 
     def resid(x):
         try:
             kin = _kinematics(StrokeParameters.from_array(x), brachial_lengths)
         except InputError:
-            return np.full(len(names) + 1, 1e3)
+            return np.full(len(names) + 2, 1e3)
         d = stroke_descriptors(kin, soft=True)
         r = [(d[n] - DESCRIPTORS[n]) / DESCRIPTOR_SCALES[n] for n in names]
         r.append(min(d["angular_velocity_peak_position"] - 0.75, 0.0) / 0.1)  # "near the tip"
+        if calibrate_thrust:
+            r.append((_zero_speed_thrust(kin, crinoid) - THRUST_TARGET) / THRUST_SCALE)
+        else:
+            r.append(0.0)
         return np.array(r)
 
     sol = least_squares(resid, np.clip(x0, lo, hi), bounds=(lo, hi), x_scale="jac",
                         diff_step=1e-3, max_nfev=max_nfev)
     params = StrokeParameters.from_array(sol.x)
-    return params, descriptor_residuals(_kinematics(params, brachial_lengths))
+    kin = _kinematics(params, brachial_lengths)
+    out = descriptor_residuals(kin)
+    if crinoid is not None:
+        t0 = _zero_speed_thrust(kin, crinoid)
+        out["total_thrust"] = {"target": THRUST_TARGET if calibrate_thrust else None,
+                               "model": t0, "residual": t0 - THRUST_TARGET}
+    return params, out
+
+
+def _zero_speed_thrust(kin, crinoid) -> float:
+    from ..hydrodynamics import arm_forces
+
+    return crinoid.arms * arm_forces(kin, crinoid, 0.0).cycle_mean_y
 
 
 def descriptor_residuals(kin) -> dict:

@@ -100,7 +100,8 @@ def _get(table: dict, key: str, src, section: str):
         return table[key]
     except (KeyError, TypeError):
         raise InputError(f"missing key {key!r} in [{section}]", source=src,
-                         variable=f"{section}.{key}", fix="see the shipped preset for the layout") from None
+                         variable=f"{section}.{key}",
+                         fix="see the shipped preset for the layout") from None
 
 
 def _regression(cls, table, src, name):
@@ -123,7 +124,8 @@ def species_from_dict(data: dict, source=None) -> Species:
     en = data.get("energetics", {})
     sp = Species(
         name=str(_get(sec["species"], "name", s, "species")),
-        water=Water(float(_get(w, "temperature", s, "water")), float(_get(w, "pressure", s, "water")),
+        water=Water(float(_get(w, "temperature", s, "water")),
+                    float(_get(w, "pressure", s, "water")),
                     float(_get(w, "salinity", s, "water")), str(w.get("method", "kuder2011"))),
         arm_length=float(_get(b, "arm_length", s, "body")),
         arms=int(_get(b, "arms", s, "body")),
@@ -146,7 +148,8 @@ def species_from_dict(data: dict, source=None) -> Species:
         primibrachial_diameter=float(_get(sec["primibrachial"], "diameter", s, "primibrachial")),
         cirri=int(_get(ci, "count", s, "cirri")),
         cirrals=int(_get(ci, "cirrals", s, "cirri")),
-        cirral_length=_regression(LinearRegression, _get(ci, "length", s, "cirri"), s, "cirri.length"),
+        cirral_length=_regression(LinearRegression, _get(ci, "length", s, "cirri"), s,
+                                  "cirri.length"),
         cirral_diameter=_regression(LinearRegression, _get(ci, "diameter", s, "cirri"), s,
                                     "cirri.diameter"),
         cirrus_length=float(_get(ci, "total_length", s, "cirri")),
@@ -207,7 +210,8 @@ def load_species(path_or_name: str | Path | None = None) -> Species:
         path_or_name = DEFAULT_SPECIES
     key = str(path_or_name)
     if key in PRESETS:
-        text = resources.files("featherstar.morphology").joinpath("presets", PRESETS[key]).read_text()
+        preset = resources.files("featherstar.morphology").joinpath("presets", PRESETS[key])
+        text = preset.read_text(encoding="utf-8")
         src = f"preset:{key}"
     else:
         path = Path(path_or_name)

@@ -8,6 +8,7 @@ from .analysis import (
     analyse,
     build_model,
     frequency_sweep,
+    pinnule_angle_study,
 )
 from .swimming import SwimmingModel, SwimmingPerformance, swimming_performance
 
@@ -21,5 +22,6 @@ __all__ = [
     "analyse",
     "build_model",
     "frequency_sweep",
+    "pinnule_angle_study",
     "swimming_performance",
 ]

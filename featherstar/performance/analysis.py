@@ -140,13 +140,14 @@ class SwimAnalysis:
         }
 
 
-def analyse(model: SwimmingModel, *, omega: str = "joint", added_mass: bool = True) -> SwimAnalysis:
+def analyse(model: SwimmingModel, *, omega: str = "joint", added_mass: bool = True,
+            guess: tuple[float, float] | None = None) -> SwimAnalysis:
     """Full analysis of one model: speeds and payload, inverse dynamics, energy (Sec 4.3-4.5).
 
     The inverse dynamics uses the fluid forces at the vertical swimming speed (zero speed when
-    the crinoid cannot lift off).
+    the crinoid cannot lift off). *guess* = (v, u) [m s-1] starts the speed solvers.
     """
-    perf = swimming_performance(model)
+    perf = swimming_performance(model, guess)
     forces = perf.forces
     loads = inverse_dynamics(model.kinematics, model.crinoid, forces.total, forces.pose,
                              added_mass_on=added_mass)
@@ -192,11 +193,17 @@ class SweepResult:
 def frequency_sweep(model: SwimmingModel, fps_values=SWEEP_FPS, *, omega: str = "joint",
                     added_mass: bool = True) -> SweepResult:
     """Replay the cycle at each frame rate (Sec 4.6, Tab 4.4) and fit the MRV (SPEC §6)."""
-    analyses = tuple(
-        analyse(SwimmingModel(model.crinoid, model.kinematics.with_frame_rate(f), model.options),
-                omega=omega, added_mass=added_mass)
-        for f in fps_values
-    )
+    analyses = []
+    guess = None
+    for f in sorted(fps_values, reverse=True):  # warm-start each rate from the next faster one
+        a = analyse(SwimmingModel(model.crinoid, model.kinematics.with_frame_rate(f),
+                                  model.options), omega=omega, added_mass=added_mass, guess=guess)
+        p = a.performance
+        k = (f - 1) / f
+        guess = (p.vertical_speed * k, p.horizontal_speed * k) if np.isfinite(
+            p.vertical_speed) and np.isfinite(p.horizontal_speed) else None
+        analyses.append(a)
+    analyses = tuple(sorted(analyses, key=lambda a: a.model.kinematics.fps))
     v = np.array([a.performance.vertical_speed for a in analyses])
     u = np.array([a.performance.horizontal_speed for a in analyses])
     E = np.array([a.energy_cal_h for a in analyses])
@@ -205,3 +212,35 @@ def frequency_sweep(model: SwimmingModel, fps_values=SWEEP_FPS, *, omega: str = 
     except InputError:
         mrv = None
     return SweepResult(analyses=analyses, mrv=mrv)
+
+
+#: Pinnule poses of the Tab 5.5 study: None = arms without pinnules, else angle [deg].
+PINNULE_STUDY_ANGLES = (None, 20.0, 45.0, 67.0, 90.0)
+
+
+def pinnule_angle_study(arm: TrackedArm, species: Species | str | None = None,
+                        angles=PINNULE_STUDY_ANGLES,
+                        options: AnalysisOptions | None = None) -> list[dict]:
+    """Thrust, payload and vertical speed for several pinnule angles (Tab 5.5).
+
+    Parameters
+    ----------
+    arm : TrackedArm
+        Tracked stroke.
+    species : Species or str, optional
+    angles : sequence of float or None
+        Pinnule angles [deg]; None models arms without pinnules.
+    options : AnalysisOptions, optional
+        Other switches (the pinnule fields are overridden).
+    """
+    from dataclasses import replace
+
+    base = options or AnalysisOptions()
+    rows = []
+    for angle in angles:
+        opt = replace(base, pinnules=angle is not None, pinnule_angle=angle)
+        perf = swimming_performance(build_model(arm, species, opt))
+        rows.append({"pinnule_angle_deg": angle, "thrust_mN": perf.total_thrust * 1e3,
+                     "payload_g": perf.payload * 1e3,
+                     "vertical_speed_mm_s": perf.vertical_speed * 1e3})
+    return rows

@@ -23,6 +23,29 @@ from ..units import GRAVITY
 SPEED_MAX = 2.0
 
 
+def _bracket(f, start: float, factor: float = 1.3):
+    """Bracket [lo, hi] with f(lo) > 0 >= f(hi), grown geometrically around *start* [m s-1].
+
+    Returns None when f(0) <= 0 (no positive root).
+    """
+    x = float(start)
+    if f(x) > 0:
+        lo = x
+        hi = x * factor
+        while f(hi) > 0:
+            lo, hi = hi, hi * factor
+            if hi > SPEED_MAX:
+                raise ConvergenceError("no swimming speed below 2 m/s balances the forces")
+        return lo, hi
+    hi = x
+    lo = x / factor
+    while f(lo) <= 0:
+        hi, lo = lo, lo / factor
+        if lo < 1e-6 * start:
+            return (0.0, hi) if f(0.0) > 0 else None
+    return lo, hi
+
+
 @dataclass(frozen=True)
 class SwimmingModel:
     """A crinoid with one arm's kinematics, replicated ``crinoid.arms`` times."""
@@ -56,13 +79,22 @@ class SwimmingModel:
         """T0: net arm force at zero swimming speed [N] (SPEC §4; Tab 5.5)."""
         return self.arm_force(0.0)
 
-    def solve_speed(self, residual, *, tol: float = 1e-5, max_iter: int = 60) -> float:
+    def solve_speed(self, residual, *, guess: float | None = None, tol: float = 1e-5,
+                    max_iter: int = 60) -> float:
         """Solve ``residual(v, pose) = 0`` for v with the pose solved together (SPEC §4).
+
+        Fixed-point iteration on the pose (Sec 4.2.3, Fig 4.11): with the pose of the current
+        speed fixed, the smooth force balance is solved by ``brentq`` in a bracket grown around
+        the current speed; the pose of the new speed is taken, until the speed changes by less
+        than *tol* (relative). If the pose keeps alternating, the balance sits on a pose
+        switch and the coupled, piecewise-continuous residual is bracketed and solved instead.
 
         Parameters
         ----------
         residual : callable (speed, pose) -> float [N]
             Positive when the arms out-pull the load at that speed.
+        guess : float, optional
+            Starting speed [m s-1].
         tol : float
             Relative change of the speed that ends the iteration (1e-5, Sec 4.2.3).
 
@@ -71,48 +103,40 @@ class SwimmingModel:
         float
             Speed [m s-1]; NaN when the crinoid cannot move even at zero speed.
         """
-        pose0 = self.pose(0.0)
-        if residual(0.0, pose0) <= 0:
+        if residual(0.0, self.pose(0.0)) <= 0:
             return float("nan")
-        v = None
-        seen = []
-        pose = pose0
+        v = guess if guess is not None and guess > 0 else None
+        pose = self.pose(0.0 if v is None else v)
+        seen = set()
         for _ in range(max_iter):
-            f = lambda s, p=pose: residual(s, p)  # noqa: E731
-            hi = 0.05
-            while f(hi) > 0:
-                hi *= 2
-                if hi > SPEED_MAX:
-                    raise ConvergenceError("no swimming speed below 2 m/s balances the forces")
-            lo = 0.0 if f(0.0) > 0 else None
-            if lo is None:  # this pose cannot move at all: fall back to the coupled function
+            bracket = _bracket(lambda s, p=pose: residual(s, p), v or 0.05)
+            if bracket is None:  # this pose cannot hold any speed: use the coupled residual
                 break
-            v_new = brentq(f, lo, hi, xtol=1e-12, rtol=1e-12)
-            if v is not None and abs(v_new - v) <= tol * max(abs(v_new), 1e-12):
+            v_new = brentq(lambda s, p=pose: residual(s, p), *bracket, xtol=1e-12,
+                           rtol=1e-10)
+            if v is not None and abs(v_new - v) <= tol * abs(v_new):
                 return float(v_new)
             v = v_new
             new_pose = self.pose(v)
             key = new_pose.tobytes()
-            if key in seen:  # the pose cycles between states: solve the coupled problem
+            if key in seen:
                 break
-            seen.append(key)
+            seen.add(key)
             pose = new_pose
-        # the pose alternates between states: the balance sits on a pose switch. Solve the
-        # coupled residual (pose follows speed; piecewise continuous) by bracketing.
         g = lambda s: residual(s, self.pose(s))  # noqa: E731
-        lo, hi = 0.0, 0.05
-        while g(hi) > 0:
-            lo, hi = hi, hi * 2
-            if hi > SPEED_MAX:
-                raise ConvergenceError("no swimming speed below 2 m/s balances the forces")
-        return float(brentq(g, lo, hi, xtol=1e-9 * hi))
+        bracket = _bracket(g, v or 0.05)
+        if bracket is None:
+            raise ConvergenceError("no swimming speed balances the forces")
+        return float(brentq(g, *bracket, xtol=1e-12, rtol=1e-10))
 
-    def vertical_speed(self) -> float:
+    def vertical_speed(self, guess: float | None = None) -> float:
         """Vertical swimming speed v [m s-1]: F_arm(v) = W + D_body(v) (Eq 4.64, SPEC §4)."""
         W = self.weight
-        return self.solve_speed(lambda s, p: self.arm_force(s, p) - W - self.body_drag(s))
+        return self.solve_speed(lambda s, p: self.arm_force(s, p) - W - self.body_drag(s),
+                                guess=guess)
 
-    def horizontal_speed(self, total_thrust: float | None = None) -> float:
+    def horizontal_speed(self, total_thrust: float | None = None,
+                         guess: float | None = None) -> float:
         """Horizontal speed u [m s-1] (Eq 4.65-4.66 with arm drag, SPEC §4).
 
         ``sqrt(T0^2 - W^2) = (T0 - F_arm(u)) + D_body(u)``.
@@ -122,7 +146,8 @@ class SwimmingModel:
         if T0 <= W:
             return float("nan")
         fx = np.sqrt(T0**2 - W**2)
-        return self.solve_speed(lambda s, p: fx - (T0 - self.arm_force(s, p)) - self.body_drag(s))
+        return self.solve_speed(lambda s, p: fx - (T0 - self.arm_force(s, p)) - self.body_drag(s),
+                                guess=guess)
 
     def max_payload(self) -> float:
         """Maximum lift-off mass in water [kg] = T0 / g (Sec 4.3.9, Tab 5.4-5.5)."""
@@ -147,11 +172,15 @@ class SwimmingPerformance:
     forces: ArmForces  # at the vertical speed (zero speed when it cannot lift off)
 
 
-def swimming_performance(model: SwimmingModel) -> SwimmingPerformance:
-    """Solve the vertical speed, horizontal speed and payload of a model (Sec 4.3.9)."""
+def swimming_performance(model: SwimmingModel, guess: tuple[float, float] | None = None
+                         ) -> SwimmingPerformance:
+    """Solve the vertical speed, horizontal speed and payload of a model (Sec 4.3.9).
+
+    *guess* = (v, u) [m s-1] starts the solvers (e.g. from a neighbouring stroke frequency).
+    """
     T0 = model.total_thrust()
-    v = model.vertical_speed()
-    u = model.horizontal_speed(T0)
+    v = model.vertical_speed(None if guess is None else guess[0])
+    u = model.horizontal_speed(T0, None if guess is None else guess[1])
     at = 0.0 if not np.isfinite(v) else v
     forces = model.forces(at)
     f_arm = model.crinoid.arms * forces.cycle_mean_y

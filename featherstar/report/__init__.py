@@ -1,0 +1,21 @@
+"""Reports: figures of the thesis results."""
+
+from .figures import (
+    locomotion_figures,
+    plot_arm_poses,
+    plot_cost_of_transport,
+    plot_joint_loads,
+    plot_pinnule_state,
+    plot_thrust_distribution,
+    plot_velocity_maps,
+)
+
+__all__ = [
+    "locomotion_figures",
+    "plot_arm_poses",
+    "plot_cost_of_transport",
+    "plot_joint_loads",
+    "plot_pinnule_state",
+    "plot_thrust_distribution",
+    "plot_velocity_maps",
+]
