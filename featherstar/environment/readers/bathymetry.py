@@ -1,0 +1,201 @@
+"""Bathymetry readers: IBCSO v1 and v2 (GeoTIFF, NetCDF), GEBCO (NetCDF, GeoTIFF) and the
+SOmap-derived 16 km GEBCO grid shipped as ``.npz`` in ``../shared/data``.
+
+The thesis takes the seabed depth from IBCSO v1 (Arndt et al., 2013), resampled by cubic
+spline with GDAL (Sec 4.7); land is where the elevation is positive. All readers return the
+elevation as in the file (m, positive up, ``standard_name = height_above_reference_ellipsoid``
+is *not* claimed: the datasets are referred to mean sea level) on the native grid with its CRS;
+:func:`depth_from_elevation` turns it into a depth (m, positive down, NaN on land).
+
+References
+----------
+Arndt, J. E. et al. (2013). The International Bathymetric Chart of the Southern Ocean (IBCSO)
+Version 1.0. Geophys. Res. Lett. 40, 3111–3117. doi:10.1002/grl.50413
+Dorschel, B. et al. (2022). The International Bathymetric Chart of the Southern Ocean Version 2.
+Sci. Data 9, 275. doi:10.1038/s41597-022-01366-7
+GEBCO Compilation Group (2024). GEBCO 2024 Grid. doi:10.5285/1c44ce99-0a0d-5f4f-e063-7086abc0ea0f
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pyproj
+import xarray as xr
+
+from ...errors import InputError
+from ..grid import provenance
+from ._common import finish, first_variable, geographic, open_netcdf, open_raster, require_file
+
+__all__ = [
+    "IBCSO_V1_CRS",
+    "IBCSO_V2_CRS",
+    "depth_from_elevation",
+    "read_bathymetry_npz",
+    "read_gebco",
+    "read_ibcso",
+]
+
+#: IBCSO v1 polar stereographic projection (true scale at 65°S), as in its GeoTIFF.
+IBCSO_V1_CRS = "+proj=stere +lat_0=-90 +lat_ts=-65 +lon_0=0 +x_0=0 +y_0=0 +datum=WGS84 +units=m"
+#: IBCSO v2: WGS 84 / IBCSO Polar Stereographic (true scale at 65°S).
+IBCSO_V2_CRS = "EPSG:9354"
+
+_Z_NAMES = ("z", "elevation", "Band1", "bed", "height", "depth")
+
+
+def _elevation(da: xr.DataArray, source, product: str, version: str) -> xr.DataArray:
+    da = da.astype("float32")
+    prov = provenance(f"{product} ({Path(source).name})", version, "read as elevation")
+    return finish(
+        da, "elevation", units="m", long_name=f"{product} elevation (positive up)", prov=prov,
+    )
+
+
+def _raster_elevation(path, dataset, product, version, crs) -> xr.DataArray:
+    da = open_raster(path, dataset, masked=True).squeeze("band", drop=True)
+    if da.rio.crs is None:
+        if crs is None:
+            raise InputError(
+                "GeoTIFF has no CRS", source=path, variable="spatial_ref",
+                fix="pass crs=... (IBCSO v1: IBCSO_V1_CRS, v2: EPSG:9354)",
+            )
+        da = da.rio.write_crs(crs)
+    return _elevation(da, path, product, version)
+
+
+def _netcdf_elevation(path, dataset, product, version, crs) -> xr.DataArray:
+    ds = open_netcdf(path, dataset)
+    name = first_variable(ds, _Z_NAMES, source=path)
+    da = ds[name]
+    if {"lat", "lon"} <= set(da.dims):
+        da = geographic(da)
+    elif {"latitude", "longitude"} <= set(da.dims):
+        da = geographic(da.rename(latitude="lat", longitude="lon"))
+    elif {"x", "y"} <= set(da.dims):
+        found = da.rio.crs
+        if found is None:
+            gm = ds.get(da.attrs.get("grid_mapping", "crs"))
+            if gm is not None and gm.attrs:
+                try:
+                    found = pyproj.CRS.from_cf(gm.attrs)
+                except pyproj.exceptions.CRSError:
+                    found = None
+        if found is None and crs is None:
+            raise InputError(
+                "NetCDF grid has no CRS (no grid_mapping)", source=path, variable=name,
+                fix="pass crs=... (IBCSO v1: IBCSO_V1_CRS, v2: EPSG:9354)",
+            )
+        da = da.rio.write_crs(found if found is not None else crs)
+    else:
+        raise InputError(
+            f"variable '{name}' has no x/y or lat/lon dims ({da.dims})", source=path,
+            variable=name,
+        )
+    return _elevation(da, path, product, version)
+
+
+def _is_netcdf(path: Path) -> bool:
+    return path.suffix.lower() in (".nc", ".nc4", ".grd", ".cdf")
+
+
+def read_ibcso(path, version: str | None = None, crs=None) -> xr.DataArray:
+    """Read an IBCSO v1 or v2 grid (GeoTIFF or NetCDF) as elevation (m, positive up).
+
+    Parameters
+    ----------
+    path : str or Path
+        ``.tif`` or ``.nc``/``.grd`` file (e.g. IBCSO v1 ``ibcso_v1_bed.grd``, IBCSO v2
+        ``IBCSO_v2_bed.tif``, ``IBCSO_v2_ice-surface_WGS84.nc``).
+    version : {"1", "2"}, optional
+        Guessed from the file name (``v1``/``v2``); sets the default CRS when the file has
+        none (v1: :data:`IBCSO_V1_CRS`, v2: EPSG:9354).
+    crs : optional
+        Overrides the default CRS for files that carry none.
+
+    Returns
+    -------
+    xarray.DataArray
+        ``elevation`` on the native grid with its CRS and a provenance attribute.
+    """
+    path = Path(path)
+    if version is None:
+        low = path.name.lower()
+        version = "2" if "v2" in low else "1" if "v1" in low else "2"
+    version = str(version).lstrip("v")
+    if version not in ("1", "2"):
+        raise InputError(f"unknown IBCSO version {version!r}", source=path, variable="version",
+                         fix="use version='1' or '2'")
+    default = IBCSO_V1_CRS if version == "1" else IBCSO_V2_CRS
+    dataset = f"ibcso_v{version}"
+    reader = _netcdf_elevation if _is_netcdf(path) else _raster_elevation
+    return reader(path, dataset, "IBCSO", f"v{version}", crs or default)
+
+
+def read_gebco(path) -> xr.DataArray:
+    """Read a GEBCO grid (global NetCDF ``lat``/``lon``/``elevation`` or GeoTIFF) as elevation
+    (m, positive up) on EPSG:4326; the SOmap ``.npz`` is read by :func:`read_bathymetry_npz`."""
+    path = Path(path)
+    if path.suffix.lower() == ".npz":
+        return read_bathymetry_npz(path)
+    reader = _netcdf_elevation if _is_netcdf(path) else _raster_elevation
+    return reader(path, "gebco_2024", "GEBCO", "2024", "EPSG:4326")
+
+
+def read_bathymetry_npz(path) -> xr.DataArray:
+    """Read the 16 km polar-stereographic GEBCO 2024 grid of ``../shared/data/gebco2024_16km``.
+
+    The ``.npz`` (converted without change from the R package SOmap's ``Bathy``) holds ``z``
+    (elevation, m, row 0 at ``ymax``), the cell-edge extent ``xmin``, ``xmax``, ``ymin``,
+    ``ymax`` and ``proj4``. Ice shelves carry their surface elevation (> 0).
+    """
+    path = require_file(path, "gebco_2024")
+    try:
+        with np.load(path, allow_pickle=False) as npz:
+            z = np.asarray(npz["z"], dtype="float32")
+            xmin, xmax = float(npz["xmin"]), float(npz["xmax"])
+            ymin, ymax = float(npz["ymin"]), float(npz["ymax"])
+            proj4 = str(npz["proj4"])
+    except KeyError as exc:
+        raise InputError(f"npz lacks {exc}", source=path, variable=str(exc).strip("'"),
+                         fix="expected z, xmin, xmax, ymin, ymax, proj4") from None
+    except (OSError, ValueError) as exc:
+        raise InputError(f"cannot be read as .npz ({exc})", source=path,
+                         fix="the file is corrupt or of another format") from None
+    if z.ndim != 2:
+        raise InputError(f"z must be 2-D, has shape {z.shape}", source=path, variable="z")
+    ny, nx = z.shape
+    dx, dy = (xmax - xmin) / nx, (ymax - ymin) / ny
+    if not np.isclose(dx, dy, rtol=1e-6):
+        raise InputError(f"cells not square ({dx} x {dy} m)", source=path, variable="z")
+    x = xmin + dx * (np.arange(nx) + 0.5)
+    y = ymax - dy * (np.arange(ny) + 0.5)
+    da = xr.DataArray(z, dims=("y", "x"), coords={"y": y, "x": x})
+    da["x"].attrs = {"standard_name": "projection_x_coordinate", "units": "m"}
+    da["y"].attrs = {"standard_name": "projection_y_coordinate", "units": "m"}
+    da = da.rio.write_crs(pyproj.CRS.from_proj4(proj4))
+    prov = provenance(
+        f"GEBCO 2024 via SOmap Bathy, 16 km ({path.name})", "2024",
+        "SOmap bilinear reprojection; read as elevation",
+    )
+    return finish(da, "elevation", units="m", long_name="GEBCO 2024 elevation (positive up)",
+                  prov=prov)
+
+
+def depth_from_elevation(elevation: xr.DataArray) -> xr.DataArray:
+    """Depth (m, positive down) from elevation (m, positive up); NaN on land (elevation ≥ 0).
+
+    Grid elements with positive elevation are land (thesis Sec 4.7). Ice shelves whose
+    surface is above sea level are land here; combine with the BedMachine ice-shelf mask to
+    keep the water under them.
+    """
+    depth = (-elevation).where(elevation < 0)
+    depth.attrs = {
+        "standard_name": "sea_floor_depth_below_sea_level",
+        "long_name": "depth of the seabed (positive down, NaN on land)",
+        "units": "m",
+        "positive": "down",
+        "provenance": elevation.attrs.get("provenance", "") + "; depth = -elevation, land NaN",
+    }
+    return depth.rename("depth")

@@ -1,0 +1,146 @@
+"""GIOMAS monthly sea-ice thickness (Zhang & Rothrock 2003) on its curvilinear grid.
+
+The thesis uses GIOMAS monthly effective ice thickness for 2003–2018, trimmed to 60°S and
+reprojected to EPSG:3031 with GDAL (Sec 4.7.1). The Polar Science Center distributes it as
+
+* yearly binary files ``heff.H{YYYY}`` (optionally gzipped): headerless 32-bit floats,
+  little-endian, 12 months × ny × nx (nx = 360 fastest, ny = 276), effective thickness in m;
+* a text grid file (``grid.dat``) with the 2-D longitudes followed by the 2-D latitudes of the
+  scalar points, whitespace-separated, ``nx`` fastest;
+* or NetCDF with ``heff`` (time, y, x) and 2-D ``lon``/``lat`` (``lon_scaler``/``lat_scaler``).
+
+The readers return ``sea_ice_thickness`` with dims ``(time, j, i)`` and 2-D ``lon``/``lat``
+coordinates; :func:`..regrid_to` interpolates it to the model grid.
+
+Reference
+---------
+Zhang, J. & Rothrock, D. A. (2003). Modeling global sea ice with a thickness and enthalpy
+distribution model in generalized curvilinear coordinates. Mon. Wea. Rev. 131, 845–861.
+"""
+
+from __future__ import annotations
+
+import gzip
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from ...errors import InputError
+from ..grid import provenance
+from ._common import open_netcdf, require_file
+
+__all__ = ["GIOMAS_SHAPE", "read_giomas", "read_giomas_grid"]
+
+#: (ny, nx) of the GIOMAS scalar grid.
+GIOMAS_SHAPE = (276, 360)
+
+
+def _bytes(path: Path) -> bytes:
+    opener = gzip.open if path.suffix == ".gz" else open
+    try:
+        with opener(path, "rb") as fh:
+            return fh.read()
+    except (OSError, EOFError) as exc:
+        raise InputError(f"cannot be read ({exc})", source=path,
+                         fix="the file is corrupt or truncated: download it again") from None
+
+
+def read_giomas_grid(path, shape=GIOMAS_SHAPE) -> tuple[np.ndarray, np.ndarray]:
+    """2-D longitudes and latitudes (degrees) from a GIOMAS text grid file."""
+    path = require_file(path, "giomas")
+    text = _bytes(path).decode("ascii", errors="replace")
+    try:
+        values = np.array(text.split(), dtype=float)
+    except ValueError:
+        raise InputError("grid file is not a list of numbers", source=path,
+                         fix="expected the GIOMAS grid.dat (lon then lat)") from None
+    n = shape[0] * shape[1]
+    if values.size < 2 * n:
+        raise InputError(f"grid file has {values.size} numbers, expected {2 * n} for {shape}",
+                         source=path, fix="pass shape=(ny, nx) of the grid")
+    lon = values[:n].reshape(shape)
+    lat = values[n : 2 * n].reshape(shape)
+    if np.nanmax(np.abs(lat)) > 90.0:
+        raise InputError("latitudes beyond ±90°", source=path, variable="lat")
+    return lon, lat
+
+
+def _finish(heff: np.ndarray, lon, lat, times, path: Path, how: str) -> xr.DataArray:
+    heff = np.where(np.isfinite(heff) & (heff >= 0) & (heff < 100), heff, np.nan)
+    da = xr.DataArray(
+        heff.astype("float32"), dims=("time", "j", "i"),
+        coords={"time": times, "lon": (("j", "i"), lon), "lat": (("j", "i"), lat)},
+        name="sea_ice_thickness",
+    )
+    empty = [str(t)[:7] for t, ok in zip(times, np.isfinite(heff).any(axis=(1, 2)), strict=True)
+             if not ok]
+    if empty:
+        raise InputError(f"month(s) with no valid value: {', '.join(empty)}", source=path,
+                         variable="heff", fix="check the file; GIOMAS has data every month")
+    da.attrs = {
+        "standard_name": "sea_ice_thickness", "units": "m",
+        "long_name": "GIOMAS effective sea-ice thickness (volume per area)",
+        "provenance": provenance(f"GIOMAS ({path.name})", str(times[0])[:4], how),
+    }
+    da["lon"].attrs = {"standard_name": "longitude", "units": "degrees_east"}
+    da["lat"].attrs = {"standard_name": "latitude", "units": "degrees_north"}
+    return da
+
+
+def read_giomas(path, grid_file=None, year: int | None = None, shape=GIOMAS_SHAPE):
+    """Read a year of GIOMAS monthly ice thickness (binary ``heff.HYYYY[.gz]`` or NetCDF).
+
+    Parameters
+    ----------
+    path : str or Path
+        Binary or NetCDF file.
+    grid_file : str or Path, optional
+        Text grid file, required for the binary format.
+    year : int, optional
+        Year of the binary file; parsed from ``heff.HYYYY`` when omitted.
+    shape : (int, int)
+        (ny, nx) of the grid.
+
+    Returns
+    -------
+    xarray.DataArray
+        ``sea_ice_thickness`` (m), dims ``(time, j, i)``, 2-D ``lon``/``lat``.
+    """
+    path = require_file(Path(path), "giomas")
+    if path.suffix in (".nc", ".nc4"):
+        ds = open_netcdf(path, "giomas")
+        name = next((v for v in ("heff", "sea_ice_thickness", "hi") if v in ds), None)
+        lon = next((v for v in ("lon", "lon_scaler", "longitude") if v in ds), None)
+        lat = next((v for v in ("lat", "lat_scaler", "latitude") if v in ds), None)
+        if name is None or lon is None or lat is None:
+            missing = "heff" if name is None else "lon" if lon is None else "lat"
+            raise InputError("variable missing", source=path, variable=missing,
+                             fix="expected GIOMAS heff with 2-D lon/lat")
+        da = ds[name]
+        if da.ndim == 2:
+            da = da.expand_dims(time=[np.datetime64("NaT")])
+        times = (da["time"].values if "time" in da.coords
+                 else np.arange(da.shape[0]).astype("datetime64[M]"))
+        return _finish(da.values.astype(float), ds[lon].values, ds[lat].values, times, path,
+                       f"NetCDF variable {name}")
+    if grid_file is None:
+        raise InputError("the binary GIOMAS format needs its grid file", source=path,
+                         variable="grid_file", fix="pass grid_file='grid.dat'")
+    lon, lat = read_giomas_grid(grid_file, shape)
+    raw = _bytes(path)
+    n = shape[0] * shape[1] * 4
+    if len(raw) == 0 or len(raw) % n:
+        raise InputError(f"size {len(raw)} bytes is not a whole number of {shape} float32 "
+                         "months", source=path, variable="heff",
+                         fix="truncated download or another grid: fetch it again")
+    months = len(raw) // n
+    heff = np.frombuffer(raw, dtype="<f4").reshape(months, *shape).astype(float)
+    finite = heff[np.isfinite(heff)]
+    if finite.size and np.nanmax(np.abs(finite)) > 1e6:  # not little-endian: try big-endian
+        heff = np.frombuffer(raw, dtype=">f4").reshape(months, *shape).astype(float)
+    if year is None:
+        digits = "".join(c for c in path.name.split(".H")[-1][:4] if c.isdigit())
+        year = int(digits) if len(digits) == 4 else 1970
+    times = np.array([np.datetime64(f"{year}-{m + 1:02d}-01") for m in range(months)])
+    return _finish(heff, lon, lat, times, path, "binary float32, 12 months x ny x nx")

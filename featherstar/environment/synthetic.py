@@ -1,0 +1,268 @@
+"""Idealised test worlds and the summary of an environment file (ENV.nc).
+
+:func:`synthetic_environment` builds a world centred on the South Pole (x = y = 0) on
+EPSG:3031 with a flat seabed, constant NPP and uniform currents in grid axes, satisfying the
+ENV.nc contract of the dispersal engine (issue 3 item 8):
+
+dims ``(y, x)``; coordinates ``x``, ``y`` (m), ``lon``, ``lat``; variables ``depth`` (m,
+positive down, NaN on land), ``ocean`` (bool), ``npp`` (g_C m-2 d-1), ``seabed_energy`` with
+``seabed_energy_max/mean/min`` (cal m-2 d-1), ``current_x``, ``current_y`` (m s-1, grid axes),
+``tidal_speed`` (m s-1), ``tidal_axis`` (rad from grid x); CF attributes, a grid mapping and a
+``provenance`` attribute per variable (marked synthetic).
+
+:func:`environment_info` computes the keys of ``featherstar env info --json``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from ..errors import InputError
+from .food import habitability_threshold, seabed_energy
+from .grid import polar_stereographic_grid, provenance
+
+__all__ = [
+    "ENV_REQUIRED_VARIABLES",
+    "synthetic_environment",
+    "environment_info",
+]
+
+#: Variables every ENV.nc must hold (besides the coordinates x, y, lon, lat).
+ENV_REQUIRED_VARIABLES = (
+    "depth", "ocean", "npp", "seabed_energy", "seabed_energy_max", "seabed_energy_mean",
+    "seabed_energy_min", "current_x", "current_y", "tidal_speed", "tidal_axis",
+)
+
+#: Defaults of the idealised world: 40 × 40 cells of 25 km around the pole.
+SYNTHETIC_RESOLUTION = 25_000.0
+SYNTHETIC_HALF_WIDTH = 500_000.0
+#: Circum-Antarctic mean NPP of the thesis, g_C m-2 d-1 (Sec 6; SPEC §8).
+SYNTHETIC_NPP = 0.19
+
+
+def _finite(value, name, *, positive=False, nonnegative=False):
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"not a number: {value!r}", variable=name) from None
+    if not np.isfinite(v) or (positive and v <= 0) or (nonnegative and v < 0):
+        need = "positive" if positive else "non-negative" if nonnegative else "finite"
+        raise InputError(f"must be {need}, got {value!r}", variable=name)
+    return v
+
+
+def synthetic_environment(
+    resolution: float = SYNTHETIC_RESOLUTION,
+    half_width: float = SYNTHETIC_HALF_WIDTH,
+    depth: float = 500.0,
+    npp: float = SYNTHETIC_NPP,
+    current: tuple[float, float] = (0.0, 0.0),
+    tidal_speed: float = 0.0,
+    *,
+    tidal_axis: float = 0.0,
+    suess_cap: bool = True,
+) -> xr.Dataset:
+    """Idealised environment centred on the South Pole (ENV.nc contract, issue 3 item 8).
+
+    Parameters
+    ----------
+    resolution : float, optional
+        Cell size, m (adjusted so that the edges lie at ±half_width; see
+        :func:`featherstar.environment.grid.polar_stereographic_grid`).
+    half_width : float, optional
+        Distance from the centre (x = y = 0) to the outer cell edges, m.
+    depth : float, optional
+        Depth of the flat seabed, m, positive down (> 0; every cell is ocean).
+    npp : float, optional
+        Constant net primary production, g_C m-2 d-1 (≥ 0).
+    current : tuple of float, optional
+        Uniform current (u_x, u_y) along the grid axes, m s-1.
+    tidal_speed : float, optional
+        Uniform tidal current amplitude (mean of flood and ebb maxima), m s-1 (≥ 0).
+    tidal_axis : float, optional
+        Principal tidal axis, rad counter-clockwise from grid x.
+    suess_cap : bool, optional
+        Cap the Suess ratio at 1 (SPEC §8).
+
+    Returns
+    -------
+    xarray.Dataset
+        The world (see the module docstring). With the defaults (500 m, 0.19 g_C m-2 d-1)
+        seabed energy is 178.8 cal m-2 d-1, above the P. kerguelensis threshold of
+        55.25 cal m-2 d-1: every cell is habitable.
+
+    Raises
+    ------
+    InputError
+        For a non-positive depth, resolution or half-width, a negative NPP or tidal speed, or
+        a current that is not two finite numbers.
+    """
+    depth = _finite(depth, "depth", positive=True)
+    npp = _finite(npp, "npp", nonnegative=True)
+    tidal_speed = _finite(tidal_speed, "tidal_speed", nonnegative=True)
+    tidal_axis = _finite(tidal_axis, "tidal_axis")
+    try:
+        u, v = (float(c) for c in current)
+    except (TypeError, ValueError):
+        raise InputError(f"current must be two numbers (u, v), got {current!r}",
+                         variable="current", fix="pass e.g. --current 0.05,0") from None
+    u = _finite(u, "current")
+    v = _finite(v, "current")
+
+    ds = polar_stereographic_grid(resolution, half_width)
+    shape = (ds.sizes["y"], ds.sizes["x"])
+    dims = ("y", "x")
+
+    def prov(what):
+        return provenance("synthetic (featherstar.environment.synthetic)",
+                          processing=f"synthetic idealised world: {what}")
+
+    def field(value, attrs, dtype=float):
+        return xr.DataArray(np.full(shape, value, dtype=dtype), dims=dims, attrs=attrs)
+
+    ds["depth"] = field(depth, {
+        "long_name": "sea floor depth below sea surface", "units": "m", "positive": "down",
+        "standard_name": "sea_floor_depth_below_sea_surface",
+        "provenance": prov(f"flat seabed at {depth} m; no land")})
+    ds["ocean"] = field(True, {"long_name": "ocean cell (not land)",
+                               "provenance": prov("all cells ocean")}, dtype=bool)
+    ds["npp"] = field(npp, {
+        "long_name": "net primary production", "units": "g m-2 d-1",
+        "standard_name": "net_primary_productivity_of_biomass_expressed_as_carbon",
+        "provenance": prov(f"constant NPP {npp} g_C m-2 d-1")})
+    energy = seabed_energy(ds["npp"], ds["depth"], suess_cap=suess_cap)
+    energy_attrs = {
+        "long_name": "energy of organic matter reaching the seabed", "units": "cal m-2 d-1",
+        "provenance": prov(f"Suess (1980) Eq 4.93 (suess_cap={suess_cap}) x 11.4 cal mg_C-1 "
+                           "of the constant NPP")}
+    ds["seabed_energy"] = energy.assign_attrs(energy_attrs)
+    for stat in ("max", "mean", "min"):
+        ds[f"seabed_energy_{stat}"] = energy.copy().assign_attrs({
+            **energy_attrs,
+            "long_name": f"{stat} over years of the annual mean seabed energy",
+            "provenance": prov(f"constant in time: {stat} year = seabed_energy")})
+    ds["current_x"] = field(u, {
+        "long_name": "long-term mean surface current along grid x", "units": "m s-1",
+        "provenance": prov(f"uniform current ({u}, {v}) m s-1 in grid axes")})
+    ds["current_y"] = field(v, {
+        "long_name": "long-term mean surface current along grid y", "units": "m s-1",
+        "provenance": prov(f"uniform current ({u}, {v}) m s-1 in grid axes")})
+    ds["tidal_speed"] = field(tidal_speed, {
+        "long_name": "mean of flood and ebb maximum tidal current speed", "units": "m s-1",
+        "provenance": prov(f"uniform tidal speed {tidal_speed} m s-1")})
+    ds["tidal_axis"] = field(tidal_axis, {
+        "long_name": "principal tidal axis, counter-clockwise from grid x", "units": "rad",
+        "provenance": prov(f"uniform tidal axis {tidal_axis} rad")})
+    for name in ds.data_vars:
+        if name != "spatial_ref" and ds[name].dims == dims:
+            ds[name].attrs["grid_mapping"] = "spatial_ref"
+        # rioxarray also keeps the mapping in .encoding; NetCDF writing refuses both
+        ds[name].encoding.pop("grid_mapping", None)
+    ds.attrs.update({
+        "title": "FeatherStar synthetic environment (idealised world centred on the South Pole)",
+        "source": "synthetic",
+        "synthetic": 1,
+        "provenance": prov(
+            f"resolution={ds.attrs.get('resolution')} m, half_width={half_width} m, "
+            f"depth={depth} m, npp={npp}, current=({u}, {v}), tidal_speed={tidal_speed}"),
+    })
+    return ds
+
+
+def _percentile(values: np.ndarray, q: float):
+    values = values[np.isfinite(values)]
+    return float(np.percentile(values, q)) if values.size else None
+
+
+def _mean(values: np.ndarray):
+    values = values[np.isfinite(values)]
+    return float(values.mean()) if values.size else None
+
+
+def environment_info(ds: xr.Dataset, *, arm_length: float = 0.142,
+                     cost_of_living: float = 3.5, source=None) -> dict:
+    """Summary of an environment (the keys of ``featherstar env info --json``).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        An ENV.nc dataset (see :data:`ENV_REQUIRED_VARIABLES`).
+    arm_length : float, optional
+        Arm length of the species, m (habitability, SPEC §8).
+    cost_of_living : float, optional
+        Cost of living, cal d-1.
+    source : str or path, optional
+        File name for error messages.
+
+    Returns
+    -------
+    dict
+        ``shape``, ``resolution`` (m), ``n_cells``, ``n_ocean_cells``,
+        ``n_ocean_cells_south_of_60``, ``habitability_threshold`` (cal m-2 d-1),
+        ``habitable_share`` (of all ocean cells of the grid), ``habitable_share_south_of_60``,
+        ``habitable_share_max`` / ``habitable_share_min`` (from the max / min year maps),
+        ``mean_npp`` and ``mean_npp_south_of_60`` (g_C m-2 d-1), ``mean_seabed_energy``
+        (cal m-2 d-1), ``current_speed_p50`` / ``current_speed_p95`` / ``current_speed_max``
+        (m s-1), ``tidal_speed_p50`` / ``tidal_speed_p95`` (m s-1), ``depth_min`` /
+        ``depth_median`` / ``depth_max`` (m), ``synthetic`` (bool), ``variables``.
+
+    Raises
+    ------
+    InputError
+        When a required variable or coordinate is missing.
+    """
+    missing = [v for v in (*ENV_REQUIRED_VARIABLES, "x", "y", "lat")
+               if v not in ds.variables]
+    if missing:
+        raise InputError(f"missing variable(s) {', '.join(missing)}", source=source,
+                         variable=missing[0],
+                         fix="build the file with `featherstar env build` or `env synthetic`")
+    ocean = np.asarray(ds["ocean"].values).astype(bool)
+    lat = np.asarray(ds["lat"].values, dtype=float)
+    south = ocean & (lat <= -60.0)
+    threshold = habitability_threshold(arm_length, cost_of_living)
+
+    def share(name, mask):
+        energy = np.asarray(ds[name].values, dtype=float)
+        n = int(mask.sum())
+        if n == 0:
+            return None
+        return float(((energy >= threshold) & mask).sum() / n)
+
+    def values(name, mask=ocean):
+        return np.asarray(ds[name].values, dtype=float)[mask]
+
+    speed = np.hypot(values("current_x"), values("current_y"))
+    res = ds.attrs.get("resolution")
+    if res is None and ds.sizes.get("x", 0) > 1:
+        res = float(abs(ds["x"].values[1] - ds["x"].values[0]))
+    prov = " ".join(str(ds[v].attrs.get("provenance", "")) for v in ENV_REQUIRED_VARIABLES)
+    synthetic = bool(ds.attrs.get("synthetic", 0)) or "synthetic" in str(
+        ds.attrs.get("source", "")) or "synthetic" in prov
+    depth = values("depth")
+    return {
+        "shape": [int(ds.sizes["y"]), int(ds.sizes["x"])],
+        "resolution": None if res is None else float(res),
+        "n_cells": int(ds.sizes["y"] * ds.sizes["x"]),
+        "n_ocean_cells": int(ocean.sum()),
+        "n_ocean_cells_south_of_60": int(south.sum()),
+        "habitability_threshold": threshold,
+        "habitable_share": share("seabed_energy", ocean),
+        "habitable_share_south_of_60": share("seabed_energy", south),
+        "habitable_share_max": share("seabed_energy_max", ocean),
+        "habitable_share_min": share("seabed_energy_min", ocean),
+        "mean_npp": _mean(values("npp")),
+        "mean_npp_south_of_60": _mean(values("npp", south)),
+        "mean_seabed_energy": _mean(values("seabed_energy")),
+        "current_speed_p50": _percentile(speed, 50),
+        "current_speed_p95": _percentile(speed, 95),
+        "current_speed_max": _percentile(speed, 100),
+        "tidal_speed_p50": _percentile(values("tidal_speed"), 50),
+        "tidal_speed_p95": _percentile(values("tidal_speed"), 95),
+        "depth_min": _percentile(depth, 0),
+        "depth_median": _percentile(depth, 50),
+        "depth_max": _percentile(depth, 100),
+        "synthetic": synthetic,
+        "variables": sorted(str(v) for v in ds.data_vars),
+    }
