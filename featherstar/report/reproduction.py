@@ -24,13 +24,25 @@ def _f(x, digits=3):
 def _dev(ours, thesis):
     if thesis in (None, 0) or ours is None or not np.isfinite(ours):
         return "–"
-    return f"{100.0 * (ours - thesis) / abs(thesis):+.0f} %"
+    dev = 100.0 * (ours - thesis) / abs(thesis)
+    return f"{dev:+.1f} %" if abs(dev) < 10 else f"{dev:+.0f} %"
 
 
 def _table(header, rows):
     out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
     return "\n".join(out)
+
+
+def kinematic_only_stroke():
+    """The reference stroke refitted without the thrust target, if its parameters ship."""
+    from ..kinematics.reference import stroke_arm
+    from ..kinematics.reference_data import data_dir, load_reference_parameters
+
+    path = data_dir() / "reference_stroke_kinematic_only.toml"
+    if not path.is_file():
+        return None
+    return stroke_arm(load_reference_parameters(path)[0])
 
 
 def compute(arm=None) -> dict:
@@ -55,12 +67,13 @@ def compute(arm=None) -> dict:
     model = build_model(arm, options=base)
     a = analyse(model)
     res["default"] = a.as_dict()
+    power = a.performance.forces.pose.mean(axis=1) > 0.4  # power-stroke frames (Sec 5.2)
+    base_moment = np.abs(a.loads.moment[:, 0]) * 1e3
     res["loads"] = {"max_lateral_force_mN": float(a.loads.force[..., 0].max() * 1e3),
                     "max_backward_force_mN": float(a.loads.force[..., 1].min() * 1e3),
-                    "max_moment_mNm": float(np.abs(a.loads.moment).max() * 1e3),
-                    "recovery_moment_mNm": float(
-                        np.abs(a.loads.moment[~a.performance.forces.pose[:, 0], 0]).max() * 1e3
-                        if (~a.performance.forces.pose[:, 0]).any() else np.nan)}
+                    "max_moment_mNm": float(base_moment[power].max()) if power.any() else None,
+                    "recovery_moment_mNm": float(base_moment[~power].max())
+                    if (~power).any() else None}
     res["no_added_mass"] = analyse(model, added_mass=False).as_dict()
     alternatives = {
         "pinnule_z = thesis": replace(base, hydro=HydroOptions(pinnule_z="thesis")),
@@ -75,6 +88,10 @@ def compute(arm=None) -> dict:
     sp = load_species()
     teos = replace(sp, water=replace(sp.water, method="teos10"))
     res["alternatives"]["seawater = teos10"] = analyse(build_model(arm, teos, base)).as_dict()
+    kin_only = kinematic_only_stroke()
+    if kin_only is not None:
+        res["alternatives"]["stroke fitted to the kinematic descriptors only"] = analyse(
+            build_model(kin_only, options=base)).as_dict()
     sweep = frequency_sweep(model)
     res["sweep"] = sweep.as_dict()
     res["sweep_segment"] = frequency_sweep(model, omega="segment").as_dict()
@@ -227,6 +244,13 @@ WHY = [
     "pinnulars give far fewer. The thesis's count (190 008 per cycle) does not match 29 frames × "
     "79 brachials × 41 elements either, so it probably counts a different set (e.g. axial "
     "Reynolds numbers of pinnulars, or folded pinnules).",
+    "- **Joint moments.** The thesis's peak moment (0.12 mN m) and its 1:4 power/recovery "
+    "ratio come from Eq 4.71 as printed (products R_x y_p + R_y x_p, not cross products); with "
+    "true moments (SPEC §5) the recovery stroke, with the arm swung forward against the flow, "
+    "loads the base joint about as much as the power stroke.",
+    "- **Arms without pinnules.** Bare brachials (pinnules removed) push back less in the power "
+    "stroke than they drag in the recovery stroke of this reference stroke, so the net thrust is "
+    "slightly negative where the thesis finds +0.25 mN; both are far below the weight.",
     "- **Pinnule angle study.** The radial flow of a brachial is normal to its pinnules at any "
     "angle (SPEC §4), so only the axial share of the flow depends on ψ; with a stroke dominated "
     "by radial motion the thrust varies less with ψ than the thesis's Tab 5.5.",
