@@ -6,7 +6,11 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.install-stamp
 OUT    ?= out/demo
 
-.PHONY: install demo test bench lint reference clean
+# Debian's ferret-datasets (NOAA/PMEL climatologies) feed the default environment.
+FERRET := /usr/share/ferret-vis/data/etopo5.cdf
+APT    := apt-get install -y -q --no-install-recommends ferret-datasets
+
+.PHONY: install demo test bench lint reference reproduction clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -16,7 +20,11 @@ $(STAMP): pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install -q -e ".[test]"
 	touch $(STAMP)
 
-install: $(STAMP)
+$(FERRET):
+	@command -v apt-get >/dev/null 2>&1 || { echo "Debian's ferret-datasets is missing and apt-get is not available: install the package ferret-datasets (NOAA/PMEL climatologies, /usr/share/ferret-vis/data)"; exit 1; }
+	$(APT) >/dev/null 2>&1 || { apt-get update -q >/dev/null && $(APT); }
+
+install: $(STAMP) $(FERRET)
 
 demo: install
 	$(BIN)/featherstar demo --out $(OUT)
@@ -33,6 +41,9 @@ lint: install
 
 reference: install
 	$(BIN)/featherstar reference-stroke fit
+
+reproduction: install
+	$(BIN)/featherstar reproduction --out docs/reproduction.md
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .ruff_cache
