@@ -4,7 +4,8 @@
 * energy content 11.4 cal mg_C-1 (Platt & Irwin 1973) -> ``seabed_energy`` in cal m-2 d-1;
 * habitability: π·l²·E_avl ≥ cost of living (SPEC §8), optional depth range;
 * the per-year statistics of Fig 5.30-5.31 and the max / mean / min year maps;
-* the oxycalorific conversion of measured oxygen consumption to a cost of living (SPEC §7).
+* (the oxycalorific conversion of SPEC §7 is
+  :func:`featherstar.energetics.oxygen_consumption_to_cal_per_day`).
 
 All functions accept NumPy arrays and xarray DataArrays; dask-backed arrays stay lazy.
 """
@@ -18,13 +19,11 @@ from ..errors import InputError
 
 __all__ = [
     "ENERGY_PER_CARBON",
-    "OXYCALORIFIC_EQUIVALENT",
     "suess_flux_ratio",
     "suess_carbon_flux",
     "seabed_energy",
     "habitability_threshold",
     "is_habitable",
-    "oxycalorific_cost_of_living",
     "annual_mean",
     "productivity_statistics",
 ]
@@ -32,7 +31,6 @@ __all__ = [
 #: Energy content of organic carbon, cal mg_C-1 (Platt & Irwin 1973).
 ENERGY_PER_CARBON = 11.4
 #: Oxycalorific equivalent, cal mg-1 O2 (SPEC §7).
-OXYCALORIFIC_EQUIVALENT = 3.3
 
 
 def _provenance(what: str) -> str:
@@ -189,28 +187,6 @@ def is_habitable(energy, *, arm_length: float = 0.142, cost_of_living: float = 3
         if hi is not None:
             ok = ok & (depth <= hi)
     return ok
-
-
-def oxycalorific_cost_of_living(oxygen_consumption, body_mass,
-                                *, oxycalorific_equivalent: float = OXYCALORIFIC_EQUIVALENT):
-    """Energy cost from a mass-specific oxygen consumption (oxycalorific conversion, SPEC §7).
-
-    Parameters
-    ----------
-    oxygen_consumption : array_like
-        Mass-specific oxygen consumption, mg O2 g-1 h-1.
-    body_mass : array_like
-        Body (wet) mass, g.
-    oxycalorific_equivalent : float, optional
-        cal mg-1 O2 (3.3).
-
-    Returns
-    -------
-    numpy.ndarray
-        Cost, cal d-1 (rate × mass × 24 h × oxycalorific equivalent).
-    """
-    return (np.asarray(oxygen_consumption, dtype=float) * np.asarray(body_mass, dtype=float)
-            * 24.0 * oxycalorific_equivalent)
 
 
 def annual_mean(monthly: xr.DataArray, *, time_dim: str = "time") -> xr.DataArray:

@@ -11,7 +11,6 @@ from featherstar.environment.food import (
     annual_mean,
     habitability_threshold,
     is_habitable,
-    oxycalorific_cost_of_living,
     productivity_statistics,
     seabed_energy,
     suess_carbon_flux,
@@ -63,11 +62,6 @@ def test_is_habitable_and_depth_range():
                                   [False, True, False, False])
     with pytest.raises(InputError):
         is_habitable(e, depth_range=(0, 100))
-
-
-def test_oxycalorific_cost_of_living():
-    # 0.01 mg O2 g-1 h-1, 5.57 g: 0.01 x 5.57 x 24 h x 3.3 cal mg-1 = 4.41 cal d-1
-    assert oxycalorific_cost_of_living(0.01, 5.57) == pytest.approx(0.01 * 5.57 * 24 * 3.3)
 
 
 @settings(max_examples=200, deadline=None)
