@@ -8,7 +8,6 @@ from typing import Annotated
 import typer
 from rich.table import Table
 
-from ..environment import catalog
 from .common import cli_errors, console, emit_json
 
 app = typer.Typer(help="Real datasets: list them, fetch the downloadable ones.",
@@ -21,6 +20,8 @@ def list_datasets(
     as_json: Annotated[bool, typer.Option("--json", help="Print the catalogue as JSON.")] = False,
 ) -> None:
     """Show every dataset with its licence, size, citation and download URL."""
+    from ..environment import catalog
+
     entries = [s.to_dict() for s in catalog.CATALOG.values()]
     if as_json:
         emit_json(entries)
@@ -44,5 +45,7 @@ def fetch(
     )] = None,
 ) -> None:
     """Download dataset NAME with checksums and resume (pooch)."""
+    from ..environment import catalog
+
     paths = catalog.fetch(name, data_dir)
     console.print(f"{name}: {len(paths)} file(s) in {paths[0].parent if paths else data_dir}")
