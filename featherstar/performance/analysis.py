@@ -9,6 +9,7 @@ A user's own tracks and the shipped reference stroke go down exactly the same pa
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -160,9 +161,13 @@ def analyse(model: SwimmingModel, *, omega: str = "joint", added_mass: bool = Tr
     gravity = np.zeros_like(forces.total)
     gravity[..., 1] = -model.crinoid.density_excess * model.crinoid.segment_volume * GRAVITY
     balance = work_balance(loads, model.kinematics, forces.total, gravity)
+    reynolds = reynolds_statistics(forces.reynolds)
+    if reynolds["share_above_2000"] > 0:
+        warnings.warn(f"{reynolds['share_above_2000']:.2%} of the segment-frames exceed Re 2000, "
+                      "outside the laminar drag laws (Sec 4.3.3)", RuntimeWarning, stacklevel=2)
     return SwimAnalysis(model=model, performance=perf, loads=loads, power=power,
                         energy_cal_h=energy, energy_alt_cal_h=energy_alt, omega=omega,
-                        reynolds=reynolds_statistics(forces.reynolds), balance=balance)
+                        reynolds=reynolds, balance=balance)
 
 
 @dataclass(frozen=True)

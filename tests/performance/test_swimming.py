@@ -110,3 +110,10 @@ def test_user_tracks_follow_the_same_path(tmp_path, arm):
     m = build_model(read_tracks(path).arm(), options=AnalysisOptions())
     assert m.crinoid.arm_length == pytest.approx(0.14 * 1.2, rel=1e-3)
     assert m.crinoid.n_brachials > 79
+
+
+def test_reynolds_above_2000_warns(arm):
+    model = build_model(arm, options=AnalysisOptions(fps=600.0))  # the stroke 40x faster
+    with pytest.warns(RuntimeWarning, match="Re 2000"):
+        a = analyse(model)
+    assert a.reynolds["share_above_2000"] > 0
