@@ -1,0 +1,73 @@
+"""Benchmark: one dispersal scenario on an 801 x 801 synthetic world (issue 4 acceptance).
+
+Target: under 60 s for a single scenario, end to end (edge geometry with pyproj.Geod, graphs,
+exact earliest-arrival search with yearly larval drift). Two worlds on the default grid
+(801 x 801 cells of 8 322.29 m, SPEC §8):
+
+* ``uniform``: :func:`synthetic_environment` with a uniform current (0.02, 0.01) m s-1 and
+  0.05 m s-1 tides; every cell habitable, so the search touches all 641 601 cells;
+* ``ring``: a habitable annulus (1.2-1.6 Mm from the pole, a "shelf") in an uninhabitable
+  ocean, with a 0.03 m s-1 circumpolar current along it — the circum-Antarctic case.
+
+Both use the full Tab 5.9 preset (swim + 75 pelagic days, tides favourable).
+"""
+
+import time
+import warnings
+
+import numpy as np
+import pytest
+
+from featherstar.dispersal import Scenario, simulate, summarize
+from featherstar.environment.grid import DEFAULT_HALF_WIDTH, DEFAULT_RESOLUTION
+from featherstar.environment.synthetic import synthetic_environment
+
+TARGET_SECONDS = 60.0
+
+
+def _uniform():
+    return synthetic_environment(DEFAULT_RESOLUTION, DEFAULT_HALF_WIDTH, current=(0.02, 0.01),
+                                 tidal_speed=0.05)
+
+
+def _ring():
+    env = synthetic_environment(DEFAULT_RESOLUTION, DEFAULT_HALF_WIDTH, tidal_speed=0.05)
+    x, y = np.meshgrid(env["x"].values, env["y"].values)
+    r = np.hypot(x, y)
+    shelf = (r > 1.2e6) & (r < 1.6e6)
+    energy = np.where(shelf, 178.8, 20.0)
+    for name in ("seabed_energy", "seabed_energy_max", "seabed_energy_mean",
+                 "seabed_energy_min"):
+        env[name] = env[name].copy(data=energy)
+    speed = 0.03 * np.exp(-(((r - 1.4e6) / 3e5) ** 2))
+    env["current_x"] = env["current_x"].copy(data=-speed * y / np.maximum(r, 1.0))
+    env["current_y"] = env["current_y"].copy(data=speed * x / np.maximum(r, 1.0))
+    return env
+
+
+@pytest.mark.parametrize("world, origin", [("uniform", (-70.0, 0.0)),
+                                           ("ring", (-74.0, -106.6))])
+def test_single_scenario_801(benchmark, world, origin):
+    env = _uniform() if world == "uniform" else _ring()
+    scenario = Scenario(origins=(origin,), years=1000)
+
+    def run():
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return simulate(env, scenario)
+
+    start = time.perf_counter()
+    result = benchmark.pedantic(run, rounds=1, iterations=1)
+    elapsed = time.perf_counter() - start
+    summary = summarize(result)
+    benchmark.extra_info.update({
+        "seconds": elapsed, "stopped_year": summary["stopped_year"],
+        "colonised_share": summary["colonised_share"],
+        "years_to_all": summary["years_to_all"],
+        "ring_closed_years": summary["ring_closed_years"],
+    })
+    print(f"\n{world}: {elapsed:.1f} s, stopped at year {summary['stopped_year']:.1f}, "
+          f"colonised share {summary['colonised_share']:.3f}, ring closed "
+          f"{summary['ring_closed_years']}")
+    assert summary["colonised_share"] > 0.0
+    assert elapsed < TARGET_SECONDS

@@ -1,0 +1,45 @@
+"""Dispersal engine: energy-limited swimming and yearly larval drift (SPEC §9, Sec 4.8, 5.8).
+
+* :mod:`.scenario` — the frozen, validated :class:`Scenario` (Tab 5.9-5.10 defaults);
+* :mod:`.environment` — the ENV.nc contract and its validation;
+* :mod:`.graph` — 8-neighbour swimming and drift graphs (sparse, vectorised);
+* :mod:`.simulate` — the pure, deterministic :func:`simulate` (exact earliest arrival);
+* :mod:`.outputs` — RUN.nc, GeoTIFF, the summary and the maps of Fig 5.35-5.38.
+"""
+
+from .environment import load_environment, validate_environment
+from .graph import EdgeGeometry, drift_graph, edge_geometry, swim_graph
+from .outputs import (
+    NAMED_SECTORS,
+    RING_SECTORS,
+    plot_arrival_map,
+    plot_habitat_map,
+    summarize,
+    write_geotiff,
+    write_run,
+)
+from .scenario import DAYS_PER_YEAR, NAMED_ORIGINS, Scenario
+from .simulate import drift_reachable, drift_times, resolve_origins, simulate
+
+__all__ = [
+    "DAYS_PER_YEAR",
+    "NAMED_ORIGINS",
+    "NAMED_SECTORS",
+    "RING_SECTORS",
+    "EdgeGeometry",
+    "Scenario",
+    "drift_graph",
+    "drift_reachable",
+    "drift_times",
+    "edge_geometry",
+    "load_environment",
+    "plot_arrival_map",
+    "plot_habitat_map",
+    "resolve_origins",
+    "simulate",
+    "summarize",
+    "swim_graph",
+    "validate_environment",
+    "write_geotiff",
+    "write_run",
+]

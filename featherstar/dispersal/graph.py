@@ -1,0 +1,401 @@
+"""Travel model: 8-neighbour swimming and passive-drift graphs on the model grid (SPEC §9).
+
+Every cell is a node (flat index ``row * nx + col``); edges join each ocean cell to its 8
+neighbours, built vectorised over the whole grid (no Python loop over cells) and stored as
+``scipy.sparse`` CSR matrices of travel times in days, ready for
+:func:`scipy.sparse.csgraph.dijkstra`.
+
+Geometry (SPEC §9, replacing the thesis's ill-posed Eq 4.102-4.104):
+
+* edge length L = √(L_g² + Δz²), L_g the geodesic distance between the two cell centres on
+  the WGS 84 ellipsoid (:class:`pyproj.Geod`), Δz the depth difference (m);
+* ê = unit vector from source to target in grid axes (EPSG:3031 is conformal, so grid-axis
+  directions are true directions locally); ê⊥ = ê rotated by +90°;
+* the current on an edge is the mean of its two cells (grid axes, m s-1); the tidal vector is
+  the mean of the two cells' A·(cos θ, sin θ) after aligning their signs (an axis has no sign);
+* diagonal edges need at least one of the two cells beside the diagonal to be ocean (no
+  squeezing between two land corners).
+
+Swimming ("boat crossing a river"): u_a = U_c·ê, u_c = U_c·ê⊥, ground speed
+g = u_a + √(U_s² − u_c²), reachable iff |u_c| < U_s and g > 0. With ``tides="favourable"`` the
+better of U_c + A·ê_tide and U_c − A·ê_tide is used on each edge. Swimming hours per day
+h = clip((π·l²·E_avl − E_living)/E_swim, 0, 24) in the source cell (Eq 4.105 with the energy
+budget of SPEC §9), edge time L/(g·3600·h) d; no edge where h = 0; targets must be habitable.
+
+Passive drift: edge i→j iff the mean current carries a particle from i's centre into j:
+u_a > 0 and the lateral miss |u_c|·L/u_a ≤ w/2 + s_tide, w the cell width (L_g divided by 1
+or √2), s_tide = A/c the tidal excursion (Eq 4.101, c = 2π/43 200 s; 0 with tides off);
+time L/u_a.
+
+Anisotropy of the 8-neighbour graph: a shortest path to a cell at grid offset (a, b),
+a ≥ b ≥ 0, has (a − b) straight and b diagonal steps, longer than the straight line by the
+factor cos θ + (√2 − 1)·sin θ (θ = atan(b/a)): 1 along the axes and diagonals, at most
+sec(π/8) ≈ 1.0824 at θ = 22.5°. In still water with uniform food the front is therefore an
+octagon whose speed lies between U_s·h·cos(π/8) and U_s·h per day (tested in
+``tests/dispersal/test_simulate.py``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pyproj
+import scipy.sparse as sp
+import xarray as xr
+
+from ..errors import InputError
+
+__all__ = [
+    "OFFSETS",
+    "TIDAL_FREQUENCY",
+    "EdgeGeometry",
+    "drift_graph",
+    "edge_currents",
+    "edge_geometry",
+    "ground_speed",
+    "habitable_cells",
+    "swim_ground_speed",
+    "swim_graph",
+    "swimming_hours",
+    "tidal_excursion",
+]
+
+#: The 8 neighbour offsets (d_row, d_col); the first four are "forward", the last four their
+#: reverses in the same order (OFFSETS[k + 4] == -OFFSETS[k]).
+OFFSETS = ((0, 1), (1, 0), (1, 1), (1, -1), (0, -1), (-1, 0), (-1, -1), (-1, 1))
+#: Time factor of the semi-diurnal tide c = 2π/43 200 s, rad s-1 (Eq 4.98-4.101).
+TIDAL_FREQUENCY = 2.0 * np.pi / 43_200.0
+_GEOD = pyproj.Geod(ellps="WGS84")
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class EdgeGeometry:
+    """The 8-neighbour edges of an environment and the fields on them.
+
+    Edges are sorted by source node, so ``src`` gives a CSR row pointer directly.
+
+    Attributes
+    ----------
+    shape : tuple of int
+        Grid shape (ny, nx); node index = row * nx + col.
+    src, dst : numpy.ndarray of int32
+        Source and target node of every edge (both ocean).
+    length : numpy.ndarray
+        L = √(L_g² + Δz²), m.
+    width : numpy.ndarray
+        Cell width across the edge direction, L_g / |step| (step 1 or √2 cells), m.
+    ex, ey : numpy.ndarray
+        Unit vector from source to target in grid axes.
+    current_x, current_y : numpy.ndarray
+        Mean current of the two cells along grid x, y, m s-1 (NaN treated as 0).
+    tide_x, tide_y : numpy.ndarray
+        Sign-aligned mean tidal vector A·ê_tide of the two cells, m s-1.
+    tide_amplitude : numpy.ndarray
+        Mean tidal amplitude A of the two cells, m s-1.
+    """
+
+    shape: tuple
+    src: np.ndarray
+    dst: np.ndarray
+    length: np.ndarray
+    width: np.ndarray
+    ex: np.ndarray
+    ey: np.ndarray
+    current_x: np.ndarray
+    current_y: np.ndarray
+    tide_x: np.ndarray
+    tide_y: np.ndarray
+    tide_amplitude: np.ndarray
+
+    @property
+    def n_nodes(self) -> int:
+        """Number of grid cells (nodes)."""
+        return int(self.shape[0] * self.shape[1])
+
+    @property
+    def n_edges(self) -> int:
+        """Number of edges."""
+        return int(self.src.size)
+
+    def indptr(self, mask: np.ndarray | None = None) -> np.ndarray:
+        """CSR row pointer (int32) of the edges selected by *mask* (all when None)."""
+        src = self.src if mask is None else self.src[mask]
+        counts = np.bincount(src, minlength=self.n_nodes)
+        out = np.zeros(self.n_nodes + 1, dtype=np.int64)
+        np.cumsum(counts, out=out[1:])
+        if out[-1] >= np.iinfo(np.int32).max:
+            return out
+        return out.astype(np.int32)
+
+    def matrix(self, weights: np.ndarray, mask: np.ndarray) -> sp.csr_matrix:
+        """CSR matrix of *weights* on the edges where *mask* is True (times in days)."""
+        indptr = self.indptr(mask)
+        indices = self.dst[mask].astype(indptr.dtype, copy=False)
+        data = np.ascontiguousarray(weights[mask], dtype=np.float64)
+        return sp.csr_matrix((data, indices, indptr), shape=(self.n_nodes, self.n_nodes))
+
+
+def _pair_slices(d_row: int, d_col: int, ny: int, nx: int):
+    """Slices (source, target) of all in-bounds cell pairs of one offset."""
+    def axis(d, n):
+        if d > 0:
+            return slice(0, n - d), slice(d, n)
+        if d < 0:
+            return slice(-d, n), slice(0, n + d)
+        return slice(0, n), slice(0, n)
+
+    rs, rt = axis(d_row, ny)
+    cs, ct = axis(d_col, nx)
+    return (rs, cs), (rt, ct)
+
+
+def _values(env: xr.Dataset, name: str, fill: float = 0.0) -> np.ndarray:
+    a = np.asarray(env[name].transpose("y", "x").values, dtype=float)
+    return np.where(np.isfinite(a), a, fill)
+
+
+def edge_geometry(env: xr.Dataset) -> EdgeGeometry:
+    """Build the 8-neighbour edges of *env* with lengths, directions, currents and tides.
+
+    Parameters
+    ----------
+    env : xarray.Dataset
+        Environment (ENV.nc contract): ``ocean``, ``depth`` (m, positive down), ``lon``,
+        ``lat`` (degrees), ``current_x``, ``current_y`` (m s-1, grid axes), ``tidal_speed``
+        (m s-1), ``tidal_axis`` (rad from grid x), on dims (y, x) with y decreasing down the
+        rows (the north-up layout of :func:`featherstar.environment.grid.
+        polar_stereographic_grid`).
+
+    Returns
+    -------
+    EdgeGeometry
+        All edges between ocean cells, sorted by source. Geodesic lengths are computed once
+        per unordered pair (4 of the 8 offsets) and mirrored.
+
+    Notes
+    -----
+    SPEC §9 "Graph"; the geodesic replaces the thesis's gdaltransform step (Sec 4.8.2).
+    """
+    ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
+    ny, nx = ocean.shape
+    depth = _values(env, "depth")
+    lon = np.asarray(env["lon"].transpose("y", "x").values, dtype=float)
+    lat = np.asarray(env["lat"].transpose("y", "x").values, dtype=float)
+    ux, uy = _values(env, "current_x"), _values(env, "current_y")
+    amp = np.abs(_values(env, "tidal_speed"))
+    axis = _values(env, "tidal_axis")
+    tx, ty = amp * np.cos(axis), amp * np.sin(axis)
+    # y decreases with the row index: a step of +1 row is −y.
+    ydir = -1.0 if (env["y"].size < 2 or env["y"].values[1] < env["y"].values[0]) else 1.0
+
+    k8 = len(OFFSETS)
+    valid = np.zeros((ny, nx, k8), dtype=bool)
+    lgeo = np.full((ny, nx, k8), np.nan)
+    for k, (dr, dc) in enumerate(OFFSETS[:4]):
+        s, t = _pair_slices(dr, dc, ny, nx)
+        ok = ocean[s] & ocean[t]
+        if dr != 0 and dc != 0:  # diagonal: one of the two side cells must be ocean
+            side_row = ocean[t[0], s[1]]          # (r + dr, c)
+            side_col = ocean[s[0], t[1]]          # (r, c + dc)
+            ok &= side_row | side_col
+        dist = np.full(ok.shape, np.nan)
+        if ok.any():
+            _, _, d = _GEOD.inv(lon[s][ok], lat[s][ok], lon[t][ok], lat[t][ok])
+            dist[ok] = d
+        valid[s + (k,)] = ok
+        lgeo[s + (k,)] = dist
+        valid[t + (k + 4,)] = ok
+        lgeo[t + (k + 4,)] = dist
+
+    rows, cols, ks = np.nonzero(valid)  # C order: sorted by source node
+    off = np.asarray(OFFSETS)
+    drow, dcol = off[ks, 0], off[ks, 1]
+    trow, tcol = rows + drow, cols + dcol
+    step = np.hypot(drow, dcol)
+    lg = lgeo[rows, cols, ks]
+    dz = depth[trow, tcol] - depth[rows, cols]
+    src = (rows * nx + cols).astype(np.int32)
+    dst = (trow * nx + tcol).astype(np.int32)
+    ex, ey = dcol / step, ydir * drow / step
+    t1x, t1y = tx[rows, cols], ty[rows, cols]
+    t2x, t2y = tx[trow, tcol], ty[trow, tcol]
+    sign = np.where(t1x * t2x + t1y * t2y < 0.0, -1.0, 1.0)
+    return EdgeGeometry(
+        shape=(ny, nx), src=src, dst=dst,
+        length=np.hypot(lg, dz), width=lg / step, ex=ex, ey=ey,
+        current_x=0.5 * (ux[rows, cols] + ux[trow, tcol]),
+        current_y=0.5 * (uy[rows, cols] + uy[trow, tcol]),
+        tide_x=0.5 * (t1x + sign * t2x), tide_y=0.5 * (t1y + sign * t2y),
+        tide_amplitude=0.5 * (amp[rows, cols] + amp[trow, tcol]),
+    )
+
+
+def ground_speed(u_along, u_cross, swim_speed):
+    """Ground speed toward a neighbour when swimming across a current (SPEC §9).
+
+    Parameters
+    ----------
+    u_along : array_like
+        Current component along the edge u_a = U_c·ê, m s-1.
+    u_cross : array_like
+        Current component across the edge u_c = U_c·ê⊥, m s-1.
+    swim_speed : float
+        Swimming speed through the water U_s, m s-1.
+
+    Returns
+    -------
+    numpy.ndarray
+        g = u_a + √(U_s² − u_c²), m s-1, where |u_c| < U_s and g > 0; NaN elsewhere
+        (the target cannot be reached by holding the line between the centres).
+    """
+    u_along = np.asarray(u_along, dtype=float)
+    u_cross = np.asarray(u_cross, dtype=float)
+    rad = swim_speed**2 - u_cross**2
+    ok = np.abs(u_cross) < swim_speed
+    g = u_along + np.sqrt(np.where(ok, rad, 0.0))
+    return np.where(ok & (g > 0.0), g, np.nan)
+
+
+def edge_currents(geom: EdgeGeometry, currents: bool = True):
+    """Mean current (u_x, u_y) on every edge, m s-1; zeros when *currents* is False."""
+    if currents:
+        return geom.current_x, geom.current_y
+    zero = np.zeros_like(geom.current_x)
+    return zero, zero
+
+
+def swim_ground_speed(geom: EdgeGeometry, swim_speed: float, *, currents: bool = True,
+                      tides: str = "favourable") -> np.ndarray:
+    """Swimming ground speed on every edge, m s-1 (NaN where unreachable).
+
+    Parameters
+    ----------
+    geom : EdgeGeometry
+        Edges of the environment.
+    swim_speed : float
+        U_s, m s-1.
+    currents : bool, optional
+        Include the mean current U_c (False: still water).
+    tides : {"favourable", "off"}, optional
+        ``"favourable"``: the better of U_c + A·ê_tide and U_c − A·ê_tide (SPEC §9).
+
+    Returns
+    -------
+    numpy.ndarray
+        g per edge (:func:`ground_speed`).
+    """
+    cx, cy = edge_currents(geom, currents)
+
+    def g_of(ux, uy):
+        return ground_speed(ux * geom.ex + uy * geom.ey, -ux * geom.ey + uy * geom.ex,
+                            swim_speed)
+
+    if tides == "off":
+        return g_of(cx, cy)
+    g_plus = g_of(cx + geom.tide_x, cy + geom.tide_y)
+    g_minus = g_of(cx - geom.tide_x, cy - geom.tide_y)
+    return np.fmax(g_plus, g_minus)
+
+
+def swimming_hours(energy, *, feeding_area: float, cost_of_living: float, swim_cost: float):
+    """Hours per day an animal can swim on the cell's food (SPEC §9, Eq 4.105).
+
+    Parameters
+    ----------
+    energy : array_like
+        Seabed energy E_avl, cal m-2 d-1.
+    feeding_area : float
+        π·l², m².
+    cost_of_living : float
+        E_living (metabolic + reproductive), cal d-1.
+    swim_cost : float
+        E_swim, cal h-1 (> 0).
+
+    Returns
+    -------
+    numpy.ndarray
+        h = clip((π·l²·E_avl − E_living)/E_swim, 0, 24), h d-1 (0 for NaN energy).
+    """
+    if swim_cost <= 0:
+        raise InputError("must be positive", variable="swim_cost")
+    energy = np.nan_to_num(np.asarray(energy, dtype=float), nan=0.0)
+    return np.clip((feeding_area * energy - cost_of_living) / swim_cost, 0.0, 24.0)
+
+
+def habitable_cells(energy, ocean, *, feeding_area: float, cost_of_living: float):
+    """Habitable cells, π·l²·E_avl ≥ E_living on ocean (SPEC §8), as a bool array."""
+    energy = np.nan_to_num(np.asarray(energy, dtype=float), nan=-np.inf)
+    return np.asarray(ocean, dtype=bool) & (feeding_area * energy >= cost_of_living)
+
+
+def swim_graph(geom: EdgeGeometry, hours: np.ndarray, habitable: np.ndarray,
+               ground: np.ndarray) -> sp.csr_matrix:
+    """Swimming travel times between neighbours, d (SPEC §9).
+
+    Parameters
+    ----------
+    geom : EdgeGeometry
+        Edges of the environment.
+    hours : numpy.ndarray
+        Swimming hours per day h of every cell (flat or (ny, nx)), h d-1.
+    habitable : numpy.ndarray of bool
+        Habitable cells (flat or (ny, nx)); only habitable targets get edges.
+    ground : numpy.ndarray
+        Ground speed per edge from :func:`swim_ground_speed`, m s-1 (NaN: unreachable).
+
+    Returns
+    -------
+    scipy.sparse.csr_matrix
+        (n, n) matrix of edge times L/(g·3600·h_source), d; an edge exists only where
+        h_source > 0, g is finite and the target is habitable.
+    """
+    h = np.asarray(hours, dtype=float).ravel()[geom.src]
+    hab = np.asarray(habitable, dtype=bool).ravel()
+    mask = (h > 0.0) & np.isfinite(ground) & hab[geom.dst] & hab[geom.src]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        days = geom.length / (ground * 3600.0 * h)
+    return geom.matrix(days, mask)
+
+
+def tidal_excursion(amplitude):
+    """Tidal excursion s = A/c over a quarter tidal cycle, m (Eq 4.101; 687.5 m for 0.1 m s-1).
+
+    Parameters
+    ----------
+    amplitude : array_like
+        Tidal current amplitude A, m s-1.
+    """
+    return np.asarray(amplitude, dtype=float) / TIDAL_FREQUENCY
+
+
+def drift_graph(geom: EdgeGeometry, *, currents: bool = True,
+                tides: str = "favourable") -> sp.csr_matrix:
+    """Passive larval drift times between neighbours, d (SPEC §9).
+
+    Parameters
+    ----------
+    geom : EdgeGeometry
+        Edges of the environment.
+    currents : bool, optional
+        Use the mean current; False gives an empty graph (no passive transport).
+    tides : {"favourable", "off"}, optional
+        Widen the lateral tolerance by the tidal excursion A/c (Eq 4.101).
+
+    Returns
+    -------
+    scipy.sparse.csr_matrix
+        (n, n) matrix of drift times L/u_a, d, on the edges with u_a > 0 and
+        |u_c|·L/u_a ≤ w/2 + s_tide.
+    """
+    cx, cy = edge_currents(geom, currents)
+    ua = cx * geom.ex + cy * geom.ey
+    uc = -cx * geom.ey + cy * geom.ex
+    tol = 0.5 * geom.width
+    if tides != "off":
+        tol = tol + tidal_excursion(geom.tide_amplitude)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        miss = np.abs(uc) * geom.length / ua
+        days = geom.length / ua / 86_400.0
+    mask = (ua > 0.0) & (miss <= tol) if currents else np.zeros(ua.shape, dtype=bool)
+    return geom.matrix(days, mask)

@@ -1,0 +1,399 @@
+"""Outputs of a dispersal run: RUN.nc, GeoTIFFs, the summary and the maps (SPEC §9, Fig 5.35-5.38).
+
+* :func:`write_run` — RUN.nc (``arrival_time`` in years, NaN never; ``mechanism`` 0 origin,
+  1 swim, 2 drift, −1 never; ``habitable``), CF attributes and provenance, written atomically;
+* :func:`write_geotiff` — one GeoTIFF per map (EPSG:3031), atomically;
+* :func:`summarize` — the ``--json`` summary;
+* :func:`plot_arrival_map` — yellow→red relative progress over the bathymetry with the origin
+  star (Fig 5.36-5.38); :func:`plot_habitat_map` — habitable (yellow) and drift-reachable
+  (olive) cells (Fig 5.35). Land is drawn from the environment's own ocean mask (no Natural
+  Earth download), bathymetry with cmocean's ``deep``.
+
+Sectors (documented choices)
+----------------------------
+* **Ring**: the longitude circle is cut into :data:`RING_SECTORS` = 36 sectors of 10°
+  (from 180°W); the circum-Antarctic ring is closed at the first time every sector that holds
+  at least one habitable cell holds at least one colonised cell. 10° is about 200 km at 70°S,
+  wider than the gaps of Fig 5.35 the thesis names, and still coarse enough that an 8 km grid
+  has hundreds of shelf cells per sector.
+* **Named sectors**: the five Southern Ocean sectors of Zwally et al. (1983) / Parkinson &
+  Cavalieri (2012) — Weddell Sea 60°W-20°E, Indian Ocean 20°E-90°E, Western Pacific Ocean
+  90°E-160°E, Ross Sea 160°E-130°W, Bellingshausen-Amundsen Seas 130°W-60°W
+  (:data:`NAMED_SECTORS`); the summary gives each sector's first arrival, years.
+
+References
+----------
+Zwally, H. J. et al. (1983) Antarctic sea ice 1973-1976. NASA SP-459.
+Parkinson, C. L. & Cavalieri, D. J. (2012) Antarctic sea ice variability and trends,
+1979-2010. The Cryosphere 6, 871-880.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import warnings
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from ..io import atomic_path
+
+__all__ = [
+    "NAMED_SECTORS",
+    "RING_SECTORS",
+    "plot_arrival_map",
+    "plot_habitat_map",
+    "summarize",
+    "write_geotiff",
+    "write_run",
+]
+
+#: Number of equal longitude sectors of the circum-Antarctic ring (10° each).
+RING_SECTORS = 36
+#: Named Southern Ocean sectors: (west, east) longitude bounds in degrees east, eastwards.
+NAMED_SECTORS = {
+    "Weddell Sea": (-60.0, 20.0),
+    "Indian Ocean": (20.0, 90.0),
+    "Western Pacific Ocean": (90.0, 160.0),
+    "Ross Sea": (160.0, -130.0),
+    "Bellingshausen-Amundsen Seas": (-130.0, -60.0),
+}
+_GRID_CRS = "EPSG:3031"
+
+
+def _in_sector(lon: np.ndarray, west: float, east: float) -> np.ndarray:
+    """Cells whose longitude lies eastwards from *west* to *east* (wrapping at 180°)."""
+    width = (east - west) % 360.0
+    return ((lon - west) % 360.0) < width
+
+
+def _opt(value) -> float | None:
+    return None if value is None or not math.isfinite(value) else float(value)
+
+
+def _scenario(run: xr.Dataset) -> dict:
+    try:
+        return json.loads(run.attrs.get("scenario", "{}"))
+    except (TypeError, ValueError):
+        return {}
+
+
+def summarize(run: xr.Dataset, *, ring_sectors: int = RING_SECTORS,
+              time_scale: float | None = None, max_points: int = 1000) -> dict:
+    """The summary of a run (the ``disperse --json`` keys; SPEC §9 "Outputs").
+
+    Parameters
+    ----------
+    run : xarray.Dataset
+        Result of :func:`~featherstar.dispersal.simulate` (or RUN.nc): ``arrival_time``
+        (years), ``habitable``, ``mechanism``, 2-D ``lon`` (degrees east).
+    ring_sectors : int, optional
+        Number of 10°-like longitude sectors of the ring test (36).
+    time_scale : float, optional
+        Factor of the scaled times (default: the scenario's ``time_scale``, 16).
+    max_points : int, optional
+        Maximum number of points of the colonised-share curve.
+
+    Returns
+    -------
+    dict
+        ``colonised_share`` (colonised / habitable cells), ``years_to_50``, ``years_to_90``,
+        ``years_to_all`` (years until 50 / 90 / 100 % of the *reachable* habitable cells, i.e.
+        those colonised by the end of the run, are colonised), ``ring_closed_years`` (None if
+        never), ``sectors`` {name: first arrival in years or None}, ``scaled`` (the same
+        times × ``time_scale``, with ``factor``), ``share_over_time`` {``years``,
+        ``colonised_share``} at whole years, ``n_habitable``, ``n_colonised``,
+        ``mechanism_counts``, ``converged``, ``stopped_year``, ``ring_sectors``,
+        ``origins``, ``scenario``. Times are None when undefined.
+    """
+    scenario = _scenario(run)
+    if time_scale is None:
+        time_scale = float(scenario.get("time_scale", 16.0))
+    t = np.asarray(run["arrival_time"].values, dtype=float)
+    hab = np.asarray(run["habitable"].values).astype(bool)
+    lon = np.asarray(run["lon"].values, dtype=float)
+    mech = np.asarray(run["mechanism"].values)
+    reached = np.isfinite(t)
+    n_hab = int(hab.sum())
+    n_col = int((reached & hab).sum())
+    times = np.sort(t[reached & hab])
+
+    def quantile(q):
+        if times.size == 0:
+            return None
+        return float(times[max(int(math.ceil(q * times.size)) - 1, 0)])
+
+    ring = None
+    if n_hab:
+        sector = (np.floor((lon + 180.0) / 360.0 * ring_sectors).astype(np.int64)
+                  % ring_sectors)
+        first = np.full(ring_sectors, np.inf)
+        np.minimum.at(first, sector[reached & hab], t[reached & hab])
+        holds = np.bincount(sector[hab], minlength=ring_sectors) > 0
+        ring = _opt(float(first[holds].max()))
+    sectors = {}
+    for name, (west, east) in NAMED_SECTORS.items():
+        sel = _in_sector(lon, west, east) & reached
+        sectors[name] = _opt(float(t[sel].min())) if sel.any() else None
+    end = times[-1] if times.size else 0.0
+    step = max(1, int(math.ceil(math.ceil(end) / max_points)))
+    grid = np.arange(0, int(math.ceil(end)) + step, step, dtype=float)
+    share = (np.searchsorted(times, grid, side="right") / n_hab) if n_hab else grid * 0.0
+    out = {
+        "colonised_share": (n_col / n_hab) if n_hab else None,
+        "years_to_50": quantile(0.5),
+        "years_to_90": quantile(0.9),
+        "years_to_all": quantile(1.0),
+        "ring_closed_years": ring,
+        "sectors": sectors,
+    }
+    scaled = {k: (None if v is None else v * time_scale) for k, v in out.items()
+              if k.startswith(("years_", "ring_"))}
+    scaled["sectors"] = {k: (None if v is None else v * time_scale) for k, v in sectors.items()}
+    out.update({
+        "scaled": {"factor": time_scale, **scaled},
+        "share_over_time": {"years": grid.tolist(), "colonised_share": share.tolist()},
+        "n_habitable": n_hab,
+        "n_colonised": n_col,
+        "mechanism_counts": {name: int((mech == code).sum()) for code, name in
+                             ((0, "origin"), (1, "swim"), (2, "drift"))},
+        "converged": bool(run.attrs.get("converged", 0)),
+        "stopped_year": _opt(float(run.attrs.get("stopped_year", np.nan))),
+        "ring_sectors": ring_sectors,
+        "origins": json.loads(run.attrs.get("origins", "[]")),
+        "scenario": scenario,
+    })
+    return out
+
+
+def write_run(run: xr.Dataset, path, *, summary: dict | None = None) -> Path:
+    """Write RUN.nc atomically (temporary file renamed on success).
+
+    Parameters
+    ----------
+    run : xarray.Dataset
+        Result of :func:`~featherstar.dispersal.simulate`.
+    path : str or path
+        Output NetCDF file.
+    summary : dict, optional
+        Stored as the JSON attribute ``summary``.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    ds = run.copy()
+    ds["habitable"] = ds["habitable"].astype("int8").assign_attrs(
+        {**run["habitable"].attrs, "flag_values": np.array([0, 1], dtype=np.int8),
+         "flag_meanings": "not_habitable habitable"})
+    if summary is not None:
+        ds.attrs["summary"] = json.dumps(_json_ready(summary))
+    for name in ds.variables:
+        ds[name].encoding.pop("grid_mapping", None)
+    encoding = {
+        "arrival_time": {"dtype": "float64", "_FillValue": np.nan, "zlib": True},
+        "mechanism": {"dtype": "int8", "_FillValue": None, "zlib": True},
+        "habitable": {"dtype": "int8", "_FillValue": None, "zlib": True},
+    }
+    path = Path(path)
+    with atomic_path(path, suffix=".nc") as tmp:
+        ds.to_netcdf(tmp, encoding=encoding)
+    return path
+
+
+def _json_ready(obj):
+    if isinstance(obj, dict):
+        return {str(k): _json_ready(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_json_ready(v) for v in obj]
+    if isinstance(obj, np.generic):
+        obj = obj.item()
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
+def write_geotiff(run: xr.Dataset, prefix, variables=("arrival_time", "mechanism")) -> list:
+    """Write each map of *run* as a GeoTIFF on EPSG:3031, atomically.
+
+    Parameters
+    ----------
+    run : xarray.Dataset
+        Result of :func:`~featherstar.dispersal.simulate`.
+    prefix : str or path
+        Output stem: ``<prefix>_arrival_time.tif``, ``<prefix>_mechanism.tif``.
+    variables : iterable of str, optional
+        Maps to write.
+
+    Returns
+    -------
+    list of pathlib.Path
+    """
+    import rioxarray  # noqa: F401  (registers .rio)
+
+    prefix = Path(prefix)
+    stem = prefix.with_suffix("") if prefix.suffix in (".nc", ".tif") else prefix
+    paths = []
+    for name in variables:
+        da = run[name].drop_vars([c for c in ("lon", "lat") if c in run[name].coords])
+        da = da.astype("float32" if name == "arrival_time" else "int8")
+        da.attrs = {k: v for k, v in run[name].attrs.items()
+                    if isinstance(v, str | int | float) and k != "grid_mapping"}
+        da.encoding = {}
+        da = da.rio.set_spatial_dims(x_dim="x", y_dim="y").rio.write_crs(_GRID_CRS)
+        da = da.rio.write_nodata(np.nan if name == "arrival_time" else -1)
+        path = Path(f"{stem}_{name}.tif")
+        with atomic_path(path, suffix=".tif") as tmp, warnings.catch_warnings():
+            warnings.simplefilter("ignore", PendingDeprecationWarning)  # affine `*` in rioxarray
+            da.rio.to_raster(tmp)
+        paths.append(path)
+    return paths
+
+
+# ---- maps -------------------------------------------------------------------------------
+
+def _extent(ds: xr.Dataset):
+    x = np.asarray(ds["x"].values, float)
+    y = np.asarray(ds["y"].values, float)
+    hx, hy = abs(x[1] - x[0]) / 2.0, abs(y[1] - y[0]) / 2.0
+    return (x.min() - hx, x.max() + hx, y.min() - hy, y.max() + hy)
+
+
+def _base_axes(env: xr.Dataset, title: str | None):
+    """Figure with a SouthPolarStereo (EPSG:3031) axes, bathymetry and land of *env*."""
+    import cartopy.crs as ccrs
+    from matplotlib.figure import Figure
+
+    with warnings.catch_warnings():  # cmocean 4.0 uses a deprecated ListedColormap argument
+        warnings.simplefilter("ignore", DeprecationWarning)
+        import cmocean
+
+    proj = ccrs.SouthPolarStereo(true_scale_latitude=-71.0)
+    fig = Figure(figsize=(7.5, 7.0), dpi=150)
+    ax = fig.add_subplot(1, 1, 1, projection=proj)
+    extent = _extent(env)
+    origin = "upper" if env["y"].values[0] > env["y"].values[-1] else "lower"
+    depth = np.asarray(env["depth"].transpose("y", "x").values, float)
+    ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
+    depth = np.where(ocean, depth, np.nan)
+    vmax = float(np.nanmax(depth)) if np.isfinite(depth).any() else 1.0
+    bathy = ax.imshow(depth, extent=extent, origin=origin, transform=proj,
+                      cmap=cmocean.cm.deep, vmin=0.0, vmax=max(vmax, 1.0),
+                      interpolation="nearest", zorder=0)
+    land = np.where(ocean, np.nan, 1.0)
+    ax.imshow(land, extent=extent, origin=origin, transform=proj, cmap="Greys",
+              vmin=0.0, vmax=1.6, interpolation="nearest", zorder=1)
+    ax.set_extent(extent, crs=proj)
+    ax.gridlines(color="0.5", linewidth=0.3, alpha=0.6)
+    if title:
+        ax.set_title(title, fontsize=10)
+    return fig, ax, proj, extent, origin, bathy
+
+
+def _star_origins(ax, run: xr.Dataset, proj):
+    import cartopy.crs as ccrs
+
+    for o in json.loads(run.attrs.get("origins", "[]")):
+        ax.plot(o["cell_lon"], o["cell_lat"], marker="*", color="red", markersize=14,
+                markeredgecolor="black", transform=ccrs.PlateCarree(), zorder=5)
+        ax.annotate(o["label"], xy=(o["cell_lon"], o["cell_lat"]),
+                    xycoords=ccrs.PlateCarree()._as_mpl_transform(ax),
+                    xytext=(6, 6), textcoords="offset points", fontsize=8, zorder=6)
+
+
+def plot_arrival_map(run: xr.Dataset, env: xr.Dataset, path, *, title: str | None = None,
+                     time_scale: float | None = None) -> Path:
+    """Arrival map in the style of Fig 5.36-5.38, written atomically as PNG.
+
+    Parameters
+    ----------
+    run : xarray.Dataset
+        Result of :func:`~featherstar.dispersal.simulate`.
+    env : xarray.Dataset
+        Its environment (bathymetry and land).
+    path : str or path
+        Output image (PNG).
+    title : str, optional
+        Figure title (default: scenario name and origins).
+    time_scale : float, optional
+        Factor of the bracketed time in the legend (default: the scenario's, 16).
+
+    Returns
+    -------
+    pathlib.Path
+
+    Notes
+    -----
+    Colonised cells are coloured yellow (0 %) to red (100 %) by their arrival time relative
+    to the last arrival (the thesis's "relative progress"); the legend gives 100 % in years and,
+    in brackets, × ``time_scale``. The origin is a red star.
+    """
+    scenario = _scenario(run)
+    time_scale = float(scenario.get("time_scale", 16.0)) if time_scale is None else time_scale
+    t = np.asarray(run["arrival_time"].values, float)
+    total = float(np.nanmax(t)) if np.isfinite(t).any() else 0.0
+    if title is None:
+        labels = "+".join(str(o["label"]) for o in json.loads(run.attrs.get("origins", "[]")))
+        title = f"{scenario.get('name') or 'dispersal'} from {labels}"
+    fig, ax, proj, extent, origin, _ = _base_axes(env, title)
+    progress = np.where(np.isfinite(t), t / total if total > 0 else 0.0, np.nan)
+    im = ax.imshow(progress, extent=extent, origin=origin, transform=proj, cmap="YlOrRd",
+                   vmin=0.0, vmax=1.0, interpolation="nearest", zorder=2)
+    _star_origins(ax, run, proj)
+    cbar = fig.colorbar(im, ax=ax, shrink=0.7, pad=0.03)
+    cbar.set_label(f"relative progress (1 = {total:.4g} years [{total * time_scale:.4g}])")
+    path = Path(path)
+    with atomic_path(path, suffix=path.suffix or ".png") as tmp:
+        fig.savefig(tmp, format=(path.suffix.lstrip(".") or "png"), bbox_inches="tight")
+    return path
+
+
+def plot_habitat_map(reach: xr.Dataset, env: xr.Dataset, path, *, title: str | None = None,
+                     origins=None) -> Path:
+    """Habitable (yellow) and drift-reachable (olive) cells as in Fig 5.35, PNG (atomic).
+
+    Parameters
+    ----------
+    reach : xarray.Dataset
+        Result of :func:`~featherstar.dispersal.drift_reachable` (``habitable``,
+        ``drift_reachable``).
+    env : xarray.Dataset
+        The environment (bathymetry and land).
+    path : str or path
+        Output image (PNG).
+    title : str, optional
+        Figure title.
+    origins : dict, optional
+        {label: (lat, lon)} to mark with stars (default: the five origins of Tab 5.10).
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    import cartopy.crs as ccrs
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    from .scenario import NAMED_ORIGINS
+
+    fig, ax, proj, extent, origin, _ = _base_axes(env, title or "habitable and drift-reachable")
+    hab = np.asarray(reach["habitable"].values).astype(bool)
+    drift = np.asarray(reach["drift_reachable"].values).astype(bool)
+    classes = np.where(hab, 2.0, np.where(drift, 1.0, np.nan))
+    cmap = ListedColormap(["#808000", "#ffd700"])
+    ax.imshow(classes, extent=extent, origin=origin, transform=proj, cmap=cmap, vmin=0.5,
+              vmax=2.5, interpolation="nearest", zorder=2)
+    for label, (lat, lon) in (origins if origins is not None else NAMED_ORIGINS).items():
+        ax.plot(lon, lat, marker="*", color="red", markersize=12, markeredgecolor="black",
+                transform=ccrs.PlateCarree(), zorder=5)
+        ax.annotate(label, xy=(lon, lat), xycoords=ccrs.PlateCarree()._as_mpl_transform(ax),
+                    xytext=(6, 6), textcoords="offset points", fontsize=8, zorder=6)
+    ax.legend(handles=[Patch(color="#ffd700", label="habitable"),
+                       Patch(color="#808000", label="reachable by larval drift")],
+              loc="lower left", fontsize=8)
+    path = Path(path)
+    with atomic_path(path, suffix=path.suffix or ".png") as tmp:
+        fig.savefig(tmp, format=(path.suffix.lstrip(".") or "png"), bbox_inches="tight")
+    return path

@@ -1,0 +1,287 @@
+"""Dispersal scenarios: the frozen, validated parameter set of one run (SPEC §9, Tab 5.9-5.10).
+
+A :class:`Scenario` holds everything :func:`featherstar.dispersal.simulate` needs besides the
+environment: origins, the species' swimming and costs, larval drift, tides, currents,
+productivity mode, simulated years and maturity delay. It is immutable and validated at
+construction, so an ensemble driver can hash, pickle and ship it to workers; every bad value
+raises :class:`featherstar.errors.InputError` naming the parameter and the fix.
+
+Defaults are the *P. kerguelensis* preset of Tab 5.9: swimming 0.029 m s-1 at 12.3 cal h-1
+(the MRV of Tab 5.7), metabolic 2.7 + reproductive 0.8 cal d-1 (Tab 5.8), arm length 0.142 m,
+75 pelagic days per year, currents and tides on, the max-productivity year map (Fig 5.35a).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import datetime as _dt
+import math
+from collections.abc import Mapping
+
+from ..errors import InputError
+
+__all__ = [
+    "DAYS_PER_YEAR",
+    "NAMED_ORIGINS",
+    "PRODUCTIVITY_MODES",
+    "TIDES_MODES",
+    "Scenario",
+    "parse_origin",
+]
+
+#: Length of a simulated year, d (Julian year; arrival times are reported in these years).
+DAYS_PER_YEAR = 365.25
+
+#: Source localities of Tab 5.10 / SPEC §9 as (latitude, longitude) in degrees north / east.
+NAMED_ORIGINS: Mapping[str, tuple[float, float]] = {
+    "AP": (-62.676, -54.646),   # Antarctic Peninsula
+    "AS": (-74.013, -106.621),  # Amundsen Sea
+    "KP": (-60.513, 81.952),    # Kerguelen Plateau
+    "RS": (-67.259, -179.682),  # Ross Sea
+    "WS": (-74.621, -26.819),   # Weddell Sea
+}
+
+#: Productivity modes: the per-cell max / mean / min of the annual maps, or the annual maps
+#: cycled in order (realistic times; no ×16 scaling needed).
+PRODUCTIVITY_MODES = ("max", "mean", "min", "cycle")
+#: Tide handling (SPEC §9): the better of U_c ± A·ê_tide on every edge, or no tides.
+TIDES_MODES = ("favourable", "off")
+
+
+def parse_origin(value) -> str | tuple[float, float]:
+    """Normalise one origin: a name of :data:`NAMED_ORIGINS` or a (lat, lon) pair.
+
+    Parameters
+    ----------
+    value : str or tuple of float
+        ``"AS"`` (case-insensitive), ``"-74.0,-106.6"`` (latitude, longitude in degrees) or
+        a ``(lat, lon)`` pair in degrees north / east.
+
+    Returns
+    -------
+    str or tuple of float
+        The upper-case name or ``(lat, lon)`` in degrees.
+
+    Raises
+    ------
+    InputError
+        For an unknown name, a malformed pair or a latitude outside [-90, 90].
+    """
+    names = ", ".join(NAMED_ORIGINS)
+    if isinstance(value, str):
+        text = value.strip()
+        if text.upper() in NAMED_ORIGINS:
+            return text.upper()
+        parts = [p for p in text.replace(";", ",").split(",") if p.strip()]
+        if len(parts) != 2:
+            raise InputError(f"unknown origin {value!r}", variable="origin",
+                             fix=f"use one of {names} or LAT,LON in degrees, e.g. -74.0,-106.6")
+        value = parts
+    try:
+        lat, lon = (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise InputError(f"unknown origin {value!r}", variable="origin",
+                         fix=f"use one of {names} or LAT,LON in degrees") from None
+    if not (math.isfinite(lat) and math.isfinite(lon)) or abs(lat) > 90.0:
+        raise InputError(f"origin ({lat}, {lon}) is not a valid latitude, longitude",
+                         variable="origin", fix="give LAT in [-90, 90] and LON in degrees")
+    return (lat, ((lon + 180.0) % 360.0) - 180.0)
+
+
+def _number(name, value, *, minimum=None, strict=False, maximum=None, integer=False):
+    if isinstance(value, bool):
+        raise InputError(f"expected a number, got {value!r}", variable=name)
+    try:
+        v = int(value) if integer else float(value)
+        if integer and float(value) != v:
+            raise ValueError
+    except (TypeError, ValueError):
+        kind = "an integer" if integer else "a number"
+        raise InputError(f"expected {kind}, got {value!r}", variable=name) from None
+    if not math.isfinite(v):
+        raise InputError(f"must be finite, got {value!r}", variable=name)
+    if minimum is not None and (v <= minimum if strict else v < minimum):
+        rel = ">" if strict else "≥"
+        raise InputError(f"must be {rel} {minimum}, got {value!r}", variable=name)
+    if maximum is not None and v > maximum:
+        raise InputError(f"must be ≤ {maximum}, got {value!r}", variable=name)
+    return v
+
+
+def _spawning_date(value) -> tuple[int, int]:
+    if isinstance(value, str):
+        parts = value.strip().replace("/", "-").split("-")
+        value = parts[-2:] if len(parts) >= 2 else parts
+    try:
+        month, day = (int(v) for v in value)
+        _dt.date(2001, month, day)  # a non-leap year: 29 February is refused
+    except (TypeError, ValueError):
+        raise InputError(f"invalid spawning date {value!r}", variable="spawning_date",
+                         fix="give (month, day) or 'MM-DD', e.g. '12-01' for 1 December") from None
+    return month, day
+
+
+@dataclasses.dataclass(frozen=True)
+class Scenario:
+    """One dispersal run (SPEC §9; defaults: *P. kerguelensis*, Tab 5.9).
+
+    Parameters
+    ----------
+    origins : tuple
+        One or more origins, each a name of :data:`NAMED_ORIGINS` (AP, AS, KP, RS, WS) or a
+        ``(lat, lon)`` pair in degrees; a single origin may be passed bare. Each is snapped to
+        the nearest habitable cell at run time (with a warning when it moves).
+    name : str, optional
+        Label stored in the outputs.
+    swim : bool, optional
+        Adults swim (False: drift only, e.g. stalked crinoids, sponges, corals).
+    swim_speed : float, optional
+        Swimming speed through the water U_s, m s-1 (0.029, the MRV speed of Tab 5.7/5.9).
+    swim_cost : float, optional
+        Energy of swimming E_swim, cal h-1 (12.3).
+    arm_length : float, optional
+        Arm length l, m: radius of the circular feeding area π·l² (0.142 m → 0.0633 m²).
+    metabolic_cost, reproductive_cost : float, optional
+        Costs of living, cal d-1 (2.7 and 0.8, Tab 5.8; SPEC §7).
+    pelagic_days : float, optional
+        Larval drift duration per year, d (75; 0 disables drift).
+    spawning_date : tuple of int or str, optional
+        (month, day) of the yearly larval release, default (12, 1) = 1 December.
+    tides : {"favourable", "off"}, optional
+        Tides on swimming edges (better of U_c ± A·ê_tide) and tidal excursion A/c on drift.
+    currents : bool, optional
+        Use the mean currents (False: still water; then there is no passive drift).
+    productivity : {"max", "mean", "min", "cycle"}, optional
+        Seabed-energy map: per-cell max / mean / min year (Fig 5.35 a-c), or the annual maps
+        cycled in order from the first year (needs ``seabed_energy_annual``).
+    years : int, optional
+        Simulated years (≥ 1); the run stops earlier once nothing more can change.
+    maturity_delay : float, optional
+        Days before a cell settled by larvae swims or spawns (0). Swimming adults and the
+        origin are mature on arrival.
+    time_scale : float, optional
+        Factor of the "scaled" times reported next to the raw ones (16: the thesis's
+        one-in-sixteen rich year, Sec 5.8).
+
+    Raises
+    ------
+    InputError
+        For any invalid value (unknown origin, negative pelagic days, unknown mode, ...).
+    """
+
+    origins: tuple = ("AS",)
+    name: str = ""
+    swim: bool = True
+    swim_speed: float = 0.029
+    swim_cost: float = 12.3
+    arm_length: float = 0.142
+    metabolic_cost: float = 2.7
+    reproductive_cost: float = 0.8
+    pelagic_days: float = 75.0
+    spawning_date: tuple = (12, 1)
+    tides: str = "favourable"
+    currents: bool = True
+    productivity: str = "max"
+    years: int = 1000
+    maturity_delay: float = 0.0
+    time_scale: float = 16.0
+
+    def __post_init__(self):
+        def put(field, value):
+            object.__setattr__(self, field, value)
+
+        origins = self.origins
+        if isinstance(origins, str) or (
+            isinstance(origins, tuple | list) and len(origins) == 2
+            and all(isinstance(v, int | float) and not isinstance(v, bool) for v in origins)
+        ):
+            origins = (origins,)
+        try:
+            origins = tuple(origins)
+        except TypeError:
+            raise InputError(f"origins must be a list, got {self.origins!r}",
+                             variable="origins") from None
+        if not origins:
+            raise InputError("no origin given", variable="origins",
+                             fix="give at least one origin, e.g. 'AS' or '-74.0,-106.6'")
+        put("origins", tuple(parse_origin(o) for o in origins))
+        put("name", str(self.name))
+        for flag in ("swim", "currents"):
+            if not isinstance(getattr(self, flag), bool):
+                raise InputError(f"must be true or false, got {getattr(self, flag)!r}",
+                                 variable=flag)
+        put("swim_speed", _number("swim_speed", self.swim_speed, minimum=0.0))
+        put("swim_cost", _number("swim_cost", self.swim_cost, minimum=0.0, strict=True))
+        put("arm_length", _number("arm_length", self.arm_length, minimum=0.0, strict=True))
+        put("metabolic_cost", _number("metabolic_cost", self.metabolic_cost, minimum=0.0))
+        put("reproductive_cost", _number("reproductive_cost", self.reproductive_cost,
+                                         minimum=0.0))
+        if isinstance(self.pelagic_days, int | float) and not isinstance(
+                self.pelagic_days, bool) and self.pelagic_days < 0:
+            raise InputError(f"must be ≥ 0, got {self.pelagic_days!r}", variable="pelagic_days",
+                             fix="give the larval drift duration in days, e.g. 75 (0: no drift)")
+        put("pelagic_days", _number("pelagic_days", self.pelagic_days, minimum=0.0))
+        put("spawning_date", _spawning_date(self.spawning_date))
+        tides = str(self.tides).lower()
+        if tides in ("on", "true"):
+            tides = "favourable"
+        if tides not in TIDES_MODES:
+            raise InputError(f"unknown tides mode {self.tides!r}", variable="tides",
+                             fix=f"use one of {', '.join(TIDES_MODES)}")
+        put("tides", tides)
+        mode = str(self.productivity).lower()
+        if mode not in PRODUCTIVITY_MODES:
+            raise InputError(f"unknown productivity mode {self.productivity!r}",
+                             variable="productivity",
+                             fix=f"use one of {', '.join(PRODUCTIVITY_MODES)}")
+        put("productivity", mode)
+        put("years", int(_number("years", self.years, minimum=1, integer=True)))
+        put("maturity_delay", _number("maturity_delay", self.maturity_delay, minimum=0.0))
+        put("time_scale", _number("time_scale", self.time_scale, minimum=0.0, strict=True))
+
+    # ---- derived quantities -------------------------------------------------------------
+    @property
+    def cost_of_living(self) -> float:
+        """Metabolic + reproductive cost E_living, cal d-1 (3.5 for the preset)."""
+        return self.metabolic_cost + self.reproductive_cost
+
+    @property
+    def feeding_area(self) -> float:
+        """Feeding area π·l², m² (Eq 4.105; 0.0633 m² for l = 0.142 m)."""
+        return math.pi * self.arm_length**2
+
+    @property
+    def swims(self) -> bool:
+        """True when adults swim (``swim`` and a positive swimming speed)."""
+        return self.swim and self.swim_speed > 0.0
+
+    @property
+    def spawning_offset(self) -> float:
+        """Days from 1 January (t = 0 of every simulated year) to the spawning date."""
+        month, day = self.spawning_date
+        return float(_dt.date(2001, month, day).timetuple().tm_yday - 1)
+
+    def replace(self, **changes) -> Scenario:
+        """A copy with *changes* applied (and validated)."""
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        """Plain, JSON-serialisable parameters (origins as names or [lat, lon])."""
+        out = dataclasses.asdict(self)
+        out["origins"] = [o if isinstance(o, str) else list(o) for o in self.origins]
+        out["spawning_date"] = "{:02d}-{:02d}".format(*self.spawning_date)
+        return out
+
+    @classmethod
+    def from_dict(cls, data: Mapping) -> Scenario:
+        """Build from a mapping (e.g. a TOML table); unknown keys raise :class:`InputError`."""
+        fields = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(data) - fields)
+        if unknown:
+            raise InputError(f"unknown scenario key(s) {', '.join(unknown)}",
+                             variable=unknown[0], fix=f"use only {', '.join(sorted(fields))}")
+        data = dict(data)
+        if "origins" in data and isinstance(data["origins"], list):
+            data["origins"] = tuple(tuple(o) if isinstance(o, list) else o
+                                    for o in data["origins"])
+        return cls(**data)

@@ -1,0 +1,569 @@
+"""Earliest colonisation times by swimming and yearly larval drift (SPEC §9, thesis Sec 4.8).
+
+:func:`simulate` is a pure, deterministic function ``(env, scenario) -> xarray.Dataset``:
+the same inputs always give the same output, nothing global is read or written, so ensemble
+drivers can run it anywhere and cache on ``(env, scenario)``.
+
+Algorithm (exact earliest arrival, replacing the thesis's cell-by-cell loop):
+
+* time t in days from 1 January of year 0 (years of :data:`~featherstar.dispersal.scenario.
+  DAYS_PER_YEAR` days); the origins are colonised and mature at t = 0;
+* **swimming** is a label-setting (Dijkstra) search on the swimming graph, run in windows
+  between events with :func:`scipy.sparse.csgraph.dijkstra`: a virtual node with one edge to
+  every pending cell (weight = its tentative time) turns the multi-source, multi-start-time
+  search into a single-source one, bounded by ``limit`` = end of the window; cells reached
+  before the window end are final, and their out-edges give the tentative times of the next
+  window;
+* **larval drift** at the spawning date T_k of every year: every cell mature by T_k releases
+  larvae that drift along the drift graph for ``pelagic_days``; a habitable cell reached after
+  τ days is settled at T_k + τ (its earliest time within the budget). Only cells that became
+  mature since the last event need a new drift search: the drift reach R(j) = min τ over all
+  sources so far is kept, since every colonised cell spawns every year;
+* **maturity delay** D: a cell settled by larvae at t becomes a swimming/spawning source at
+  t + D (swimming adults and the origin are mature on arrival);
+* **productivity**: one graph for the max/mean/min map; in the ``"cycle"`` mode one graph per
+  annual map, switched at every 1 January (an edge takes the time of the year in which it is
+  started; animals may also wait and start at the next 1 January, so a link closed in a lean
+  year opens when food returns). Colonised cells never die out.
+
+The run stops after ``years`` or as soon as nothing more can change.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import warnings
+
+import numpy as np
+import pyproj
+import xarray as xr
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import dijkstra
+
+from .. import __version__
+from ..environment.grid import provenance
+from ..errors import InputError
+from .environment import energy_maps, validate_environment
+from .graph import (
+    EdgeGeometry,
+    drift_graph,
+    edge_geometry,
+    habitable_cells,
+    swim_graph,
+    swim_ground_speed,
+    swimming_hours,
+)
+from .scenario import DAYS_PER_YEAR, NAMED_ORIGINS, Scenario
+
+__all__ = [
+    "MECHANISM_DRIFT",
+    "MECHANISM_NEVER",
+    "MECHANISM_ORIGIN",
+    "MECHANISM_SWIM",
+    "OriginCell",
+    "drift_reachable",
+    "drift_times",
+    "resolve_origins",
+    "simulate",
+]
+
+MECHANISM_NEVER = -1
+MECHANISM_ORIGIN = 0
+MECHANISM_SWIM = 1
+MECHANISM_DRIFT = 2
+_GEOD = pyproj.Geod(ellps="WGS84")
+_TO_GRID = pyproj.Transformer.from_crs("EPSG:4326", "EPSG:3031", always_xy=True)
+
+
+@dataclasses.dataclass(frozen=True)
+class OriginCell:
+    """An origin snapped to its grid cell.
+
+    Attributes
+    ----------
+    label : str
+        Name (AP, ...) or ``"LAT,LON"`` as given.
+    lat, lon : float
+        Requested position, degrees.
+    row, col, index : int
+        Grid cell (index = row * nx + col).
+    cell_lat, cell_lon : float
+        Centre of the cell, degrees.
+    distance : float
+        Geodesic distance from the requested position to the cell centre, m.
+    snapped : bool
+        True when the origin was moved out of the cell that contains it.
+    """
+
+    label: str
+    lat: float
+    lon: float
+    row: int
+    col: int
+    index: int
+    cell_lat: float
+    cell_lon: float
+    distance: float
+    snapped: bool
+
+
+def resolve_origins(env: xr.Dataset, origins, habitable: np.ndarray) -> list[OriginCell]:
+    """Snap origins to the nearest habitable cell, warning when one moves (SPEC §9).
+
+    Parameters
+    ----------
+    env : xarray.Dataset
+        Environment with ``x``, ``y`` (EPSG:3031, m), ``lon``, ``lat``.
+    origins : iterable
+        Names of :data:`~featherstar.dispersal.scenario.NAMED_ORIGINS` or (lat, lon) pairs,
+        degrees (as normalised by :class:`~featherstar.dispersal.scenario.Scenario`).
+    habitable : numpy.ndarray of bool
+        (ny, nx) habitable cells.
+
+    Returns
+    -------
+    list of OriginCell
+
+    Raises
+    ------
+    InputError
+        When the environment has no habitable cell.
+
+    Warns
+    -----
+    UserWarning
+        For every origin that is not inside a habitable cell, saying where it was moved.
+    """
+    habitable = np.asarray(habitable, dtype=bool)
+    if not habitable.any():
+        raise InputError("no habitable cell in the environment", variable="seabed_energy",
+                         fix="check the productivity mode, arm length and costs of living")
+    x = np.asarray(env["x"].values, dtype=float)
+    y = np.asarray(env["y"].values, dtype=float)
+    lon = np.asarray(env["lon"].transpose("y", "x").values, dtype=float)
+    lat = np.asarray(env["lat"].transpose("y", "x").values, dtype=float)
+    res = abs(x[1] - x[0])
+    rows, cols = np.nonzero(habitable)
+    out = []
+    for origin in origins:
+        if isinstance(origin, str):
+            label, (olat, olon) = origin, NAMED_ORIGINS[origin]
+        else:
+            olat, olon = (float(v) for v in origin)
+            label = f"{olat:g},{olon:g}"
+        px, py = _TO_GRID.transform(olon, olat)
+        d2 = (x[cols] - px) ** 2 + (y[rows] - py) ** 2
+        k = int(np.argmin(d2))
+        r, c = int(rows[k]), int(cols[k])
+        inside = abs(x[c] - px) <= 0.5 * res + 1e-6 and abs(y[r] - py) <= 0.5 * res + 1e-6
+        _, _, dist = _GEOD.inv(olon, olat, lon[r, c], lat[r, c])
+        cell = OriginCell(label, olat, olon, r, c, r * x.size + c, float(lat[r, c]),
+                          float(lon[r, c]), float(dist), not inside)
+        if not inside:
+            warnings.warn(
+                f"origin {label} ({abs(olat):.3f}°{'S' if olat < 0 else 'N'}, "
+                f"{abs(olon):.3f}°{'W' if olon < 0 else 'E'}) is not in a habitable cell; "
+                f"snapped to the nearest habitable cell (row {r}, col {c}, "
+                f"{cell.cell_lat:.3f}°, {cell.cell_lon:.3f}°), {dist / 1000.0:.1f} km away",
+                UserWarning, stacklevel=2)
+        out.append(cell)
+    return out
+
+
+def _augmented(graph: csr_matrix) -> csr_matrix:
+    """*graph* with a virtual node n and an edge n→j to every node (weights set per window)."""
+    n = graph.shape[0]
+    idx_t = graph.indptr.dtype
+    indptr = np.concatenate([graph.indptr, np.asarray([graph.nnz + n], dtype=idx_t)])
+    indices = np.concatenate([graph.indices, np.arange(n, dtype=idx_t)])
+    data = np.concatenate([graph.data, np.full(n, np.inf)])
+    return csr_matrix((data, indices, indptr), shape=(n + 1, n + 1))
+
+
+def _out_edges(graph: csr_matrix, nodes: np.ndarray):
+    """(sources repeated, targets, weights) of the out-edges of *nodes* (vectorised)."""
+    starts = graph.indptr[nodes].astype(np.int64)
+    counts = graph.indptr[nodes + 1].astype(np.int64) - starts
+    total = int(counts.sum())
+    if total == 0:
+        empty = np.zeros(0, dtype=np.int64)
+        return empty, empty, np.zeros(0)
+    first = np.cumsum(counts) - counts
+    pos = np.repeat(starts - first, counts) + np.arange(total)
+    return np.repeat(nodes, counts), graph.indices[pos], graph.data[pos]
+
+
+@dataclasses.dataclass
+class _State:
+    """Mutable working arrays of one run (local to :func:`_run`)."""
+
+    tent: np.ndarray        # tentative source (mature) time of pending cells, d
+    kind: np.ndarray        # what gave tent: 0 origin, 1 swim, 2 drift
+    final: np.ndarray       # mature time known (≤ current time)
+    mature: np.ndarray      # source time s, d
+    a_swim: np.ndarray      # arrival by a swimming edge, d
+    a_drift: np.ndarray     # larval settlement, d
+    reach: np.ndarray       # drift reach R (min drift time from any source so far), d
+    used: np.ndarray        # already released larvae into `reach`
+
+    def pending(self, before=np.inf):
+        return ~self.final & (self.tent < before)
+
+    def offer(self, nodes, times, kind):
+        """Lower the tentative time of *nodes* to *times* (min-reduction over duplicates)."""
+        if nodes.size == 0:
+            return
+        cand = np.full(self.tent.size, np.inf)
+        np.minimum.at(cand, nodes, times)
+        better = (cand < self.tent) & ~self.final
+        self.tent[better] = cand[better]
+        self.kind[better] = kind
+
+
+def _advance(state: _State, t_end: float, aug) -> bool:
+    """Finalise every cell whose source time is < *t_end* (one Dijkstra window).
+
+    *aug* is the swimming graph with its virtual source (:func:`_augmented`), or None.
+    """
+    pend = state.pending(t_end)
+    if not pend.any():
+        return False
+    if aug is None:
+        new = np.flatnonzero(pend)
+        state.mature[new] = state.tent[new]
+        state.final[new] = True
+        swum = new[state.kind[new] == MECHANISM_SWIM]   # edges started in an earlier year
+        state.a_swim[swum] = state.mature[swum]
+        return True
+    n = state.tent.size
+    w = aug.data[aug.nnz - n:]
+    w[:] = np.inf
+    w[pend] = state.tent[pend] + 1.0  # +1 d offset: no zero-weight edges
+    dist, pred = dijkstra(aug, directed=True, indices=n, limit=t_end + 1.0,
+                          return_predecessors=True)
+    dist = dist[:n] - 1.0
+    new = np.flatnonzero(~state.final & (dist < t_end))
+    via_edge = pred[new] != n
+    state.mature[new] = dist[new]
+    state.final[new] = True
+    swum = new[via_edge | (state.kind[new] == MECHANISM_SWIM)]
+    state.a_swim[swum] = state.mature[swum]
+    src, dst, wt = _out_edges(aug, new)   # rows < n: the swimming graph itself
+    keep = ~state.final[dst]
+    state.offer(dst[keep], state.mature[src[keep]] + wt[keep], MECHANISM_SWIM)
+    return True
+
+
+def _restart_year(state: _State, t: float, aug, edges_src: np.ndarray | None):
+    """Cycling mode, 1 January at *t*: mature cells may start any edge of the new year."""
+    if aug is None:
+        return
+    m = edges_src.size
+    dst = aug.indices[:m]
+    sel = state.final[edges_src] & ~state.final[dst]
+    state.offer(dst[sel], t + aug.data[:m][sel], MECHANISM_SWIM)
+
+
+def _drift(state: _State, t: float, graph, budget: float, habitable_at, delay: float) -> None:
+    """Yearly larval release at *t* from every mature cell (SPEC §9)."""
+    new_src = state.final & (state.mature <= t) & ~state.used
+    state.used |= new_src
+    if graph is None or graph.nnz == 0 or budget <= 0:
+        return
+    if new_src.any():
+        tau = dijkstra(graph, directed=True, indices=np.flatnonzero(new_src), min_only=True,
+                       limit=budget)
+        np.fmin(state.reach, tau, out=state.reach)
+    # every colonised cell spawns every year: cells of the reach that are habitable this
+    # year settle (matters when habitability changes from year to year)
+    cand = np.flatnonzero(~state.final & (state.reach <= budget))
+    if cand.size == 0:
+        return
+    ts = t + state.reach[cand]
+    ok = habitable_at(ts, cand) & (ts < state.a_drift[cand])
+    cand, ts = cand[ok], ts[ok]
+    state.a_drift[cand] = ts
+    state.offer(cand, ts + delay, MECHANISM_DRIFT)
+
+
+def _events(scenario: Scenario, cycling: bool):
+    """Sorted (time d, is_spawn, is_new_year) breakpoints of the run."""
+    out = []
+    for k in range(scenario.years):
+        if cycling and k > 0:
+            out.append((k * DAYS_PER_YEAR, False, True))
+        out.append((k * DAYS_PER_YEAR + scenario.spawning_offset, True, False))
+    out.sort(key=lambda e: (e[0], e[2]))  # spawning before the new year at equal times
+    return out
+
+
+def _run(n: int, origins: np.ndarray, swim: list, drift, habitable: np.ndarray,
+         scenario: Scenario, cycling: bool):
+    """Event loop; returns (arrival d, mechanism, converged, stop year).
+
+    *swim* holds one augmented swimming graph (or None) per productivity map.
+    """
+    inf = np.full(n, np.inf)
+    state = _State(tent=inf.copy(), kind=np.full(n, -1, dtype=np.int8),
+                   final=np.zeros(n, bool), mature=inf.copy(), a_swim=inf.copy(),
+                   a_drift=inf.copy(), reach=inf.copy(), used=np.zeros(n, bool))
+    state.tent[origins] = 0.0
+    state.kind[origins] = MECHANISM_ORIGIN
+    n_maps = len(swim)
+    srcs = [None] * n_maps
+    if cycling:  # source node of every swimming edge (rows < n of the augmented graphs)
+        srcs = [None if g is None else np.repeat(np.arange(n, dtype=np.int32),
+                                                 np.diff(g.indptr[:n + 1])) for g in swim]
+    end = scenario.years * DAYS_PER_YEAR
+
+    def year_map(t):
+        return int(np.floor(t / DAYS_PER_YEAR)) % n_maps if cycling else 0
+
+    def habitable_at(times, cells):
+        return habitable[np.floor(times / DAYS_PER_YEAR).astype(np.int64) % n_maps, cells] \
+            if cycling else habitable[0, cells]
+
+    t0, converged, stop, quiet_since = 0.0, False, end, 0.0
+    for t, spawn, new_year in [*_events(scenario, cycling), (end, False, False)]:
+        m = year_map(t0)
+        changed = _advance(state, t, swim[m])
+        if spawn:
+            before = np.isfinite(state.a_drift).sum()
+            _drift(state, t, drift, scenario.pelagic_days, habitable_at,
+                   scenario.maturity_delay)
+            changed |= np.isfinite(state.a_drift).sum() > before
+        if new_year:
+            _restart_year(state, t, swim[year_map(t)], srcs[year_map(t)])
+        t0 = t
+        if changed:
+            quiet_since = t
+        idle = not state.pending().any() and not (state.final & ~state.used).any()
+        if idle and (not cycling or t - quiet_since >= (n_maps + 1) * DAYS_PER_YEAR):
+            converged, stop = True, t
+            break
+    else:
+        converged = not state.pending().any() and not (state.final & ~state.used).any() \
+            and not cycling
+    origin_mask = np.zeros(n, bool)
+    origin_mask[origins] = True
+    arrival = np.fmin(state.a_swim, state.a_drift)
+    arrival[origin_mask] = 0.0
+    arrival[arrival > end] = np.inf
+    mech = np.full(n, MECHANISM_NEVER, dtype=np.int8)
+    reached = np.isfinite(arrival)
+    mech[reached & (state.a_drift <= state.a_swim)] = MECHANISM_DRIFT
+    mech[reached & (state.a_swim < state.a_drift)] = MECHANISM_SWIM
+    mech[origin_mask] = MECHANISM_ORIGIN
+    return arrival, mech, converged, stop / DAYS_PER_YEAR
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class _Graphs:
+    habitable: np.ndarray      # (n_maps, n) bool
+    swim: list                 # per map: swimming graph with a virtual source, or None
+    drift: csr_matrix | None
+    map_years: np.ndarray | None
+
+
+def _graphs(env: xr.Dataset, scenario: Scenario, geom: EdgeGeometry) -> _Graphs:
+    maps, map_years = energy_maps(env, scenario.productivity)
+    ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
+    n = ocean.size
+    hab = habitable_cells(maps, ocean[None], feeding_area=scenario.feeding_area,
+                          cost_of_living=scenario.cost_of_living).reshape(len(maps), n)
+    swim = [None] * len(maps)
+    if scenario.swims:
+        g = swim_ground_speed(geom, scenario.swim_speed, currents=scenario.currents,
+                              tides=scenario.tides)
+        for k, energy in enumerate(maps):
+            hours = swimming_hours(energy, feeding_area=scenario.feeding_area,
+                                   cost_of_living=scenario.cost_of_living,
+                                   swim_cost=scenario.swim_cost)
+            graph = swim_graph(geom, hours, hab[k], g)
+            swim[k] = _augmented(graph) if graph.nnz else None
+    drift = None
+    if scenario.pelagic_days > 0 and scenario.currents:
+        drift = drift_graph(geom, currents=scenario.currents, tides=scenario.tides)
+    return _Graphs(hab, swim, drift, map_years)
+
+
+def drift_times(env: xr.Dataset, sources, scenario: Scenario | None = None, *,
+                geometry: EdgeGeometry | None = None) -> xr.DataArray:
+    """Passive drift time from a set of source cells, within the pelagic budget (SPEC §9).
+
+    One larval release of the grid engine, e.g. to compare its settlement footprint with a
+    Lagrangian (Parcels) run on the same currents.
+
+    Parameters
+    ----------
+    env : xarray.Dataset
+        Environment (ENV.nc contract).
+    sources : array_like of bool
+        (ny, nx) mask of the releasing cells.
+    scenario : Scenario, optional
+        Pelagic days, tides and currents (default preset).
+    geometry : EdgeGeometry, optional
+        Pre-built edges of *env*.
+
+    Returns
+    -------
+    xarray.DataArray
+        Earliest drift time from any source, d (0 at the sources, NaN beyond
+        ``pelagic_days``), on the (y, x) grid. Settlement needs habitable cells on top.
+    """
+    scenario = scenario or Scenario()
+    validate_environment(env, productivity=scenario.productivity)
+    geom = geometry or edge_geometry(env)
+    src = np.asarray(sources, dtype=bool)
+    if src.shape != geom.shape:
+        raise InputError(f"source mask has shape {src.shape}, grid is {geom.shape}",
+                         variable="sources")
+    tau = np.full(geom.n_nodes, np.inf)
+    tau[src.ravel()] = 0.0
+    if scenario.pelagic_days > 0 and scenario.currents and src.any():
+        graph = drift_graph(geom, currents=scenario.currents, tides=scenario.tides)
+        if graph.nnz:
+            tau = dijkstra(graph, indices=np.flatnonzero(src), min_only=True,
+                           limit=scenario.pelagic_days)
+    tau = np.where(np.isfinite(tau), tau, np.nan).reshape(geom.shape)
+    out = _empty_like_grid(env)
+    out["drift_time"] = (("y", "x"), tau, {
+        "long_name": "earliest passive drift time from the sources", "units": "d",
+        "grid_mapping": "spatial_ref"})
+    return out["drift_time"]
+
+
+def drift_reachable(env: xr.Dataset, scenario: Scenario | None = None, *,
+                    geometry: EdgeGeometry | None = None) -> xr.Dataset:
+    """Habitable cells and the ocean reachable from them by one larval drift (Fig 5.35).
+
+    Parameters
+    ----------
+    env : xarray.Dataset
+        Environment (ENV.nc contract).
+    scenario : Scenario, optional
+        Species, pelagic days, tides, currents and productivity mode (default preset).
+    geometry : EdgeGeometry, optional
+        Pre-built edges of *env* (:func:`~featherstar.dispersal.graph.edge_geometry`).
+
+    Returns
+    -------
+    xarray.Dataset
+        ``habitable`` (bool; any year in the cycling mode) and ``drift_reachable`` (bool:
+        ocean cells reached within ``pelagic_days`` of drift from any habitable cell,
+        including the habitable cells themselves), on the (y, x) grid of *env*.
+    """
+    scenario = scenario or Scenario()
+    validate_environment(env, productivity=scenario.productivity)
+    geom = geometry or edge_geometry(env)
+    maps, _ = energy_maps(env, scenario.productivity)
+    ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
+    hab = habitable_cells(maps, ocean[None], feeding_area=scenario.feeding_area,
+                          cost_of_living=scenario.cost_of_living).any(axis=0)
+    reach = np.isfinite(drift_times(env, hab, scenario, geometry=geom).values) | hab
+    shape = geom.shape
+    out = _empty_like_grid(env)
+    out["habitable"] = (("y", "x"), hab, {
+        "long_name": "habitable: food covers the cost of living", "grid_mapping": "spatial_ref"})
+    out["drift_reachable"] = (("y", "x"), reach.reshape(shape), {
+        "long_name": f"reached by {scenario.pelagic_days:g} d of larval drift from a "
+                     "habitable cell", "grid_mapping": "spatial_ref"})
+    return out
+
+
+def _empty_like_grid(env: xr.Dataset) -> xr.Dataset:
+    coords = {name: env[name] for name in ("x", "y", "lon", "lat") if name in env.variables}
+    out = xr.Dataset(coords=coords)
+    if "spatial_ref" in env.variables:
+        out = out.assign_coords(spatial_ref=env["spatial_ref"])
+    for name in ("x", "y", "lon", "lat"):
+        if name in out.coords:
+            out[name].attrs = dict(env[name].attrs)
+    return out
+
+
+def simulate(env: xr.Dataset, scenario: Scenario, *,
+             geometry: EdgeGeometry | None = None) -> xr.Dataset:
+    """Earliest colonisation time and mechanism of every cell (SPEC §9; thesis Sec 4.8, 5.8).
+
+    Parameters
+    ----------
+    env : xarray.Dataset
+        Environment (ENV.nc contract, validated here; see
+        :mod:`featherstar.dispersal.environment`).
+    scenario : Scenario
+        Origins, species, drift, tides, currents, productivity mode, years, maturity delay.
+    geometry : EdgeGeometry, optional
+        Pre-built edges of *env* (:func:`~featherstar.dispersal.graph.edge_geometry`), to
+        share between scenarios on the same environment; built when omitted.
+
+    Returns
+    -------
+    xarray.Dataset
+        On the (y, x) grid of *env*: ``arrival_time`` (years since 1 January of year 0, NaN
+        where never reached within ``scenario.years``), ``mechanism`` (int8: 0 origin, 1 swim,
+        2 drift, −1 never), ``habitable`` (bool; in any year for ``"cycle"``); attributes
+        ``scenario`` (JSON), ``origins`` (JSON: requested and snapped positions),
+        ``converged`` (1 when nothing more could change), ``stopped_year``,
+        ``days_per_year``, ``provenance``. Deterministic: same inputs, same output.
+
+    Raises
+    ------
+    InputError
+        For an environment that does not satisfy the contract (missing variable, no annual
+        maps for ``"cycle"``) or without habitable cells.
+
+    Warns
+    -----
+    UserWarning
+        When an origin is snapped to another cell (:func:`resolve_origins`).
+    """
+    if not isinstance(scenario, Scenario):
+        raise InputError(f"expected a Scenario, got {type(scenario).__name__}",
+                         variable="scenario")
+    validate_environment(env, productivity=scenario.productivity)
+    geom = geometry or edge_geometry(env)
+    if geom.shape != (env.sizes["y"], env.sizes["x"]):
+        raise InputError("geometry was built for another grid", variable="geometry")
+    graphs = _graphs(env, scenario, geom)
+    origins = resolve_origins(env, scenario.origins, graphs.habitable[0].reshape(geom.shape))
+    cycling = scenario.productivity == "cycle"
+    idx = np.unique([o.index for o in origins])
+    arrival, mech, converged, stopped = _run(geom.n_nodes, idx, graphs.swim, graphs.drift,
+                                             graphs.habitable, scenario, cycling)
+    shape = geom.shape
+    years = np.where(np.isfinite(arrival), arrival / DAYS_PER_YEAR, np.nan).reshape(shape)
+    prov = provenance(
+        f"featherstar.dispersal.simulate (featherstar {__version__})",
+        processing="earliest arrival by swimming (Dijkstra) and yearly larval drift, SPEC §9; "
+                   f"scenario {json.dumps(scenario.to_dict())}; environment "
+                   f"{env.attrs.get('title', 'ENV.nc')}")
+    out = _empty_like_grid(env)
+    out["arrival_time"] = (("y", "x"), years, {
+        "long_name": "earliest colonisation time since the start (1 January, year 0)",
+        "units": "year", "comment": f"1 year = {DAYS_PER_YEAR} d; NaN: never reached",
+        "grid_mapping": "spatial_ref", "provenance": prov})
+    out["mechanism"] = (("y", "x"), mech.reshape(shape), {
+        "long_name": "how the cell was first colonised",
+        "flag_values": np.array([-1, 0, 1, 2], dtype=np.int8),
+        "flag_meanings": "never origin swim drift", "grid_mapping": "spatial_ref",
+        "provenance": prov})
+    out["habitable"] = (("y", "x"), graphs.habitable.any(axis=0).reshape(shape), {
+        "long_name": "habitable: food covers the cost of living (any year when cycling)",
+        "grid_mapping": "spatial_ref", "provenance": prov})
+    out.attrs.update({
+        "title": f"FeatherStar dispersal run {scenario.name}".strip(),
+        "Conventions": "CF-1.8",
+        "scenario": json.dumps(scenario.to_dict()),
+        "origins": json.dumps([dataclasses.asdict(o) for o in origins]),
+        "converged": int(converged),
+        "stopped_year": float(stopped),
+        "days_per_year": DAYS_PER_YEAR,
+        "references": "thesis Sec 4.8, 5.8; SPEC section 9",
+        "provenance": prov,
+    })
+    if graphs.map_years is not None:
+        out.attrs["productivity_years"] = json.dumps([int(y) if np.issubdtype(
+            np.asarray(y).dtype, np.integer) else str(y) for y in graphs.map_years])
+    return out

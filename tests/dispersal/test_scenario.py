@@ -1,0 +1,62 @@
+"""Scenario validation (bad configs fail with one clear InputError)."""
+
+import pickle
+
+import pytest
+
+from featherstar.dispersal.scenario import NAMED_ORIGINS, Scenario, parse_origin
+from featherstar.errors import InputError
+
+
+def test_defaults_are_the_tab_5_9_preset():
+    s = Scenario()
+    assert s.swim_speed == 0.029 and s.swim_cost == 12.3
+    assert s.cost_of_living == pytest.approx(3.5)
+    assert s.feeding_area == pytest.approx(0.0633, abs=1e-4)
+    assert s.pelagic_days == 75 and s.tides == "favourable" and s.currents
+    assert s.spawning_date == (12, 1) and s.spawning_offset == 334.0
+    assert s.origins == ("AS",)
+
+
+def test_frozen_hashable_and_picklable():
+    s = Scenario(origins=["ap", (-70, 10)])
+    assert s.origins == ("AP", (-70.0, 10.0))
+    with pytest.raises(AttributeError):
+        s.years = 3
+    assert hash(s) == hash(pickle.loads(pickle.dumps(s)))
+    assert Scenario.from_dict(s.to_dict()) == s
+
+
+def test_bare_pair_and_string_origins():
+    assert Scenario(origins=(-70.0, 10.0)).origins == ((-70.0, 10.0),)
+    assert Scenario(origins="-70,190").origins == ((-70.0, -170.0),)
+    assert parse_origin(" ws ") == "WS"
+    assert set(NAMED_ORIGINS) == {"AP", "AS", "KP", "RS", "WS"}
+
+
+@pytest.mark.parametrize("kwargs, variable", [
+    ({"origins": "XX"}, "origin"),
+    ({"origins": "-95,0"}, "origin"),
+    ({"origins": ()}, "origins"),
+    ({"pelagic_days": -1}, "pelagic_days"),
+    ({"swim_speed": -0.1}, "swim_speed"),
+    ({"swim_cost": 0}, "swim_cost"),
+    ({"arm_length": 0}, "arm_length"),
+    ({"tides": "sometimes"}, "tides"),
+    ({"productivity": "median"}, "productivity"),
+    ({"years": 0}, "years"),
+    ({"years": 2.5}, "years"),
+    ({"spawning_date": "02-30"}, "spawning_date"),
+    ({"maturity_delay": -3}, "maturity_delay"),
+    ({"currents": "yes"}, "currents"),
+])
+def test_bad_values_raise_one_clear_error(kwargs, variable):
+    with pytest.raises(InputError) as err:
+        Scenario(**kwargs)
+    assert err.value.variable == variable
+    assert "\n" not in str(err.value)
+
+
+def test_unknown_key_in_dict():
+    with pytest.raises(InputError, match="unknown scenario key"):
+        Scenario.from_dict({"origin": "AS"})
