@@ -95,6 +95,10 @@ def register(app: typer.Typer) -> None:
         added_mass: Annotated[bool, typer.Option(help="Added mass in the inverse dynamics.")]
         = True,
         smooth_passes: Annotated[int, typer.Option(help="Moving-average passes.")] = 2,
+        cirri_angle: Annotated[float | None, typer.Option(
+            help="Cirri angle to the oral-aboral axis [deg].")] = None,
+        seawater_method: Annotated[str | None, typer.Option(
+            help="kuder2011 or teos10 (default: the species file's).")] = None,
         species: Species = None,
         json: Json = False,
     ):
@@ -102,7 +106,8 @@ def register(app: typer.Typer) -> None:
         analysis = _analysis(tracks, arm, species, fps=fps, pinnule_angle=pinnule_angle,
                              pinnules=not no_pinnules, omega=omega, pinnule_z=pinnule_z,
                              pinnule_normal=pinnule_normal, added_mass=added_mass,
-                             smooth_passes=smooth_passes)
+                             smooth_passes=smooth_passes, cirri_angle=cirri_angle,
+                             seawater_method=seawater_method)
         out = analysis.as_dict()
         if json:
             emit_json(out)
@@ -212,7 +217,7 @@ def _print_residuals(params, res, json):
 
 def _analysis(tracks, arm, species, *, fps=None, pinnule_angle=None, pinnules=True,
               omega="joint", pinnule_z="drop", pinnule_normal="separate", added_mass=True,
-              smooth_passes=2):
+              smooth_passes=2, cirri_angle=None, seawater_method=None):
     from ..hydrodynamics import HydroOptions
     from ..kinematics import read_tracks
     from ..kinematics.reference_data import load_reference_tracks
@@ -221,6 +226,7 @@ def _analysis(tracks, arm, species, *, fps=None, pinnule_angle=None, pinnules=Tr
     points = load_reference_tracks() if tracks is None else read_tracks(tracks, arm=arm)
     opts = AnalysisOptions(pinnule_angle=pinnule_angle, pinnules=pinnules, omega=omega,
                            added_mass=added_mass, smooth_passes=smooth_passes, fps=fps,
+                           cirri_angle=cirri_angle, seawater_method=seawater_method,
                            hydro=HydroOptions(pinnule_z=pinnule_z, pinnule_normal=pinnule_normal))
     model = build_model(points.arm(arm), species, opts)
     return analyse(model, omega=omega, added_mass=added_mass)

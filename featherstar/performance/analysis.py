@@ -10,7 +10,7 @@ A user's own tracks and the shipped reference stroke go down exactly the same pa
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -48,6 +48,11 @@ class AnalysisOptions:
         Relative P-spline penalty of the arm-curve fit.
     fps : float or None
         Replay frame rate [s-1]; None uses the recording's.
+    cirri_angle : float or None
+        Angle between the cirri and the oral-aboral axis [deg]; None keeps the species value
+        (SPEC §2 ``cirri_angle``, 45).
+    seawater_method : str or None
+        ``"kuder2011"`` or ``"teos10"`` (SPEC §1); None keeps the species' water model.
     hydro : HydroOptions
         Hydrodynamic switches (pinnule_z, pinnule_normal, unfold_ratio).
     """
@@ -59,6 +64,8 @@ class AnalysisOptions:
     smooth_passes: int = 2
     spline_smoothing: float = 1e-4
     fps: float | None = None
+    cirri_angle: float | None = None
+    seawater_method: str | None = None
     hydro: HydroOptions = field(default_factory=HydroOptions)
 
     def __post_init__(self):
@@ -78,9 +85,11 @@ def build_model(arm: TrackedArm, species: Species | str | None = None,
     """
     opt = options or AnalysisOptions()
     sp = species if isinstance(species, Species) else load_species(species)
+    if opt.seawater_method is not None:
+        sp = replace(sp, water=replace(sp.water, method=opt.seawater_method))
     length = mean_arm_length(arm, smoothing=opt.spline_smoothing)
     crinoid = virtual_crinoid(sp, arm_length=length, pinnule_angle=opt.pinnule_angle,
-                              pinnules=opt.pinnules)
+                              pinnules=opt.pinnules, cirri_angle=opt.cirri_angle)
     kin = arm_kinematics(arm, crinoid.brachial_length, fps=opt.fps,
                          smooth_passes=opt.smooth_passes, smoothing=opt.spline_smoothing)
     return SwimmingModel(crinoid=crinoid, kinematics=kin, options=opt.hydro)
@@ -238,8 +247,6 @@ def pinnule_angle_study(arm: TrackedArm, species: Species | str | None = None,
     options : AnalysisOptions, optional
         Other switches (the pinnule fields are overridden).
     """
-    from dataclasses import replace
-
     base = options or AnalysisOptions()
     rows = []
     for angle in angles:

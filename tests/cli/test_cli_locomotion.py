@@ -98,3 +98,13 @@ def test_bad_table_and_seawater(tmp_path):
     assert res.exit_code != 0 and "missing column" in res.stderr
     res = runner.invoke(app, ["seawater", "--temperature", "55"])
     assert res.exit_code != 0 and "temperature" in res.stderr
+
+
+def test_swim_switches_reach_the_model():
+    base = run_json("swim")
+    cirri = run_json("swim", "--cirri-angle", "80")
+    teos = run_json("swim", "--seawater-method", "teos10")
+    assert cirri["body_drag_mN"] != pytest.approx(base["body_drag_mN"], rel=1e-3)
+    assert teos["thrust_mN"] > base["thrust_mN"]  # denser, more viscous water
+    res = runner.invoke(app, ["swim", "--seawater-method", "nope"])
+    assert res.exit_code != 0 and "method" in res.stderr
