@@ -1,4 +1,5 @@
-"""``featherstar disperse``: one dispersal run on an environment (issue 4 item 8; SPEC §9)."""
+"""``featherstar disperse`` (one dispersal run) and ``featherstar scenarios`` (scenario sets and
+sweeps on dask.distributed) (issue 4 items 4-6, 8; SPEC §9)."""
 
 from __future__ import annotations
 
@@ -24,7 +25,7 @@ def _scenario(origins, pelagic_days, no_swim, tides, years, productivity, maturi
 
 
 def register(app: typer.Typer) -> None:
-    """Add the ``disperse`` command to *app*."""
+    """Add the ``disperse`` and ``scenarios`` commands to *app*."""
 
     @app.command("disperse")
     @cli_errors
@@ -51,6 +52,11 @@ def register(app: typer.Typer) -> None:
         ] = False,
         map_png: Annotated[Path | None, typer.Option(
             "--map", help="Also draw the arrival map (PNG, Fig 5.36 style).")] = None,
+        checkpoint: Annotated[Path | None, typer.Option(
+            "--checkpoint", help="Checkpoint file (.npz) of a long run: resumed from when it "
+            "matches, removed when the run completes.")] = None,
+        checkpoint_every: Annotated[float, typer.Option(
+            "--checkpoint-every", help="Simulated years between checkpoints.")] = 10.0,
         as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")
                            ] = False,
     ) -> None:
@@ -68,7 +74,8 @@ def register(app: typer.Typer) -> None:
         ds = load_environment(env, productivity=scenario.productivity)
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", UserWarning)
-            run = simulate(ds, scenario)
+            run = simulate(ds, scenario, checkpoint=checkpoint,
+                           checkpoint_every_years=checkpoint_every)
         for w in caught:
             if issubclass(w.category, UserWarning):
                 err_console.print(f"[yellow]warning:[/] {w.message}", highlight=False,
@@ -92,3 +99,123 @@ def register(app: typer.Typer) -> None:
             f"50 % after {fmt(summary['years_to_50'])}, all after "
             f"{fmt(summary['years_to_all'])}, ring closed {fmt(summary['ring_closed_years'])}",
             highlight=False)
+
+    @app.command("scenarios")
+    @cli_errors
+    def scenarios(
+        config: Annotated[Path, typer.Argument(
+            help="Scenario file (TOML); e.g. a copy of featherstar/data/thesis_scenarios.toml.")],
+        env: Annotated[Path, typer.Option("--env", help="Environment file (ENV.nc).")],
+        out: Annotated[Path, typer.Option(
+            "--out", help="Output folder (ensemble.nc, comparison.csv/.md, panel.png, runs/).")],
+        workers: Annotated[int | None, typer.Option(
+            "--workers", min=1, help="Worker processes of the LocalCluster (default 2).")
+        ] = None,
+        scheduler: Annotated[str | None, typer.Option(
+            "--scheduler", help="Address of an existing dask scheduler, e.g. tcp://host:8786.")
+        ] = None,
+        serial: Annotated[bool, typer.Option(
+            "--serial", help="Run in this process, one after the other (debugging).")] = False,
+        checkpoint_every: Annotated[float | None, typer.Option(
+            "--checkpoint-every", help="Also checkpoint inside each run every N simulated "
+            "years (workers must see --out).")] = None,
+        no_panel: Annotated[bool, typer.Option(
+            "--no-panel", help="Do not draw panel.png.")] = False,
+        no_progress: Annotated[bool, typer.Option(
+            "--no-progress", help="No progress bar.")] = False,
+        as_json: Annotated[bool, typer.Option(
+            "--json", help="Print the per-scenario summaries as JSON.")] = False,
+    ) -> None:
+        """Run a scenario set or sweep on dask.distributed and compare the runs (SPEC §9).
+
+        Reruns of the same command skip every scenario whose result in OUT/runs/ was computed from the same scenario and environment (resume after a kill).
+        """  # noqa: E501  (one line: typer keeps docstring line breaks in --help)
+        from ..dispersal.ensemble import comparison_table, load_scenarios, run_ensemble
+
+        if serial and scheduler:
+            raise InputError("--serial and --scheduler exclude each other", source="--serial")
+        if checkpoint_every is not None and not checkpoint_every > 0:
+            raise InputError(f"must be > 0, got {checkpoint_every:g}",
+                             source="--checkpoint-every")
+        scenario_list = load_scenarios(config)
+        from ..dispersal import load_environment
+
+        modes = sorted({s.productivity for s in scenario_list})
+        ds = load_environment(env, productivity=modes[0])
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", UserWarning)
+            ensemble = run_ensemble(ds, scenario_list, out_dir=out, workers=workers,
+                                    scheduler=scheduler, serial=serial,
+                                    progress=not no_progress and not as_json,
+                                    checkpoint_every_years=checkpoint_every)
+        for w in caught:
+            if issubclass(w.category, UserWarning):
+                err_console.print(f"[yellow]warning:[/] {w.message}", highlight=False,
+                                  soft_wrap=True)
+        written = [out / "ensemble.nc", out / "comparison.csv", out / "comparison.md"]
+        if not no_panel:
+            from ..dispersal.panel import plot_scenario_panel
+
+            written.append(plot_scenario_panel(ensemble, ds, out / "panel.png",
+                                               title=config.stem))
+        table = comparison_table(ensemble)
+        if as_json:
+            emit_json({
+                "outputs": [str(p) for p in written],
+                "runs": str(out / "runs"),
+                "scenarios": table.replace({float("nan"): None}).to_dict(orient="records"),
+            })
+            return
+        console.print(f"wrote {', '.join(str(p) for p in written)} and {len(scenario_list)} "
+                      f"run(s) in {out / 'runs'}", highlight=False)
+        fmt = lambda v: "never" if v != v else f"{v:.4g} years"  # noqa: E731  (NaN: never)
+        for row in table.itertuples(index=False):
+            console.print(f"  {row.scenario}: colonised share {row.colonised_share:.3f}, "
+                          f"50 % after {fmt(row.years_to_50)}, all after "
+                          f"{fmt(row.years_to_all)}, ring closed {fmt(row.ring_closed_years)}",
+                          highlight=False)
+
+    @app.command("compare-drift")
+    @cli_errors
+    def compare_drift_cmd(
+        env: Annotated[Path, typer.Option("--env", help="Environment file (ENV.nc).")],
+        origin: Annotated[list[str] | None, typer.Option(
+            "--origin", help="AP, AS, KP, RS, WS or LAT,LON in degrees; repeat for several "
+                             "(default: all five named origins).")] = None,
+        pelagic_days: Annotated[float, typer.Option(
+            "--pelagic-days", help="Larval drift duration, d.")] = 75.0,
+        engine: Annotated[str, typer.Option(
+            "--engine", help="parcels (OceanParcels v4) or rk4 (built-in RK4).")] = "parcels",
+        dt: Annotated[float, typer.Option("--dt", help="Lagrangian time step, s.")] = 3600.0,
+        particles_per_cell: Annotated[int, typer.Option(
+            "--particles-per-cell", help="Particles per origin cell (1 or a square).")] = 1,
+        tides: Annotated[str, typer.Option(
+            "--tides", help="Grid-engine tides: off (same physics) or favourable.")] = "off",
+        as_json: Annotated[bool, typer.Option("--json", help="Print the result as JSON.")
+                           ] = False,
+    ) -> None:
+        """Grid drift versus a Lagrangian (Parcels) run: Jaccard index of the settlement footprints per origin and wall-clock times (issue 4 item 7)."""  # noqa: E501
+        from ..dispersal import load_environment
+        from ..dispersal.lagrangian import DEFAULT_ORIGINS, compare_drift
+
+        ds = load_environment(env)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", UserWarning)
+            result = compare_drift(ds, tuple(origin or DEFAULT_ORIGINS),
+                                   pelagic_days=pelagic_days, engine=engine, dt=dt,
+                                   particles_per_cell=particles_per_cell, tides=tides)
+        for w in caught:
+            if issubclass(w.category, UserWarning):
+                err_console.print(f"[yellow]warning:[/] {w.message}", highlight=False,
+                                  soft_wrap=True)
+        if as_json:
+            emit_json(result)
+            return
+        for row in result["origins"]:
+            console.print(f"  {row['label']}: Jaccard {row['jaccard']:.3f}, within one cell "
+                          f"{row['jaccard_1cell']:.3f} (grid "
+                          f"{row['grid_cells']}, {engine} {row['lagrangian_cells']}, common "
+                          f"{row['common_cells']} cells)", highlight=False)
+        console.print(f"grid {result['grid_seconds']:.3g} s, {engine} "
+                      f"{result['lagrangian_seconds']:.3g} s: grid {result['speedup']:.3g}× "
+                      "faster", highlight=False)

@@ -4,9 +4,22 @@
 * :mod:`.environment` — the ENV.nc contract and its validation;
 * :mod:`.graph` — 8-neighbour swimming and drift graphs (sparse, vectorised);
 * :mod:`.simulate` — the pure, deterministic :func:`simulate` (exact earliest arrival);
-* :mod:`.outputs` — RUN.nc, GeoTIFF, the summary and the maps of Fig 5.35-5.38.
+* :mod:`.outputs` — RUN.nc, GeoTIFF, the summary and the maps of Fig 5.35-5.38;
+* :mod:`.ensemble` — scenario files (TOML, sweeps), ensembles on dask.distributed, the
+  comparison table; :mod:`.checkpoint` — run keys and resumable checkpoints;
+* :mod:`.panel` — all scenarios in one figure (Figs 5.36-5.38).
 """
 
+from .checkpoint import environment_fingerprint, run_key
+from .ensemble import (
+    comparison_markdown,
+    comparison_table,
+    ensemble_dataset,
+    load_scenarios,
+    run_ensemble,
+    thesis_scenarios_path,
+    write_ensemble,
+)
 from .environment import load_environment, validate_environment
 from .graph import EdgeGeometry, drift_graph, edge_geometry, swim_graph
 from .outputs import (
@@ -18,6 +31,7 @@ from .outputs import (
     write_geotiff,
     write_run,
 )
+from .panel import plot_scenario_panel
 from .scenario import DAYS_PER_YEAR, NAMED_ORIGINS, Scenario
 from .simulate import drift_reachable, drift_times, resolve_origins, simulate
 
@@ -28,18 +42,28 @@ __all__ = [
     "RING_SECTORS",
     "EdgeGeometry",
     "Scenario",
+    "comparison_markdown",
+    "comparison_table",
     "drift_graph",
     "drift_reachable",
     "drift_times",
     "edge_geometry",
+    "ensemble_dataset",
+    "environment_fingerprint",
     "load_environment",
+    "load_scenarios",
     "plot_arrival_map",
     "plot_habitat_map",
+    "plot_scenario_panel",
     "resolve_origins",
+    "run_ensemble",
+    "run_key",
     "simulate",
     "summarize",
     "swim_graph",
+    "thesis_scenarios_path",
     "validate_environment",
+    "write_ensemble",
     "write_geotiff",
     "write_run",
 ]

@@ -34,6 +34,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pyproj
@@ -44,6 +45,7 @@ from scipy.sparse.csgraph import dijkstra
 from .. import __version__
 from ..environment.grid import provenance
 from ..errors import InputError
+from .checkpoint import environment_fingerprint, load_checkpoint, run_key, save_checkpoint
 from .environment import energy_maps, validate_environment
 from .graph import (
     EdgeGeometry,
@@ -299,10 +301,12 @@ def _events(scenario: Scenario, cycling: bool):
 
 
 def _run(n: int, origins: np.ndarray, swim: list, drift, habitable: np.ndarray,
-         scenario: Scenario, cycling: bool):
+         scenario: Scenario, cycling: bool, checkpoint=None):
     """Event loop; returns (arrival d, mechanism, converged, stop year).
 
-    *swim* holds one augmented swimming graph (or None) per productivity map.
+    *swim* holds one augmented swimming graph (or None) per productivity map. *checkpoint*
+    is None or (path, every d, key): resume from the file when it matches, save the state
+    atomically every that many simulated days (:mod:`.checkpoint`).
     """
     inf = np.full(n, np.inf)
     state = _State(tent=inf.copy(), kind=np.full(n, -1, dtype=np.int8),
@@ -310,6 +314,13 @@ def _run(n: int, origins: np.ndarray, swim: list, drift, habitable: np.ndarray,
                    a_drift=inf.copy(), reach=inf.copy(), used=np.zeros(n, bool))
     state.tent[origins] = 0.0
     state.kind[origins] = MECHANISM_ORIGIN
+    first, t0, quiet_since = 0, 0.0, 0.0
+    if checkpoint is not None:
+        saved = load_checkpoint(checkpoint[0], checkpoint[2], n)
+        if saved is not None:
+            state = _State(**saved["state"])
+            first, t0, quiet_since = saved["event"], saved["t0"], saved["quiet_since"]
+    saved_at = t0
     n_maps = len(swim)
     srcs = [None] * n_maps
     if cycling:  # source node of every swimming edge (rows < n of the augmented graphs)
@@ -324,8 +335,11 @@ def _run(n: int, origins: np.ndarray, swim: list, drift, habitable: np.ndarray,
         return habitable[np.floor(times / DAYS_PER_YEAR).astype(np.int64) % n_maps, cells] \
             if cycling else habitable[0, cells]
 
-    t0, converged, stop, quiet_since = 0.0, False, end, 0.0
-    for t, spawn, new_year in [*_events(scenario, cycling), (end, False, False)]:
+    converged, stop = False, end
+    for i, (t, spawn, new_year) in enumerate([*_events(scenario, cycling),
+                                              (end, False, False)]):
+        if i < first:  # resumed: processed before the checkpoint
+            continue
         m = year_map(t0)
         changed = _advance(state, t, swim[m])
         if spawn:
@@ -342,6 +356,10 @@ def _run(n: int, origins: np.ndarray, swim: list, drift, habitable: np.ndarray,
         if idle and (not cycling or t - quiet_since >= (n_maps + 1) * DAYS_PER_YEAR):
             converged, stop = True, t
             break
+        if checkpoint is not None and t - saved_at >= checkpoint[1]:
+            save_checkpoint(checkpoint[0], checkpoint[2], dataclasses.asdict(state),
+                            event=i + 1, t0=t0, quiet_since=quiet_since)
+            saved_at = t
     else:
         converged = not state.pending().any() and not (state.final & ~state.used).any() \
             and not cycling
@@ -484,7 +502,8 @@ def _empty_like_grid(env: xr.Dataset) -> xr.Dataset:
 
 
 def simulate(env: xr.Dataset, scenario: Scenario, *,
-             geometry: EdgeGeometry | None = None) -> xr.Dataset:
+             geometry: EdgeGeometry | None = None, checkpoint=None,
+             checkpoint_every_years: float = 10.0) -> xr.Dataset:
     """Earliest colonisation time and mechanism of every cell (SPEC §9; thesis Sec 4.8, 5.8).
 
     Parameters
@@ -497,6 +516,14 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
     geometry : EdgeGeometry, optional
         Pre-built edges of *env* (:func:`~featherstar.dispersal.graph.edge_geometry`), to
         share between scenarios on the same environment; built when omitted.
+    checkpoint : str or path, optional
+        Checkpoint file (``.npz``) of a long run: when it exists and was written for the same
+        scenario, environment and origins, the run resumes from it (identical result);
+        otherwise it is ignored with a warning. The working arrays and the loop position are
+        saved there atomically every ``checkpoint_every_years`` simulated years, and the
+        file is removed when the run completes (:mod:`featherstar.dispersal.checkpoint`).
+    checkpoint_every_years : float, optional
+        Simulated years between checkpoints (10; > 0).
 
     Returns
     -------
@@ -530,8 +557,17 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
     origins = resolve_origins(env, scenario.origins, graphs.habitable[0].reshape(geom.shape))
     cycling = scenario.productivity == "cycle"
     idx = np.unique([o.index for o in origins])
+    ckpt = None
+    if checkpoint is not None:
+        if not (np.isfinite(checkpoint_every_years) and checkpoint_every_years > 0):
+            raise InputError(f"must be > 0, got {checkpoint_every_years!r}",
+                             variable="checkpoint_every_years")
+        key = run_key(scenario, environment_fingerprint(env)) + f":{geom.shape}:{idx.tolist()}"
+        ckpt = (checkpoint, float(checkpoint_every_years) * DAYS_PER_YEAR, key)
     arrival, mech, converged, stopped = _run(geom.n_nodes, idx, graphs.swim, graphs.drift,
-                                             graphs.habitable, scenario, cycling)
+                                             graphs.habitable, scenario, cycling, ckpt)
+    if ckpt is not None:
+        Path(checkpoint).unlink(missing_ok=True)
     shape = geom.shape
     years = np.where(np.isfinite(arrival), arrival / DAYS_PER_YEAR, np.nan).reshape(shape)
     prov = provenance(

@@ -1,0 +1,71 @@
+"""Benchmark: the 15 thesis scenarios through the ensemble on an 801 x 801 world (issue 4).
+
+Target (issue 4 acceptance): the 15 scenarios of Tab 5.9-5.10 (shipped
+``featherstar/data/thesis_scenarios.toml``: AP, AS, KP, RS, WS × {swim + 75 d, swim + 10 d,
+drift + 75 d}, 1000 years each at most) on the default 801 × 801 grid (8 322.29 m cells,
+SPEC §8) finish in under 10 minutes on two cores: :func:`run_ensemble` on a LocalCluster of 2
+worker processes × 1 thread, the environment and its edge geometry scattered once.
+
+World: the ``ring`` world of ``test_dispersal_bench.py`` — a habitable annulus 1.2-1.6 Mm from
+the pole (a "shelf") in an uninhabitable ocean with a 0.03 m s-1 circumpolar current and
+0.05 m s-1 tides; the five named origins snap onto the ring (warnings silenced).
+
+Not part of the default test run (``benchmarks/`` is outside ``testpaths``); run with
+``make bench`` or ``pytest benchmarks/test_scenarios_bench.py -s``. Set
+``FEATHERSTAR_BENCH_RESOLUTION`` (m) to time a coarser grid, e.g. 16644.58 for 401 × 401.
+"""
+
+import os
+import time
+import warnings
+
+import numpy as np
+import pytest
+
+from featherstar.dispersal import load_scenarios, run_ensemble, thesis_scenarios_path
+from featherstar.environment.grid import DEFAULT_HALF_WIDTH, DEFAULT_RESOLUTION
+from featherstar.environment.synthetic import synthetic_environment
+
+TARGET_SECONDS = 600.0
+RESOLUTION = float(os.environ.get("FEATHERSTAR_BENCH_RESOLUTION", DEFAULT_RESOLUTION))
+
+
+def _ring(resolution):
+    env = synthetic_environment(resolution, DEFAULT_HALF_WIDTH, tidal_speed=0.05)
+    x, y = np.meshgrid(env["x"].values, env["y"].values)
+    r = np.hypot(x, y)
+    shelf = (r > 1.2e6) & (r < 1.6e6)
+    energy = np.where(shelf, 178.8, 20.0)
+    for name in ("seabed_energy", "seabed_energy_max", "seabed_energy_mean",
+                 "seabed_energy_min"):
+        env[name] = env[name].copy(data=energy)
+    speed = 0.03 * np.exp(-(((r - 1.4e6) / 3e5) ** 2))
+    env["current_x"] = env["current_x"].copy(data=-speed * y / np.maximum(r, 1.0))
+    env["current_y"] = env["current_y"].copy(data=speed * x / np.maximum(r, 1.0))
+    return env
+
+
+@pytest.mark.slow
+def test_thesis_scenarios_ensemble_801(benchmark, tmp_path):
+    env = _ring(RESOLUTION)
+    scenarios = load_scenarios(thesis_scenarios_path())
+    assert len(scenarios) == 15
+
+    def run():
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return run_ensemble(env, scenarios, out_dir=tmp_path / "ens", workers=2,
+                                progress=False)
+
+    start = time.perf_counter()
+    ens = benchmark.pedantic(run, rounds=1, iterations=1)
+    elapsed = time.perf_counter() - start
+    shape = (env.sizes["y"], env.sizes["x"])
+    benchmark.extra_info.update({"seconds": elapsed, "grid": list(shape)})
+    print(f"\n15 thesis scenarios on {shape[0]} x {shape[1]}, 2 workers: {elapsed:.1f} s")
+    for name, share, full, ring in zip(ens.scenario.values, ens.colonised_share.values,
+                                       ens.years_to_all.values, ens.ring_closed_years.values,
+                                       strict=True):
+        print(f"  {name}: share {share:.3f}, all {full:.4g} years, ring {ring:.4g} years")
+    assert ens.sizes["scenario"] == 15 and (ens.colonised_share.values > 0).all()
+    assert elapsed < TARGET_SECONDS * (RESOLUTION / DEFAULT_RESOLUTION) ** -2

@@ -1,0 +1,647 @@
+"""Scenario sets, parameter sweeps and ensembles on dask.distributed (issue 4 items 4-6).
+
+* :func:`load_scenarios` — a scenario file (TOML; layout documented in the shipped
+  ``featherstar/data/thesis_scenarios.toml``, the 15 runs of Tab 5.9-5.10) validated at load:
+  ``[defaults]``, ``[[scenario]]`` entries and ``[[sweep]]`` tables (Cartesian products of
+  ``[sweep.vary]`` lists, ``swim_speed_scale`` factors, ``origin_grid`` lat × lon);
+* :func:`run_ensemble` — one task per scenario on a dask.distributed cluster (a LocalCluster of
+  processes by default, or an existing scheduler), the environment and its edge geometry
+  scattered once; each result is written atomically to ``out_dir/runs/<name>.nc`` as it
+  arrives, with its :func:`~featherstar.dispersal.checkpoint.run_key` in the attributes, and a
+  rerun skips every scenario whose file carries the same key (checkpoint and resume);
+* :func:`ensemble_dataset`, :func:`comparison_table`, :func:`comparison_markdown`,
+  :func:`write_ensemble` — the gathered Dataset with a ``scenario`` dimension and the
+  comparison table (raw and × ``time_scale`` times).
+
+Results are bit-identical to the serial run: :func:`~featherstar.dispersal.simulate` is pure
+and deterministic, and the ensemble is always assembled from the run files as re-read from
+disk, whichever way (fresh, resumed, serial, distributed) they were produced. Results travel
+back to the client, which writes every file, so a remote cluster needs no shared file system
+(only the optional per-scenario ``checkpoint_every_years`` needs the workers to see
+``out_dir``).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import itertools
+import json
+import math
+import re
+import tomllib
+import warnings
+from collections.abc import Iterable, Mapping
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+from ..errors import InputError
+from ..io import atomic_path, write_text_atomic
+from .checkpoint import environment_fingerprint, run_key
+from .outputs import NAMED_SECTORS, summarize, write_run
+from .scenario import Scenario
+
+__all__ = [
+    "SUMMARY_VARIABLES",
+    "THESIS_SCENARIOS",
+    "comparison_markdown",
+    "comparison_table",
+    "ensemble_dataset",
+    "expand_sweep",
+    "load_scenarios",
+    "run_ensemble",
+    "run_file_name",
+    "thesis_scenarios_path",
+    "write_ensemble",
+]
+
+#: Package resource of the 15 thesis scenarios (Tab 5.9-5.10).
+THESIS_SCENARIOS = "data/thesis_scenarios.toml"
+#: Per-scenario summary variables of the ensemble Dataset (years; share dimensionless).
+SUMMARY_VARIABLES = ("colonised_share", "years_to_50", "years_to_90", "years_to_all",
+                     "ring_closed_years")
+_TOP_KEYS = {"defaults", "scenario", "sweep", "title", "description"}
+_SWEEP_KEYS = {"name", "base", "vary"}
+_SWEEP_AXES = {"swim_speed_scale", "origin_grid"}
+_FIELDS = {f.name for f in dataclasses.fields(Scenario)}
+
+
+def thesis_scenarios_path() -> Path:
+    """Path of the shipped TOML of the thesis's 15 scenarios (Tab 5.9-5.10)."""
+    return Path(str(resources.files("featherstar").joinpath(THESIS_SCENARIOS)))
+
+
+# ---- scenario files ------------------------------------------------------------------------
+
+def _build(params: Mapping, source, where: str) -> Scenario:
+    """A validated Scenario; errors name the file and the key (``where.key``)."""
+    try:
+        return Scenario.from_dict(params)
+    except InputError as exc:
+        field = "origins" if exc.variable == "origin" else exc.variable  # the TOML key
+        key = f"{where}.{field}" if exc.variable else where
+        message = str(exc)
+        if exc.variable and message.startswith(f"{exc.variable}: "):
+            message = message[len(exc.variable) + 2:]
+        if exc.fix and message.endswith(f" ({exc.fix})"):
+            message = message[:-len(exc.fix) - 3]
+        raise InputError(message, source=source, variable=key, fix=exc.fix) from None
+
+
+def _check_keys(table: Mapping, allowed: set, source, where: str) -> None:
+    unknown = sorted(set(table) - allowed)
+    if unknown:
+        raise InputError(f"unknown key {unknown[0]!r}", source=source,
+                         variable=f"{where}.{unknown[0]}" if where else unknown[0],
+                         fix=f"use only {', '.join(sorted(allowed))}")
+
+
+def _label(value) -> str:
+    if isinstance(value, float):
+        return f"{value:g}"
+    if isinstance(value, list | tuple):
+        return ",".join(_label(v) for v in value)
+    return str(value)
+
+
+def expand_sweep(sweep: Mapping, defaults: Mapping | None = None, *, source=None,
+                 where: str = "sweep") -> list[Scenario]:
+    """Scenarios of one ``[[sweep]]`` table: the Cartesian product of its ``vary`` lists.
+
+    Parameters
+    ----------
+    sweep : mapping
+        ``name`` (prefix of the scenario names), ``base`` (fixed Scenario keys) and ``vary``
+        {axis: list}: any Scenario key, ``swim_speed_scale`` (factors of the swimming speed,
+        e.g. [0.7, 1.0, 1.3] for ±30 %), ``origins`` (one origin per run) or ``origin_grid``
+        {``lat``: [...], ``lon``: [...]} (degrees; one run per grid point).
+    defaults : mapping, optional
+        The file's ``[defaults]``.
+    source : str or path, optional
+        File name for error messages.
+    where : str, optional
+        Position of the table for error messages (``sweep[0]``).
+
+    Returns
+    -------
+    list of Scenario
+        Named ``<name>-<axis>=<value>-...`` in product order (first axis slowest).
+
+    Raises
+    ------
+    InputError
+        Unknown keys or axes, empty or non-list axes, invalid scenario values.
+    """
+    _check_keys(sweep, _SWEEP_KEYS, source, where)
+    name = str(sweep.get("name", where))
+    base = dict(sweep.get("base", {}))
+    vary = dict(sweep.get("vary", {}))
+    _check_keys(base, _FIELDS - {"name"}, source, f"{where}.base")
+    _check_keys(vary, (_FIELDS | _SWEEP_AXES) - {"name"}, source, f"{where}.vary")
+    if not vary:
+        raise InputError("nothing to vary", source=source, variable=f"{where}.vary",
+                         fix="add [sweep.vary] with lists, e.g. pelagic_days = [60, 75, 90]")
+    axes = []
+    for axis, values in vary.items():
+        if axis == "origin_grid":
+            if not isinstance(values, Mapping) or set(values) != {"lat", "lon"}:
+                raise InputError("must be a table {lat = [...], lon = [...]}", source=source,
+                                 variable=f"{where}.vary.origin_grid")
+            values = [[lat, lon] for lat in values["lat"] for lon in values["lon"]]
+        if not isinstance(values, list) or not values:
+            raise InputError(f"must be a non-empty list, got {values!r}", source=source,
+                             variable=f"{where}.vary.{axis}")
+        axes.append((axis, values))
+    params = {**dict(defaults or {}), **base}
+    out = []
+    for combo in itertools.product(*(values for _, values in axes)):
+        p = dict(params)
+        labels = []
+        for (axis, _), value in zip(axes, combo, strict=True):
+            if axis == "swim_speed_scale":
+                speed = p.get("swim_speed", Scenario.swim_speed)
+                try:
+                    p["swim_speed"] = float(speed) * float(value)
+                except (TypeError, ValueError):
+                    raise InputError(f"expected numbers, got {value!r}", source=source,
+                                     variable=f"{where}.vary.{axis}") from None
+            elif axis in ("origins", "origin_grid"):
+                p["origins"] = [value]
+            else:
+                p[axis] = value
+            labels.append(f"{'origin' if axis == 'origin_grid' else axis}={_label(value)}")
+        p["name"] = "-".join([name, *labels])
+        out.append(_build(p, source, where))
+    return out
+
+
+def load_scenarios(path) -> list[Scenario]:
+    """Read and validate a scenario file (TOML), expanding its sweeps.
+
+    Parameters
+    ----------
+    path : str or path
+        TOML with optional ``title``/``description``, ``[defaults]`` (Scenario keys),
+        ``[[scenario]]`` entries (``name`` + Scenario keys) and ``[[sweep]]`` tables (see
+        :func:`expand_sweep`); the layout is documented in
+        :func:`thesis_scenarios_path` (the 15 runs of Tab 5.9-5.10).
+
+    Returns
+    -------
+    list of Scenario
+        The ``[[scenario]]`` entries in order, then every sweep's runs.
+
+    Raises
+    ------
+    InputError
+        Naming the file and the key: file missing or not TOML, unknown key, unknown origin,
+        pelagic days < 0 (and every other invalid value), missing or duplicate names, or no
+        scenario at all.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError("file not found", source=path,
+                         fix=f"start from a copy of {thesis_scenarios_path()}")
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise InputError(f"not valid TOML ({exc})", source=path) from None
+    _check_keys(data, _TOP_KEYS, path, "")
+    defaults = data.get("defaults", {})
+    if not isinstance(defaults, Mapping):
+        raise InputError("must be a table", source=path, variable="defaults")
+    _check_keys(defaults, _FIELDS - {"name"}, path, "defaults")
+    entries, sweeps = data.get("scenario", []), data.get("sweep", [])
+    if isinstance(sweeps, Mapping):  # a single [sweep] table
+        sweeps = [sweeps]
+    if not isinstance(entries, list) or not isinstance(sweeps, list):
+        raise InputError("use [[scenario]] and [[sweep]] (arrays of tables)", source=path,
+                         variable="scenario" if not isinstance(entries, list) else "sweep")
+    out = []
+    for k, entry in enumerate(entries):
+        where = f"scenario[{k}]"
+        _check_keys(entry, _FIELDS, path, where)
+        if not str(entry.get("name", "")).strip():
+            raise InputError("missing name", source=path, variable=f"{where}.name",
+                             fix='give every [[scenario]] a unique name = "..."')
+        out.append(_build({**defaults, **entry}, path, where))
+    for k, sweep in enumerate(sweeps):
+        out.extend(expand_sweep(sweep, defaults, source=path, where=f"sweep[{k}]"))
+    if not out:
+        raise InputError("no scenario", source=path, variable="scenario",
+                         fix="add [[scenario]] entries or [[sweep]] tables")
+    _check_names(out, path)
+    return out
+
+
+def run_file_name(scenario: Scenario) -> str:
+    """File name of a scenario's result, ``<name>.nc`` (unsafe characters → ``_``)."""
+    return re.sub(r"[^A-Za-z0-9._=+,-]", "_", scenario.name).strip(".") + ".nc"
+
+
+def _check_names(scenarios, source=None) -> None:
+    seen = {}
+    for k, s in enumerate(scenarios):
+        if not s.name.strip():
+            raise InputError(f"scenario {k} has no name", source=source, variable="name")
+        stem = run_file_name(s).lower()
+        if stem in seen:
+            raise InputError(f"duplicate scenario name {s.name!r} (also {seen[stem]!r})",
+                             source=source, variable="name", fix="give every run its own name")
+        seen[stem] = s.name
+
+
+# ---- one task ------------------------------------------------------------------------------
+
+def _simulate_task(env: xr.Dataset, geometry, scenario: Scenario, checkpoint=None,
+                   checkpoint_every_years: float = 10.0):
+    """Run one scenario (on a worker); returns (run Dataset, list of warning messages)."""
+    from .simulate import simulate
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", UserWarning)
+        run = simulate(env, scenario, geometry=geometry, checkpoint=checkpoint,
+                       checkpoint_every_years=checkpoint_every_years)
+    return run, [str(w.message) for w in caught if issubclass(w.category, UserWarning)]
+
+
+def _read_run(path: Path, key: str | None = None) -> xr.Dataset | None:
+    """A run file loaded into memory (habitable as bool), or None if absent or not *key*."""
+    if not path.is_file():
+        return None
+    try:
+        with xr.open_dataset(path) as ds:
+            if key is not None and ds.attrs.get("run_key") != key:
+                return None
+            run = ds.load()
+    except Exception:  # noqa: BLE001  (a truncated or foreign file: recompute)
+        return None
+    run["habitable"] = run["habitable"].astype(bool)
+    return run
+
+
+def _store(run: xr.Dataset, path: Path, key: str, fingerprint: str) -> xr.Dataset:
+    run = run.copy()
+    run.attrs.update({"run_key": key, "environment_fingerprint": fingerprint})
+    write_run(run, path, summary=summarize(run))
+    return _read_run(path)
+
+
+# ---- the ensemble --------------------------------------------------------------------------
+
+@contextlib.contextmanager
+def _client(workers, scheduler):
+    """A distributed Client: connected to *scheduler*, or on a new LocalCluster (closed after)."""
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None and not isinstance(scheduler, str):  # an existing Client
+        yield scheduler
+        return
+    if scheduler:
+        with Client(scheduler) as client:
+            yield client
+        return
+    import logging
+
+    with LocalCluster(n_workers=int(workers or 2), threads_per_worker=1, processes=True,
+                      host="127.0.0.1", dashboard_address=None,
+                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+        yield client
+
+
+def _progress_bar(enabled: bool, total: int):
+    if not enabled:
+        return contextlib.nullcontext(None)
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+    )
+
+    return Progress(TextColumn("scenarios"), BarColumn(), MofNCompleteColumn(),
+                    TimeElapsedColumn(), TextColumn("{task.description}"),
+                    console=Console(stderr=True), transient=False)
+
+
+def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir,
+                 workers: int | None = None, scheduler=None, progress: bool = True,
+                 serial: bool = False, checkpoint_every_years: float | None = None,
+                 write_outputs: bool = True) -> xr.Dataset:
+    """Run a scenario set on dask.distributed and gather it into one Dataset (issue 4 item 5).
+
+    Parameters
+    ----------
+    env_path_or_ds : str, path or xarray.Dataset
+        Environment (ENV.nc contract); validated once for every productivity mode used.
+    scenarios : iterable of Scenario
+        The runs (unique names; see :func:`load_scenarios`).
+    out_dir : str or path
+        Output folder: ``runs/<name>.nc`` per scenario (written atomically as each result
+        arrives; reused on a rerun when its ``run_key`` matches), and with *write_outputs*
+        ``ensemble.nc``, ``comparison.csv``, ``comparison.md``.
+    workers : int, optional
+        Worker processes of the LocalCluster (2), one thread each.
+    scheduler : str or distributed.Client, optional
+        Address of an existing scheduler (``tcp://host:8786``) or a Client to use instead of
+        a new LocalCluster.
+    progress : bool, optional
+        Show a progress bar (rich, on stderr) as results arrive.
+    serial : bool, optional
+        Run in this process, one scenario after the other (debugging; same results).
+    checkpoint_every_years : float, optional
+        Also checkpoint every scenario inside its run (``runs/<name>.ckpt.npz``, every that
+        many simulated years), for very long runs; the workers must see *out_dir*.
+    write_outputs : bool, optional
+        Write the ensemble and comparison files (the run files are always written).
+
+    Returns
+    -------
+    xarray.Dataset
+        :func:`ensemble_dataset` of the runs, in the order of *scenarios*.
+
+    Raises
+    ------
+    InputError
+        Bad environment, duplicate names, or a failing scenario (the runs finished before it
+        are kept, so a rerun resumes).
+
+    Warns
+    -----
+    UserWarning
+        The runs' warnings (origin snapping, ignored checkpoints), each message once.
+    """
+    from .environment import load_environment, validate_environment
+    from .graph import edge_geometry
+
+    scenarios = list(scenarios)
+    if not scenarios:
+        raise InputError("no scenario to run", variable="scenarios")
+    for s in scenarios:
+        if not isinstance(s, Scenario):
+            raise InputError(f"expected Scenario objects, got {type(s).__name__}",
+                             variable="scenarios")
+    _check_names(scenarios)
+    modes = sorted({s.productivity for s in scenarios})
+    if isinstance(env_path_or_ds, xr.Dataset):
+        env = env_path_or_ds
+        for mode in modes:
+            validate_environment(env, productivity=mode)
+    else:
+        env = load_environment(env_path_or_ds, productivity=modes[0])
+        for mode in modes[1:]:
+            validate_environment(env, source=env_path_or_ds, productivity=mode)
+    out_dir = Path(out_dir)
+    runs_dir = out_dir / "runs"
+    runs_dir.mkdir(parents=True, exist_ok=True)
+    fingerprint = environment_fingerprint(env)
+    keys = [run_key(s, fingerprint) for s in scenarios]
+    paths = [runs_dir / run_file_name(s) for s in scenarios]
+    results = [_read_run(p, k) for p, k in zip(paths, keys, strict=True)]
+    todo = [i for i, r in enumerate(results) if r is None]
+    messages: dict[str, None] = {}
+
+    def ckpt(i):
+        if checkpoint_every_years is None:
+            return (None, 10.0)
+        return (str(paths[i].with_suffix(".ckpt.npz")), float(checkpoint_every_years))
+
+    with _progress_bar(progress, len(scenarios)) as bar:
+        task = None if bar is None else bar.add_task("", total=len(scenarios),
+                                                     completed=len(scenarios) - len(todo))
+
+        def done(i, run, warns):
+            results[i] = _store(run, paths[i], keys[i], fingerprint)
+            messages.update(dict.fromkeys(f"{scenarios[i].name}: {w}" for w in warns))
+            if bar is not None:
+                bar.update(task, advance=1, description=scenarios[i].name)
+
+        geometry = edge_geometry(env) if todo else None  # the expensive geodesic part, once
+        if todo and serial:
+            for i in todo:
+                done(i, *_simulate_task(env, geometry, scenarios[i], *ckpt(i)))
+        elif todo:
+            from distributed import as_completed
+
+            with _client(workers, scheduler) as client:
+                env_f = client.scatter(env, broadcast=True)
+                geom_f = client.scatter(geometry, broadcast=True)
+                futures = {}
+                for i in todo:
+                    fut = client.submit(_simulate_task, env_f, geom_f, scenarios[i], *ckpt(i),
+                                        key=f"featherstar-scenario-{keys[i][:16]}-{i}",
+                                        pure=False)
+                    futures[fut] = i
+                try:
+                    for fut in as_completed(futures):
+                        done(futures[fut], *fut.result())
+                        fut.release()
+                finally:
+                    for fut in futures:
+                        fut.cancel()
+                    geom_f.cancel()
+                    env_f.cancel()
+    for message in messages:
+        warnings.warn(message, UserWarning, stacklevel=2)
+    ensemble = ensemble_dataset(results, scenarios)
+    ensemble.attrs["environment_fingerprint"] = fingerprint
+    if write_outputs:
+        write_ensemble(ensemble, out_dir / "ensemble.nc")
+        table = comparison_table(ensemble)
+        with atomic_path(out_dir / "comparison.csv", suffix=".csv") as tmp:
+            table.to_csv(tmp, index=False)
+        write_text_atomic(out_dir / "comparison.md", comparison_markdown(table))
+    return ensemble
+
+
+# ---- gathering -----------------------------------------------------------------------------
+
+def _nan(value) -> float:
+    return np.nan if value is None else float(value)
+
+
+def ensemble_dataset(runs: list[xr.Dataset], scenarios: list[Scenario]) -> xr.Dataset:
+    """Gather runs into one Dataset with a ``scenario`` dimension.
+
+    Parameters
+    ----------
+    runs : list of xarray.Dataset
+        Results of :func:`~featherstar.dispersal.simulate` on the same grid.
+    scenarios : list of Scenario
+        Their scenarios (same order).
+
+    Returns
+    -------
+    xarray.Dataset
+        ``arrival_time`` (scenario, y, x; years, NaN never), ``mechanism`` (int8: 0 origin,
+        1 swim, 2 drift, −1 never), ``habitable`` (bool); per scenario
+        :data:`SUMMARY_VARIABLES` (years, NaN when undefined), ``time_scale``,
+        ``n_habitable``, ``n_colonised``, ``converged``, ``stopped_year`` and
+        ``sector_arrival`` (scenario, sector; first arrival, years); coordinates
+        ``scenario`` (names), ``origins``, ``swim``, ``swim_speed``, ``pelagic_days``,
+        ``productivity``; attributes ``scenarios`` (JSON parameters) and ``origins`` (JSON:
+        snapped origins per scenario).
+    """
+    if len(runs) != len(scenarios):
+        raise InputError(f"{len(runs)} runs for {len(scenarios)} scenarios", variable="runs")
+    summaries = [summarize(r) for r in runs]
+    names = [s.name for s in scenarios]
+    first = runs[0]
+    maps = xr.concat([r[["arrival_time", "mechanism", "habitable"]] for r in runs],
+                     dim="scenario", coords="minimal", compat="override",
+                     combine_attrs="drop_conflicts")
+    ds = maps.assign_coords(scenario=("scenario", names))
+    ds.attrs = {}
+    ds["scenario"].attrs = {"long_name": "scenario name"}
+    long = {"colonised_share": ("colonised / habitable cells", "1"),
+            "years_to_50": ("time to 50 % of the reachable habitable cells", "year"),
+            "years_to_90": ("time to 90 % of the reachable habitable cells", "year"),
+            "years_to_all": ("time to all reachable habitable cells", "year"),
+            "ring_closed_years": ("time to close the circum-Antarctic ring", "year")}
+    for var in SUMMARY_VARIABLES:
+        ds[var] = ("scenario", np.array([_nan(s[var]) for s in summaries]),
+                   {"long_name": long[var][0], "units": long[var][1]})
+    ds["time_scale"] = ("scenario", np.array([s.time_scale for s in scenarios]),
+                        {"long_name": "factor of the scaled times (thesis: 16)", "units": "1"})
+    for var, text in (("n_habitable", "habitable cells"), ("n_colonised", "colonised cells")):
+        ds[var] = ("scenario", np.array([s[var] for s in summaries], dtype=np.int64),
+                   {"long_name": text})
+    ds["converged"] = ("scenario", np.array([s["converged"] for s in summaries], np.int8),
+                       {"long_name": "1 when nothing more could change"})
+    ds["stopped_year"] = ("scenario", np.array([_nan(s["stopped_year"]) for s in summaries]),
+                          {"long_name": "simulated years when the run stopped",
+                           "units": "year"})
+    sectors = list(NAMED_SECTORS)
+    ds = ds.assign_coords(sector=("sector", sectors))
+    ds["sector_arrival"] = (("scenario", "sector"), np.array(
+        [[_nan(s["sectors"][k]) for k in sectors] for s in summaries]).reshape(
+        len(names), len(sectors)), {"long_name": "first arrival in the sector",
+                                    "units": "year"})
+    ds = ds.assign_coords(
+        origins=("scenario", ["+".join(o if isinstance(o, str) else f"{o[0]:g},{o[1]:g}"
+                                       for o in s.origins) for s in scenarios]),
+        swim=("scenario", np.array([s.swims for s in scenarios])),
+        swim_speed=("scenario", np.array([s.swim_speed for s in scenarios])),
+        pelagic_days=("scenario", np.array([s.pelagic_days for s in scenarios])),
+        productivity=("scenario", [s.productivity for s in scenarios]))
+    ds["swim_speed"].attrs["units"] = "m s-1"
+    ds["pelagic_days"].attrs["units"] = "d"
+    ds.attrs.update({
+        "title": "FeatherStar dispersal ensemble",
+        "Conventions": "CF-1.8",
+        "scenarios": json.dumps([s.to_dict() for s in scenarios]),
+        "origins": json.dumps([json.loads(r.attrs.get("origins", "[]")) for r in runs]),
+        "days_per_year": first.attrs.get("days_per_year", 365.25),
+        "references": "thesis Sec 4.8, 5.8, Tab 5.9-5.10; SPEC section 9",
+    })
+    return ds
+
+
+def write_ensemble(ensemble: xr.Dataset, path) -> Path:
+    """Write the ensemble Dataset as NetCDF atomically (bools as int8 flags).
+
+    Parameters
+    ----------
+    ensemble : xarray.Dataset
+        Result of :func:`ensemble_dataset`.
+    path : str or path
+        Output file (``ensemble.nc``).
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    ds = ensemble.copy()
+    for name in ("habitable", "swim"):
+        ds[name] = ds[name].astype("int8").assign_attrs(
+            {**ensemble[name].attrs, "flag_values": np.array([0, 1], dtype=np.int8)})
+    for name in ds.variables:
+        ds[name].encoding = {}
+    encoding = {"arrival_time": {"dtype": "float64", "_FillValue": np.nan, "zlib": True},
+                "mechanism": {"dtype": "int8", "_FillValue": None, "zlib": True},
+                "habitable": {"dtype": "int8", "_FillValue": None, "zlib": True}}
+    path = Path(path)
+    with atomic_path(path, suffix=".nc") as tmp:
+        ds.to_netcdf(tmp, encoding=encoding)
+    return path
+
+
+def comparison_table(ensemble: xr.Dataset) -> pd.DataFrame:
+    """One row per scenario: share, years to 50/90/100 %, ring and sectors, raw and scaled.
+
+    Parameters
+    ----------
+    ensemble : xarray.Dataset
+        Result of :func:`ensemble_dataset`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``scenario``, ``origins``, ``swim``, ``pelagic_days``, ``swim_speed``,
+        ``colonised_share``, ``years_to_50``, ``years_to_90``, ``years_to_all``,
+        ``ring_closed_years``, ``sector <name>`` (first arrival), each time column also as
+        ``<column> x<scale>`` (× ``time_scale``, 16 in the thesis), ``converged``.
+    """
+    scale = ensemble["time_scale"].values
+    uniform = np.unique(scale).size == 1
+    suffix = f" x{scale[0]:g}" if uniform else " scaled"
+    rows = {"scenario": ensemble["scenario"].values.astype(str),
+            "origins": ensemble["origins"].values.astype(str),
+            "swim": ensemble["swim"].values.astype(bool),
+            "pelagic_days": ensemble["pelagic_days"].values,
+            "swim_speed": ensemble["swim_speed"].values,
+            "colonised_share": ensemble["colonised_share"].values}
+    times = {v: ensemble[v].values for v in SUMMARY_VARIABLES[1:]}
+    for k, sector in enumerate(ensemble["sector"].values.astype(str)):
+        times[f"sector {sector}"] = ensemble["sector_arrival"].values[:, k]
+    rows.update(times)
+    rows.update({f"{name}{suffix}": values * scale for name, values in times.items()})
+    rows["converged"] = ensemble["converged"].values.astype(bool)
+    return pd.DataFrame(rows)
+
+
+def _cell(value) -> str:
+    if isinstance(value, bool | np.bool_):
+        return "yes" if value else "no"
+    if isinstance(value, float | np.floating):
+        return "never" if not math.isfinite(value) else f"{value:.4g}"
+    return str(value)
+
+
+def comparison_markdown(table: pd.DataFrame) -> str:
+    """The comparison table as Markdown, times as ``raw (scaled)`` like the thesis's legends.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Result of :func:`comparison_table`.
+
+    Returns
+    -------
+    str
+        A title line, a note on the units and one pipe table.
+    """
+    scaled = [c for c in table.columns if c.endswith((" scaled",)) or re.search(r" x[\d.]+$", c)]
+    raw = [re.sub(r" (x[\d.]+|scaled)$", "", c) for c in scaled]
+    factor = re.search(r"(x[\d.]+|scaled)$", scaled[0]).group(1) if scaled else ""
+    head = ["scenario", "origins", "swim", "pelagic d", "colonised share",
+            *[c.replace("years_to_", "years to ").replace("_", " ") for c in raw], "converged"]
+    lines = ["# Dispersal scenarios: comparison", "",
+             f"Times in simulated years since the start; in brackets {factor.replace('x', '×')}"
+             " (the thesis's one rich year in sixteen, Sec 5.8). \"never\": not reached.", "",
+             "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for _, row in table.iterrows():
+        cells = [_cell(row["scenario"]), _cell(row["origins"]), _cell(row["swim"]),
+                 _cell(float(row["pelagic_days"])), _cell(float(row["colonised_share"]))]
+        for r, s in zip(raw, scaled, strict=True):
+            a, b = float(row[r]), float(row[s])
+            cells.append("never" if not math.isfinite(a) else f"{a:.4g} ({b:.4g})")
+        cells.append(_cell(row["converged"]))
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
