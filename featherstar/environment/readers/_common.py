@@ -11,6 +11,7 @@ import rioxarray  # noqa: F401  (registers the .rio accessor)
 import xarray as xr
 from rasterio.enums import Resampling
 from scipy import interpolate as _interp
+from scipy import spatial as _spatial
 
 from ...errors import InputError
 from ..grid import GRID_CRS, check_grid, grid_template, provenance
@@ -219,20 +220,25 @@ def _regrid_curvilinear(field: xr.DataArray, grid: xr.Dataset, method: str) -> x
     stacked = field.transpose(*other, ydim, xdim).values.reshape(-1, *lon.shape)
     out = np.full((stacked.shape[0],) + gx.shape, np.nan)
     pts = np.column_stack([sx[near], sy[near]])
+    triangulations: dict = {}  # one Delaunay triangulation per distinct mask of valid points
     for k, layer in enumerate(stacked):  # one interpolation per month, vectorised in space
         vals = layer[near]
         ok = np.isfinite(vals)
         if ok.sum() < 3:
             continue
+        key = ok.tobytes()
+        if key not in triangulations:
+            triangulations = {key: _spatial.Delaunay(pts[ok])}  # keep only the latest
+        tri = triangulations[key]
         if method == "nearest":
             f = _interp.NearestNDInterpolator(pts[ok], vals[ok])
             res = f(gx, gy)
-            lin = _interp.LinearNDInterpolator(pts[ok], vals[ok])(gx, gy)
+            lin = _interp.LinearNDInterpolator(tri, vals[ok])(gx, gy)
             res = np.where(np.isfinite(lin), res, np.nan)
         elif method in ("cubic", "cubic_spline"):
-            res = _interp.CloughTocher2DInterpolator(pts[ok], vals[ok])(gx, gy)
+            res = _interp.CloughTocher2DInterpolator(tri, vals[ok])(gx, gy)
         else:
-            res = _interp.LinearNDInterpolator(pts[ok], vals[ok])(gx, gy)
+            res = _interp.LinearNDInterpolator(tri, vals[ok])(gx, gy)
         out[k] = res
     shape = [field.sizes[d] for d in other] + list(gx.shape)
     coords = {d: field[d] for d in other if d in field.coords}
