@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib
+import logging
 
 import typer
 
@@ -35,11 +36,16 @@ for _module, _name in _GROUPS:
 @app.command()
 def demo(
     out: str = typer.Option("out/demo", help="Output folder for the report and figures."),
+    environment: bool = typer.Option(True, help="Build the default environment."),
+    dispersal: bool = typer.Option(True, help="Run the demo scenario set."),
+    resolution: float = typer.Option(None, help="Environment grid cell size [m]."),
+    workers: int = typer.Option(2, help="Local dask workers for the scenarios."),
 ):
     """Run the main job on the embedded default data and write a report."""
     from ..report.demo import run_demo
 
-    run_demo(out)
+    run_demo(out, environment=environment, dispersal=dispersal, resolution=resolution,
+             workers=workers)
 
 
 @app.command()
@@ -55,4 +61,7 @@ def reproduction(
 
 
 def main() -> None:  # console-script entry point
+    # libraries such as pyTMD configure the root logger; keep dask's scheduler chatter out of
+    # the command's output (warnings still show)
+    logging.getLogger("distributed").setLevel(logging.WARNING)
     app()

@@ -68,10 +68,63 @@ def locomotion_report(analysis, sweep, study, figures: dict, out: Path) -> str:
     return "\n".join(lines)
 
 
-def run_demo(out) -> Path:
-    """Run the locomotion analysis on the shipped reference stroke and write the report.
+#: Scenarios of the demo: the swim + 75 d row of Tab 5.9 for every origin, and one drift run.
+DEMO_SCENARIOS = ("AP-swim75", "AS-swim75", "KP-swim75", "RS-swim75", "WS-swim75", "AS-drift75")
 
-    Returns the path of ``report.md``.
+
+def environment_report(info: dict, maps: list, out: Path) -> str:
+    """Markdown section of the default environment (Sec 5.7)."""
+    rows = [("habitable share, all ocean cells", "6-9 % (Fig 5.30)", info.get("habitable_share")),
+            ("habitable share, ocean south of 60°S", "–", info.get("habitable_share_south_of_60")),
+            ("mean NPP [g_C m⁻² d⁻¹]", "≈ 0.19", info.get("mean_npp")),
+            ("current speed median [m s⁻¹]", "–", info.get("current_speed_p50")),
+            ("current speed 95th percentile [m s⁻¹]", "–", info.get("current_speed_p95")),
+            ("tidal speed median [m s⁻¹]", "mm s⁻¹ to m s⁻¹", info.get("tidal_speed_p50"))]
+    lines = ["## Environment (default: built from Debian's ferret-datasets, Sec 4.7)", "",
+             "| quantity | thesis | ours |", "|---|---|---|"]
+    for name, thesis, ours in rows:
+        shown = f"{ours:.3g}" if isinstance(ours, float) else "–"
+        if "share" in name and isinstance(ours, float):
+            shown = f"{100 * ours:.1f} %"
+        lines.append(f"| {name} | {thesis} | {shown} |")
+    lines += ["", "Chlorophyll, sea-ice thickness and tidal constants of the default environment "
+              "are parametric climatologies (provenance `synthetic`); see `docs/decisions.md`.",
+              ""]
+    for path in maps:
+        lines.append(f"![{Path(path).stem}]({Path(path).relative_to(out).as_posix()})")
+    return "\n".join(lines) + "\n"
+
+
+def dispersal_report(table, panel: Path, habitat: Path, out: Path) -> str:
+    """Markdown section of the demo scenarios (Sec 5.8, Tab 5.10)."""
+    from ..dispersal.ensemble import comparison_markdown
+
+    return "\n".join(["## Dispersal (demo scenario set on the default environment, Sec 5.8)", "",
+                      "Times in years; in brackets × 16 for the one-in-sixteen rich year "
+                      "(thesis convention).", "", comparison_markdown(table), "",
+                      f"![scenario panel]({panel.relative_to(out).as_posix()})",
+                      f"![habitable and drift-reachable]({habitat.relative_to(out).as_posix()})",
+                      ""])
+
+
+def run_demo(out, *, environment: bool = True, dispersal: bool = True,
+             resolution: float | None = None, workers: int = 2) -> Path:
+    """The main job on the embedded default data, written to *out*.
+
+    Locomotion on the shipped reference stroke; the default environment built from Debian's
+    ferret-datasets (``environment``); a small scenario set of the thesis on it through the
+    dask.distributed ensemble (``dispersal``). Returns the path of ``report.md``.
+
+    Parameters
+    ----------
+    out : str or Path
+        Output folder.
+    environment, dispersal : bool
+        Include the environment build and the dispersal scenarios.
+    resolution : float, optional
+        Grid cell size of the environment [m] (default 8 322.29 m, 801 x 801).
+    workers : int
+        Workers of the local dask cluster for the scenarios.
     """
     from rich.console import Console
 
@@ -87,22 +140,62 @@ def run_demo(out) -> Path:
         analysis = analyse(model)
         sweep = frequency_sweep(model)
         study = pinnule_angle_study(arm)
-    figures = {}
-    try:
-        from .figures import locomotion_figures
-    except ImportError:  # figures module not installed in this build
-        locomotion_figures = None
-    if locomotion_figures is not None:
-        with console.status("locomotion: figures ..."):
-            figures = locomotion_figures(analysis, sweep, out / "figures")
+    from .figures import locomotion_figures
+
+    with console.status("locomotion: figures ..."):
+        figures = locomotion_figures(analysis, sweep, out / "figures")
     results = {"locomotion": {"swim": analysis.as_dict(), "mrv": sweep.as_dict(),
                               "pinnule_study": study,
                               "tracks": str(reference_tracks_path())}}
+    sections = [locomotion_report(analysis, sweep, study, figures, out)]
+    if environment:
+        env, info, maps = _demo_environment(out, resolution, console)
+        results["environment"] = info
+        sections.append(environment_report(info, maps, out))
+        if dispersal:
+            table, panel, habitat = _demo_dispersal(env, out, workers, console)
+            results["dispersal"] = table.to_dict(orient="records")
+            sections.append(dispersal_report(table, panel, habitat, out))
     write_json_atomic(out / "results.json", results)
     text = "\n".join(["# FeatherStar demo report", "",
                       "The main job on the embedded default data: the shipped reference stroke "
-                      f"(`{reference_tracks_path().name}`) through the locomotion engine.", "",
-                      locomotion_report(analysis, sweep, study, figures, out)])
+                      f"(`{reference_tracks_path().name}`) through the locomotion engine, the "
+                      "default Southern Ocean environment and a small set of the thesis's "
+                      "dispersal scenarios.", "", *sections])
     path = write_text_atomic(out / "report.md", text)
     console.print(f"wrote {path}")
     return path
+
+
+def _demo_environment(out: Path, resolution, console):
+    from ..cli.env import plot_environment
+    from ..environment.demo import DemoSettings, demo_environment
+    from ..environment.grid import write_netcdf
+    from ..environment.synthetic import environment_info
+
+    settings = DemoSettings() if resolution is None else DemoSettings(resolution=resolution)
+    with console.status("environment: building the default environment ..."):
+        env = demo_environment(settings)
+        write_netcdf(env, out / "env.nc")
+    with console.status("environment: maps ..."):
+        maps = plot_environment(env, out / "env_maps")
+    return env, environment_info(env, source=out / "env.nc"), maps
+
+
+def _demo_dispersal(env, out: Path, workers: int, console):
+    from ..dispersal import drift_reachable, plot_habitat_map
+    from ..dispersal.ensemble import (
+        comparison_table,
+        load_scenarios,
+        run_ensemble,
+        thesis_scenarios_path,
+    )
+    from ..dispersal.panel import plot_scenario_panel
+
+    chosen = [s for s in load_scenarios(thesis_scenarios_path()) if s.name in DEMO_SCENARIOS]
+    folder = out / "dispersal"
+    ensemble = run_ensemble(env, chosen, out_dir=folder, workers=workers, progress=True)
+    panel = plot_scenario_panel(ensemble, env, folder / "panel.png")
+    habitat = plot_habitat_map(drift_reachable(env), env, folder / "habitat_drift.png",
+                               title="Habitable (yellow) and drift-reachable cells (Fig 5.35)")
+    return comparison_table(ensemble), Path(panel), Path(habitat)
