@@ -87,3 +87,31 @@ def test_grid_vs_lagrangian_drift(benchmark, engine):
     assert res["mean_jaccard"] > 0.0
     if engine == "parcels":
         assert res["speedup"] >= TARGET_SPEEDUP
+
+
+def test_default_environment_grid_vs_parcels(benchmark):
+    """The acceptance case: the default environment's currents (801 x 801), the five named
+    origins. The edge geometry (pyproj.Geod over every edge, ~5 s) is built once per
+    environment and shared with the swimming graph, so the drift-only ratio is the one held
+    to the 20x target; the total, geometry included, is reported beside it."""
+    pytest.importorskip("parcels", minversion="4")
+    from featherstar.environment.demo import demo_environment
+
+    env = demo_environment()
+
+    def run():
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return compare_drift(env, pelagic_days=75.0, engine="parcels", dt=3600.0)
+
+    res = benchmark.pedantic(run, rounds=1, iterations=1)
+    benchmark.extra_info.update({
+        "grid_seconds": res["grid_seconds"], "grid_geometry_seconds":
+        res["grid_geometry_seconds"], "lagrangian_seconds": res["lagrangian_seconds"],
+        "speedup": res["speedup"], "speedup_drift_only": res["speedup_drift_only"],
+        "jaccard": {r["label"]: r["jaccard"] for r in res["origins"]},
+    })
+    print(f"\ndefault environment: speed-up {res['speedup_drift_only']:.1f}x (drift only), "
+          f"{res['speedup']:.1f}x with the geometry; Jaccard "
+          + ", ".join(f"{r['label']} {r['jaccard']:.2f}" for r in res["origins"]))
+    assert res["speedup_drift_only"] >= TARGET_SPEEDUP
