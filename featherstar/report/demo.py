@@ -168,10 +168,10 @@ def run_demo(out, *, environment: bool = True, dispersal: bool = True,
 
 
 def _demo_environment(out: Path, resolution, console):
-    from ..cli.env import plot_environment
     from ..environment.demo import DemoSettings, demo_environment
     from ..environment.grid import write_netcdf
     from ..environment.synthetic import environment_info
+    from .environment_maps import plot_environment
 
     settings = DemoSettings() if resolution is None else DemoSettings(resolution=resolution)
     with console.status("environment: building the default environment ..."):
