@@ -15,7 +15,6 @@ Both use the full Tab 5.9 preset (swim + 75 pelagic days, tides favourable).
 import time
 import warnings
 
-import numpy as np
 import pytest
 
 from featherstar.dispersal import Scenario, simulate, summarize
@@ -30,25 +29,10 @@ def _uniform():
                                  tidal_speed=0.05)
 
 
-def _ring():
-    env = synthetic_environment(DEFAULT_RESOLUTION, DEFAULT_HALF_WIDTH, tidal_speed=0.05)
-    x, y = np.meshgrid(env["x"].values, env["y"].values)
-    r = np.hypot(x, y)
-    shelf = (r > 1.2e6) & (r < 1.6e6)
-    energy = np.where(shelf, 178.8, 20.0)
-    for name in ("seabed_energy", "seabed_energy_max", "seabed_energy_mean",
-                 "seabed_energy_min"):
-        env[name] = env[name].copy(data=energy)
-    speed = 0.03 * np.exp(-(((r - 1.4e6) / 3e5) ** 2))
-    env["current_x"] = env["current_x"].copy(data=-speed * y / np.maximum(r, 1.0))
-    env["current_y"] = env["current_y"].copy(data=speed * x / np.maximum(r, 1.0))
-    return env
-
-
 @pytest.mark.parametrize("world, origin", [("uniform", (-70.0, 0.0)),
                                            ("ring", (-74.0, -106.6))])
-def test_single_scenario_801(benchmark, world, origin):
-    env = _uniform() if world == "uniform" else _ring()
+def test_single_scenario_801(benchmark, ring_world, world, origin):
+    env = _uniform() if world == "uniform" else ring_world()
     scenario = Scenario(origins=(origin,), years=1000)
 
     def run():

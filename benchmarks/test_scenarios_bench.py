@@ -6,7 +6,7 @@ drift + 75 d}, 1000 years each at most) on the default 801 × 801 grid (8 322.29
 SPEC §8) finish in under 10 minutes on two cores: :func:`run_ensemble` on a LocalCluster of 2
 worker processes × 1 thread, the environment and its edge geometry scattered once.
 
-World: the ``ring`` world of ``test_dispersal_bench.py`` — a habitable annulus 1.2-1.6 Mm from
+World: the ``ring`` world of ``benchmarks/conftest.py`` — a habitable annulus 1.2-1.6 Mm from
 the pole (a "shelf") in an uninhabitable ocean with a 0.03 m s-1 circumpolar current and
 0.05 m s-1 tides; the five named origins snap onto the ring (warnings silenced).
 
@@ -19,35 +19,18 @@ import os
 import time
 import warnings
 
-import numpy as np
 import pytest
 
 from featherstar.dispersal import load_scenarios, run_ensemble, thesis_scenarios_path
-from featherstar.environment.grid import DEFAULT_HALF_WIDTH, DEFAULT_RESOLUTION
-from featherstar.environment.synthetic import synthetic_environment
+from featherstar.environment.grid import DEFAULT_RESOLUTION
 
 TARGET_SECONDS = 600.0
 RESOLUTION = float(os.environ.get("FEATHERSTAR_BENCH_RESOLUTION", DEFAULT_RESOLUTION))
 
 
-def _ring(resolution):
-    env = synthetic_environment(resolution, DEFAULT_HALF_WIDTH, tidal_speed=0.05)
-    x, y = np.meshgrid(env["x"].values, env["y"].values)
-    r = np.hypot(x, y)
-    shelf = (r > 1.2e6) & (r < 1.6e6)
-    energy = np.where(shelf, 178.8, 20.0)
-    for name in ("seabed_energy", "seabed_energy_max", "seabed_energy_mean",
-                 "seabed_energy_min"):
-        env[name] = env[name].copy(data=energy)
-    speed = 0.03 * np.exp(-(((r - 1.4e6) / 3e5) ** 2))
-    env["current_x"] = env["current_x"].copy(data=-speed * y / np.maximum(r, 1.0))
-    env["current_y"] = env["current_y"].copy(data=speed * x / np.maximum(r, 1.0))
-    return env
-
-
 @pytest.mark.slow
-def test_thesis_scenarios_ensemble_801(benchmark, tmp_path):
-    env = _ring(RESOLUTION)
+def test_thesis_scenarios_ensemble_801(benchmark, ring_world, tmp_path):
+    env = ring_world(RESOLUTION)
     scenarios = load_scenarios(thesis_scenarios_path())
     assert len(scenarios) == 15
 

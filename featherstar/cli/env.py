@@ -25,6 +25,21 @@ def _parse_current(text: str) -> tuple[float, float]:
                          fix="pass e.g. --current 0.05,-0.02 (m s-1 along grid x, y)") from None
 
 
+def _open_env(path: Path):
+    """Open an ENV.nc file, or raise one clear InputError naming it."""
+    import xarray as xr
+
+    if not path.is_file():
+        raise InputError("file not found", source=path,
+                         fix="build one with `featherstar env build` or `env synthetic`")
+    try:
+        return xr.open_dataset(path)
+    except Exception as exc:  # corrupt or not NetCDF
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise InputError(f"cannot read as NetCDF ({first})", source=path,
+                         fix="rebuild the file; partial outputs are never written") from None
+
+
 @app.command("synthetic")
 @cli_errors
 def synthetic(
@@ -64,19 +79,10 @@ def info(
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
 ) -> None:
     """Summarise an environment: habitable shares, NPP, current and tidal speeds."""
-    import xarray as xr
 
     from ..environment.synthetic import environment_info
 
-    if not path.is_file():
-        raise InputError("file not found", source=path,
-                         fix="build one with `featherstar env build` or `env synthetic`")
-    try:
-        ds = xr.open_dataset(path)
-    except Exception as exc:  # corrupt or not NetCDF
-        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise InputError(f"cannot read as NetCDF ({first})", source=path,
-                         fix="rebuild the file; partial outputs are never written") from None
+    ds = _open_env(path)
     with ds:
         summary = environment_info(ds, source=path)
     if as_json:
@@ -176,20 +182,11 @@ def plot(
     dpi: Annotated[int, typer.Option("--dpi", help="Image resolution.")] = 110,
 ) -> None:
     """Write the Fig 5.20-5.35 family of maps (South Polar Stereographic, offline)."""
-    import xarray as xr
 
     from ..environment.synthetic import ENV_REQUIRED_VARIABLES
     from ..report.environment_maps import plot_environment
 
-    if not path.is_file():
-        raise InputError("file not found", source=path,
-                         fix="build one with `featherstar env build` or `env synthetic`")
-    try:
-        ds = xr.open_dataset(path)
-    except Exception as exc:
-        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise InputError(f"cannot read as NetCDF ({first})", source=path,
-                         fix="rebuild the file") from None
+    ds = _open_env(path)
     with ds:
         missing = [v for v in (*ENV_REQUIRED_VARIABLES, "x", "y") if v not in ds.variables]
         if missing:

@@ -38,7 +38,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ..io import atomic_path
+from ..io import atomic_path, jsonable
 
 __all__ = [
     "NAMED_SECTORS",
@@ -189,7 +189,7 @@ def write_run(run: xr.Dataset, path, *, summary: dict | None = None) -> Path:
         {**run["habitable"].attrs, "flag_values": np.array([0, 1], dtype=np.int8),
          "flag_meanings": "not_habitable habitable"})
     if summary is not None:
-        ds.attrs["summary"] = json.dumps(_json_ready(summary))
+        ds.attrs["summary"] = json.dumps(jsonable(summary))
     for name in ds.variables:
         ds[name].encoding.pop("grid_mapping", None)
     encoding = {
@@ -201,18 +201,6 @@ def write_run(run: xr.Dataset, path, *, summary: dict | None = None) -> Path:
     with atomic_path(path, suffix=".nc") as tmp:
         ds.to_netcdf(tmp, encoding=encoding)
     return path
-
-
-def _json_ready(obj):
-    if isinstance(obj, dict):
-        return {str(k): _json_ready(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_json_ready(v) for v in obj]
-    if isinstance(obj, np.generic):
-        obj = obj.item()
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
 
 
 def write_geotiff(run: xr.Dataset, prefix, variables=("arrival_time", "mechanism")) -> list:
