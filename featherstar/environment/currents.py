@@ -187,6 +187,43 @@ def speed_and_direction(u_x, u_y, convergence):
     return speed, direction, grid_angle_to_bearing(direction, convergence)
 
 
+def coastal_no_normal_flow(u_x, u_y, coast_distance, x, y, *, width: float = 25e3):
+    """Remove the onshore component of a surface current next to the coast.
+
+    The kinematic boundary condition of a coast: water cannot flow into land. A surface field
+    built from open-ocean physics (geostrophy plus Ekman drift under easterly coastal winds,
+    which points onshore) violates it in the cells next to the coast; there the onshore part is
+    removed with a weight that decays offshore, ``u <- u - exp(-d/width) min(u . n, 0) n``,
+    with n the offshore unit normal (the gradient of the distance from the coast). The
+    along-shore component is kept.
+
+    Parameters
+    ----------
+    u_x, u_y : ndarray (y, x)
+        Current along grid x and y [m s-1], NaN on land.
+    coast_distance : ndarray (y, x)
+        Distance of each ocean cell from land or ice shelf [m] (0 on land).
+    x, y : ndarray
+        Cell-centre coordinates [m] (either order).
+    width : float
+        e-folding distance of the boundary weight [m].
+
+    Returns
+    -------
+    u_x, u_y : ndarray (y, x)
+    """
+    d = np.asarray(coast_distance, dtype=float)
+    d_finite = np.where(np.isfinite(d), d, np.nanmax(np.where(np.isfinite(d), d, 0.0)))
+    gy, gx = np.gradient(d_finite, np.asarray(y, float), np.asarray(x, float))
+    norm = np.hypot(gx, gy)
+    nx = np.divide(gx, norm, out=np.zeros_like(gx), where=norm > 0)
+    ny = np.divide(gy, norm, out=np.zeros_like(gy), where=norm > 0)
+    ux, uy = np.asarray(u_x, float), np.asarray(u_y, float)
+    onshore = np.minimum(ux * nx + uy * ny, 0.0)
+    w = np.exp(-d_finite / width) * np.isfinite(d)
+    return ux - w * onshore * nx, uy - w * onshore * ny
+
+
 # --------------------------------------------------------------------------------------------
 # Validation helpers
 # --------------------------------------------------------------------------------------------

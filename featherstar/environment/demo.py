@@ -173,6 +173,9 @@ class DemoSettings:
         Habitability of P. kerguelensis: 0.142 m, 3.5 cal d-1 (55.25 cal m-2 d-1).
     chunk_x : int
         Columns per dask chunk of the monthly NPP chain.
+    coastal_boundary, coastal_width : bool, float
+        Remove the onshore component of the surface current next to the coast (no flow into
+        land; e-folding width in m, at least 1.5 cells).
     workers : int, optional
         Threads (default: CPU count).
     """
@@ -197,6 +200,8 @@ class DemoSettings:
     cost_of_living: float = 3.5
     chunk_x: int = 401
     workers: int | None = None
+    coastal_boundary: bool = True
+    coastal_width: float = 25e3
 
 
 def parse_years(text) -> tuple[int, int]:
@@ -725,6 +730,41 @@ def _monthly_time(first: int, last: int) -> pd.DatetimeIndex:
     return pd.date_range(f"{first}-01-01", f"{last}-12-01", freq="MS")
 
 
+def coast_distance(inputs: xr.Dataset) -> np.ndarray:
+    """Distance of every ocean cell from the nearest land or ice-shelf cell [m] (0 on land).
+
+    Euclidean distance transform of the ocean mask on the grid (``scipy.ndimage``), in grid
+    metres; used for the coastal polynyas of :class:`~.parametric.SeaIceClimatology`.
+    """
+    from scipy.ndimage import distance_transform_edt
+
+    ocean = np.asarray(inputs["ocean"].values, bool)
+    x = np.asarray(inputs["x"].values, float)
+    if ocean.all():
+        return np.full(ocean.shape, np.inf)
+    return distance_transform_edt(ocean) * abs(x[1] - x[0])
+
+
+def _apply_coastal_boundary(env: xr.Dataset, inputs: xr.Dataset, settings) -> None:
+    """No flow into the coast (:func:`.currents.coastal_no_normal_flow`), in place."""
+    from .currents import coastal_no_normal_flow, speed_and_direction
+
+    res = abs(float(inputs["x"][1] - inputs["x"][0]))
+    ux, uy = coastal_no_normal_flow(env["current_x"].values, env["current_y"].values,
+                                    coast_distance(inputs), inputs["x"].values,
+                                    inputs["y"].values,
+                                    width=max(settings.coastal_width, 1.5 * res))
+    speed, _, bearing = speed_and_direction(ux, uy, env["grid_convergence"].values)
+    note = (f"; onshore component removed next to the coast (no normal flow, e-folding "
+            f"{max(settings.coastal_width, 1.5 * res) / 1e3:.0f} km)")
+    for name, values in (("current_x", ux), ("current_y", uy), ("current_speed", speed),
+                         ("current_bearing", bearing)):
+        attrs = dict(env[name].attrs)
+        attrs["provenance"] = attrs.get("provenance", "") + note
+        env[name] = env[name].copy(data=np.where(env["ocean"].values, values, np.nan))
+        env[name].attrs = attrs
+
+
 def _demo_monthly(inputs: xr.Dataset, settings: DemoSettings):
     """Lazy (time, y, x) chlorophyll, cloud fraction and ice thickness of the synthetic years."""
     import dask.array as da
@@ -746,7 +786,8 @@ def _demo_monthly(inputs: xr.Dataset, settings: DemoSettings):
     year = da.from_array(np.broadcast_to(year, (time.size, 1, 1)), chunks=(12, 1, 1))
     var = settings.variation
     ice = settings.sea_ice
-    cover_param = ice.cover(t, lon, lat, year, var)
+    coast = da.from_array(coast_distance(inputs), chunks=chunks2)[None]
+    cover_param = ice.cover(t, lon, lat, year, var, coast_distance=coast)
     coads = da.from_array(np.nan_to_num(np.asarray(inputs["coads_ice_cover"].values, float)),
                           chunks=(12, ny, cx))[midx]
     weight = da.from_array(np.asarray(inputs["coads_weight"].values, float),
@@ -1057,6 +1098,8 @@ def demo_environment(settings: DemoSettings | None = None, folder=None) -> xr.Da
                "years": f"{first}-{last}",
                "years_note": "synthetic years: climatological months modulated by the "
                              "Antarctic Circumpolar Wave (featherstar.environment.parametric)"})
+    if settings.coastal_boundary:
+        _apply_coastal_boundary(env, inputs, settings)
     env["geostrophic_valid"] = inputs["geostrophic_valid"] & env["ocean"]
     env["geostrophic_valid"].attrs = dict(inputs["geostrophic_valid"].attrs,
                                           grid_mapping="spatial_ref")

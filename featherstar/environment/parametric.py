@@ -43,6 +43,15 @@ February to late September, 5-month retreat)::
     h_ice       = h_min + (h_max − h_min)·w(t) + h_weddell·G(λ, φ)      (m)
     h_eff       = cover · h_ice                                          (GIOMAS "heff", m)
 
+Summer coastal polynyas open the ice next to the coast and the ice-shelf fronts, where
+offshore winds keep water open and the most productive blooms of the Southern Ocean form
+(37 systems, the Amundsen Sea Polynya the largest: Arrigo & van Dijken 2003)::
+
+    cover ← cover · (1 − o · exp(−d/L_p) · S(t; σ_p))
+
+with d the distance of the cell from land or ice shelf, o = 0.8, L_p = 100 km and the summer
+pulse S of width σ_p = 1.5 months peaking on 1 January (open from about November to February).
+
 φ_winter = −60° + 4°·g(λ; 0°E, 30°) (the Atlantic-sector bulge to 56°S), φ_summer = −74° +
 10°·g(λ; 50°W, 15°) + 4°·g(λ; 100°W, 25°) (perennial ice of the western Weddell Sea to 64°S
 and of the Amundsen–Bellingshausen Seas to 70°S) with g Gaussian bumps in longitude; pack ice
@@ -273,6 +282,13 @@ class SeaIceClimatology:
         12-month mean thickness at ``weddell_centre``, m (2.4, thesis Fig 5.20a).
     t_min, t_max : float
         Times of the minimum and maximum extent, months since 1 January.
+    polynya_opening : float
+        Largest fraction o of the ice removed by a coastal polynya, at the coast (0.8).
+    polynya_width : float
+        e-folding distance L_p of the polynyas from the coast, m (100 km).
+    polynya_peak, polynya_duration : float
+        Peak time (months since 1 January, 0) and width σ_p (months, 1.5) of the polynya
+        season.
     """
 
     winter_edge: float = -60.0
@@ -287,6 +303,10 @@ class SeaIceClimatology:
     weddell_mean_thickness: float = 2.4
     t_min: float = 1.7
     t_max: float = 8.7
+    polynya_opening: float = 0.8
+    polynya_width: float = 100e3
+    polynya_peak: float = 0.0
+    polynya_duration: float = 1.5
 
     def _edge(self, base, bumps, lon):
         out = base + 0.0 * lon
@@ -308,10 +328,29 @@ class SeaIceClimatology:
             edge = edge + variation.ice_edge_shift(lon, year, t)
         return edge
 
-    def cover(self, t, lon, lat, year=None, variation: InterannualVariation | None = None):
-        """Ice concentration in [0, 1]: clip(½ + (φ_edge − φ)/Δφ, 0, 1)."""
+    def polynya_factor(self, t, coast_distance):
+        """Share of the ice left by coastal polynyas, 1 − o·exp(−d/L_p)·S(t; σ_p).
+
+        Parameters
+        ----------
+        t : array_like
+            Month-of-year time, months since 1 January.
+        coast_distance : array_like
+            Distance of the cell from land or ice shelf, m.
+        """
+        pulse = np.exp(-0.5 * (month_distance(t, self.polynya_peak)
+                               / self.polynya_duration) ** 2)
+        return 1.0 - self.polynya_opening * np.exp(-coast_distance / self.polynya_width) * pulse
+
+    def cover(self, t, lon, lat, year=None, variation: InterannualVariation | None = None,
+              coast_distance=None):
+        """Ice concentration in [0, 1]: clip(½ + (φ_edge − φ)/Δφ, 0, 1), opened by coastal
+        polynyas when ``coast_distance`` (m) is given."""
         edge = self.edge_latitude(t, lon, year, variation)
-        return np.clip(0.5 + (edge - lat) / self.edge_width, 0.0, 1.0)
+        cover = np.clip(0.5 + (edge - lat) / self.edge_width, 0.0, 1.0)
+        if coast_distance is not None:
+            cover = cover * self.polynya_factor(t, coast_distance)
+        return cover
 
     def weddell_weight(self, lon, lat):
         """Gaussian G(λ, φ) of the western Weddell Sea, 1 at its centre."""

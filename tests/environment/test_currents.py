@@ -229,3 +229,19 @@ def test_grid_dataset_supplies_the_convergence():
     g = cur.convergence_from_longitude(lon)
     assert np.allclose(np.angle(np.exp(1j * (g - grid["grid_convergence"].values)))[ok], 0.0,
                        atol=1e-6)
+
+
+def test_coastal_no_normal_flow_removes_only_the_onshore_part():
+    from featherstar.environment.currents import coastal_no_normal_flow
+
+    x = np.arange(10) * 10e3
+    y = np.arange(8) * 10e3
+    d = np.broadcast_to(x[None, :], (8, 10)).astype(float)  # land at x = 0, offshore is +x
+    ux = np.full((8, 10), -0.05)   # onshore
+    uy = np.full((8, 10), 0.02)    # along-shore
+    nx, ny = coastal_no_normal_flow(ux, uy, d, x, y, width=10e3)
+    np.testing.assert_allclose(ny, 0.02)                       # along-shore kept
+    np.testing.assert_allclose(nx[:, 1], -0.05 * (1 - np.exp(-1)))  # decays offshore
+    assert abs(nx[0, 1]) < 0.05 and np.allclose(nx[:, -1], -0.05, atol=1e-5)
+    off, _ = coastal_no_normal_flow(-ux, uy, d, x, y, width=10e3)
+    np.testing.assert_allclose(off, 0.05)                      # offshore flow untouched

@@ -329,6 +329,15 @@ def test_sea_ice_climatology():
     assert var.ice_edge_shift(0.0, 2005.0) == pytest.approx(1.0)  # half a period later
 
 
+def test_coastal_polynyas_open_the_summer_ice_next_to_the_coast():
+    ice = SeaIceClimatology()
+    lon, lat = -106.6, -74.0  # Amundsen Sea: perennial pack in the parametric cover
+    assert ice.cover(0.5, lon, lat) == 1.0
+    assert ice.cover(0.0, lon, lat, coast_distance=0.0) == pytest.approx(0.2, abs=1e-9)
+    assert ice.cover(0.5, lon, lat, coast_distance=500e3) > 0.99  # offshore pack stays
+    assert ice.cover(6.5, lon, lat, coast_distance=0.0) > 0.99    # no polynya in winter
+
+
 def test_cloud_climatology_fills_south_by_latitude():
     lat = np.array([-90.0, -86.0, -82.0, -78.0, -74.0, -70.0, -66.0])
     lon = np.arange(0.0, 360.0, 5.0)
