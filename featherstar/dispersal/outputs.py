@@ -280,6 +280,18 @@ def _base_axes(env: xr.Dataset, title: str | None):
     return fig, ax, proj, extent, origin, bathy
 
 
+def progress_cmap():
+    """Yellow -> red colour map of relative colonisation progress (Figs 5.36-5.38).
+
+    Matplotlib's ``YlOrRd`` without its palest third, so that the earliest arrivals stay
+    visible over the pale shallow shelf of the bathymetry.
+    """
+    from matplotlib import colormaps
+    from matplotlib.colors import ListedColormap
+
+    return ListedColormap(colormaps["YlOrRd"](np.linspace(0.3, 1.0, 256)), name="progress")
+
+
 def _star_origins(ax, run: xr.Dataset, proj):
     import cartopy.crs as ccrs
 
@@ -327,7 +339,7 @@ def plot_arrival_map(run: xr.Dataset, env: xr.Dataset, path, *, title: str | Non
         title = f"{scenario.get('name') or 'dispersal'} from {labels}"
     fig, ax, proj, extent, origin, _ = _base_axes(env, title)
     progress = np.where(np.isfinite(t), t / total if total > 0 else 0.0, np.nan)
-    im = ax.imshow(progress, extent=extent, origin=origin, transform=proj, cmap="YlOrRd",
+    im = ax.imshow(progress, extent=extent, origin=origin, transform=proj, cmap=progress_cmap(),
                    vmin=0.0, vmax=1.0, interpolation="nearest", zorder=2)
     _star_origins(ax, run, proj)
     cbar = fig.colorbar(im, ax=ax, shrink=0.7, pad=0.03)

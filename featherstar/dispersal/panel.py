@@ -20,7 +20,7 @@ import xarray as xr
 
 from ..errors import InputError
 from ..io import atomic_path
-from .outputs import _extent, _star_origins
+from .outputs import _extent, _star_origins, progress_cmap
 
 __all__ = ["plot_scenario_panel"]
 
@@ -95,6 +95,7 @@ def plot_scenario_panel(results, env: xr.Dataset, path, *, ncols: int | None = N
     vmax = max(float(np.nanmax(depth)) if np.isfinite(depth).any() else 1.0, 1.0)
     land = np.where(ocean, np.nan, 1.0)
     axes = []
+    cmap = progress_cmap()
     for k, (name, t, attrs, scale) in enumerate(runs):
         ax = fig.add_subplot(nrows, ncols, k + 1, projection=proj)
         axes.append(ax)
@@ -103,12 +104,12 @@ def plot_scenario_panel(results, env: xr.Dataset, path, *, ncols: int | None = N
         ax.imshow(land, cmap="Greys", vmin=0.0, vmax=1.6, zorder=1, **kw)
         total = float(np.nanmax(t)) if np.isfinite(t).any() else 0.0
         progress = np.where(np.isfinite(t), t / total if total > 0 else 0.0, np.nan)
-        ax.imshow(progress, cmap="YlOrRd", vmin=0.0, vmax=1.0, zorder=2, **kw)
+        ax.imshow(progress, cmap=cmap, vmin=0.0, vmax=1.0, zorder=2, **kw)
         ax.set_extent(extent, crs=proj)
         ax.gridlines(color="0.5", linewidth=0.3, alpha=0.6)
         _star_origins(ax, xr.Dataset(attrs=attrs), proj)
         ax.set_title(f"{name}\n100 % = {total:.4g} years [{total * scale:.4g}]", fontsize=8)
-    fig.colorbar(ScalarMappable(Normalize(0.0, 1.0), cmap="YlOrRd"), ax=axes, shrink=0.6,
+    fig.colorbar(ScalarMappable(Normalize(0.0, 1.0), cmap=cmap), ax=axes, shrink=0.6,
                  pad=0.02, label="relative progress (1 = the panel's time)")
     if title:
         fig.suptitle(title, fontsize=11)
