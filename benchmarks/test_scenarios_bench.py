@@ -52,3 +52,28 @@ def test_thesis_scenarios_ensemble_801(benchmark, ring_world, tmp_path):
         print(f"  {name}: share {share:.3f}, all {full:.4g} years, ring {ring:.4g} years")
     assert ens.sizes["scenario"] == 15 and (ens.colonised_share.values > 0).all()
     assert elapsed < TARGET_SECONDS * (RESOLUTION / DEFAULT_RESOLUTION) ** -2
+
+
+@pytest.mark.slow
+def test_thesis_scenarios_on_the_default_environment(benchmark, tmp_path):
+    """The acceptance case itself: the 15 scenarios on the default environment (801 x 801)."""
+    from featherstar.environment.demo import demo_environment
+
+    env = demo_environment()
+    scenarios = load_scenarios(thesis_scenarios_path())
+
+    def run():
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return run_ensemble(env, scenarios, out_dir=tmp_path / "ens", workers=2,
+                                progress=False)
+
+    start = time.perf_counter()
+    ens = benchmark.pedantic(run, rounds=1, iterations=1)
+    elapsed = time.perf_counter() - start
+    benchmark.extra_info.update({"seconds": elapsed})
+    print(f"\n15 thesis scenarios on the default environment: {elapsed:.1f} s")
+    for name, share, full in zip(ens.scenario.values, ens.colonised_share.values,
+                                 ens.years_to_all.values, strict=True):
+        print(f"  {name}: colonised share {share:.4f}, all reached after {full:.4g} years")
+    assert elapsed < TARGET_SECONDS
