@@ -60,6 +60,23 @@ def require_file(path, dataset: str | None = None) -> Path:
     raise InputError("file not found", source=path, fix=fix)
 
 
+def read_bytes(path, dataset: str) -> bytes:
+    """Whole content of a binary model file, gunzipped when it ends in ``.gz``.
+
+    Raises an :class:`InputError` naming the file when it is corrupt or truncated.
+    """
+    import gzip
+
+    path = Path(path)
+    opener = gzip.open if path.suffix == ".gz" else open
+    try:
+        with opener(path, "rb") as fh:
+            return fh.read()
+    except (OSError, EOFError) as exc:
+        raise InputError(f"cannot be read ({exc})", source=path,
+                         fix=f"corrupt or truncated: download {dataset} again") from None
+
+
 def open_netcdf(path, dataset: str | None = None, **kwargs) -> xr.Dataset:
     """Open a NetCDF file with xarray, turning unreadable files into :class:`InputError`."""
     path = require_file(path, dataset)

@@ -17,13 +17,12 @@ returns the :class:`pyTMD.io.model` that points at them. Two distributions are r
 
 from __future__ import annotations
 
-import gzip
 from pathlib import Path
 
 import numpy as np
 
 from ...errors import InputError
-from ._common import open_netcdf
+from ._common import open_netcdf, read_bytes
 
 __all__ = ["CATS2008_LAYOUTS", "cats2008_model", "find_cats2008"]
 
@@ -80,18 +79,8 @@ def find_cats2008(directory, version: str | None = None) -> tuple[str, Path, boo
                      source=directory, fix=how_to_get("cats2008"))
 
 
-def _read(path: Path) -> bytes:
-    opener = gzip.open if path.suffix == ".gz" else open
-    try:
-        with opener(path, "rb") as fh:
-            return fh.read()
-    except (OSError, EOFError) as exc:
-        raise InputError(f"cannot be read ({exc})", source=path,
-                         fix="corrupt or truncated: download CATS2008 again") from None
-
-
 def _check_otis_grid(path: Path) -> None:
-    raw = _read(path)
+    raw = read_bytes(path, "CATS2008")
     if len(raw) < 48:
         raise InputError("too short for an OTIS grid file", source=path,
                          fix="corrupt or truncated: download CATS2008 again")
@@ -108,7 +97,7 @@ def _check_otis_grid(path: Path) -> None:
 
 
 def _check_otis_transport(path: Path) -> None:
-    raw = _read(path)
+    raw = read_bytes(path, "CATS2008")
     if len(raw) < 36:
         raise InputError("too short for an OTIS transport file", source=path,
                          fix="corrupt or truncated: download CATS2008 again")

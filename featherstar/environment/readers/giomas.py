@@ -20,7 +20,6 @@ distribution model in generalized curvilinear coordinates. Mon. Wea. Rev. 131, 8
 
 from __future__ import annotations
 
-import gzip
 from pathlib import Path
 
 import numpy as np
@@ -28,7 +27,7 @@ import xarray as xr
 
 from ...errors import InputError
 from ..grid import provenance
-from ._common import open_netcdf, require_file
+from ._common import open_netcdf, read_bytes, require_file
 
 __all__ = ["GIOMAS_SHAPE", "read_giomas", "read_giomas_grid"]
 
@@ -36,20 +35,10 @@ __all__ = ["GIOMAS_SHAPE", "read_giomas", "read_giomas_grid"]
 GIOMAS_SHAPE = (276, 360)
 
 
-def _bytes(path: Path) -> bytes:
-    opener = gzip.open if path.suffix == ".gz" else open
-    try:
-        with opener(path, "rb") as fh:
-            return fh.read()
-    except (OSError, EOFError) as exc:
-        raise InputError(f"cannot be read ({exc})", source=path,
-                         fix="the file is corrupt or truncated: download it again") from None
-
-
 def read_giomas_grid(path, shape=GIOMAS_SHAPE) -> tuple[np.ndarray, np.ndarray]:
     """2-D longitudes and latitudes (degrees) from a GIOMAS text grid file."""
     path = require_file(path, "giomas")
-    text = _bytes(path).decode("ascii", errors="replace")
+    text = read_bytes(path, "GIOMAS").decode("ascii", errors="replace")
     try:
         values = np.array(text.split(), dtype=float)
     except ValueError:
@@ -128,7 +117,7 @@ def read_giomas(path, grid_file=None, year: int | None = None, shape=GIOMAS_SHAP
         raise InputError("the binary GIOMAS format needs its grid file", source=path,
                          variable="grid_file", fix="pass grid_file='grid.dat'")
     lon, lat = read_giomas_grid(grid_file, shape)
-    raw = _bytes(path)
+    raw = read_bytes(path, "GIOMAS")
     n = shape[0] * shape[1] * 4
     if len(raw) == 0 or len(raw) % n:
         raise InputError(f"size {len(raw)} bytes is not a whole number of {shape} float32 "
