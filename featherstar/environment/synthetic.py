@@ -237,9 +237,12 @@ def environment_info(ds: xr.Dataset, *, arm_length: float = 0.142,
     res = ds.attrs.get("resolution")
     if res is None and ds.sizes.get("x", 0) > 1:
         res = float(abs(ds["x"].values[1] - ds["x"].values[0]))
-    prov = " ".join(str(ds[v].attrs.get("provenance", "")) for v in ENV_REQUIRED_VARIABLES)
-    synthetic = bool(ds.attrs.get("synthetic", 0)) or "synthetic" in str(
-        ds.attrs.get("source", "")) or "synthetic" in prov
+    # an idealised world as a whole, versus real-data builds some of whose fields are
+    # parametric (the demo's chlorophyll, ice and tides carry "synthetic" in their provenance)
+    synthetic = bool(ds.attrs.get("synthetic", 0)) or str(ds.attrs.get("source", "")) == \
+        "synthetic"
+    synthetic_fields = sorted(v for v in ENV_REQUIRED_VARIABLES if v in ds and "synthetic" in
+                              str(ds[v].attrs.get("provenance", "")))
     depth = values("depth")
     return {
         "shape": [int(ds.sizes["y"]), int(ds.sizes["x"])],
@@ -263,6 +266,8 @@ def environment_info(ds: xr.Dataset, *, arm_length: float = 0.142,
         "depth_min": _percentile(depth, 0),
         "depth_median": _percentile(depth, 50),
         "depth_max": _percentile(depth, 100),
+        "source": str(ds.attrs.get("source", "")) or None,
         "synthetic": synthetic,
+        "synthetic_fields": synthetic_fields,
         "variables": sorted(str(v) for v in ds.data_vars),
     }

@@ -120,6 +120,9 @@ def test_env_info_reports_both_habitable_shares(env):
     # consistent with the per-year statistics
     assert env["habitable_share"].dims == ("year",)
     assert float(env["habitable_share"].min()) <= info["habitable_share_max"] + 1e-12
+    # the demo is built from real climatologies with some parametric fields
+    assert info["source"] == "demo" and info["synthetic"] is False
+    assert "npp" in info["synthetic_fields"] and "depth" not in info["synthetic_fields"]
 
 
 # --------------------------------------------------------------------------------------------
