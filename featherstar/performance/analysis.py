@@ -21,7 +21,7 @@ from ..errors import InputError
 from ..hydrodynamics import HydroOptions, reynolds_statistics
 from ..kinematics import TrackedArm, arm_kinematics, mean_arm_length
 from ..morphology import Species, VirtualCrinoid, load_species, virtual_crinoid
-from ..units import GRAVITY, cot_cal_per_g_km
+from ..units import GRAVITY, cot_cal_per_g_km, joule_per_s_to_cal_per_h
 from .swimming import SwimmingModel, SwimmingPerformance, swimming_performance
 
 #: Frame rates of the stroke-frequency sweep (Tab 4.4).
@@ -125,6 +125,19 @@ class SwimAnalysis:
             return float("nan")
         return float(cot_cal_per_g_km(self.energy_cal_h, self.crinoid.mass_in_air * 1e3, v))
 
+    @property
+    def fluid_work_energy_cal_h(self) -> float:
+        """Metabolic equivalent of the net work done on the water and against gravity [cal h-1].
+
+        ``arms * (-W_ext / T) / eta`` with W_ext the cycle work of the fluid and gravity forces on
+        one arm (SPEC §5 balance): the least any joint-power definition can cost, since joint
+        power counts positive and negative work alike.
+        """
+        kin = self.model.kinematics
+        rate = -self.balance["external_work_J"] / kin.period
+        return joule_per_s_to_cal_per_h(self.crinoid.arms * rate
+                                        / self.crinoid.species.muscle_efficiency)
+
     def as_dict(self) -> dict:
         p = self.performance
         kin = self.model.kinematics
@@ -147,6 +160,7 @@ class SwimAnalysis:
             "n_brachials": kin.n_segments,
             "mass_g": self.crinoid.mass_in_air * 1e3,
             "work_balance_residual": self.balance["residual"],
+            "fluid_work_energy_cal_h": self.fluid_work_energy_cal_h,
         }
 
 

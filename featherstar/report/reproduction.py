@@ -150,6 +150,8 @@ def reproduction_markdown(res: dict | None = None) -> str:
     rows.append(["energy_cal_h with omega = segment", _f(T.SEC_5_3["energy_cal_h"]),
                  _f(d["energy_other_omega_cal_h"]),
                  _dev(d["energy_other_omega_cal_h"], T.SEC_5_3["energy_cal_h"])])
+    rows.append(["net work on the water and against gravity, as metabolic energy (lower "
+                 "bound of energy_cal_h)", "–", _f(d["fluid_work_energy_cal_h"]), "–"])
     rows.append(["work-balance residual (added mass on, pose switching)", "–",
                  f"{d['work_balance_residual']:+.2%}", "–"])
     lines.append(_table(["quantity", "thesis", "ours", "Δ"], rows))
@@ -238,7 +240,11 @@ WHY = [
     "literal Eq 4.81 with the segment's own ω counts every joint moment times the whole arm's "
     "rotation. The thesis's 33.6 cal h⁻¹ lies between the two; its own value cannot be "
     "reproduced without its moment arms (Eq 4.71 as printed is not a cross product) and its "
-    "tracked stroke. The MRV speed depends only on how E grows with v, and is reported for both.",
+    "tracked stroke. The MRV speed depends only on how E grows with v, and is reported for both. "
+    "A floor is the net work the arms do on the water per cycle divided by η (the row 'net work "
+    "on the water' above): the joint-ω energy lies above it, as it must (joints also absorb "
+    "work); the thesis's 33.6 cal h⁻¹ is several times this floor and the literal segment-ω "
+    "value far above it.",
     "- **Reynolds numbers below 1.** The thesis counts 23 % of 190 008 segment-frames below "
     "Re 1; our cross-flow Reynolds numbers of brachials, fused cylinders and unfolded "
     "pinnulars give far fewer. The thesis's count (190 008 per cycle) does not match 29 frames × "

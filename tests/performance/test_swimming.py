@@ -117,3 +117,10 @@ def test_reynolds_above_2000_warns(arm):
     with pytest.warns(RuntimeWarning, match="Re 2000"):
         a = analyse(model)
     assert a.reynolds["share_above_2000"] > 0
+
+
+def test_joint_energy_is_at_least_the_net_work_on_the_water(analysis):
+    """sum |M dw| >= |sum M dw| = |work of fluid and gravity| (SPEC §5 balance, 1 %)."""
+    assert analysis.fluid_work_energy_cal_h > 0
+    assert analysis.energy_cal_h >= 0.98 * analysis.fluid_work_energy_cal_h
+    assert analysis.energy_alt_cal_h >= 0.98 * analysis.fluid_work_energy_cal_h
