@@ -39,7 +39,8 @@ def register(app: typer.Typer) -> None:
         no_swim: Annotated[bool, typer.Option(
             "--no-swim", help="Drift only (no adult swimming).")] = False,
         tides: Annotated[str, typer.Option(
-            "--tides", help="favourable (better of U_c ± A) or off.")] = "favourable",
+            "--tides", help="favourable (better of U_c ± A, SPEC §9), slack (also U_c "
+            "alone) or off.")] = "favourable",
         years: Annotated[int, typer.Option("--years", help="Simulated years.")] = 1000,
         productivity: Annotated[str, typer.Option(
             "--productivity", help="max, mean, min or cycle (annual maps in order).")] = "max",

@@ -18,7 +18,8 @@ Geometry (SPEC §9, replacing the thesis's ill-posed Eq 4.102-4.104):
 
 Swimming ("boat crossing a river"): u_a = U_c·ê, u_c = U_c·ê⊥, ground speed
 g = u_a + √(U_s² − u_c²), reachable iff |u_c| < U_s and g > 0. With ``tides="favourable"`` the
-better of U_c + A·ê_tide and U_c − A·ê_tide is used on each edge. Swimming hours per day
+better of U_c + A·ê_tide and U_c − A·ê_tide is used on each edge; ``tides="slack"`` also
+allows U_c alone (swimming at slack water). Swimming hours per day
 h = clip((π·l²·E_avl − E_living)/E_swim, 0, 24) in the source cell (Eq 4.105 with the energy
 budget of SPEC §9), edge time L/(g·3600·h) d; no edge where h = 0; targets must be habitable.
 
@@ -277,8 +278,10 @@ def swim_ground_speed(geom: EdgeGeometry, swim_speed: float, *, currents: bool =
         U_s, m s-1.
     currents : bool, optional
         Include the mean current U_c (False: still water).
-    tides : {"favourable", "off"}, optional
-        ``"favourable"``: the better of U_c + A·ê_tide and U_c − A·ê_tide (SPEC §9).
+    tides : {"favourable", "slack", "off"}, optional
+        ``"favourable"``: the better of U_c + A·ê_tide and U_c − A·ê_tide (SPEC §9);
+        ``"slack"``: the best of those and U_c alone (the animal may also swim at slack water,
+        so a strong cross-tide never blocks an edge the mean current allows); ``"off"``: U_c.
 
     Returns
     -------
@@ -295,7 +298,8 @@ def swim_ground_speed(geom: EdgeGeometry, swim_speed: float, *, currents: bool =
         return g_of(cx, cy)
     g_plus = g_of(cx + geom.tide_x, cy + geom.tide_y)
     g_minus = g_of(cx - geom.tide_x, cy - geom.tide_y)
-    return np.fmax(g_plus, g_minus)
+    best = np.fmax(g_plus, g_minus)
+    return np.fmax(best, g_of(cx, cy)) if tides == "slack" else best
 
 
 def swimming_hours(energy, *, feeding_area: float, cost_of_living: float, swim_cost: float):

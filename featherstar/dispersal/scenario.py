@@ -45,7 +45,7 @@ NAMED_ORIGINS: Mapping[str, tuple[float, float]] = {
 #: cycled in order (realistic times; no ×16 scaling needed).
 PRODUCTIVITY_MODES = ("max", "mean", "min", "cycle")
 #: Tide handling (SPEC §9): the better of U_c ± A·ê_tide on every edge, or no tides.
-TIDES_MODES = ("favourable", "off")
+TIDES_MODES = ("favourable", "slack", "off")
 
 
 def parse_origin(value) -> str | tuple[float, float]:
@@ -147,7 +147,7 @@ class Scenario:
         Larval drift duration per year, d (75; 0 disables drift).
     spawning_date : tuple of int or str, optional
         (month, day) of the yearly larval release, default (12, 1) = 1 December.
-    tides : {"favourable", "off"}, optional
+    tides : {"favourable", "slack", "off"}, optional
         Tides on swimming edges (better of U_c ± A·ê_tide) and tidal excursion A/c on drift.
     currents : bool, optional
         Use the mean currents (False: still water; then there is no passive drift).

@@ -128,3 +128,21 @@ def test_tidal_excursion_widens_the_drift_tolerance():
         e = world(current=(ua, uc), tidal_speed=amp)
         g = drift_graph(edge_geometry(e), tides=tides)
         assert (g[20 * nx + 20, 20 * nx + 21] > 0) == expect, (tides, amp)
+
+
+def test_slack_tides_never_block_what_the_mean_current_allows():
+    """SPEC §9's favourable tides can block an edge under a strong cross-tide; 'slack' keeps
+    the better of that and the mean current alone."""
+    from featherstar.dispersal.graph import edge_geometry, swim_ground_speed
+    from featherstar.environment.synthetic import synthetic_environment
+
+    env = synthetic_environment(50e3, 500e3, tidal_speed=0.05, tidal_axis=np.pi / 2)
+    geom = edge_geometry(env)
+    off = swim_ground_speed(geom, 0.029, tides="off")
+    fav = swim_ground_speed(geom, 0.029, tides="favourable")
+    slack = swim_ground_speed(geom, 0.029, tides="slack")
+    blocked = np.isnan(fav) & np.isfinite(off)
+    assert blocked.any()  # a 0.05 m/s cross-tide blocks the edges along x
+    assert np.all(np.isfinite(slack[np.isfinite(off)]))
+    both = np.isfinite(fav)
+    np.testing.assert_allclose(slack[both], np.fmax(fav[both], off[both]))
