@@ -28,21 +28,26 @@ TARGET_SECONDS = 600.0
 RESOLUTION = float(os.environ.get("FEATHERSTAR_BENCH_RESOLUTION", DEFAULT_RESOLUTION))
 
 
+def _timed_ensemble(benchmark, env, scenarios, out_dir):
+    """One quiet ensemble run on a 2-worker LocalCluster; returns (ensemble, seconds)."""
+
+    def run():
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return run_ensemble(env, scenarios, out_dir=out_dir, workers=2, progress=False)
+
+    start = time.perf_counter()
+    ens = benchmark.pedantic(run, rounds=1, iterations=1)
+    return ens, time.perf_counter() - start
+
+
 @pytest.mark.slow
 def test_thesis_scenarios_ensemble_801(benchmark, ring_world, tmp_path):
     env = ring_world(RESOLUTION)
     scenarios = load_scenarios(thesis_scenarios_path())
     assert len(scenarios) == 15
 
-    def run():
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            return run_ensemble(env, scenarios, out_dir=tmp_path / "ens", workers=2,
-                                progress=False)
-
-    start = time.perf_counter()
-    ens = benchmark.pedantic(run, rounds=1, iterations=1)
-    elapsed = time.perf_counter() - start
+    ens, elapsed = _timed_ensemble(benchmark, env, scenarios, tmp_path / "ens")
     shape = (env.sizes["y"], env.sizes["x"])
     benchmark.extra_info.update({"seconds": elapsed, "grid": list(shape)})
     print(f"\n15 thesis scenarios on {shape[0]} x {shape[1]}, 2 workers: {elapsed:.1f} s")
@@ -62,15 +67,7 @@ def test_thesis_scenarios_on_the_default_environment(benchmark, tmp_path):
     env = demo_environment()
     scenarios = load_scenarios(thesis_scenarios_path())
 
-    def run():
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            return run_ensemble(env, scenarios, out_dir=tmp_path / "ens", workers=2,
-                                progress=False)
-
-    start = time.perf_counter()
-    ens = benchmark.pedantic(run, rounds=1, iterations=1)
-    elapsed = time.perf_counter() - start
+    ens, elapsed = _timed_ensemble(benchmark, env, scenarios, tmp_path / "ens")
     benchmark.extra_info.update({"seconds": elapsed})
     print(f"\n15 thesis scenarios on the default environment: {elapsed:.1f} s")
     for name, share, full in zip(ens.scenario.values, ens.colonised_share.values,

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 import tomllib
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, replace
 from importlib import resources
 from pathlib import Path
 
@@ -225,7 +225,3 @@ def load_species(path_or_name: str | Path | None = None) -> Species:
         raise InputError(f"invalid TOML ({exc})", source=src) from None
     return species_from_dict(data, source=src)
 
-
-def species_field_names() -> list[str]:
-    """Names of the :class:`Species` fields (for documentation and CLI help)."""
-    return [f.name for f in fields(Species)]

@@ -114,10 +114,6 @@ class SwimAnalysis:
         return self.model.crinoid
 
     @property
-    def speed_for_cot(self) -> float:
-        return self.performance.vertical_speed
-
-    @property
     def cot_cal_g_km(self) -> float:
         """COT per distance at the vertical speed [cal g-1 km-1] (SPEC §6)."""
         v = self.performance.vertical_speed
