@@ -224,4 +224,3 @@ def load_species(path_or_name: str | Path | None = None) -> Species:
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"invalid TOML ({exc})", source=src) from None
     return species_from_dict(data, source=src)
-
