@@ -9,7 +9,7 @@ exact earliest-arrival search with yearly larval drift). Two worlds on the defau
 * ``ring``: a habitable annulus (1.2-1.6 Mm from the pole, a "shelf") in an uninhabitable
   ocean, with a 0.03 m s-1 circumpolar current along it — the circum-Antarctic case.
 
-Both use the full Tab 5.9 preset (swim + 75 pelagic days, tides favourable).
+Both use the full Tab 5.9 preset (swim + 75 pelagic days, tides zigzag).
 """
 
 import time

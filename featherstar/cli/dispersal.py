@@ -14,13 +14,14 @@ from .common import cli_errors, console, emit_json, err_console
 
 
 def _scenario(origins, pelagic_days, no_swim, tides, years, productivity, maturity_delay,
-              no_currents):
+              no_currents, snap_radius):
     from ..dispersal.scenario import Scenario
 
     return Scenario(
         origins=tuple(origins), pelagic_days=pelagic_days, swim=not no_swim, tides=tides,
         years=years, productivity=productivity, maturity_delay=maturity_delay,
-        currents=not no_currents, name="disperse " + "+".join(origins),
+        currents=not no_currents, snap_radius=snap_radius,
+        name="disperse " + "+".join(origins),
     )
 
 
@@ -39,8 +40,8 @@ def register(app: typer.Typer) -> None:
         no_swim: Annotated[bool, typer.Option(
             "--no-swim", help="Drift only (no adult swimming).")] = False,
         tides: Annotated[str, typer.Option(
-            "--tides", help="favourable (better of U_c ± A, SPEC §9), slack (also U_c "
-            "alone) or off.")] = "favourable",
+            "--tides", help="zigzag (tidal excursion widens every edge, SPEC §9), slack "
+            "(swimmers also ride the along-edge tide) or off.")] = "zigzag",
         years: Annotated[int, typer.Option("--years", help="Simulated years.")] = 1000,
         productivity: Annotated[str, typer.Option(
             "--productivity", help="max, mean, min or cycle (annual maps in order).")] = "max",
@@ -48,6 +49,9 @@ def register(app: typer.Typer) -> None:
             "--maturity-delay", help="Days before settled larvae swim or spawn.")] = 0.0,
         no_currents: Annotated[bool, typer.Option(
             "--no-currents", help="Still water (no currents, no passive drift).")] = False,
+        snap_radius: Annotated[float, typer.Option(
+            "--snap-radius", help="Largest distance an origin moves to a habitable cell, km; "
+            "beyond it the origin cell itself is seeded.")] = 50.0,
         geotiff: Annotated[bool, typer.Option(
             "--geotiff", help="Also write <out>_arrival_time.tif and <out>_mechanism.tif.")
         ] = False,
@@ -68,7 +72,7 @@ def register(app: typer.Typer) -> None:
         from ..dispersal import load_environment, simulate, summarize, write_geotiff, write_run
 
         scenario = _scenario(origin, pelagic_days, no_swim, tides, years, productivity,
-                             maturity_delay, no_currents)
+                             maturity_delay, no_currents, snap_radius)
         if out.suffix.lower() not in (".nc", ".nc4", ".netcdf"):
             raise InputError("output must be a NetCDF file (.nc)", source="--out",
                              fix="pass e.g. --out RUN.nc")
@@ -191,7 +195,7 @@ def register(app: typer.Typer) -> None:
         particles_per_cell: Annotated[int, typer.Option(
             "--particles-per-cell", help="Particles per origin cell (1 or a square).")] = 1,
         tides: Annotated[str, typer.Option(
-            "--tides", help="Grid-engine tides: off (same physics) or favourable.")] = "off",
+            "--tides", help="Grid-engine tides: off (same physics) or zigzag.")] = "off",
         as_json: Annotated[bool, typer.Option("--json", help="Print the result as JSON.")
                            ] = False,
     ) -> None:

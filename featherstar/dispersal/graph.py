@@ -16,17 +16,27 @@ Geometry (SPEC §9, replacing the thesis's ill-posed Eq 4.102-4.104):
 * diagonal edges need at least one of the two cells beside the diagonal to be ocean (no
   squeezing between two land corners).
 
-Swimming ("boat crossing a river"): u_a = U_c·ê, u_c = U_c·ê⊥, ground speed
-g = u_a + √(U_s² − u_c²), reachable iff |u_c| < U_s and g > 0. With ``tides="favourable"`` the
-better of U_c + A·ê_tide and U_c − A·ê_tide is used on each edge; ``tides="slack"`` also
-allows U_c alone (swimming at slack water). Swimming hours per day
+Swimming (the thesis's baseline rule, Sec 4.8.2, Eq 4.102-4.104, Fig 4.23, made well-posed
+by SPEC §9): the animal starts anywhere on the baseline through the source cell, perpendicular
+to the edge, within b/2 of the centre (b = the cell's extent along the baseline: the cell
+width on axis edges, √2 × it on diagonals, i.e. b = L_g), and chooses its heading d̂. With the
+ground velocity v = U_c + U_s·d̂ the edge is open iff some heading gives v·ê > 0 and a lateral
+miss |v·ê⊥|·L/(v·ê) ≤ T, T = b/2 + s_tide; the travel time is the least L/(v·ê) over those
+headings (:func:`baseline_rule_speed`, closed form). At U_s = 0 this is the larval drift rule;
+at T = 0 the old "boat crossing a river" test |u_c| < U_s. Swimming hours per day
 h = clip((π·l²·E_avl − E_living)/E_swim, 0, 24) in the source cell (Eq 4.105 with the energy
-budget of SPEC §9), edge time L/(g·3600·h) d; no edge where h = 0; targets must be habitable.
+budget of SPEC §9), edge time L/(v·ê·3600·h) d; no edge where h = 0; targets must be
+habitable.
 
-Passive drift: edge i→j iff the mean current carries a particle from i's centre into j:
-u_a > 0 and the lateral miss |u_c|·L/u_a ≤ w/2 + s_tide, w the cell width (L_g divided by 1
-or √2), s_tide = A/c the tidal excursion (Eq 4.101, c = 2π/43 200 s; 0 with tides off);
-time L/u_a.
+Tides only widen what is reachable (SPEC §9; thesis Sec 6.4 "the tidal currents always
+support the migration"): ``tides="zigzag"`` (default) adds the tidal excursion
+s_tide = A/c (Eq 4.101, c = 2π/43 200 s) to the tolerance of every swim and drift edge;
+``"slack"`` lets swimmers also use the along-edge tide (the best of U_c, U_c + A·ê_tide and
+U_c − A·ê_tide, each with that tolerance; selective tidal-stream transport, which passive
+larvae cannot do, so their drift keeps the zigzag tolerance); ``"off"`` ignores tides.
+
+Passive drift: the same rule with U_s = 0: edge i→j iff u_a > 0 and the lateral miss
+|u_c|·L/u_a ≤ b/2 + s_tide; time L/u_a.
 
 Anisotropy of the 8-neighbour graph: a shortest path to a cell at grid offset (a, b),
 a ≥ b ≥ 0, has (a − b) straight and b diagonal steps, longer than the straight line by the
@@ -45,15 +55,21 @@ import pyproj
 import scipy.sparse as sp
 import xarray as xr
 
+from ..environment.tides import C_SEMIDIURNAL as TIDAL_FREQUENCY
+from ..environment.tides import tidal_excursion
 from ..errors import InputError
 
 __all__ = [
     "OFFSETS",
     "TIDAL_FREQUENCY",
+    "TIDES_MODES",
     "EdgeGeometry",
+    "baseline_rule_speed",
+    "check_tides",
     "drift_graph",
     "edge_currents",
     "edge_geometry",
+    "edge_tolerance",
     "ground_speed",
     "habitable_cells",
     "swim_ground_speed",
@@ -65,8 +81,6 @@ __all__ = [
 #: The 8 neighbour offsets (d_row, d_col); the first four are "forward", the last four their
 #: reverses in the same order (OFFSETS[k + 4] == -OFFSETS[k]).
 OFFSETS = ((0, 1), (1, 0), (1, 1), (1, -1), (0, -1), (-1, 0), (-1, -1), (-1, 1))
-#: Time factor of the semi-diurnal tide c = 2π/43 200 s, rad s-1 (Eq 4.98-4.101).
-TIDAL_FREQUENCY = 2.0 * np.pi / 43_200.0
 _GEOD = pyproj.Geod(ellps="WGS84")
 
 
@@ -86,6 +100,9 @@ class EdgeGeometry:
         L = √(L_g² + Δz²), m.
     width : numpy.ndarray
         Cell width across the edge direction, L_g / |step| (step 1 or √2 cells), m.
+    baseline : numpy.ndarray
+        b, the source cell's extent along the baseline perpendicular to the edge: the cell
+        width on axis edges, √2 × it on diagonals (= L_g), m (Fig 4.23).
     ex, ey : numpy.ndarray
         Unit vector from source to target in grid axes.
     current_x, current_y : numpy.ndarray
@@ -101,6 +118,7 @@ class EdgeGeometry:
     dst: np.ndarray
     length: np.ndarray
     width: np.ndarray
+    baseline: np.ndarray
     ex: np.ndarray
     ey: np.ndarray
     current_x: np.ndarray
@@ -224,7 +242,7 @@ def edge_geometry(env: xr.Dataset) -> EdgeGeometry:
     sign = np.where(t1x * t2x + t1y * t2y < 0.0, -1.0, 1.0)
     return EdgeGeometry(
         shape=(ny, nx), src=src, dst=dst,
-        length=np.hypot(lg, dz), width=lg / step, ex=ex, ey=ey,
+        length=np.hypot(lg, dz), width=lg / step, baseline=lg, ex=ex, ey=ey,
         current_x=0.5 * (ux[rows, cols] + ux[trow, tcol]),
         current_y=0.5 * (uy[rows, cols] + uy[trow, tcol]),
         tide_x=0.5 * (t1x + sign * t2x), tide_y=0.5 * (t1y + sign * t2y),
@@ -232,30 +250,78 @@ def edge_geometry(env: xr.Dataset) -> EdgeGeometry:
     )
 
 
-def ground_speed(u_along, u_cross, swim_speed):
-    """Ground speed toward a neighbour when swimming across a current (SPEC §9).
+TIDES_MODES = ("zigzag", "slack", "off")
+
+
+def baseline_rule_speed(u_along, u_cross, swim_speed, tolerance, length):
+    """Best along-edge ground speed of the thesis's baseline rule (SPEC §9, Eq 4.102-4.104).
+
+    The animal starts anywhere on the baseline of the source cell within *tolerance* of the
+    line between the cell centres and chooses its heading d̂; its ground velocity is
+    v = U_c + U_s·d̂. An edge is open iff some heading gives v·ê > 0 and a lateral miss
+    |v·ê⊥|·L/(v·ê) ≤ T, i.e. v lies in the wedge |v_c| ≤ (T/L)·v_a around ê; the result is
+    the largest v·ê over the circle |v − U_c| = U_s inside that wedge.
 
     Parameters
     ----------
-    u_along : array_like
-        Current component along the edge u_a = U_c·ê, m s-1.
-    u_cross : array_like
-        Current component across the edge u_c = U_c·ê⊥, m s-1.
+    u_along, u_cross : array_like
+        Current along the edge u_a = U_c·ê and across it u_c = U_c·ê⊥, m s-1.
+    swim_speed : float or array_like
+        Swimming speed through the water U_s ≥ 0, m s-1 (0: passive drift).
+    tolerance : array_like
+        Lateral tolerance T = b/2 + s_tide, m (0: hold the line between the centres).
+    length : array_like
+        Edge length L, m (> 0).
+
+    Returns
+    -------
+    numpy.ndarray
+        max v·ê over admissible headings, m s-1 (the edge time is L divided by it); NaN where
+        no heading reaches the target.
+
+    Notes
+    -----
+    Closed form (a linear objective over the convex set disc ∩ wedge, whose maximum lies on
+    the circle): the unconstrained best heading d̂ = ê gives v = (u_a + U_s, u_c), admissible
+    iff u_a + U_s > 0 and |u_c| ≤ k·(u_a + U_s), k = T/L. Otherwise the optimum lies on the
+    wedge side nearer the current, v = τ·(1, ±k)/√(1 + k²): with the projection
+    p = (u_a + k·|u_c|)/√(1 + k²) and q = u_a² + u_c² − p², the largest τ on the circle is
+    p + √(U_s² − q), open iff U_s² ≥ q and τ > 0; then v·ê = τ/√(1 + k²). With U_s = 0 this is
+    the drift rule (u_a > 0 and |u_c|·L/u_a ≤ T); with T = 0 the "boat crossing a river"
+    speed u_a + √(U_s² − u_c²) for |u_c| ≤ U_s.
+    """
+    a = np.asarray(u_along, dtype=float)
+    c = np.abs(np.asarray(u_cross, dtype=float))
+    us = np.asarray(swim_speed, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        k = np.asarray(tolerance, dtype=float) / np.asarray(length, dtype=float)
+        free = a + us
+        open_free = (free > 0.0) & (c <= k * free)
+        n = np.sqrt(1.0 + k * k)
+        p = (a + k * c) / n
+        disc = us * us - (a * a + c * c - p * p)
+        tau = p + np.sqrt(np.maximum(disc, 0.0))
+        open_side = (free > 0.0) & (disc >= 0.0) & (tau > 0.0)
+        return np.where(open_free, free, np.where(open_side, tau / n, np.nan))
+
+
+def ground_speed(u_along, u_cross, swim_speed):
+    """Ground speed holding the line between the centres, m s-1 (zero-tolerance rule).
+
+    Parameters
+    ----------
+    u_along, u_cross : array_like
+        Current along (u_a = U_c·ê) and across (u_c = U_c·ê⊥) the edge, m s-1.
     swim_speed : float
         Swimming speed through the water U_s, m s-1.
 
     Returns
     -------
     numpy.ndarray
-        g = u_a + √(U_s² − u_c²), m s-1, where |u_c| < U_s and g > 0; NaN elsewhere
-        (the target cannot be reached by holding the line between the centres).
+        u_a + √(U_s² − u_c²) where |u_c| ≤ U_s and it is positive; NaN elsewhere.
+        :func:`baseline_rule_speed` with zero tolerance.
     """
-    u_along = np.asarray(u_along, dtype=float)
-    u_cross = np.asarray(u_cross, dtype=float)
-    rad = swim_speed**2 - u_cross**2
-    ok = np.abs(u_cross) < swim_speed
-    g = u_along + np.sqrt(np.where(ok, rad, 0.0))
-    return np.where(ok & (g > 0.0), g, np.nan)
+    return baseline_rule_speed(u_along, u_cross, swim_speed, 0.0, 1.0)
 
 
 def edge_currents(geom: EdgeGeometry, currents: bool = True):
@@ -266,9 +332,36 @@ def edge_currents(geom: EdgeGeometry, currents: bool = True):
     return zero, zero
 
 
+def check_tides(tides: str) -> str:
+    """Validate a tides mode, naming the withdrawn ``"favourable"`` rule (SPEC §9)."""
+    mode = str(tides).lower()
+    if mode == "favourable":
+        raise InputError(
+            "tides = 'favourable' is withdrawn (it closed edges that are open without tides, "
+            "SPEC §9 revised 2026-12-16)", variable="tides",
+            fix=f"use one of {', '.join(TIDES_MODES)} (zigzag: the former tide-on default)")
+    if mode not in TIDES_MODES:
+        raise InputError(f"unknown tides mode {tides!r}", variable="tides",
+                         fix=f"use one of {', '.join(TIDES_MODES)}")
+    return mode
+
+
+def edge_tolerance(geom: EdgeGeometry, tides: str = "zigzag") -> np.ndarray:
+    """Lateral tolerance T = b/2 + s_tide of every edge, m (SPEC §9, Fig 4.23, Eq 4.101).
+
+    b = L_g, the source cell's extent along the baseline (the cell width on axis edges, √2 ×
+    it on diagonals); s_tide = A/c, the tidal excursion of the edge's mean tidal amplitude,
+    for every mode but ``"off"``.
+    """
+    tol = 0.5 * geom.baseline
+    if check_tides(tides) != "off":
+        tol = tol + tidal_excursion(geom.tide_amplitude)
+    return tol
+
+
 def swim_ground_speed(geom: EdgeGeometry, swim_speed: float, *, currents: bool = True,
-                      tides: str = "favourable") -> np.ndarray:
-    """Swimming ground speed on every edge, m s-1 (NaN where unreachable).
+                      tides: str = "zigzag") -> np.ndarray:
+    """Along-edge swimming ground speed of the baseline rule on every edge, m s-1.
 
     Parameters
     ----------
@@ -278,28 +371,29 @@ def swim_ground_speed(geom: EdgeGeometry, swim_speed: float, *, currents: bool =
         U_s, m s-1.
     currents : bool, optional
         Include the mean current U_c (False: still water).
-    tides : {"favourable", "slack", "off"}, optional
-        ``"favourable"``: the better of U_c + A·ê_tide and U_c − A·ê_tide (SPEC §9);
-        ``"slack"``: the best of those and U_c alone (the animal may also swim at slack water,
-        so a strong cross-tide never blocks an edge the mean current allows); ``"off"``: U_c.
+    tides : {"zigzag", "slack", "off"}, optional
+        ``"zigzag"``: tolerance b/2 + A/c; ``"slack"``: the best of U_c, U_c + A·ê_tide and
+        U_c − A·ê_tide, each with that tolerance; ``"off"``: U_c with tolerance b/2.
 
     Returns
     -------
     numpy.ndarray
-        g per edge (:func:`ground_speed`).
+        v·ê per edge (:func:`baseline_rule_speed`); NaN where unreachable. Tides never
+        lower it nor close an edge (the admissible set only grows).
     """
+    mode = check_tides(tides)
     cx, cy = edge_currents(geom, currents)
+    tol = edge_tolerance(geom, mode)
 
-    def g_of(ux, uy):
-        return ground_speed(ux * geom.ex + uy * geom.ey, -ux * geom.ey + uy * geom.ex,
-                            swim_speed)
+    def speed(ux, uy):
+        return baseline_rule_speed(ux * geom.ex + uy * geom.ey, -ux * geom.ey + uy * geom.ex,
+                                   swim_speed, tol, geom.length)
 
-    if tides == "off":
-        return g_of(cx, cy)
-    g_plus = g_of(cx + geom.tide_x, cy + geom.tide_y)
-    g_minus = g_of(cx - geom.tide_x, cy - geom.tide_y)
-    best = np.fmax(g_plus, g_minus)
-    return np.fmax(best, g_of(cx, cy)) if tides == "slack" else best
+    best = speed(cx, cy)
+    if mode == "slack":
+        best = np.fmax(best, speed(cx + geom.tide_x, cy + geom.tide_y))
+        best = np.fmax(best, speed(cx - geom.tide_x, cy - geom.tide_y))
+    return best
 
 
 def swimming_hours(energy, *, feeding_area: float, cost_of_living: float, swim_cost: float):
@@ -362,19 +456,8 @@ def swim_graph(geom: EdgeGeometry, hours: np.ndarray, habitable: np.ndarray,
     return geom.matrix(days, mask)
 
 
-def tidal_excursion(amplitude):
-    """Tidal excursion s = A/c over a quarter tidal cycle, m (Eq 4.101; 687.5 m for 0.1 m s-1).
-
-    Parameters
-    ----------
-    amplitude : array_like
-        Tidal current amplitude A, m s-1.
-    """
-    return np.asarray(amplitude, dtype=float) / TIDAL_FREQUENCY
-
-
 def drift_graph(geom: EdgeGeometry, *, currents: bool = True,
-                tides: str = "favourable") -> sp.csr_matrix:
+                tides: str = "zigzag") -> sp.csr_matrix:
     """Passive larval drift times between neighbours, d (SPEC §9).
 
     Parameters
@@ -383,23 +466,20 @@ def drift_graph(geom: EdgeGeometry, *, currents: bool = True,
         Edges of the environment.
     currents : bool, optional
         Use the mean current; False gives an empty graph (no passive transport).
-    tides : {"favourable", "off"}, optional
-        Widen the lateral tolerance by the tidal excursion A/c (Eq 4.101).
+    tides : {"zigzag", "slack", "off"}, optional
+        Widen the lateral tolerance by the tidal excursion A/c (Eq 4.101) unless ``"off"``;
+        larvae cannot time the along-edge tide, so ``"slack"`` drifts as ``"zigzag"``.
 
     Returns
     -------
     scipy.sparse.csr_matrix
         (n, n) matrix of drift times L/u_a, d, on the edges with u_a > 0 and
-        |u_c|·L/u_a ≤ w/2 + s_tide.
+        |u_c|·L/u_a ≤ b/2 + s_tide (:func:`baseline_rule_speed` with U_s = 0).
     """
     cx, cy = edge_currents(geom, currents)
-    ua = cx * geom.ex + cy * geom.ey
-    uc = -cx * geom.ey + cy * geom.ex
-    tol = 0.5 * geom.width
-    if tides != "off":
-        tol = tol + tidal_excursion(geom.tide_amplitude)
+    ua = baseline_rule_speed(cx * geom.ex + cy * geom.ey, -cx * geom.ey + cy * geom.ex, 0.0,
+                             edge_tolerance(geom, tides), geom.length)
+    mask = np.isfinite(ua) if currents else np.zeros(ua.shape, dtype=bool)
     with np.errstate(divide="ignore", invalid="ignore"):
-        miss = np.abs(uc) * geom.length / ua
         days = geom.length / ua / 86_400.0
-    mask = (ua > 0.0) & (miss <= tol) if currents else np.zeros(ua.shape, dtype=bool)
     return geom.matrix(days, mask)

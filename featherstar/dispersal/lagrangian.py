@@ -543,9 +543,9 @@ def compare_drift(env: xr.Dataset, origins=DEFAULT_ORIGINS, *, pelagic_days: flo
         Fixed Lagrangian time step, s.
     particles_per_cell : int, optional
         Particles released per origin cell (1 or a square number).
-    tides : {"off", "favourable"}, optional
+    tides : {"off", "zigzag"}, optional
         Tides of the grid engine. ``"off"`` (default) compares the same physics — the mean
-        current only; ``"favourable"`` adds the grid engine's tidal-excursion tolerance,
+        current only; ``"zigzag"`` adds the grid engine's tidal-excursion tolerance,
         which the Lagrangian runs do not have.
     record_interval : float, optional
         Time between recorded Lagrangian positions, s.
@@ -580,7 +580,7 @@ def compare_drift(env: xr.Dataset, origins=DEFAULT_ORIGINS, *, pelagic_days: flo
         _import_parcels()
     validate_environment(env, productivity=scenario.productivity)
     hab = _habitable(env, scenario)
-    cells = resolve_origins(env, scenario.origins, hab)
+    cells = resolve_origins(env, scenario.origins, hab, snap_radius=scenario.snap_radius)
     shape = hab.shape
 
     start = time.perf_counter()

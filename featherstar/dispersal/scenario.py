@@ -19,6 +19,7 @@ import math
 from collections.abc import Mapping
 
 from ..errors import InputError
+from .graph import TIDES_MODES, check_tides
 
 __all__ = [
     "DAYS_PER_YEAR",
@@ -44,8 +45,8 @@ NAMED_ORIGINS: Mapping[str, tuple[float, float]] = {
 #: Productivity modes: the per-cell max / mean / min of the annual maps, or the annual maps
 #: cycled in order (realistic times; no ×16 scaling needed).
 PRODUCTIVITY_MODES = ("max", "mean", "min", "cycle")
-#: Tide handling (SPEC §9): the better of U_c ± A·ê_tide on every edge, or no tides.
-TIDES_MODES = ("favourable", "slack", "off")
+#: Largest accepted origin snap radius, km (a quarter of the way across the default grid).
+MAX_SNAP_RADIUS_KM = 1000.0
 
 
 def parse_origin(value) -> str | tuple[float, float]:
@@ -147,8 +148,10 @@ class Scenario:
         Larval drift duration per year, d (75; 0 disables drift).
     spawning_date : tuple of int or str, optional
         (month, day) of the yearly larval release, default (12, 1) = 1 December.
-    tides : {"favourable", "slack", "off"}, optional
-        Tides on swimming edges (better of U_c ± A·ê_tide) and tidal excursion A/c on drift.
+    tides : {"zigzag", "slack", "off"}, optional
+        Tides only widen what is reachable (SPEC §9): ``"zigzag"`` adds the tidal excursion
+        A/c to the lateral tolerance of every swim and drift edge; ``"slack"`` also lets
+        swimmers use the along-edge tide; ``"off"``. ``"on"``/``true`` mean ``"zigzag"``.
     currents : bool, optional
         Use the mean currents (False: still water; then there is no passive drift).
     productivity : {"max", "mean", "min", "cycle"}, optional
@@ -162,6 +165,9 @@ class Scenario:
     time_scale : float, optional
         Factor of the "scaled" times reported next to the raw ones (16: the thesis's
         one-in-sixteen rich year, Sec 5.8).
+    snap_radius : float, optional
+        Largest distance an origin is moved to the nearest habitable cell, km (50; 0 to
+        1000). Beyond it the origin's own cell is seeded as a source population (SPEC §9).
 
     Raises
     ------
@@ -179,12 +185,13 @@ class Scenario:
     reproductive_cost: float = 0.8
     pelagic_days: float = 75.0
     spawning_date: tuple = (12, 1)
-    tides: str = "favourable"
+    tides: str = "zigzag"
     currents: bool = True
     productivity: str = "max"
     years: int = 1000
     maturity_delay: float = 0.0
     time_scale: float = 16.0
+    snap_radius: float = 50.0
 
     def __post_init__(self):
         def put(field, value):
@@ -222,13 +229,12 @@ class Scenario:
                              fix="give the larval drift duration in days, e.g. 75 (0: no drift)")
         put("pelagic_days", _number("pelagic_days", self.pelagic_days, minimum=0.0))
         put("spawning_date", _spawning_date(self.spawning_date))
-        tides = str(self.tides).lower()
-        if tides in ("on", "true"):
-            tides = "favourable"
-        if tides not in TIDES_MODES:
-            raise InputError(f"unknown tides mode {self.tides!r}", variable="tides",
-                             fix=f"use one of {', '.join(TIDES_MODES)}")
-        put("tides", tides)
+        tides = self.tides
+        if tides is True or str(tides).lower() in ("on", "true"):
+            tides = "zigzag"
+        elif tides is False:
+            tides = "off"
+        put("tides", check_tides(tides))
         mode = str(self.productivity).lower()
         if mode not in PRODUCTIVITY_MODES:
             raise InputError(f"unknown productivity mode {self.productivity!r}",
@@ -238,6 +244,11 @@ class Scenario:
         put("years", int(_number("years", self.years, minimum=1, integer=True)))
         put("maturity_delay", _number("maturity_delay", self.maturity_delay, minimum=0.0))
         put("time_scale", _number("time_scale", self.time_scale, minimum=0.0, strict=True))
+        radius = _number("snap_radius", self.snap_radius, minimum=0.0)
+        if radius > MAX_SNAP_RADIUS_KM:
+            raise InputError(f"snap radius {radius:g} km is absurd", variable="snap_radius",
+                             fix=f"give at most {MAX_SNAP_RADIUS_KM:g} km (default 50)")
+        put("snap_radius", radius)
 
     # ---- derived quantities -------------------------------------------------------------
     @property

@@ -80,7 +80,7 @@ _TO_GRID = pyproj.Transformer.from_crs("EPSG:4326", "EPSG:3031", always_xy=True)
 
 @dataclasses.dataclass(frozen=True)
 class OriginCell:
-    """An origin snapped to its grid cell.
+    """An origin placed on its grid cell.
 
     Attributes
     ----------
@@ -96,6 +96,9 @@ class OriginCell:
         Geodesic distance from the requested position to the cell centre, m.
     snapped : bool
         True when the origin was moved out of the cell that contains it.
+    seeded : bool
+        True when no habitable cell lay within the snap radius and the origin's own
+        (uninhabitable) cell was seeded as a source population.
     """
 
     label: str
@@ -108,45 +111,61 @@ class OriginCell:
     cell_lon: float
     distance: float
     snapped: bool
+    seeded: bool = False
 
 
-def resolve_origins(env: xr.Dataset, origins, habitable: np.ndarray) -> list[OriginCell]:
-    """Snap origins to the nearest habitable cell, warning when one moves (SPEC §9).
+def _position(lat: float, lon: float) -> str:
+    return f"{abs(lat):.3f}°{'S' if lat < 0 else 'N'} {abs(lon):.3f}°{'W' if lon < 0 else 'E'}"
+
+
+def resolve_origins(env: xr.Dataset, origins, habitable: np.ndarray, *,
+                    snap_radius: float = 50.0, energy: np.ndarray | None = None,
+                    threshold: float | None = None) -> list[OriginCell]:
+    """Place origins on the grid: snap within *snap_radius*, else seed their own cell (SPEC §9).
 
     Parameters
     ----------
     env : xarray.Dataset
-        Environment with ``x``, ``y`` (EPSG:3031, m), ``lon``, ``lat``.
+        Environment with ``x``, ``y`` (EPSG:3031, m), ``lon``, ``lat``, ``ocean``.
     origins : iterable
         Names of :data:`~featherstar.dispersal.scenario.NAMED_ORIGINS` or (lat, lon) pairs,
         degrees (as normalised by :class:`~featherstar.dispersal.scenario.Scenario`).
     habitable : numpy.ndarray of bool
         (ny, nx) habitable cells.
+    snap_radius : float, optional
+        Largest snapping distance, km (50).
+    energy : numpy.ndarray, optional
+        (ny, nx) seabed energy, cal m-2 d-1, quoted in the warning of a seeded origin.
+    threshold : float, optional
+        Habitability threshold E_living/(π·l²), cal m-2 d-1, quoted likewise.
 
     Returns
     -------
     list of OriginCell
+        The nearest habitable cell when one lies within *snap_radius* of the position (grid
+        distance); otherwise the ocean cell that contains the position, ``seeded=True``: it
+        spawns larvae every year and swims only where its own food allows.
 
     Raises
     ------
     InputError
-        When the environment has no habitable cell.
+        For a position outside the grid, or on land with no habitable cell within the snap
+        radius (the message names the nearest habitable position).
 
     Warns
     -----
     UserWarning
-        For every origin that is not inside a habitable cell, saying where it was moved.
+        For every origin that is moved out of its cell or seeded.
     """
     habitable = np.asarray(habitable, dtype=bool)
-    if not habitable.any():
-        raise InputError("no habitable cell in the environment", variable="seabed_energy",
-                         fix="check the productivity mode, arm length and costs of living")
+    ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
     x = np.asarray(env["x"].values, dtype=float)
     y = np.asarray(env["y"].values, dtype=float)
     lon = np.asarray(env["lon"].transpose("y", "x").values, dtype=float)
     lat = np.asarray(env["lat"].transpose("y", "x").values, dtype=float)
     res = abs(x[1] - x[0])
     rows, cols = np.nonzero(habitable)
+    radius = float(snap_radius) * 1000.0
     out = []
     for origin in origins:
         if isinstance(origin, str):
@@ -154,21 +173,54 @@ def resolve_origins(env: xr.Dataset, origins, habitable: np.ndarray) -> list[Ori
         else:
             olat, olon = (float(v) for v in origin)
             label = f"{olat:g},{olon:g}"
+        where = f"origin {label} ({_position(olat, olon)})"
         px, py = _TO_GRID.transform(olon, olat)
-        d2 = (x[cols] - px) ** 2 + (y[rows] - py) ** 2
-        k = int(np.argmin(d2))
-        r, c = int(rows[k]), int(cols[k])
-        inside = abs(x[c] - px) <= 0.5 * res + 1e-6 and abs(y[r] - py) <= 0.5 * res + 1e-6
+        c_in = int(np.rint((px - x[0]) / (x[1] - x[0])))
+        r_in = int(np.rint((py - y[0]) / (y[1] - y[0])))
+        inside_grid = olat < 0 and 0 <= r_in < y.size and 0 <= c_in < x.size and np.all(
+            np.isfinite((px, py)))
+        nearest = None
+        if rows.size:
+            d2 = (x[cols] - px) ** 2 + (y[rows] - py) ** 2
+            k = int(np.argmin(d2))
+            nearest = (int(rows[k]), int(cols[k]), float(np.sqrt(d2[k])))
+        hint = ""
+        if nearest is not None:
+            la, lo = float(lat[nearest[:2]]), float(lon[nearest[:2]])
+            hint = (f"; the nearest habitable cell is at {_position(la, lo)} "
+                    f"(origin {la:.3f},{lo:.3f})")
+        if not inside_grid:
+            raise InputError(f"{where} lies outside the model grid (EPSG:3031 square of "
+                             f"±{0.5 * res * x.size / 1000:.0f} km around the South Pole)",
+                             variable="origin", fix="give a southern position on the grid"
+                             + hint)
+        if nearest is not None and (habitable[r_in, c_in] or nearest[2] <= radius):
+            r, c = (r_in, c_in) if habitable[r_in, c_in] else nearest[:2]
+            seeded = False
+        elif ocean[r_in, c_in]:
+            r, c, seeded = r_in, c_in, True
+        else:
+            raise InputError(f"{where} is on land and no habitable cell lies within the snap "
+                             f"radius of {snap_radius:g} km", variable="origin",
+                             fix="move the origin into the ocean or raise snap_radius" + hint)
         _, _, dist = _GEOD.inv(olon, olat, lon[r, c], lat[r, c])
+        moved = (r, c) != (r_in, c_in)
         cell = OriginCell(label, olat, olon, r, c, r * x.size + c, float(lat[r, c]),
-                          float(lon[r, c]), float(dist), not inside)
-        if not inside:
+                          float(lon[r, c]), float(dist), moved, seeded)
+        if seeded:
+            e = "" if energy is None else f"{float(np.nan_to_num(energy[r, c])):.1f}"
+            t = "" if threshold is None else f"{threshold:.2f}"
             warnings.warn(
-                f"origin {label} ({abs(olat):.3f}°{'S' if olat < 0 else 'N'}, "
-                f"{abs(olon):.3f}°{'W' if olon < 0 else 'E'}) is not in a habitable cell; "
-                f"snapped to the nearest habitable cell (row {r}, col {c}, "
-                f"{cell.cell_lat:.3f}°, {cell.cell_lon:.3f}°), {dist / 1000.0:.1f} km away",
-                UserWarning, stacklevel=2)
+                f"{where}: no habitable cell within {snap_radius:g} km; its own cell "
+                f"(row {r}, col {c}) is seeded as a source population (it spawns larvae "
+                f"every year but swims only where its own food allows"
+                + (f": seabed energy {e} against the threshold {t} cal m-2 d-1" if e and t
+                   else "") + ")", UserWarning, stacklevel=2)
+        elif moved:
+            warnings.warn(
+                f"{where} is not in a habitable cell; snapped to the nearest habitable cell "
+                f"(row {r}, col {c}, {cell.cell_lat:.3f}°, {cell.cell_lon:.3f}°), "
+                f"{dist / 1000.0:.1f} km away", UserWarning, stacklevel=2)
         out.append(cell)
     return out
 
@@ -382,6 +434,7 @@ class _Graphs:
     swim: list                 # per map: swimming graph with a virtual source, or None
     drift: csr_matrix | None
     map_years: np.ndarray | None
+    energy: np.ndarray         # (n,) seabed energy of the first map, cal m-2 d-1
 
 
 def _graphs(env: xr.Dataset, scenario: Scenario, geom: EdgeGeometry) -> _Graphs:
@@ -403,7 +456,7 @@ def _graphs(env: xr.Dataset, scenario: Scenario, geom: EdgeGeometry) -> _Graphs:
     drift = None
     if scenario.pelagic_days > 0 and scenario.currents:
         drift = drift_graph(geom, currents=scenario.currents, tides=scenario.tides)
-    return _Graphs(hab, swim, drift, map_years)
+    return _Graphs(hab, swim, drift, map_years, np.asarray(maps[0], dtype=float).ravel())
 
 
 def drift_times(env: xr.Dataset, sources, scenario: Scenario | None = None, *,
@@ -554,7 +607,10 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
     if geom.shape != (env.sizes["y"], env.sizes["x"]):
         raise InputError("geometry was built for another grid", variable="geometry")
     graphs = _graphs(env, scenario, geom)
-    origins = resolve_origins(env, scenario.origins, graphs.habitable[0].reshape(geom.shape))
+    origins = resolve_origins(
+        env, scenario.origins, graphs.habitable[0].reshape(geom.shape),
+        snap_radius=scenario.snap_radius, energy=graphs.energy.reshape(geom.shape),
+        threshold=scenario.cost_of_living / scenario.feeding_area)
     cycling = scenario.productivity == "cycle"
     idx = np.unique([o.index for o in origins])
     ckpt = None

@@ -60,13 +60,21 @@ def test_disperse_writes_run_and_json(env_file, tmp_path):
     assert (tmp_path / "RUN_mechanism.tif").is_file()
 
 
-def test_disperse_no_swim_and_snapping_warning(env_file, tmp_path):
+def test_disperse_no_swim_and_seeding_warning(env_file, tmp_path):
     out = tmp_path / "RUN.nc"
-    res = runner.invoke(_app(), ["disperse", "--env", str(env_file), "--origin", "AS",
+    env = xr.load_dataset(env_file)
+    for name in ("seabed_energy", "seabed_energy_max", "seabed_energy_mean",
+                 "seabed_energy_min"):
+        values = env[name].values.copy()
+        values[15:26, 15:26] = 0.0                 # no food within 125 km of the pole
+        env[name] = env[name].copy(data=values)
+    barren = tmp_path / "BARREN.nc"
+    env.to_netcdf(barren)
+    res = runner.invoke(_app(), ["disperse", "--env", str(barren), "--origin", "-90,0",
                                  "--no-swim", "--tides", "off", "--years", "3",
                                  "--out", str(out)])
     assert res.exit_code == 0, res.output
-    assert "snapped" in res.stderr and "wrote" in res.stdout
+    assert "seeded as a source population" in res.stderr and "wrote" in res.stdout
     with xr.open_dataset(out) as run:
         assert not (run["mechanism"].values == 1).any()
 
@@ -75,6 +83,10 @@ def test_disperse_no_swim_and_snapping_warning(env_file, tmp_path):
     (["--origin", "XX"], "unknown origin"),
     (["--origin", "AS", "--pelagic-days", "-1"], "pelagic_days"),
     (["--origin", "AS", "--tides", "maybe"], "tides"),
+    (["--origin", "AS", "--tides", "favourable"], "withdrawn"),
+    (["--origin", "AS", "--snap-radius", "-5"], "snap_radius"),
+    (["--origin", "AS", "--snap-radius", "1e9"], "snap_radius"),
+    (["--origin", "AS"], "outside the model grid"),
     (["--origin", "AS", "--productivity", "cycle"], "seabed_energy_annual"),
 ])
 def test_bad_configs_fail_with_one_clear_line(env_file, tmp_path, args, needle):

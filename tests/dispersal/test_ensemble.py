@@ -8,6 +8,7 @@ import warnings
 
 import numpy as np
 import pandas as pd
+import pyproj
 import pytest
 import xarray as xr
 
@@ -24,18 +25,26 @@ from featherstar.dispersal import (
 )
 from featherstar.errors import InputError
 
-from .conftest import world
+from .conftest import set_energy, world
 
 ensemble_module = importlib.import_module("featherstar.dispersal.ensemble")
 
 SMALL = [Scenario(origins=[(-90.0, 0.0)], name="pole-swim75", years=25),
-         Scenario(origins=["AS"], name="AS-swim10", years=25, pelagic_days=10),
+         Scenario(origins=[(-87.0, -100.0)], name="ring-swim10", years=25, pelagic_days=10),
          Scenario(origins=[(-88.0, -90.0)], name="off-drift75", years=25, swim=False)]
 
 
 @pytest.fixture(scope="module")
 def env():
-    return world(current=(0.02, 0.01), tidal_speed=0.05)
+    """A drifting world whose cell under the off-drift75 origin is barren (it snaps)."""
+    env = world(current=(0.02, 0.01), tidal_speed=0.05)
+    x, y = pyproj.Transformer.from_crs("EPSG:4326", "EPSG:3031", always_xy=True).transform(
+        -90.0, -88.0)
+    c = int(np.argmin(np.abs(env.x.values - x)))
+    r = int(np.argmin(np.abs(env.y.values - y)))
+    energy = env["seabed_energy"].values.copy()
+    energy[r, c] = 0.0
+    return set_energy(env, energy)
 
 
 def _write(tmp_path, text, name="s.toml"):
@@ -56,7 +65,7 @@ def test_thesis_file_has_the_15_scenarios_of_tab_5_9_and_5_10():
     for s in scenarios:  # the preset of Tab 5.9
         assert (s.swim_speed, s.swim_cost, s.metabolic_cost, s.reproductive_cost,
                 s.arm_length) == (0.029, 12.3, 2.7, 0.8, 0.142)
-        assert s.tides == "favourable" and s.currents and s.productivity == "max"
+        assert s.tides == "zigzag" and s.currents and s.productivity == "max"
         assert s.time_scale == 16.0 and s.spawning_date == (12, 1)
     assert "thesis_scenarios.toml" in str(thesis_scenarios_path())
 

@@ -3,9 +3,12 @@
 import numpy as np
 import pyproj
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from featherstar.dispersal.graph import (
     OFFSETS,
+    baseline_rule_speed,
     drift_graph,
     edge_geometry,
     ground_speed,
@@ -85,21 +88,95 @@ def test_land_and_corner_rule():
     assert not np.any(geom.src == 19 * nx + 20) and not np.any(geom.dst == 19 * nx + 20)
 
 
-def test_tides_favourable_is_the_better_of_both_phases():
-    env = world(current=(-0.02, 0.0), tidal_speed=0.03)   # tidal axis along grid x
+def _brute_force(a, c, us, tol, length, n=200_001):
+    """max v·ê over headings sampled on the circle (the definition of the baseline rule)."""
+    th = np.linspace(-np.pi, np.pi, n)
+    va, vc = a + us * np.cos(th), c + us * np.sin(th)
+    ok = (va > 0) & (np.abs(vc) * length <= tol * va)
+    return va[ok].max() if ok.any() else np.nan
+
+
+@settings(max_examples=150, deadline=None)
+@given(a=st.floats(-0.1, 0.1), c=st.floats(-0.1, 0.1), us=st.floats(0.001, 0.06),
+       tol=st.floats(0.0, 10_000.0))
+def test_baseline_rule_is_the_best_admissible_heading(a, c, us, tol):
+    length = 8_322.0
+    got = float(baseline_rule_speed(a, c, us, tol, length))
+    # sampled headings bracket the closed form: the tolerance itself (lower bound) and one a
+    # few metres wider (the admissible wedge may be thinner than the sampling)
+    lo = _brute_force(a, c, us, tol, length)
+    hi = _brute_force(a, c, us, tol + 5.0, length)
+    if np.isnan(got):
+        assert np.isnan(lo)
+    else:
+        assert np.isfinite(hi) and got <= hi + 1e-9
+        assert np.isnan(lo) or got >= lo - 1e-9
+
+
+def test_baseline_rule_limits():
+    L = 10_000.0
+    # still water: full speed whatever the tolerance
+    assert baseline_rule_speed(0.0, 0.0, 0.029, 0.0, L) == pytest.approx(0.029)
+    # zero tolerance = boat crossing a river
+    crab = np.sqrt(0.029**2 - 0.02**2)
+    assert baseline_rule_speed(0.0, 0.02, 0.029, 0.0, L) == pytest.approx(crab)
+    assert np.isnan(baseline_rule_speed(0.5, 0.03, 0.029, 0.0, L))
+    # U_s = 0 is the drift rule: open iff u_a > 0 and |u_c| L / u_a <= T
+    assert baseline_rule_speed(0.05, 0.01, 0.0, 2_000.0, L) == pytest.approx(0.05)
+    assert np.isnan(baseline_rule_speed(0.05, 0.011, 0.0, 2_000.0, L))
+    assert np.isnan(baseline_rule_speed(-0.05, 0.0, 0.0, 2_000.0, L))
+    # a cross-current faster than U_s no longer blocks by itself: the start point absorbs it
+    v = baseline_rule_speed(0.0, 0.031, 0.029, 0.5 * L, L)
+    assert np.isfinite(v) and v > 0
+    # downstream travel is never blocked
+    assert baseline_rule_speed(0.2, 0.05, 0.029, 0.5 * L, L) == pytest.approx(0.229)
+
+
+def test_favourable_tides_are_withdrawn():
+    from featherstar.errors import InputError
+
+    geom = edge_geometry(world())
+    with pytest.raises(InputError, match="zigzag"):
+        swim_ground_speed(geom, 0.029, tides="favourable")
+    with pytest.raises(InputError, match="unknown tides"):
+        drift_graph(geom, tides="sometimes")
+
+
+def test_slack_tides_ride_the_along_edge_tide():
+    env = world(current=(-0.04, 0.0), tidal_speed=0.03)   # tidal axis along grid x
     geom = edge_geometry(env)
-    g_off = swim_ground_speed(geom, 0.029, tides="off")
-    g_fav = swim_ground_speed(geom, 0.029, tides="favourable")
-    ua = lambda ux: ux * geom.ex                                        # noqa: E731
-    uc = lambda ux: -ux * geom.ey                                       # noqa: E731
-    expect = np.fmax(ground_speed(ua(0.01), uc(0.01), 0.029),
-                     ground_speed(ua(-0.05), uc(-0.05), 0.029))
-    np.testing.assert_allclose(g_fav, expect, rtol=1e-12)
     east = geom.ex == 1.0
-    # against the current: off gives 0.009, favourable 0.039 (U_c + A along the tidal axis)
-    assert np.nanmax(g_off[east]) == pytest.approx(0.009)
-    assert np.nanmax(g_fav[east]) == pytest.approx(0.039)
-    assert np.all(swim_ground_speed(geom, 0.029, currents=False, tides="off") == 0.029)
+    zig = swim_ground_speed(geom, 0.029, tides="zigzag")
+    slack = swim_ground_speed(geom, 0.029, tides="slack")
+    off = swim_ground_speed(geom, 0.029, tides="off")
+    # against a 0.04 m/s current a 0.029 m/s swimmer cannot go east without the tide ...
+    assert np.all(np.isnan(off[east])) and np.all(np.isnan(zig[east]))
+    # ... but at flood it makes 0.029 - 0.04 + 0.03 = 0.019 m/s
+    np.testing.assert_allclose(slack[east], 0.019, rtol=1e-9)
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1))
+def test_tides_never_close_an_edge(seed):
+    rng = np.random.default_rng(seed)
+    env = world()
+    shape = env["current_x"].shape
+    for name, scale in (("current_x", 0.1), ("current_y", 0.1), ("tidal_speed", 0.3)):
+        env[name] = env[name].copy(data=scale * rng.standard_normal(shape))
+    env["tidal_speed"] = np.abs(env["tidal_speed"])
+    env["tidal_axis"] = env["tidal_axis"].copy(data=rng.uniform(0, np.pi, shape))
+    geom = edge_geometry(env)
+    us = float(rng.uniform(0.0, 0.05))
+    off = swim_ground_speed(geom, us, tides="off")
+    d_off = drift_graph(geom, tides="off")
+    for mode in ("zigzag", "slack"):
+        on = swim_ground_speed(geom, us, tides=mode)
+        was_open = np.isfinite(off)
+        assert np.all(np.isfinite(on[was_open]))
+        assert np.all(on[was_open] >= off[was_open] * (1 - 1e-12))
+        d_on = drift_graph(geom, tides=mode).todok()
+        for (i, j), t in d_off.todok().items():   # no drift edge lost nor slowed
+            assert 0 < d_on[i, j] <= t * (1 + 1e-12)
 
 
 def test_drift_edges_uniform_current():
@@ -123,26 +200,8 @@ def test_tidal_excursion_widens_the_drift_tolerance():
     L, w = geom.length[k], geom.width[k]
     ua = 0.05
     uc = ua * (0.5 * w + 300.0) / L          # misses the target centre line by w/2 + 300 m
-    for tides, amp, expect in (("off", 0.1, False), ("favourable", 0.0, False),
-                               ("favourable", 0.1, True)):   # 0.1 m s-1 -> 687.5 m
+    for tides, amp, expect in (("off", 0.1, False), ("zigzag", 0.0, False),
+                               ("zigzag", 0.1, True), ("slack", 0.1, True)):   # 687.5 m
         e = world(current=(ua, uc), tidal_speed=amp)
         g = drift_graph(edge_geometry(e), tides=tides)
         assert (g[20 * nx + 20, 20 * nx + 21] > 0) == expect, (tides, amp)
-
-
-def test_slack_tides_never_block_what_the_mean_current_allows():
-    """SPEC §9's favourable tides can block an edge under a strong cross-tide; 'slack' keeps
-    the better of that and the mean current alone."""
-    from featherstar.dispersal.graph import edge_geometry, swim_ground_speed
-    from featherstar.environment.synthetic import synthetic_environment
-
-    env = synthetic_environment(50e3, 500e3, tidal_speed=0.05, tidal_axis=np.pi / 2)
-    geom = edge_geometry(env)
-    off = swim_ground_speed(geom, 0.029, tides="off")
-    fav = swim_ground_speed(geom, 0.029, tides="favourable")
-    slack = swim_ground_speed(geom, 0.029, tides="slack")
-    blocked = np.isnan(fav) & np.isfinite(off)
-    assert blocked.any()  # a 0.05 m/s cross-tide blocks the edges along x
-    assert np.all(np.isfinite(slack[np.isfinite(off)]))
-    both = np.isfinite(fav)
-    np.testing.assert_allclose(slack[both], np.fmax(fav[both], off[both]))

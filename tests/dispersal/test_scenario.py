@@ -13,7 +13,7 @@ def test_defaults_are_the_tab_5_9_preset():
     assert s.swim_speed == 0.029 and s.swim_cost == 12.3
     assert s.cost_of_living == pytest.approx(3.5)
     assert s.feeding_area == pytest.approx(0.0633, abs=1e-4)
-    assert s.pelagic_days == 75 and s.tides == "favourable" and s.currents
+    assert s.pelagic_days == 75 and s.tides == "zigzag" and s.currents
     assert s.spawning_date == (12, 1) and s.spawning_offset == 334.0
     assert s.origins == ("AS",)
 

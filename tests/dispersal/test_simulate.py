@@ -1,12 +1,15 @@
 """Simulation on analytic worlds (issue 4 acceptance): front speed, drift strip, upstream
 barrier, mirror symmetry, snapping, maturity delay, productivity modes."""
 
+import json
 import warnings
 
 import numpy as np
 import pyproj
 import pytest
 import xarray as xr
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from featherstar.dispersal import DAYS_PER_YEAR, Scenario, drift_reachable, drift_times, simulate
 from featherstar.dispersal.simulate import (
@@ -142,19 +145,67 @@ def test_mirrored_scenario_gives_mirrored_map():
     assert (a.mechanism.values == MECHANISM_DRIFT).any()
 
 
-def test_origin_snapping_warns(still_world):
-    with pytest.warns(UserWarning, match=r"origin AS .* snapped to the nearest habitable cell"):
-        run = simulate(still_world, Scenario(origins="AS", years=2, pelagic_days=0))
-    assert (run.mechanism.values == MECHANISM_ORIGIN).sum() == 1
-    # a cell-centred origin in an uninhabitable cell moves too
-    energy = np.full((41, 41), 178.8)
-    energy[20, 20] = 0.0
-    env = set_energy(still_world, energy)
-    with pytest.warns(UserWarning, match="not in a habitable cell"):
+def _barren_disc(env, radius_cells):
+    """*env* with no food within *radius_cells* of the centre cell (20, 20)."""
+    rr, cc = np.mgrid[:41, :41]
+    energy = np.where(np.hypot(rr - 20, cc - 20) <= radius_cells, 0.0, 178.8)
+    return set_energy(env, energy)
+
+
+def test_origin_snaps_to_the_nearest_habitable_cell_within_the_radius(still_world):
+    env = _barren_disc(still_world, 1)   # the pole cell and its 4 axis neighbours barren
+    with pytest.warns(UserWarning, match="not in a habitable cell; snapped"):
         run = simulate(env, Scenario(origins=[(-90.0, 0.0)], years=1, pelagic_days=0))
     r, c = np.argwhere(run.mechanism.values == MECHANISM_ORIGIN)[0]
-    assert max(abs(r - 20), abs(c - 20)) == 1
+    assert max(abs(r - 20), abs(c - 20)) == 1 and abs(r - 20) + abs(c - 20) == 2
+    origin = json.loads(run.attrs["origins"])[0]
+    assert origin["snapped"] and not origin["seeded"]
+    # geodesic metres: EPSG:3031 is true to scale at 71°S, 3 % long at the pole
+    assert origin["distance"] == pytest.approx(np.sqrt(2) * 25e3, rel=0.04)
+
+
+def test_origin_beyond_the_radius_seeds_its_own_cell(still_world):
+    env = _barren_disc(still_world, 3)   # nearest food ≥ 4 cells = 100 km away
+    with pytest.warns(UserWarning, match=r"no habitable cell within 50 km.*seeded.*"
+                                         r"seabed energy 0.0 against the threshold 55.25"):
+        run = simulate(env, Scenario(origins=[(-90.0, 0.0)], years=5, pelagic_days=0))
+    assert run.mechanism.values[20, 20] == MECHANISM_ORIGIN
+    assert json.loads(run.attrs["origins"])[0]["seeded"]
+    # it cannot swim on its own food: nothing else is colonised without drift
+    assert (run.mechanism.values >= 0).sum() == 1
+    # a wider radius snaps instead
+    with pytest.warns(UserWarning, match="snapped"):
+        run = simulate(env, Scenario(origins=[(-90.0, 0.0)], years=1, pelagic_days=0,
+                                     snap_radius=150))
     assert run.mechanism.values[20, 20] == MECHANISM_NEVER
+
+
+def test_seeded_origin_spawns_larvae(still_world):
+    env = _barren_disc(world(current=(0.05, 0.0)), 3)
+    with pytest.warns(UserWarning, match="seeded"):
+        run = simulate(env, Scenario(origins=[(-90.0, 0.0)], years=3, pelagic_days=75,
+                                     swim=False))
+    assert (run.mechanism.values == MECHANISM_DRIFT).any()
+
+
+def test_origins_off_the_grid_or_on_land_are_errors(still_world):
+    with pytest.raises(InputError, match="outside the model grid.*nearest habitable"):
+        simulate(still_world, Scenario(origins="AS", years=1))
+    with pytest.raises(InputError, match="outside the model grid"):
+        simulate(still_world, Scenario(origins=[(60.0, 0.0)], years=1))
+    env = still_world.copy()
+    ocean = env["ocean"].values.copy()
+    rr, cc = np.mgrid[:41, :41]
+    ocean[np.hypot(rr - 20, cc - 20) <= 3] = False
+    env["ocean"] = env["ocean"].copy(data=ocean)
+    with pytest.raises(InputError, match="on land.*snap radius of 50 km"):
+        simulate(env, Scenario(origins=[(-90.0, 0.0)], years=1))
+
+
+@pytest.mark.parametrize("radius", [-1.0, 5000.0, float("nan")])
+def test_bad_snap_radius(radius):
+    with pytest.raises(InputError, match="snap_radius"):
+        Scenario(snap_radius=radius)
 
 
 def test_deterministic_and_multiple_origins_are_the_minimum():
@@ -280,3 +331,29 @@ def test_environment_on_another_crs_is_refused(still_world, pole):
     env = still_world.rio.write_crs("EPSG:4326")
     with pytest.raises(InputError, match="EPSG:3031"):
         simulate(env, Scenario(origins=(pole,)))
+
+
+@settings(max_examples=6, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1))
+def test_tides_never_delay_an_arrival(seed):
+    """SPEC §9: tides only widen what is reachable, on random worlds and every scenario kind."""
+    rng = np.random.default_rng(seed)
+    env = world()
+    shape = env["current_x"].shape
+    for name, scale in (("current_x", 0.06), ("current_y", 0.06), ("tidal_speed", 0.2)):
+        env[name] = env[name].copy(data=scale * rng.standard_normal(shape))
+    env["tidal_speed"] = np.abs(env["tidal_speed"])
+    env["tidal_axis"] = env["tidal_axis"].copy(data=rng.uniform(0, np.pi, shape))
+    env = set_energy(env, rng.uniform(0.0, 300.0, shape))
+    origin = (float(env.lat.values[20, 20]), float(env.lon.values[20, 20]))
+    for swim, days in ((True, 75.0), (True, 10.0), (False, 75.0)):
+        base = Scenario(origins=[origin], swim=swim, pelagic_days=days, years=30,
+                        snap_radius=1000)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            off = simulate(env, base.replace(tides="off")).arrival_time.values
+            for mode in ("zigzag", "slack"):
+                on = simulate(env, base.replace(tides=mode)).arrival_time.values
+                reached = np.isfinite(off)
+                assert np.all(np.isfinite(on[reached]))
+                assert np.all(on[reached] <= off[reached] + 1e-12)
