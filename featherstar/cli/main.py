@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib
 import logging
+from pathlib import Path
 
 import typer
 
@@ -51,13 +52,51 @@ def demo(
 @app.command()
 def reproduction(
     out: str = typer.Option("docs/reproduction.md", help="Markdown file to write."),
+    dispersal_env: str = typer.Option(
+        None, "--dispersal-env", help="ENV.nc to rerun the Sec 5.8 outcome table on (the "
+        "default 801 x 801 environment of `env build --source demo`); without it the "
+        "file's current dispersal block is kept."),
+    no_compare: bool = typer.Option(False, "--no-compare",
+                                    help="Skip the grid-vs-Parcels drift check."),
 ):
     """Regenerate docs/reproduction.md: thesis numbers next to ours and the SPEC switches."""
+    from pathlib import Path
+
     from ..io import write_text_atomic
+    from ..report.dispersal_outcomes import existing_block, splice
     from ..report.reproduction import reproduction_markdown
 
-    path = write_text_atomic(out, reproduction_markdown())
+    block = None
+    if dispersal_env is not None:
+        block = _dispersal_block(dispersal_env, compare=not no_compare)
+    old = Path(out).read_text(encoding="utf-8") if Path(out).is_file() else ""
+    if block is None:
+        block = existing_block(old)
+    path = write_text_atomic(out, splice(reproduction_markdown(), block))
     typer.echo(f"wrote {path}")
+
+
+def _dispersal_block(env_path: str, *, compare: bool) -> str:
+    import warnings
+
+    from ..dispersal import load_environment
+    from ..report.dispersal_outcomes import dispersal_section
+
+    env = load_environment(env_path)
+    note = (f"Environment `{Path(env_path).name}`: {env.attrs.get('title', 'ENV.nc')}, "
+            f"source {env.attrs.get('source', '?')}, {env.sizes['x']} x {env.sizes['y']} "
+            f"cells of {float(env.attrs.get('resolution', 0)):.1f} m. Every number below "
+            "comes from running the 15 scenarios of `featherstar/data/thesis_scenarios.toml` "
+            "on it.")
+    result = None
+    if compare:
+        from ..dispersal.lagrangian import compare_drift
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            result = compare_drift(env, engine="parcels")
+    return dispersal_section(env, env_note=note, compare=result,
+                             progress=lambda name: typer.echo(f"  ran {name}", err=True))
 
 
 def main() -> None:  # console-script entry point
