@@ -98,6 +98,13 @@ def register(app: typer.Typer) -> None:
             emit_json(summary)
             return
         fmt = lambda v: "never" if v is None else f"{v:.4g} years"  # noqa: E731
+        for o in summary["origins"]:
+            how = ("seeded in its own cell" if o.get("seeded") else
+                   "snapped to" if o["snapped"] else "in")
+            console.print(f"origin {o['label']}: {how} cell ({o['row']}, {o['col']}) at "
+                          f"{o['cell_lat']:.3f}°, {o['cell_lon']:.3f}°, "
+                          f"{o['distance'] / 1000:.1f} km from the position given",
+                          highlight=False)
         console.print(
             f"wrote {', '.join(str(p) for p in written)}: colonised share "
             f"{summary['colonised_share']:.3f} of {summary['n_habitable']} habitable cells; "

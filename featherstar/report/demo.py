@@ -68,8 +68,6 @@ def locomotion_report(analysis, sweep, study, figures: dict, out: Path) -> str:
     return "\n".join(lines)
 
 
-#: Scenarios of the demo: the swim + 75 d row of Tab 5.9 for every origin, and one drift run.
-DEMO_SCENARIOS = ("AP-swim75", "AS-swim75", "KP-swim75", "RS-swim75", "WS-swim75", "AS-drift75")
 
 
 def environment_report(info: dict, maps: list, out: Path) -> str:
@@ -95,13 +93,14 @@ def environment_report(info: dict, maps: list, out: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
-def dispersal_report(table, panel: Path, habitat: Path, out: Path) -> str:
-    """Markdown section of the demo scenarios (Sec 5.8, Tab 5.10)."""
+def dispersal_report(table, panel: Path, habitat: Path, out: Path, outcomes: str = "") -> str:
+    """Markdown section of the 15 thesis scenarios (Sec 5.8, Tab 5.10) and their outcomes."""
     from ..dispersal.ensemble import comparison_markdown
 
-    return "\n".join(["## Dispersal (demo scenario set on the default environment, Sec 5.8)", "",
+    return "\n".join(["## Dispersal (the 15 thesis scenarios on the default environment, "
+                      "Sec 5.8)", "",
                       "Times in years; in brackets × 16 for the one-in-sixteen rich year "
-                      "(thesis convention).", "", comparison_markdown(table), "",
+                      "(thesis convention).", "", comparison_markdown(table), "", outcomes,
                       f"![scenario panel]({panel.relative_to(out).as_posix()})",
                       f"![habitable and drift-reachable]({habitat.relative_to(out).as_posix()})",
                       ""])
@@ -153,15 +152,15 @@ def run_demo(out, *, environment: bool = True, dispersal: bool = True,
         results["environment"] = info
         sections.append(environment_report(info, maps, out))
         if dispersal:
-            table, panel, habitat = _demo_dispersal(env, out, workers, console)
+            table, panel, habitat, outcomes = _demo_dispersal(env, out, workers, console)
             results["dispersal"] = table.to_dict(orient="records")
-            sections.append(dispersal_report(table, panel, habitat, out))
+            sections.append(dispersal_report(table, panel, habitat, out, outcomes))
     write_json_atomic(out / "results.json", results)
     text = "\n".join(["# FeatherStar demo report", "",
                       "The main job on the embedded default data: the shipped reference stroke "
                       f"(`{reference_tracks_path().name}`) through the locomotion engine, the "
-                      "default Southern Ocean environment and a small set of the thesis's "
-                      "dispersal scenarios.", "", *sections])
+                      "default Southern Ocean environment and the thesis's 15 dispersal "
+                      "scenarios.", "", *sections])
     path = write_text_atomic(out / "report.md", text)
     console.print(f"wrote {path}")
     return path
@@ -191,11 +190,14 @@ def _demo_dispersal(env, out: Path, workers: int, console):
         thesis_scenarios_path,
     )
     from ..dispersal.panel import plot_scenario_panel
+    from .dispersal_outcomes import outcomes_from_runs
 
-    chosen = [s for s in load_scenarios(thesis_scenarios_path()) if s.name in DEMO_SCENARIOS]
+    chosen = load_scenarios(thesis_scenarios_path())
     folder = out / "dispersal"
     ensemble = run_ensemble(env, chosen, out_dir=folder, workers=workers, progress=True)
     panel = plot_scenario_panel(ensemble, env, folder / "panel.png")
     habitat = plot_habitat_map(drift_reachable(env), env, folder / "habitat_drift.png",
                                title="Habitable (yellow) and drift-reachable cells (Fig 5.35)")
-    return comparison_table(ensemble), Path(panel), Path(habitat)
+    outcomes = outcomes_from_runs({s.name: folder / "runs" / f"{s.name}.nc" for s in chosen},
+                                  title="Thesis statements (Sec 5.8) on these runs")
+    return comparison_table(ensemble), Path(panel), Path(habitat), outcomes

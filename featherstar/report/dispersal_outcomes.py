@@ -31,6 +31,7 @@ Statements (Sec 5.8, the thesis's words in :data:`STATEMENTS`):
 
 from __future__ import annotations
 
+import json
 import warnings
 
 import numpy as np
@@ -45,6 +46,7 @@ __all__ = [
     "STATEMENTS",
     "dispersal_section",
     "existing_block",
+    "outcomes_from_runs",
     "outcome_rows",
     "outcomes_markdown",
     "splice",
@@ -251,6 +253,28 @@ def thesis_outcomes(env: xr.Dataset, tides=("zigzag", "slack"), *, years: int = 
         out[mode] = {"facts": facts, "rows": outcome_rows(facts),
                      "warnings": sorted(set(msgs))}
     return out
+
+
+def outcomes_from_runs(paths: dict, *, title: str) -> str:
+    """The statements table of the 15 thesis runs saved as RUN.nc files (one tide reading).
+
+    Parameters
+    ----------
+    paths : dict
+        Scenario name (``"AS-swim75"`` …) → RUN.nc path.
+    title : str
+        Heading of the section.
+    """
+    facts = {}
+    mode = "zigzag"
+    for name, path in paths.items():
+        origin, kind = name.split("-")
+        with xr.open_dataset(path) as run:
+            facts[origin, kind] = _facts(run.load())
+            mode = json.loads(run.attrs.get("scenario", "{}")).get("tides", mode)
+    result = {mode: {"facts": facts, "rows": outcome_rows(facts), "warnings": []}}
+    return outcomes_markdown(result, title=title, env_note="Criteria and the tides=slack "
+                             "reading: `docs/reproduction.md`.").replace("## ", "### ", 1)
 
 
 def outcomes_markdown(result: dict, *, title: str, env_note: str) -> str:
