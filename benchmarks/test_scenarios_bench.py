@@ -59,18 +59,52 @@ def test_thesis_scenarios_ensemble_801(benchmark, ring_world, tmp_path):
     assert elapsed < TARGET_SECONDS * (RESOLUTION / DEFAULT_RESOLUTION) ** -2
 
 
-@pytest.mark.slow
-def test_thesis_scenarios_on_the_default_environment(benchmark, tmp_path):
-    """The acceptance case itself: the 15 scenarios on the default environment (801 x 801)."""
+#: Issue 12: on the default environment, now that far more cells spread.
+DEFAULT_ENV_ONE_SECONDS = 10.0
+DEFAULT_ENV_ALL_SECONDS = 120.0
+
+
+@pytest.fixture(scope="module")
+def default_env():
     from featherstar.environment.demo import demo_environment
 
-    env = demo_environment()
+    return demo_environment()
+
+
+@pytest.mark.slow
+def test_one_scenario_on_the_default_environment(benchmark, default_env):
+    """Issue 12: one thesis scenario (AS swim + 75 d) at 801 x 801 in at most 10 s."""
+    from featherstar.dispersal import simulate, summarize
+
+    scenario = next(s for s in load_scenarios(thesis_scenarios_path())
+                    if s.name == "AS-swim75")
+
+    def run():
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return simulate(default_env, scenario)
+
+    start = time.perf_counter()
+    run_ds = benchmark.pedantic(run, rounds=1, iterations=1)
+    elapsed = time.perf_counter() - start
+    share = summarize(run_ds)["colonised_share"]
+    benchmark.extra_info.update({"seconds": elapsed, "colonised_share": share})
+    print(f"\nAS-swim75 on the default environment: {elapsed:.1f} s (target "
+          f"{DEFAULT_ENV_ONE_SECONDS:g} s), colonised share {share:.3f}")
+    assert elapsed < DEFAULT_ENV_ONE_SECONDS
+
+
+@pytest.mark.slow
+def test_thesis_scenarios_on_the_default_environment(benchmark, default_env, tmp_path):
+    """The acceptance case itself: the 15 scenarios on the default environment (801 x 801)
+    through the 2-worker ensemble in at most 2 minutes (issue 12)."""
     scenarios = load_scenarios(thesis_scenarios_path())
 
-    ens, elapsed = _timed_ensemble(benchmark, env, scenarios, tmp_path / "ens")
+    ens, elapsed = _timed_ensemble(benchmark, default_env, scenarios, tmp_path / "ens")
     benchmark.extra_info.update({"seconds": elapsed})
-    print(f"\n15 thesis scenarios on the default environment: {elapsed:.1f} s")
+    print(f"\n15 thesis scenarios on the default environment: {elapsed:.1f} s (target "
+          f"{DEFAULT_ENV_ALL_SECONDS:g} s)")
     for name, share, full in zip(ens.scenario.values, ens.colonised_share.values,
                                  ens.years_to_all.values, strict=True):
         print(f"  {name}: colonised share {share:.4f}, all reached after {full:.4g} years")
-    assert elapsed < TARGET_SECONDS
+    assert elapsed < DEFAULT_ENV_ALL_SECONDS
