@@ -142,7 +142,7 @@ def register(app: typer.Typer) -> None:
 
         Reruns of the same command skip every scenario whose result in OUT/runs/ was computed from the same scenario and environment (resume after a kill).
         """  # noqa: E501  (one line: typer keeps docstring line breaks in --help)
-        from ..dispersal.ensemble import comparison_table, load_scenarios, run_ensemble
+        from ..dispersal import comparison_table, load_scenarios, run_ensemble
 
         if serial and scheduler:
             raise InputError("--serial and --scheduler exclude each other", source="--serial")

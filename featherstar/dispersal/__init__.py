@@ -5,21 +5,16 @@
 * :mod:`.graph` — 8-neighbour swimming and drift graphs (sparse, vectorised);
 * :mod:`.simulate` — the pure, deterministic :func:`simulate` (exact earliest arrival);
 * :mod:`.outputs` — RUN.nc, GeoTIFF, the summary and the maps of Fig 5.35-5.38;
-* :mod:`.ensemble` — scenario files (TOML, sweeps), ensembles on dask.distributed, the
-  comparison table; :mod:`.checkpoint` — run keys and resumable checkpoints;
+* :mod:`.scenario_files` — scenario files (TOML, sweeps); :mod:`.ensemble` — ensembles on
+  dask.distributed; :mod:`.comparison` — the comparison table; :mod:`.checkpoint` — run keys
+  and resumable checkpoints;
+* :mod:`.lagrangian` — Lagrangian larval drift (field, engines, footprints, grid cross-check);
 * :mod:`.panel` — all scenarios in one figure (Figs 5.36-5.38).
 """
 
 from .checkpoint import environment_fingerprint, run_key
-from .ensemble import (
-    comparison_markdown,
-    comparison_table,
-    ensemble_dataset,
-    load_scenarios,
-    run_ensemble,
-    thesis_scenarios_path,
-    write_ensemble,
-)
+from .comparison import comparison_markdown, comparison_table
+from .ensemble import ensemble_dataset, run_ensemble, write_ensemble
 from .environment import load_environment, validate_environment
 from .graph import EdgeGeometry, drift_graph, edge_geometry, swim_graph
 from .outputs import (
@@ -33,6 +28,7 @@ from .outputs import (
 )
 from .panel import plot_scenario_panel
 from .scenario import DAYS_PER_YEAR, NAMED_ORIGINS, Scenario
+from .scenario_files import load_scenarios, thesis_scenarios_path
 from .simulate import drift_reachable, drift_times, resolve_origins, simulate
 
 __all__ = [

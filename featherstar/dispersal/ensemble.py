@@ -1,17 +1,15 @@
-"""Scenario sets, parameter sweeps and ensembles on dask.distributed (issue 4 items 4-6).
+"""Ensembles of scenarios on dask.distributed (SPEC §9, thesis Sec 5.8).
 
-* :func:`load_scenarios` — a scenario file (TOML; layout documented in the shipped
-  ``featherstar/data/thesis_scenarios.toml``, the 15 runs of Tab 5.9-5.10) validated at load:
-  ``[defaults]``, ``[[scenario]]`` entries and ``[[sweep]]`` tables (Cartesian products of
-  ``[sweep.vary]`` lists, ``swim_speed_scale`` factors, ``origin_grid`` lat × lon);
+Scenario files are read by :mod:`.scenario_files`, the comparison table is built by
+:mod:`.comparison`.
+
 * :func:`run_ensemble` — one task per scenario on a dask.distributed cluster (a LocalCluster of
   processes by default, or an existing scheduler), the environment and its edge geometry
   scattered once; each result is written atomically to ``out_dir/runs/<name>.nc`` as it
   arrives, with its :func:`~featherstar.dispersal.checkpoint.run_key` in the attributes, and a
   rerun skips every scenario whose file carries the same key (checkpoint and resume);
-* :func:`ensemble_dataset`, :func:`comparison_table`, :func:`comparison_markdown`,
-  :func:`write_ensemble` — the gathered Dataset with a ``scenario`` dimension and the
-  comparison table (raw and × ``time_scale`` times).
+* :func:`ensemble_dataset`, :func:`write_ensemble` — the gathered Dataset with a
+  ``scenario`` dimension.
 
 Results are bit-identical to the serial run: :func:`~featherstar.dispersal.simulate` is pure
 and deterministic, and the ensemble is always assembled from the run files as re-read from
@@ -24,238 +22,25 @@ back to the client, which writes every file, so a remote cluster needs no shared
 from __future__ import annotations
 
 import contextlib
-import dataclasses
-import itertools
 import json
-import math
-import re
-import tomllib
 import warnings
-from collections.abc import Iterable, Mapping
-from importlib import resources
+from collections.abc import Iterable
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 import xarray as xr
 
 from ..errors import InputError
 from ..io import atomic_path, write_text_atomic
 from .checkpoint import environment_fingerprint, run_key
+from .comparison import SUMMARY_VARIABLES, comparison_markdown, comparison_table
 from .outputs import NAMED_SECTORS, summarize, write_run
 from .scenario import Scenario
+from .scenario_files import _check_names, run_file_name
 
-__all__ = [
-    "SUMMARY_VARIABLES",
-    "THESIS_SCENARIOS",
-    "comparison_markdown",
-    "comparison_table",
-    "ensemble_dataset",
-    "expand_sweep",
-    "load_scenarios",
-    "run_ensemble",
-    "run_file_name",
-    "thesis_scenarios_path",
-    "write_ensemble",
-]
-
-#: Package resource of the 15 thesis scenarios (Tab 5.9-5.10).
-THESIS_SCENARIOS = "data/thesis_scenarios.toml"
-#: Per-scenario summary variables of the ensemble Dataset (years; share dimensionless).
-SUMMARY_VARIABLES = ("colonised_share", "years_to_50", "years_to_90", "years_to_all",
-                     "ring_closed_years")
-_TOP_KEYS = {"defaults", "scenario", "sweep", "title", "description"}
-_SWEEP_KEYS = {"name", "base", "vary"}
-_SWEEP_AXES = {"swim_speed_scale", "origin_grid"}
-_FIELDS = {f.name for f in dataclasses.fields(Scenario)}
+__all__ = ["ensemble_dataset", "run_ensemble", "write_ensemble"]
 
 
-def thesis_scenarios_path() -> Path:
-    """Path of the shipped TOML of the thesis's 15 scenarios (Tab 5.9-5.10)."""
-    return Path(str(resources.files("featherstar").joinpath(THESIS_SCENARIOS)))
-
-
-# ---- scenario files ------------------------------------------------------------------------
-
-def _build(params: Mapping, source, where: str) -> Scenario:
-    """A validated Scenario; errors name the file and the key (``where.key``)."""
-    try:
-        return Scenario.from_dict(params)
-    except InputError as exc:
-        field = "origins" if exc.variable == "origin" else exc.variable  # the TOML key
-        key = f"{where}.{field}" if exc.variable else where
-        message = str(exc)
-        if exc.variable and message.startswith(f"{exc.variable}: "):
-            message = message[len(exc.variable) + 2:]
-        if exc.fix and message.endswith(f" ({exc.fix})"):
-            message = message[:-len(exc.fix) - 3]
-        raise InputError(message, source=source, variable=key, fix=exc.fix) from None
-
-
-def _check_keys(table: Mapping, allowed: set, source, where: str) -> None:
-    unknown = sorted(set(table) - allowed)
-    if unknown:
-        raise InputError(f"unknown key {unknown[0]!r}", source=source,
-                         variable=f"{where}.{unknown[0]}" if where else unknown[0],
-                         fix=f"use only {', '.join(sorted(allowed))}")
-
-
-def _label(value) -> str:
-    if isinstance(value, float):
-        return f"{value:g}"
-    if isinstance(value, list | tuple):
-        return ",".join(_label(v) for v in value)
-    return str(value)
-
-
-def expand_sweep(sweep: Mapping, defaults: Mapping | None = None, *, source=None,
-                 where: str = "sweep") -> list[Scenario]:
-    """Scenarios of one ``[[sweep]]`` table: the Cartesian product of its ``vary`` lists.
-
-    Parameters
-    ----------
-    sweep : mapping
-        ``name`` (prefix of the scenario names), ``base`` (fixed Scenario keys) and ``vary``
-        {axis: list}: any Scenario key, ``swim_speed_scale`` (factors of the swimming speed,
-        e.g. [0.7, 1.0, 1.3] for ±30 %), ``origins`` (one origin per run) or ``origin_grid``
-        {``lat``: [...], ``lon``: [...]} (degrees; one run per grid point).
-    defaults : mapping, optional
-        The file's ``[defaults]``.
-    source : str or path, optional
-        File name for error messages.
-    where : str, optional
-        Position of the table for error messages (``sweep[0]``).
-
-    Returns
-    -------
-    list of Scenario
-        Named ``<name>-<axis>=<value>-...`` in product order (first axis slowest).
-
-    Raises
-    ------
-    InputError
-        Unknown keys or axes, empty or non-list axes, invalid scenario values.
-    """
-    _check_keys(sweep, _SWEEP_KEYS, source, where)
-    name = str(sweep.get("name", where))
-    base = dict(sweep.get("base", {}))
-    vary = dict(sweep.get("vary", {}))
-    _check_keys(base, _FIELDS - {"name"}, source, f"{where}.base")
-    _check_keys(vary, (_FIELDS | _SWEEP_AXES) - {"name"}, source, f"{where}.vary")
-    if not vary:
-        raise InputError("nothing to vary", source=source, variable=f"{where}.vary",
-                         fix="add [sweep.vary] with lists, e.g. pelagic_days = [60, 75, 90]")
-    axes = []
-    for axis, values in vary.items():
-        if axis == "origin_grid":
-            if not isinstance(values, Mapping) or set(values) != {"lat", "lon"}:
-                raise InputError("must be a table {lat = [...], lon = [...]}", source=source,
-                                 variable=f"{where}.vary.origin_grid")
-            values = [[lat, lon] for lat in values["lat"] for lon in values["lon"]]
-        if not isinstance(values, list) or not values:
-            raise InputError(f"must be a non-empty list, got {values!r}", source=source,
-                             variable=f"{where}.vary.{axis}")
-        axes.append((axis, values))
-    params = {**dict(defaults or {}), **base}
-    out = []
-    for combo in itertools.product(*(values for _, values in axes)):
-        p = dict(params)
-        labels = []
-        for (axis, _), value in zip(axes, combo, strict=True):
-            if axis == "swim_speed_scale":
-                speed = p.get("swim_speed", Scenario.swim_speed)
-                try:
-                    p["swim_speed"] = float(speed) * float(value)
-                except (TypeError, ValueError):
-                    raise InputError(f"expected numbers, got {value!r}", source=source,
-                                     variable=f"{where}.vary.{axis}") from None
-            elif axis in ("origins", "origin_grid"):
-                p["origins"] = [value]
-            else:
-                p[axis] = value
-            labels.append(f"{'origin' if axis == 'origin_grid' else axis}={_label(value)}")
-        p["name"] = "-".join([name, *labels])
-        out.append(_build(p, source, where))
-    return out
-
-
-def load_scenarios(path) -> list[Scenario]:
-    """Read and validate a scenario file (TOML), expanding its sweeps.
-
-    Parameters
-    ----------
-    path : str or path
-        TOML with optional ``title``/``description``, ``[defaults]`` (Scenario keys),
-        ``[[scenario]]`` entries (``name`` + Scenario keys) and ``[[sweep]]`` tables (see
-        :func:`expand_sweep`); the layout is documented in
-        :func:`thesis_scenarios_path` (the 15 runs of Tab 5.9-5.10).
-
-    Returns
-    -------
-    list of Scenario
-        The ``[[scenario]]`` entries in order, then every sweep's runs.
-
-    Raises
-    ------
-    InputError
-        Naming the file and the key: file missing or not TOML, unknown key, unknown origin,
-        pelagic days < 0 (and every other invalid value), missing or duplicate names, or no
-        scenario at all.
-    """
-    path = Path(path)
-    if not path.is_file():
-        raise InputError("file not found", source=path,
-                         fix=f"start from a copy of {thesis_scenarios_path()}")
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise InputError(f"not valid TOML ({exc})", source=path) from None
-    _check_keys(data, _TOP_KEYS, path, "")
-    defaults = data.get("defaults", {})
-    if not isinstance(defaults, Mapping):
-        raise InputError("must be a table", source=path, variable="defaults")
-    _check_keys(defaults, _FIELDS - {"name"}, path, "defaults")
-    entries, sweeps = data.get("scenario", []), data.get("sweep", [])
-    if isinstance(sweeps, Mapping):  # a single [sweep] table
-        sweeps = [sweeps]
-    if not isinstance(entries, list) or not isinstance(sweeps, list):
-        raise InputError("use [[scenario]] and [[sweep]] (arrays of tables)", source=path,
-                         variable="scenario" if not isinstance(entries, list) else "sweep")
-    out = []
-    for k, entry in enumerate(entries):
-        where = f"scenario[{k}]"
-        _check_keys(entry, _FIELDS, path, where)
-        if not str(entry.get("name", "")).strip():
-            raise InputError("missing name", source=path, variable=f"{where}.name",
-                             fix='give every [[scenario]] a unique name = "..."')
-        out.append(_build({**defaults, **entry}, path, where))
-    for k, sweep in enumerate(sweeps):
-        out.extend(expand_sweep(sweep, defaults, source=path, where=f"sweep[{k}]"))
-    if not out:
-        raise InputError("no scenario", source=path, variable="scenario",
-                         fix="add [[scenario]] entries or [[sweep]] tables")
-    _check_names(out, path)
-    return out
-
-
-def run_file_name(scenario: Scenario) -> str:
-    """File name of a scenario's result, ``<name>.nc`` (unsafe characters → ``_``)."""
-    return re.sub(r"[^A-Za-z0-9._=+,-]", "_", scenario.name).strip(".") + ".nc"
-
-
-def _check_names(scenarios, source=None) -> None:
-    seen = {}
-    for k, s in enumerate(scenarios):
-        if not s.name.strip():
-            raise InputError(f"scenario {k} has no name", source=source, variable="name")
-        stem = run_file_name(s).lower()
-        if stem in seen:
-            raise InputError(f"duplicate scenario name {s.name!r} (also {seen[stem]!r})",
-                             source=source, variable="name", fix="give every run its own name")
-        seen[stem] = s.name
-
-
-# ---- one task ------------------------------------------------------------------------------
 
 def _simulate_task(env: xr.Dataset, geometry, scenario: Scenario, checkpoint=None,
                    checkpoint_every_years: float = 10.0):
@@ -290,8 +75,6 @@ def _store(run: xr.Dataset, path: Path, key: str, fingerprint: str) -> xr.Datase
     write_run(run, path, summary=summarize(run))
     return _read_run(path)
 
-
-# ---- the ensemble --------------------------------------------------------------------------
 
 @contextlib.contextmanager
 def _client(workers, scheduler):
@@ -460,8 +243,6 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir,
     return ensemble
 
 
-# ---- gathering -----------------------------------------------------------------------------
-
 def _nan(value) -> float:
     return np.nan if value is None else float(value)
 
@@ -570,78 +351,3 @@ def write_ensemble(ensemble: xr.Dataset, path) -> Path:
     with atomic_path(path, suffix=".nc") as tmp:
         ds.to_netcdf(tmp, encoding=encoding)
     return path
-
-
-def comparison_table(ensemble: xr.Dataset) -> pd.DataFrame:
-    """One row per scenario: share, years to 50/90/100 %, ring and sectors, raw and scaled.
-
-    Parameters
-    ----------
-    ensemble : xarray.Dataset
-        Result of :func:`ensemble_dataset`.
-
-    Returns
-    -------
-    pandas.DataFrame
-        Columns ``scenario``, ``origins``, ``swim``, ``pelagic_days``, ``swim_speed``,
-        ``colonised_share``, ``years_to_50``, ``years_to_90``, ``years_to_all``,
-        ``ring_closed_years``, ``sector <name>`` (first arrival), each time column also as
-        ``<column> x<scale>`` (× ``time_scale``, 16 in the thesis), ``converged``.
-    """
-    scale = ensemble["time_scale"].values
-    uniform = np.unique(scale).size == 1
-    suffix = f" x{scale[0]:g}" if uniform else " scaled"
-    rows = {"scenario": ensemble["scenario"].values.astype(str),
-            "origins": ensemble["origins"].values.astype(str),
-            "swim": ensemble["swim"].values.astype(bool),
-            "pelagic_days": ensemble["pelagic_days"].values,
-            "swim_speed": ensemble["swim_speed"].values,
-            "colonised_share": ensemble["colonised_share"].values}
-    times = {v: ensemble[v].values for v in SUMMARY_VARIABLES[1:]}
-    for k, sector in enumerate(ensemble["sector"].values.astype(str)):
-        times[f"sector {sector}"] = ensemble["sector_arrival"].values[:, k]
-    rows.update(times)
-    rows.update({f"{name}{suffix}": values * scale for name, values in times.items()})
-    rows["converged"] = ensemble["converged"].values.astype(bool)
-    return pd.DataFrame(rows)
-
-
-def _cell(value) -> str:
-    if isinstance(value, bool | np.bool_):
-        return "yes" if value else "no"
-    if isinstance(value, float | np.floating):
-        return "never" if not math.isfinite(value) else f"{value:.4g}"
-    return str(value)
-
-
-def comparison_markdown(table: pd.DataFrame) -> str:
-    """The comparison table as Markdown, times as ``raw (scaled)`` like the thesis's legends.
-
-    Parameters
-    ----------
-    table : pandas.DataFrame
-        Result of :func:`comparison_table`.
-
-    Returns
-    -------
-    str
-        A title line, a note on the units and one pipe table.
-    """
-    scaled = [c for c in table.columns if c.endswith((" scaled",)) or re.search(r" x[\d.]+$", c)]
-    raw = [re.sub(r" (x[\d.]+|scaled)$", "", c) for c in scaled]
-    factor = re.search(r"(x[\d.]+|scaled)$", scaled[0]).group(1) if scaled else ""
-    head = ["scenario", "origins", "swim", "pelagic d", "colonised share",
-            *[c.replace("years_to_", "years to ").replace("_", " ") for c in raw], "converged"]
-    lines = ["# Dispersal scenarios: comparison", "",
-             f"Times in simulated years since the start; in brackets {factor.replace('x', '×')}"
-             " (the thesis's one rich year in sixteen, Sec 5.8). \"never\": not reached.", "",
-             "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for _, row in table.iterrows():
-        cells = [_cell(row["scenario"]), _cell(row["origins"]), _cell(row["swim"]),
-                 _cell(float(row["pelagic_days"])), _cell(float(row["colonised_share"]))]
-        for r, s in zip(raw, scaled, strict=True):
-            a, b = float(row[r]), float(row[s])
-            cells.append("never" if not math.isfinite(a) else f"{a:.4g} ({b:.4g})")
-        cells.append(_cell(row["converged"]))
-        lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines) + "\n"

@@ -285,7 +285,8 @@ def baseline_rule_speed(u_along, u_cross, swim_speed, tolerance, length):
     the circle): the unconstrained best heading d̂ = ê gives v = (u_a + U_s, u_c), admissible
     iff u_a + U_s > 0 and |u_c| ≤ k·(u_a + U_s), k = T/L. Otherwise the optimum lies on the
     wedge side nearer the current, v = τ·(1, ±k)/√(1 + k²): with the projection
-    p = (u_a + k·|u_c|)/√(1 + k²) and q = u_a² + u_c² − p², the largest τ on the circle is
+    p = (u_a + k·|u_c|)/√(1 + k²) and the squared distance of U_c from that side
+    q = (|u_c| − k·u_a)²/(1 + k²), the largest τ on the circle is
     p + √(U_s² − q), open iff U_s² ≥ q and τ > 0; then v·ê = τ/√(1 + k²). With U_s = 0 this is
     the drift rule (u_a > 0 and |u_c|·L/u_a ≤ T); with T = 0 the "boat crossing a river"
     speed u_a + √(U_s² − u_c²) for |u_c| ≤ U_s.
@@ -299,7 +300,7 @@ def baseline_rule_speed(u_along, u_cross, swim_speed, tolerance, length):
         open_free = (free > 0.0) & (c <= k * free)
         n = np.sqrt(1.0 + k * k)
         p = (a + k * c) / n
-        disc = us * us - (a * a + c * c - p * p)
+        disc = us * us - (c - k * a) ** 2 / (n * n)  # U_s² − squared distance to the side
         tau = p + np.sqrt(np.maximum(disc, 0.0))
         open_side = (free > 0.0) & (disc >= 0.0) & (tau > 0.0)
         return np.where(open_free, free, np.where(open_side, tau / n, np.nan))

@@ -95,7 +95,7 @@ def environment_report(info: dict, maps: list, out: Path) -> str:
 
 def dispersal_report(table, panel: Path, habitat: Path, out: Path, outcomes: str = "") -> str:
     """Markdown section of the 15 thesis scenarios (Sec 5.8, Tab 5.10) and their outcomes."""
-    from ..dispersal.ensemble import comparison_markdown
+    from ..dispersal.comparison import comparison_markdown
 
     return "\n".join(["## Dispersal (the 15 thesis scenarios on the default environment, "
                       "Sec 5.8)", "",
@@ -183,13 +183,10 @@ def _demo_environment(out: Path, resolution, console):
 
 def _demo_dispersal(env, out: Path, workers: int, console):
     from ..dispersal import drift_reachable, plot_habitat_map
-    from ..dispersal.ensemble import (
-        comparison_table,
-        load_scenarios,
-        run_ensemble,
-        thesis_scenarios_path,
-    )
+    from ..dispersal.comparison import comparison_table
+    from ..dispersal.ensemble import run_ensemble
     from ..dispersal.panel import plot_scenario_panel
+    from ..dispersal.scenario_files import load_scenarios, thesis_scenarios_path
     from .dispersal_outcomes import outcomes_from_runs
 
     chosen = load_scenarios(thesis_scenarios_path())

@@ -84,7 +84,8 @@ def test_markdown_and_splice_keep_the_block():
 
 @pytest.mark.slow
 def test_thesis_outcomes_runs_the_15_scenarios():
-    env = synthetic_environment(resolution=3_333_076.28 / 15, half_width=3_333_076.28, current=(0.02, 0.0))
+    half = 3_333_076.28                       # the default square: every origin on the grid
+    env = synthetic_environment(resolution=half / 15, half_width=half, current=(0.02, 0.0))
     names = []
     res = thesis_outcomes(env, ("off", "zigzag"), years=20, progress=names.append)
     assert len(names) == 30
