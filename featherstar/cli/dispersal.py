@@ -3,14 +3,13 @@ sweeps on dask.distributed) (issue 4 items 4-6, 8; SPEC §9)."""
 
 from __future__ import annotations
 
-import warnings
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
 from ..errors import InputError
-from .common import cli_errors, console, emit_json, err_console
+from .common import cli_errors, console, emit_json, relay_warnings
 
 
 def _scenario(origins, pelagic_days, no_swim, tides, years, productivity, maturity_delay,
@@ -77,14 +76,9 @@ def register(app: typer.Typer) -> None:
             raise InputError("output must be a NetCDF file (.nc)", source="--out",
                              fix="pass e.g. --out RUN.nc")
         ds = load_environment(env, productivity=scenario.productivity)
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always", UserWarning)
+        with relay_warnings():
             run = simulate(ds, scenario, checkpoint=checkpoint,
                            checkpoint_every_years=checkpoint_every)
-        for w in caught:
-            if issubclass(w.category, UserWarning):
-                err_console.print(f"[yellow]warning:[/] {w.message}", highlight=False,
-                                  soft_wrap=True)
         summary = summarize(run)
         write_run(run, out, summary=summary)
         written = [out]
@@ -154,16 +148,11 @@ def register(app: typer.Typer) -> None:
 
         modes = sorted({s.productivity for s in scenario_list})
         ds = load_environment(env, productivity=modes[0])
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always", UserWarning)
+        with relay_warnings():
             ensemble = run_ensemble(ds, scenario_list, out_dir=out, workers=workers,
                                     scheduler=scheduler, serial=serial,
                                     progress=not no_progress and not as_json,
                                     checkpoint_every_years=checkpoint_every)
-        for w in caught:
-            if issubclass(w.category, UserWarning):
-                err_console.print(f"[yellow]warning:[/] {w.message}", highlight=False,
-                                  soft_wrap=True)
         written = [out / "ensemble.nc", out / "comparison.csv", out / "comparison.md"]
         if not no_panel:
             from ..dispersal.panel import plot_scenario_panel
@@ -211,15 +200,10 @@ def register(app: typer.Typer) -> None:
         from ..dispersal.lagrangian import DEFAULT_ORIGINS, compare_drift
 
         ds = load_environment(env)
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always", UserWarning)
+        with relay_warnings():
             result = compare_drift(ds, tuple(origin or DEFAULT_ORIGINS),
                                    pelagic_days=pelagic_days, engine=engine, dt=dt,
                                    particles_per_cell=particles_per_cell, tides=tides)
-        for w in caught:
-            if issubclass(w.category, UserWarning):
-                err_console.print(f"[yellow]warning:[/] {w.message}", highlight=False,
-                                  soft_wrap=True)
         if as_json:
             emit_json(result)
             return

@@ -113,7 +113,7 @@ def _progress_bar(enabled: bool, total: int):
                     console=Console(stderr=True), transient=False)
 
 
-def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir,
+def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir=None,
                  workers: int | None = None, scheduler=None, progress: bool = True,
                  serial: bool = False, checkpoint_every_years: float | None = None,
                  write_outputs: bool = True) -> xr.Dataset:
@@ -125,10 +125,11 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir,
         Environment (ENV.nc contract); validated once for every productivity mode used.
     scenarios : iterable of Scenario
         The runs (unique names; see :func:`load_scenarios`).
-    out_dir : str or path
+    out_dir : str or path, optional
         Output folder: ``runs/<name>.nc`` per scenario (written atomically as each result
         arrives; reused on a rerun when its ``run_key`` matches), and with *write_outputs*
-        ``ensemble.nc``, ``comparison.csv``, ``comparison.md``.
+        ``ensemble.nc``, ``comparison.csv``, ``comparison.md``. None: work in memory, write
+        nothing (no resume).
     workers : int, optional
         Worker processes of the LocalCluster (2), one thread each.
     scheduler : str or distributed.Client, optional
@@ -180,13 +181,20 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir,
         env = load_environment(env_path_or_ds, productivity=modes[0])
         for mode in modes[1:]:
             validate_environment(env, source=env_path_or_ds, productivity=mode)
-    out_dir = Path(out_dir)
-    runs_dir = out_dir / "runs"
-    runs_dir.mkdir(parents=True, exist_ok=True)
     fingerprint = environment_fingerprint(env)
     keys = [run_key(s, fingerprint) for s in scenarios]
-    paths = [runs_dir / run_file_name(s) for s in scenarios]
-    results = [_read_run(p, k) for p, k in zip(paths, keys, strict=True)]
+    if out_dir is None:
+        if checkpoint_every_years is not None:
+            raise InputError("checkpoints need an output folder", variable="out_dir",
+                             fix="give out_dir, or leave checkpoint_every_years unset")
+        paths = [None] * len(scenarios)
+        results = [None] * len(scenarios)
+    else:
+        out_dir = Path(out_dir)
+        runs_dir = out_dir / "runs"
+        runs_dir.mkdir(parents=True, exist_ok=True)
+        paths = [runs_dir / run_file_name(s) for s in scenarios]
+        results = [_read_run(p, k) for p, k in zip(paths, keys, strict=True)]
     todo = [i for i, r in enumerate(results) if r is None]
     messages: dict[str, None] = {}
 
@@ -200,7 +208,8 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir,
                                                      completed=len(scenarios) - len(todo))
 
         def done(i, run, warns):
-            results[i] = _store(run, paths[i], keys[i], fingerprint)
+            results[i] = run if paths[i] is None else _store(run, paths[i], keys[i],
+                                                             fingerprint)
             messages.update(dict.fromkeys(f"{scenarios[i].name}: {w}" for w in warns))
             if bar is not None:
                 bar.update(task, advance=1, description=scenarios[i].name)
@@ -234,7 +243,7 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir,
         warnings.warn(message, UserWarning, stacklevel=2)
     ensemble = ensemble_dataset(results, scenarios)
     ensemble.attrs["environment_fingerprint"] = fingerprint
-    if write_outputs:
+    if write_outputs and out_dir is not None:
         write_ensemble(ensemble, out_dir / "ensemble.nc")
         table = comparison_table(ensemble)
         with atomic_path(out_dir / "comparison.csv", suffix=".csv") as tmp:

@@ -250,3 +250,17 @@ def test_comparison_table_and_panel(env, serial, tmp_path):
         warnings.simplefilter("ignore")
         runs = [simulate(env, s) for s in SMALL[:2]]
     assert plot_scenario_panel(runs, env, tmp_path / "two.png").is_file()
+
+
+def test_in_memory_ensemble_writes_nothing_and_equals_the_files(env, serial, tmp_path,
+                                                                  monkeypatch):
+    ens, _ = serial
+    monkeypatch.chdir(tmp_path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        mem = run_ensemble(env, SMALL, serial=True, progress=False)
+    assert list(tmp_path.iterdir()) == []
+    np.testing.assert_array_equal(mem.arrival_time.values, ens.arrival_time.values)
+    np.testing.assert_array_equal(mem.colonised_share.values, ens.colonised_share.values)
+    with pytest.raises(InputError, match="output folder"):
+        run_ensemble(env, SMALL, serial=True, progress=False, checkpoint_every_years=5)
