@@ -85,7 +85,7 @@ def register(app: typer.Typer) -> None:
         if geotiff:
             written += write_geotiff(run, out)
         if map_png is not None:
-            from ..dispersal import plot_arrival_map
+            from ..report.dispersal_maps import plot_arrival_map
 
             written.append(plot_arrival_map(run, ds, map_png))
         if as_json:
@@ -155,7 +155,7 @@ def register(app: typer.Typer) -> None:
                                     checkpoint_every_years=checkpoint_every)
         written = [out / "ensemble.nc", out / "comparison.csv", out / "comparison.md"]
         if not no_panel:
-            from ..dispersal.panel import plot_scenario_panel
+            from ..report.dispersal_maps import plot_scenario_panel
 
             written.append(plot_scenario_panel(ensemble, ds, out / "panel.png",
                                                title=config.stem))

@@ -4,12 +4,12 @@
 * :mod:`.environment` — the ENV.nc contract and its validation;
 * :mod:`.graph` — 8-neighbour swimming and drift graphs (sparse, vectorised);
 * :mod:`.simulate` — the pure, deterministic :func:`simulate` (exact earliest arrival);
-* :mod:`.outputs` — RUN.nc, GeoTIFF, the summary and the maps of Fig 5.35-5.38;
+* :mod:`.outputs` — RUN.nc, GeoTIFF and the summary (the maps of Fig 5.35-5.38 are in
+  :mod:`featherstar.report.dispersal_maps`);
 * :mod:`.scenario_files` — scenario files (TOML, sweeps); :mod:`.ensemble` — ensembles on
   dask.distributed; :mod:`.comparison` — the comparison table; :mod:`.checkpoint` — run keys
   and resumable checkpoints;
 * :mod:`.lagrangian` — Lagrangian larval drift (field, engines, footprints, grid cross-check);
-* :mod:`.panel` — all scenarios in one figure (Figs 5.36-5.38).
 """
 
 from .checkpoint import environment_fingerprint, run_key
@@ -20,13 +20,10 @@ from .graph import EdgeGeometry, drift_graph, edge_geometry, swim_graph
 from .outputs import (
     NAMED_SECTORS,
     RING_SECTORS,
-    plot_arrival_map,
-    plot_habitat_map,
     summarize,
     write_geotiff,
     write_run,
 )
-from .panel import plot_scenario_panel
 from .scenario import DAYS_PER_YEAR, NAMED_ORIGINS, Scenario
 from .scenario_files import load_scenarios, thesis_scenarios_path
 from .simulate import drift_reachable, drift_times, resolve_origins, simulate
@@ -48,9 +45,6 @@ __all__ = [
     "environment_fingerprint",
     "load_environment",
     "load_scenarios",
-    "plot_arrival_map",
-    "plot_habitat_map",
-    "plot_scenario_panel",
     "resolve_origins",
     "run_ensemble",
     "run_key",

@@ -182,11 +182,11 @@ def _demo_environment(out: Path, resolution, console):
 
 
 def _demo_dispersal(env, out: Path, workers: int, console):
-    from ..dispersal import drift_reachable, plot_habitat_map
+    from ..dispersal import drift_reachable
     from ..dispersal.comparison import comparison_table
     from ..dispersal.ensemble import run_ensemble
-    from ..dispersal.panel import plot_scenario_panel
     from ..dispersal.scenario_files import load_scenarios, thesis_scenarios_path
+    from .dispersal_maps import plot_habitat_map, plot_scenario_panel
     from .dispersal_outcomes import outcomes_from_runs
 
     chosen = load_scenarios(thesis_scenarios_path())

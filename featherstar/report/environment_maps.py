@@ -8,14 +8,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-
-def _map_axes(fig, n, index, extent):
-    import cartopy.crs as ccrs
-
-    proj = ccrs.SouthPolarStereo(true_scale_latitude=-71)  # = EPSG:3031
-    ax = fig.add_subplot(1, n, index, projection=proj)
-    ax.set_extent(extent, crs=proj)
-    return ax, proj
+from .maps import cmocean as cmocean_module
+from .maps import grid_extent, polar_axes, save_figure
 
 
 def _panel(fig, n, index, ds, values, *, title, cmap, label, norm=None, vmin=None, vmax=None):
@@ -24,10 +18,8 @@ def _panel(fig, n, index, ds, values, *, title, cmap, label, norm=None, vmin=Non
     import numpy as np
 
     x, y = ds["x"].values, ds["y"].values
-    hx, hy = abs(x[1] - x[0]) / 2 if x.size > 1 else 1.0, abs(y[1] - y[0]) / 2 if y.size > 1 \
-        else 1.0
-    extent = (x.min() - hx, x.max() + hx, y.min() - hy, y.max() + hy)
-    ax, proj = _map_axes(fig, n, index, extent)
+    extent = grid_extent(ds)
+    ax, proj = polar_axes(fig, 1, n, index, ds)
     ocean = np.asarray(ds["ocean"].values).astype(bool)
     land = np.where(ocean, np.nan, 1.0)
     ax.imshow(land, extent=extent, transform=proj, origin="upper",
@@ -82,7 +74,6 @@ def plot_environment(ds, out_dir: Path, *, dpi: int = 110) -> list[Path]:
     list of Path
         The files written.
     """
-    import cmocean
     import matplotlib
 
     matplotlib.use("Agg")
@@ -92,8 +83,8 @@ def plot_environment(ds, out_dir: Path, *, dpi: int = 110) -> list[Path]:
 
     from ..environment.food import habitability_threshold
     from ..environment.grid import rotate_from_grid
-    from ..io import atomic_path
 
+    cmocean = cmocean_module()
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
@@ -112,11 +103,8 @@ def plot_environment(ds, out_dir: Path, *, dpi: int = 110) -> list[Path]:
         return mcolors.LogNorm(lo, hi)
 
     def save(fig, name):
-        path = out_dir / name
-        with atomic_path(path, suffix=".png") as tmp:
-            fig.savefig(tmp, dpi=dpi, bbox_inches="tight", format="png")
+        written.append(save_figure(fig, out_dir / name, dpi=dpi))
         plt.close(fig)
-        written.append(path)
 
     def maps(name, panels, suptitle):
         fig = plt.figure(figsize=(5.2 * len(panels), 4.6))

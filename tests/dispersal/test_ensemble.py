@@ -17,13 +17,13 @@ from featherstar.dispersal import (
     Scenario,
     comparison_table,
     load_scenarios,
-    plot_scenario_panel,
     run_ensemble,
     simulate,
     summarize,
     thesis_scenarios_path,
 )
 from featherstar.errors import InputError
+from featherstar.report.dispersal_maps import plot_scenario_panel
 
 from .conftest import set_energy, world
 

@@ -12,13 +12,12 @@ from featherstar.dispersal import (
     NAMED_SECTORS,
     Scenario,
     drift_reachable,
-    plot_arrival_map,
-    plot_habitat_map,
     simulate,
     summarize,
     write_geotiff,
     write_run,
 )
+from featherstar.report.dispersal_maps import plot_arrival_map, plot_habitat_map
 
 from .conftest import world
 
