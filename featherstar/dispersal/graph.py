@@ -55,6 +55,7 @@ import pyproj
 import scipy.sparse as sp
 import xarray as xr
 
+from ..environment.food import is_habitable
 from ..environment.tides import C_SEMIDIURNAL as TIDAL_FREQUENCY
 from ..environment.tides import tidal_excursion
 from ..errors import InputError
@@ -422,10 +423,24 @@ def swimming_hours(energy, *, feeding_area: float, cost_of_living: float, swim_c
     return np.clip((feeding_area * energy - cost_of_living) / swim_cost, 0.0, 24.0)
 
 
-def habitable_cells(energy, ocean, *, feeding_area: float, cost_of_living: float):
-    """Habitable cells, π·l²·E_avl ≥ E_living on ocean (SPEC §8), as a bool array."""
+def habitable_cells(energy, ocean, *, arm_length: float, cost_of_living: float):
+    """Habitable ocean cells as a bool array (SPEC §8; the rule of
+    :func:`featherstar.environment.food.is_habitable`, with NaN energy not habitable).
+
+    Parameters
+    ----------
+    energy : array_like
+        Seabed energy E_avl, cal m-2 d-1.
+    ocean : array_like of bool
+        Ocean cells (broadcast against *energy*).
+    arm_length : float
+        Arm length l, m (feeding area π·l²).
+    cost_of_living : float
+        E_living, cal d-1.
+    """
     energy = np.nan_to_num(np.asarray(energy, dtype=float), nan=-np.inf)
-    return np.asarray(ocean, dtype=bool) & (feeding_area * energy >= cost_of_living)
+    return np.asarray(ocean, dtype=bool) & np.asarray(
+        is_habitable(energy, arm_length=arm_length, cost_of_living=cost_of_living))
 
 
 def swim_graph(geom: EdgeGeometry, hours: np.ndarray, habitable: np.ndarray,

@@ -441,7 +441,7 @@ def _graphs(env: xr.Dataset, scenario: Scenario, geom: EdgeGeometry) -> _Graphs:
     maps, map_years = energy_maps(env, scenario.productivity)
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
     n = ocean.size
-    hab = habitable_cells(maps, ocean[None], feeding_area=scenario.feeding_area,
+    hab = habitable_cells(maps, ocean[None], arm_length=scenario.arm_length,
                           cost_of_living=scenario.cost_of_living).reshape(len(maps), n)
     swim = [None] * len(maps)
     if scenario.swims:
@@ -530,7 +530,7 @@ def drift_reachable(env: xr.Dataset, scenario: Scenario | None = None, *,
     geom = geometry or edge_geometry(env)
     maps, _ = energy_maps(env, scenario.productivity)
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
-    hab = habitable_cells(maps, ocean[None], feeding_area=scenario.feeding_area,
+    hab = habitable_cells(maps, ocean[None], arm_length=scenario.arm_length,
                           cost_of_living=scenario.cost_of_living).any(axis=0)
     reach = np.isfinite(drift_times(env, hab, scenario, geometry=geom).values) | hab
     shape = geom.shape

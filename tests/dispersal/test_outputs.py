@@ -85,10 +85,24 @@ def test_write_run_roundtrip_and_geotiff(run_env, tmp_path):
         np.testing.assert_allclose(tif.x.values, run.x.values)
 
 
-def test_maps_are_drawn_offline(run_env, tmp_path):
+def test_maps_are_drawn_offline(run_env, tmp_path, monkeypatch):
+    """No socket may open while drawing (cartopy's Natural Earth downloads are not used)."""
+    import socket
+
+    import matplotlib.image as mpimg
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("a map tried to reach the network")
+
+    monkeypatch.setattr(socket.socket, "connect", refuse)
+    monkeypatch.setattr(socket, "create_connection", refuse)
     run, env = run_env
     png = plot_arrival_map(run, env, tmp_path / "arrival.png")
-    assert png.stat().st_size > 10_000
+    rgb = mpimg.imread(png)[..., :3]
+    # the colonised cells are drawn yellow to red: strongly red, little blue
+    assert ((rgb[..., 0] > 0.8) & (rgb[..., 2] < 0.3)).sum() > 500
     reach = drift_reachable(env, Scenario())
     png = plot_habitat_map(reach, env, tmp_path / "habitat.png")
-    assert png.stat().st_size > 10_000
+    rgb = mpimg.imread(png)[..., :3]
+    gold = (rgb[..., 0] > 0.9) & (rgb[..., 1] > 0.75) & (rgb[..., 2] < 0.2)   # #ffd700
+    assert gold.sum() > 500

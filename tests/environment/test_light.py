@@ -9,7 +9,6 @@ from hypothesis import strategies as st
 
 from featherstar.environment import light
 from featherstar.environment.light import (
-    FrouinCoefficients,
     antoine_morel_cloud_factor,
     clear_sky_par_table,
     cloud_factor,
@@ -53,9 +52,19 @@ def test_cloud_factor_ceiling_and_bounds():
     assert np.all(np.diff(f, axis=0) <= 0)
 
 
-def test_spec_coefficients():
-    k = FrouinCoefficients()
-    assert (k.b, k.ozone, k.reflectance, k.i0) == (0.379, 0.35, 0.066, 531.2)
+@pytest.mark.parametrize("mu", [1.0, 0.5, 0.2])
+def test_frouin_par_against_the_published_formula(mu):
+    """Frouin et al. (1989) Eq 6 written out with its Table 1 PAR coefficients (V = 23 km,
+    U_v = 2 g cm-2, U_o = 0.35 atm-cm, r = 0.066) on 3 April (d ≈ d0): SPEC §8's fixes."""
+    day = 93
+    d2 = earth_sun_distance_ratio(day) ** 2
+    expected = (531.2 / d2 * mu * np.exp(-(0.068 + 0.379 / 23.0) / mu)
+                / (1.0 - 0.066 * (0.117 + 0.493 / 23.0))
+                * np.exp(-0.002 * (2.0 / mu) ** 0.87) * np.exp(-0.052 * (0.35 / mu) ** 0.99))
+    assert frouin_clear_sky_par(mu, day) == pytest.approx(expected, rel=1e-12)
+    # an overhead sun gives ~90 % of the PAR at the top of the atmosphere, not ~0 (ozone
+    # 350) nor more than it (reflectance 6.6)
+    assert 0.85 < frouin_clear_sky_par(1.0, day) * d2 / 531.2 < 0.95
 
 
 def test_earth_sun_distance_eq_4_89():

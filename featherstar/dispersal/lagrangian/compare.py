@@ -54,7 +54,7 @@ def jaccard_within_one_cell(a, b, where=None) -> float:
 def _habitable(env: xr.Dataset, scenario: Scenario) -> np.ndarray:
     maps, _ = energy_maps(env, scenario.productivity)
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
-    return habitable_cells(maps, ocean[None], feeding_area=scenario.feeding_area,
+    return habitable_cells(maps, ocean[None], arm_length=scenario.arm_length,
                            cost_of_living=scenario.cost_of_living).any(axis=0)
 
 
