@@ -2,26 +2,38 @@
 and dispersal parts are exercised by their own test suites and by `make demo`)."""
 
 import json
+import re
 
-from featherstar.report.demo import run_demo
+import numpy as np
+import pytest
+import xarray as xr
+
+from featherstar.report.demo import _f, run_demo
 
 
 def test_demo_locomotion_report(tmp_path):
     path = run_demo(tmp_path, environment=False)
     text = path.read_text()
-    assert "total thrust" in text and "Stroke-frequency sweep" in text
+    res = json.loads((tmp_path / "results.json").read_text())
+    swim = res["locomotion"]["swim"]
+    # the report prints the numbers of results.json, next to the thesis's 13.7 mN
+    row = next(line for line in text.splitlines() if line.startswith("| total thrust"))
+    assert row.split("|")[2].strip() == "13.7" and row.split("|")[3].strip() == _f(
+        swim["thrust_mN"])
+    assert abs(swim["thrust_mN"] - 13.72) < 0.1 * 13.72   # calibrated stroke (decisions.md)
+    sweep = res["locomotion"]["mrv"]["sweep"]
+    assert [r["fps"] for r in sweep] == list(range(6, 16))
+    v = [r["v_mm_s"] for r in sweep]
+    assert np.all(np.diff(v) > 0)                         # faster strokes swim faster
+    rows = re.findall(r"^\| (\d+) \| [\d.]+ \| ([-\d.]+) \|", text, flags=re.M)
+    assert [(int(f), x) for f, x in rows] == [(r["fps"], _f(r["v_mm_s"])) for r in sweep]
     for name in ("fig5_7_arm_poses", "fig5_13_thrust", "fig5_19_cot"):
         assert (tmp_path / "figures" / f"{name}.png").stat().st_size > 0
         assert f"figures/{name}.png" in text
-    res = json.loads((tmp_path / "results.json").read_text())
-    assert res["locomotion"]["swim"]["thrust_mN"] > 0
-    assert len(res["locomotion"]["mrv"]["sweep"]) == 10
 
 
 def test_demo_with_environment_and_dispersal(tmp_path):
-    """The whole chain on a coarse default environment: env build -> maps -> scenarios."""
-    import pytest
-
+    """The whole chain on a coarse default environment: env build -> maps -> 15 scenarios."""
     from featherstar.environment.demo import ferret_paths
 
     try:
@@ -31,8 +43,15 @@ def test_demo_with_environment_and_dispersal(tmp_path):
     path = run_demo(tmp_path, resolution=100_000.0, workers=1)
     text = path.read_text()
     assert "## Environment" in text and "## Dispersal" in text
-    assert (tmp_path / "env.nc").stat().st_size > 0
-    assert (tmp_path / "dispersal" / "panel.png").stat().st_size > 0
+    assert "Thesis statements (Sec 5.8)" in text and text.count("| (") >= 6
     res = json.loads((tmp_path / "results.json").read_text())
     assert 0 < res["environment"]["habitable_share"] < 1
-    assert {r["scenario"] for r in res["dispersal"]} >= {"AS-swim75", "AS-drift75"}
+    with xr.open_dataset(tmp_path / "env.nc") as env:
+        hab = float(env["habitable_share"].mean())
+    assert len(res["dispersal"]) == 15
+    for row in res["dispersal"]:   # the table is the runs' own numbers
+        with xr.open_dataset(tmp_path / "dispersal" / "runs" / f"{row['scenario']}.nc") as run:
+            t, h = run["arrival_time"].values, run["habitable"].values.astype(bool)
+            assert row["colonised_share"] == pytest.approx((np.isfinite(t) & h).sum() / h.sum())
+    assert 0 < hab < 1
+    assert (tmp_path / "dispersal" / "panel.png").stat().st_size > 0
