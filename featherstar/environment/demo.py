@@ -175,7 +175,8 @@ class DemoSettings:
         Columns per dask chunk of the monthly NPP chain.
     coastal_boundary, coastal_width : bool, float
         Remove the onshore component of the surface current next to the coast (no flow into
-        land; e-folding width in m, at least 1.5 cells).
+        land): fully in the first 1.5 cells, then with an e-folding width in m
+        (:func:`.currents.coastal_no_normal_flow`; the real build uses the same function).
     workers : int, optional
         Threads (default: CPU count).
     """
@@ -736,33 +737,10 @@ def coast_distance(inputs: xr.Dataset) -> np.ndarray:
     Euclidean distance transform of the ocean mask on the grid (``scipy.ndimage``), in grid
     metres; used for the coastal polynyas of :class:`~.parametric.SeaIceClimatology`.
     """
-    from scipy.ndimage import distance_transform_edt
+    from .currents import coast_distance_of
 
-    ocean = np.asarray(inputs["ocean"].values, bool)
     x = np.asarray(inputs["x"].values, float)
-    if ocean.all():
-        return np.full(ocean.shape, np.inf)
-    return distance_transform_edt(ocean) * abs(x[1] - x[0])
-
-
-def _apply_coastal_boundary(env: xr.Dataset, inputs: xr.Dataset, settings) -> None:
-    """No flow into the coast (:func:`.currents.coastal_no_normal_flow`), in place."""
-    from .currents import coastal_no_normal_flow, speed_and_direction
-
-    res = abs(float(inputs["x"][1] - inputs["x"][0]))
-    ux, uy = coastal_no_normal_flow(env["current_x"].values, env["current_y"].values,
-                                    coast_distance(inputs), inputs["x"].values,
-                                    inputs["y"].values,
-                                    width=max(settings.coastal_width, 1.5 * res))
-    speed, _, bearing = speed_and_direction(ux, uy, env["grid_convergence"].values)
-    note = (f"; onshore component removed next to the coast (no normal flow, e-folding "
-            f"{max(settings.coastal_width, 1.5 * res) / 1e3:.0f} km)")
-    for name, values in (("current_x", ux), ("current_y", uy), ("current_speed", speed),
-                         ("current_bearing", bearing)):
-        attrs = dict(env[name].attrs)
-        attrs["provenance"] = attrs.get("provenance", "") + note
-        env[name] = env[name].copy(data=np.where(env["ocean"].values, values, np.nan))
-        env[name].attrs = attrs
+    return coast_distance_of(inputs["ocean"].values, abs(x[1] - x[0]))
 
 
 def _demo_monthly(inputs: xr.Dataset, settings: DemoSettings):
@@ -880,6 +858,7 @@ def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.Data
                          ice_drift: xr.Dataset | None = None, ice_cover=None,
                          arm_length: float = 0.142, cost_of_living: float = 3.5,
                          suess_cap: bool = True, min_months: int = 12, workers=None,
+                         coastal_boundary: bool = True, coastal_width: float = 25e3,
                          attrs: dict | None = None) -> xr.Dataset:
     """Run light → NPP → seabed energy → statistics → currents and assemble ENV.nc.
 
@@ -908,6 +887,12 @@ def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.Data
         Minimum valid months for the mean current of a cell.
     workers : int, optional
         Threads for dask.
+    coastal_boundary : bool
+        Remove the onshore component of the mean current next to the coast
+        (:func:`.currents.with_coastal_boundary`: fully within 1.5 cells, then decaying with
+        ``coastal_width``) — the one place both builds get their coastal treatment.
+    coastal_width : float
+        e-folding distance of that condition beyond the first 1.5 cells [m].
     attrs : dict, optional
         Global attributes.
 
@@ -921,7 +906,7 @@ def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.Data
         ``habitable_share`` and ``habitable_share_south_of_60`` (year), ``years_habitable``,
         ``current_speed``, ``current_bearing``, ``tidal_*``.
     """
-    from .currents import mean_grid_currents
+    from .currents import coast_distance_of, mean_grid_currents, with_coastal_boundary
     from .food import annual_mean, productivity_statistics, seabed_energy
     from .production import monthly_npp
 
@@ -959,6 +944,10 @@ def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.Data
                                     cost_of_living=cost_of_living)
 
     cur = mean_grid_currents(currents, ice_drift, convergence=grid, min_months=min_months)
+    if coastal_boundary:
+        res = abs(float(grid["x"][1] - grid["x"][0]))
+        cur = with_coastal_boundary(cur, coast_distance_of(ocean_np, res), convergence=grid,
+                                    width=coastal_width)
 
     dims = ("y", "x")
     coords = {"y": grid["y"], "x": grid["x"]}
@@ -1091,6 +1080,7 @@ def demo_environment(settings: DemoSettings | None = None, folder=None) -> xr.Da
         grid, inputs["depth"], chl, cloud, thickness, currents, tides, ice_cover=cover,
         arm_length=settings.arm_length, cost_of_living=settings.cost_of_living,
         suess_cap=settings.suess_cap, workers=settings.workers,
+        coastal_boundary=settings.coastal_boundary, coastal_width=settings.coastal_width,
         attrs={"source": "demo", "synthetic": 0,
                "demo_inputs": "ferret-datasets (ETOPO5, Levitus, FNOC winds, Esbensen-Kushnir, "
                               "COADS) + featherstar.environment.parametric (synthetic "
@@ -1098,8 +1088,6 @@ def demo_environment(settings: DemoSettings | None = None, folder=None) -> xr.Da
                "years": f"{first}-{last}",
                "years_note": "synthetic years: climatological months modulated by the "
                              "Antarctic Circumpolar Wave (featherstar.environment.parametric)"})
-    if settings.coastal_boundary:
-        _apply_coastal_boundary(env, inputs, settings)
     env["geostrophic_valid"] = inputs["geostrophic_valid"] & env["ocean"]
     env["geostrophic_valid"].attrs = dict(inputs["geostrophic_valid"].attrs,
                                           grid_mapping="spatial_ref")

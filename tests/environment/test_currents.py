@@ -241,7 +241,41 @@ def test_coastal_no_normal_flow_removes_only_the_onshore_part():
     uy = np.full((8, 10), 0.02)    # along-shore
     nx, ny = coastal_no_normal_flow(ux, uy, d, x, y, width=10e3)
     np.testing.assert_allclose(ny, 0.02)                       # along-shore kept
-    np.testing.assert_allclose(nx[:, 1], -0.05 * (1 - np.exp(-1)))  # decays offshore
-    assert abs(nx[0, 1]) < 0.05 and np.allclose(nx[:, -1], -0.05, atol=1e-5)
+    np.testing.assert_allclose(nx[:, 1], 0.0, atol=1e-15)      # first cell: fully removed
+    # beyond 1.5 cells (15 km) the weight decays: exp(-(20 - 15)/10) at the second cell
+    np.testing.assert_allclose(nx[:, 2], -0.05 * (1 - np.exp(-0.5)))
+    assert np.allclose(nx[:, -1], -0.05, atol=1e-4)
     off, _ = coastal_no_normal_flow(-ux, uy, d, x, y, width=10e3)
     np.testing.assert_allclose(off, 0.05)                      # offshore flow untouched
+
+
+def test_coastal_no_normal_flow_blocks_diagonal_neighbours_of_land():
+    """A square island: every cell sharing an edge or a corner with it (1 or sqrt(2) cells
+    away) keeps no component towards the island, whatever the current."""
+    from featherstar.environment.currents import coast_distance_of, coastal_no_normal_flow
+
+    n, res = 21, 5e3
+    x = (np.arange(n) - n // 2) * res
+    y = x[::-1].copy()
+    ocean = np.ones((n, n), bool)
+    ocean[9:12, 9:12] = False
+    d = coast_distance_of(ocean, res)
+    rng = np.random.default_rng(1)
+    ux, uy = rng.normal(0, 0.1, (2, n, n))
+    cx, cy = coastal_no_normal_flow(ux, uy, d, x, y, width=5e3)
+    xx, yy = np.meshgrid(x, y)
+    ring = ocean & (d <= 1.5 * res)
+    assert ring.sum() == 16
+    # direction to the island centre from each ring cell
+    towards = (cx * -xx + cy * -yy)[ring]
+    assert np.all(towards <= 1e-12)
+    far = d > 9 * res  # weight exp(-(45 - 7.5)/5) < 1e-3
+    np.testing.assert_allclose(cx[far], ux[far], atol=1e-3 * np.abs(ux).max())
+
+
+def test_coastal_boundary_weight_is_one_then_decays():
+    from featherstar.environment.currents import coastal_boundary_weight
+
+    w = coastal_boundary_weight(np.array([0.0, 10e3, 15e3, 40e3, np.inf]), 15e3, 25e3)
+    np.testing.assert_allclose(w, [1.0, 1.0, 1.0, np.exp(-1.0), 0.0])
+    np.testing.assert_allclose(coastal_boundary_weight([10e3, 20e3], 15e3, 0.0), [1.0, 0.0])
