@@ -9,15 +9,19 @@ ferret-datasets``):
 * **bathymetry and land** from ETOPO5 (5′, NGDC 1988), area-averaged onto the grid; land is
   where the elevation is ≥ 0 (ice shelves are land, as their surface is above sea level);
 * **surface currents, "OSCAR-like"** (:func:`geostrophic_surface_current`,
-  :func:`ekman_surface_drift`): geostrophic velocity from the Levitus (1982) 1° annual T/S
+  :func:`ekman_layer_mean_drift`): geostrophic velocity from the Levitus (1982) 1° annual T/S
   climatology — TEOS-10 dynamic-height anomaly with gsw (IOC et al. 2010, Eq 3.27.1;
   McDougall & Barker 2011), relative to 1000 dbar; where columns are shallower each pair of
   neighbouring columns is referenced to the deepest level both share (referencing each column
-  to its own bottom makes false ≈ 1 m s-1 jets over slopes) — plus the Ekman surface drift of
-  the FNOC monthly winds (1982–1992, averaged to 12 calendar months), speed
-  0.0127·W/√sin|φ| (Ekman 1905; Pond & Pickard 1983, Eq 9.16) at 45° to the left of the wind
-  in the south, the same under sea ice; 12 monthly fields averaged and rotated to grid axes by
-  :func:`featherstar.environment.currents.mean_grid_currents`;
+  to its own bottom makes false ≈ 1 m s-1 jets over slopes) — plus the Ekman drift of the
+  FNOC monthly winds (1982–1992, averaged to 12 calendar months) averaged over the top 30 m as
+  OSCAR defines its surface current (surface speed 0.0127·W/√sin|φ| at 45° to the left of the
+  wind in the south, Ekman depth 4.3·W/√sin|φ|; Ekman 1905; Pond & Pickard 1983; Bonjean &
+  Lagerloef 2002), the same under sea ice — plus the parametric Antarctic Slope and Coastal
+  Current of :mod:`.slope_current`, which the 1° geostrophy cannot resolve; 12 monthly fields
+  averaged and rotated to grid axes by
+  :func:`featherstar.environment.currents.mean_grid_currents`, then no flow into the coast
+  (:func:`featherstar.environment.currents.with_coastal_boundary`);
 * **cloud fraction** from the Esbensen & Kushnir (1981) monthly climatology, filled south of
   its data (70°S) by latitude (:func:`cloud_climatology`);
 * **sea-ice cover** from the COADS monthly SST climatology (Woodruff et al. 1987) where it has
@@ -103,6 +107,8 @@ __all__ = [
     "coads_ice_cover",
     "demo_environment",
     "demo_inputs",
+    "ekman_depth",
+    "ekman_layer_mean_drift",
     "ekman_surface_drift",
     "ferret_paths",
     "geostrophic_surface_current",
@@ -156,6 +162,11 @@ class DemoSettings:
         Surface Ekman drift per wind speed at 90° latitude, 0.0127 (speed 0.0127·W/√sin|φ|).
     ekman_angle : float
         Deflection of the surface drift from the wind, degrees (45; to the left in the south).
+    ekman_depth_coefficient : float
+        Ekman depth per wind speed at the pole, m per m s-1 (4.3: D_E = 4.3·W/√sin|φ|).
+    ekman_layer_depth : float
+        Depth over which the Ekman spiral is averaged, m (30: OSCAR's surface current is the
+        0–30 m mean, Bonjean & Lagerloef 2002); see :func:`ekman_layer_mean_drift`.
     ice_ramp : float
         K above the freezing point over which the COADS ice cover falls from 1 to 0.
     ice_salinity : float
@@ -187,6 +198,8 @@ class DemoSettings:
     reference_pressure: float = 1000.0
     ekman_coefficient: float = 0.0127
     ekman_angle: float = 45.0
+    ekman_depth_coefficient: float = 4.3
+    ekman_layer_depth: float = 30.0
     ice_ramp: float = 0.5
     ice_salinity: float = 34.3
     chlorophyll: ChlorophyllClimatology = field(default_factory=ChlorophyllClimatology)
@@ -464,6 +477,91 @@ def ekman_surface_drift(u_wind, v_wind, lat, *, coefficient: float = 0.0127,
     return k * (u * c - v * s), k * (u * s + v * c)
 
 
+def ekman_depth(u_wind, v_wind, lat, *, depth_coefficient: float = 4.3):
+    """Ekman depth D_E = 4.3·W/√sin|φ| of a wind (Pond & Pickard 1983, Eq 9.17).
+
+    Parameters
+    ----------
+    u_wind, v_wind : array_like
+        Eastward and northward wind at 10 m [m s-1].
+    lat : array_like
+        Latitude [degrees] (|φ| ≥ 1° is used to stay finite).
+    depth_coefficient : float
+        D_E per wind speed at the pole [s] (4.3 m per m s-1; Pond & Pickard 1983).
+
+    Returns
+    -------
+    numpy.ndarray
+        Depth at which the Ekman spiral has turned by 180° and decayed to e^-π [m].
+    """
+    phi = np.deg2rad(np.maximum(np.abs(np.asarray(lat, float)), 1.0))
+    return depth_coefficient * np.hypot(u_wind, v_wind) / np.sqrt(np.sin(phi))
+
+
+def ekman_layer_mean_drift(u_wind, v_wind, lat, *, layer_depth: float = 30.0,
+                           coefficient: float = 0.0127, depth_coefficient: float = 4.3,
+                           angle: float = 45.0):
+    """Mean of the Ekman spiral over the top ``layer_depth`` metres (OSCAR's 0–30 m current).
+
+    OSCAR's surface current is the average of the velocity over the top 30 m, not the velocity
+    at the surface (Bonjean & Lagerloef 2002; SPEC §8). Ekman's (1905) spiral under a steady
+    wind, with z ≥ 0 down and a = π/D_E, is ``w(z) = w_0 exp(−(1 ∓ i) a z)`` (complex
+    east + i·north; − in the south, where the drift turns to the left, counter-clockwise, with
+    depth), with the surface drift w_0 of :func:`ekman_surface_drift` (speed
+    V_0 = 0.0127·W/√sin|φ| at 45° to the left of the wind in the south) and the Ekman depth
+    D_E = 4.3·W/√sin|φ| m (:func:`ekman_depth`; Pond & Pickard 1983, Eq 9.16–9.17). Its mean
+    over 0 ≤ z ≤ H is::
+
+        w̄ = w_0 · (1 − exp(−kH)) / (kH),   k = (1 ∓ i)·π/D_E
+
+    For H ≪ D_E it tends to w_0 (the surface drift); for H ≫ D_E to w_0/(kH), the Ekman
+    transport divided by H, directed 90° to the left of the wind in the south.
+
+    Parameters
+    ----------
+    u_wind, v_wind : array_like
+        Eastward and northward wind at 10 m [m s-1] (the demo: FNOC monthly means).
+    lat : array_like
+        Latitude [degrees] (broadcast against the winds; |φ| ≥ 1° is used to stay finite).
+    layer_depth : float
+        H, depth of the layer averaged [m] (30, OSCAR's 0–30 m; > 0).
+    coefficient : float
+        Surface drift per wind speed at the pole, V_0 √sin|φ| / W (0.0127; Pond & Pickard
+        1983, Eq 9.16).
+    depth_coefficient : float
+        Ekman depth per wind speed at the pole [m per m s-1] (4.3; Pond & Pickard 1983).
+    angle : float
+        Deflection of the surface drift from the wind [degrees] (45, Ekman's value; to the
+        left south of the equator).
+
+    Returns
+    -------
+    (u_east, v_north) : numpy.ndarray
+        Layer-mean Ekman drift [m s-1]; 0 where the wind is 0. Not linear in the wind (D_E
+        grows with W): applied to a mean wind it is the drift of that mean wind.
+
+    References
+    ----------
+    Ekman, V. W. (1905). Ark. Mat. Astron. Fys. 2(11), 1–52. Pond, S. & Pickard, G. L. (1983).
+    Introductory Dynamical Oceanography, 2nd ed., Pergamon, Sec 9.4. Bonjean, F. & Lagerloef,
+    G. S. E. (2002). J. Phys. Oceanogr. 32, 2938–2954 (OSCAR: currents averaged over 0–30 m).
+    """
+    if not layer_depth > 0:
+        raise InputError(f"layer_depth must be positive, got {layer_depth}",
+                         variable="layer_depth", fix="pass the layer depth in m, e.g. 30")
+    lat = np.asarray(lat, float)
+    u, v = np.asarray(u_wind, float), np.asarray(v_wind, float)
+    ue0, vn0 = ekman_surface_drift(u, v, lat, coefficient=coefficient, angle=angle)
+    d_e = ekman_depth(u, v, lat, depth_coefficient=depth_coefficient)
+    turn = np.where(lat < 0, -1.0, 1.0)  # k = (1 - i) a in the south, (1 + i) a in the north
+    calm = ~(d_e > 0)
+    a = np.pi / np.where(calm, 1.0, d_e)
+    kh = (1.0 + 1j * turn) * a * layer_depth
+    factor = np.where(calm, 0.0, -np.expm1(-kh) / kh)
+    w = (ue0 + 1j * vn0) * factor
+    return np.real(w), np.imag(w)
+
+
 def _month_index(time_hours, origin_month: int = 0) -> np.ndarray:
     """Calendar month (0–11) of ferret times in hours since a reference (mid-month values)."""
     days = np.asarray(time_hours, float) / 24.0
@@ -629,9 +727,11 @@ def demo_inputs(settings: DemoSettings | None = None, folder=None) -> xr.Dataset
     geo_valid = np.isfinite(geo[0].values) & np.isfinite(geo[1].values)
     wind = _south(_open_ferret(paths["winds"]), "FNOCY")
     uw, vw, wlat, wlon = monthly_winds(wind, source=paths["winds"])
-    ue, ve = ekman_surface_drift(uw, vw, wlat[None, :, None],
-                                 coefficient=settings.ekman_coefficient,
-                                 angle=settings.ekman_angle)
+    ue, ve = ekman_layer_mean_drift(uw, vw, wlat[None, :, None],
+                                    layer_depth=settings.ekman_layer_depth,
+                                    coefficient=settings.ekman_coefficient,
+                                    depth_coefficient=settings.ekman_depth_coefficient,
+                                    angle=settings.ekman_angle)
     ek = [regrid_to(_geographic(a, wlat, wlon, n, {}, lead=("month", month)), grid,
                     "bilinear") for a, n in ((ue, "u"), (ve, "v"))]
 
@@ -674,13 +774,18 @@ def demo_inputs(settings: DemoSettings | None = None, folder=None) -> xr.Dataset
         "long_name": "geostrophic velocity available from the Levitus pairs",
         "provenance": lprov})
     wprov = _prov(f"FNOC monthly winds 1982-1992 ({ferret} {paths['winds'].name})",
-                  f"12 calendar-month means; surface Ekman drift "
+                  f"12 calendar-month means; Ekman spiral (surface drift "
                   f"{settings.ekman_coefficient}*W/sqrt(sin|lat|) at {settings.ekman_angle} deg "
-                  "to the left of the wind (Ekman 1905; Pond & Pickard 1983); bilinear")
+                  f"to the left of the wind, Ekman depth {settings.ekman_depth_coefficient}*W/"
+                  f"sqrt(sin|lat|); Ekman 1905; Pond & Pickard 1983) averaged over the top "
+                  f"{settings.ekman_layer_depth:g} m as OSCAR's surface current (Bonjean & "
+                  "Lagerloef 2002); bilinear")
     for name, arr in (("u_ekman", ek[0]), ("v_ekman", ek[1])):
         comp = "eastward" if name.startswith("u") else "northward"
         ds[name] = (dims3, np.asarray(arr.values, float), {
-            "long_name": f"{comp} surface Ekman drift", "units": "m s-1", "provenance": wprov})
+            "long_name": f"{comp} Ekman drift, mean over the top "
+                         f"{settings.ekman_layer_depth:g} m", "units": "m s-1",
+            "provenance": wprov})
     ds["cloud_fraction"] = (dims3, np.clip(np.asarray(cloud.values, float), 0, 1), {
         "long_name": "cloud fraction", "units": "1", "provenance": _prov(
             f"Esbensen & Kushnir (1981) monthly cloudiness ({ferret} {paths['clouds'].name})",

@@ -135,9 +135,10 @@ def test_circumpolar_current_is_eastward(env):
     band = env["ocean"].values & (lat >= -60.0) & (lat <= -50.0)
     assert band.sum() > 1000
     assert np.all(ue[band] > 0.0), "every ocean cell between 50 and 60 S flows eastward"
-    # measured: median eastward 0.127 m s-1 (geostrophic ~0.03 + Ekman ~0.10), speed 0.142
-    assert 0.08 < np.median(ue[band]) < 0.16
-    assert 0.08 < np.median(np.hypot(ue[band], vn[band])) < 0.18
+    # measured: median eastward 0.044 m s-1 (geostrophic ~0.03 + the 0-30 m mean Ekman drift
+    # ~0.015; with the surface Ekman drift it was 0.127), speed 0.058
+    assert 0.025 < np.median(ue[band]) < 0.08
+    assert 0.035 < np.median(np.hypot(ue[band], vn[band])) < 0.10
 
 
 @needs_ferret
@@ -204,6 +205,51 @@ def test_ekman_drift_is_45_degrees_left_in_the_south():
     assert np.degrees(np.arctan2(vn, ue)) == pytest.approx(45.0)  # north-east: left of east
     ue_n, vn_n = ekman_surface_drift(10.0, 0.0, 60.0)
     assert np.degrees(np.arctan2(vn_n, ue_n)) == pytest.approx(-45.0)
+
+
+def test_ekman_layer_mean_over_a_thin_layer_is_the_surface_drift():
+    from featherstar.environment.demo import ekman_layer_mean_drift
+
+    for lat in (-60.0, 45.0):
+        ue0, vn0 = ekman_surface_drift(8.0, -3.0, lat)
+        ue, vn = ekman_layer_mean_drift(8.0, -3.0, lat, layer_depth=1e-5)
+        assert ue == pytest.approx(ue0, rel=1e-5) and vn == pytest.approx(vn0, rel=1e-5)
+
+
+def test_ekman_layer_mean_over_a_thick_layer_is_the_transport_over_h_at_90_degrees():
+    from featherstar.environment.demo import ekman_depth, ekman_layer_mean_drift
+
+    wind, lat, h = 10.0, -65.0, 5000.0  # D_E = 45 m << H
+    d_e = ekman_depth(wind, 0.0, lat)
+    assert d_e == pytest.approx(4.3 * wind / np.sqrt(np.sin(np.deg2rad(65.0))))
+    ue, vn = ekman_layer_mean_drift(wind, 0.0, lat, layer_depth=h)
+    # transport of the spiral: V0 D_E / (sqrt(2) pi), 90 degrees left of an eastward wind
+    v0 = 0.0127 * wind / np.sqrt(np.sin(np.deg2rad(65.0)))
+    assert np.hypot(ue, vn) * h == pytest.approx(v0 * d_e / (np.sqrt(2) * np.pi), rel=1e-6)
+    assert np.degrees(np.arctan2(vn, ue)) == pytest.approx(90.0, abs=1e-6)
+    ue_n, vn_n = ekman_layer_mean_drift(wind, 0.0, -lat, layer_depth=h)
+    assert np.degrees(np.arctan2(vn_n, ue_n)) == pytest.approx(-90.0, abs=1e-6)
+
+
+def test_ekman_layer_mean_matches_the_integrated_spiral():
+    """The closed form equals a numerical mean of the spiral w0 exp(-(1 - i) pi z / D_E)."""
+    from featherstar.environment.demo import ekman_depth, ekman_layer_mean_drift
+
+    wind_u, wind_v, lat, h = -6.0, 2.0, -68.0, 30.0
+    ue0, vn0 = ekman_surface_drift(wind_u, wind_v, lat)
+    d_e = ekman_depth(wind_u, wind_v, lat)
+    z = np.linspace(0.0, h, 20001)
+    w = (ue0 + 1j * vn0) * np.exp(-(1 - 1j) * np.pi * z / d_e)
+    mean = np.trapezoid(w, z) / h
+    ue, vn = ekman_layer_mean_drift(wind_u, wind_v, lat, layer_depth=h)
+    assert ue == pytest.approx(mean.real, rel=1e-6) and vn == pytest.approx(mean.imag, rel=1e-6)
+    # weaker than the surface drift and turned further left (counter-clockwise)
+    assert np.hypot(ue, vn) < np.hypot(ue0, vn0)
+    turn = np.angle((ue + 1j * vn) / (ue0 + 1j * vn0))
+    assert 0.0 < turn < np.pi / 2
+    assert ekman_layer_mean_drift(0.0, 0.0, lat) == (0.0, 0.0)
+    with pytest.raises(InputError):
+        ekman_layer_mean_drift(1.0, 0.0, lat, layer_depth=0.0)
 
 
 # --------------------------------------------------------------------------------------------
