@@ -96,6 +96,7 @@ from .parametric import (
     SeaIceClimatology,
     TidalClimatology,
 )
+from .slope_current import AntarcticSlopeCurrent
 
 __all__ = [
     "DemoSettings",
@@ -116,6 +117,7 @@ __all__ = [
     "read_etopo5",
     "real_environment",
     "real_input_files",
+    "slope_current_overlay",
 ]
 
 #: Folder of Debian's ferret-datasets (NOAA/PMEL climatologies).
@@ -172,6 +174,9 @@ class DemoSettings:
     ice_salinity : float
         Absolute salinity for the freezing point of surface water, g kg-1.
     chlorophyll, sea_ice, tides : parametric climatologies (:mod:`.parametric`)
+    slope_current : AntarcticSlopeCurrent
+        Parametric Antarctic Slope and Coastal Current added to the background currents
+        (:mod:`.slope_current`; core speeds 0 switch it off).
     variation : InterannualVariation
         Year-to-year modulation (Antarctic Circumpolar Wave).
     tide_start : str
@@ -205,6 +210,7 @@ class DemoSettings:
     chlorophyll: ChlorophyllClimatology = field(default_factory=ChlorophyllClimatology)
     sea_ice: SeaIceClimatology = field(default_factory=SeaIceClimatology)
     tides: TidalClimatology = field(default_factory=TidalClimatology)
+    slope_current: AntarcticSlopeCurrent = field(default_factory=AntarcticSlopeCurrent)
     variation: InterannualVariation = field(default_factory=InterannualVariation)
     tide_start: str = "2018-01-01T00:00:00"
     tide_days: float = 28.0
@@ -911,13 +917,51 @@ def _demo_monthly(inputs: xr.Dataset, settings: DemoSettings):
     return chl_a, cloud_a, thick_a, cover_a
 
 
-def _demo_currents(inputs: xr.Dataset) -> xr.Dataset:
-    """12 monthly OSCAR-like currents: geostrophic + Ekman (east/north, m s-1)."""
+def slope_current_overlay(inputs: xr.Dataset,
+                          current: AntarcticSlopeCurrent | None = None) -> xr.Dataset:
+    """The parametric Antarctic Slope / Coastal Current on the demo grid (east/north).
+
+    Parameters
+    ----------
+    inputs : xarray.Dataset
+        :func:`demo_inputs` (``depth`` [m], ``lon``, ``lat`` [degrees], ``grid_convergence``
+        [rad], coordinates ``x``, ``y`` [m]).
+    current : AntarcticSlopeCurrent, optional
+        Its parameters (defaults of :class:`.slope_current.AntarcticSlopeCurrent`).
+
+    Returns
+    -------
+    xarray.Dataset
+        ``u_east``, ``v_north`` [m s-1] (y, x), provenance marked ``synthetic`` parametric
+        (Thompson et al. 2018; Schubert et al. 2021).
+    """
+    current = current or AntarcticSlopeCurrent()
+    ux, uy = current.grid_velocity(inputs["depth"].values, inputs["x"].values,
+                                   inputs["y"].values, inputs["lon"].values,
+                                   inputs["lat"].values)
+    ue, vn = rotate_from_grid(ux, uy, np.asarray(inputs["grid_convergence"].values, float))
+    prov = _prov("featherstar.environment.slope_current.AntarcticSlopeCurrent (Thompson et al. "
+                 "2018 Rev. Geophys. 56:741; Schubert et al. 2021 The Cryosphere 15:4179)",
+                 f"{current}: westward Gaussian jets along the 1000 m isobath and the coast of "
+                 "the Antarctic margin, coast on the left", synthetic=True)
+    coords = {"y": inputs["y"].values, "x": inputs["x"].values}
+    attrs = {"units": "m s-1", "provenance": prov}
+    return xr.Dataset({"u_east": xr.DataArray(ue, dims=("y", "x"), coords=coords, attrs=attrs),
+                       "v_north": xr.DataArray(vn, dims=("y", "x"), coords=coords,
+                                               attrs=attrs)}, attrs={"provenance": prov})
+
+
+def _demo_currents(inputs: xr.Dataset,
+                   slope_current: AntarcticSlopeCurrent | None = None) -> xr.Dataset:
+    """12 monthly OSCAR-like currents: geostrophic + Ekman (0-30 m) + the parametric slope /
+    coastal current (east/north, m s-1)."""
     months = pd.date_range("2001-01-01", periods=12, freq="MS")
-    u = (inputs["u_geostrophic"] + inputs["u_ekman"]).rename(month="time")
-    v = (inputs["v_geostrophic"] + inputs["v_ekman"]).rename(month="time")
+    overlay = slope_current_overlay(inputs, slope_current)
+    u = (inputs["u_geostrophic"] + inputs["u_ekman"] + overlay["u_east"]).rename(month="time")
+    v = (inputs["v_geostrophic"] + inputs["v_ekman"] + overlay["v_north"]).rename(
+        month="time")
     prov = (inputs["u_geostrophic"].attrs["provenance"] + " + "
-            + inputs["u_ekman"].attrs["provenance"])
+            + inputs["u_ekman"].attrs["provenance"] + " + " + overlay.attrs["provenance"])
     ds = xr.Dataset({"u_east": u.assign_coords(time=months).transpose("time", "y", "x"),
                      "v_north": v.assign_coords(time=months).transpose("time", "y", "x")})
     for n in ds.data_vars:
@@ -1174,7 +1218,7 @@ def demo_environment(settings: DemoSettings | None = None, folder=None) -> xr.Da
     settings = _replace(settings, years=(first, last))
     inputs = demo_inputs(settings, folder)
     chl, cloud, thickness, cover = _demo_monthly(inputs, settings)
-    currents = _demo_currents(inputs)
+    currents = _demo_currents(inputs, settings.slope_current)
     tu, tv, _ = _demo_tides(inputs, settings)
     times = prediction_times(settings.tide_start, settings.tide_days, settings.tide_step_hours)
     tides = tidal_fields(tu, tv, inputs["depth"], times=times, convergence=inputs,

@@ -152,6 +152,40 @@ def test_coastal_current_on_the_shelf_is_mostly_westward(env):
 
 
 @needs_ferret
+def test_slope_current_overlay_is_westward_by_sector_and_absent_at_the_wap(inputs):
+    from featherstar.environment.grid import rotate_to_grid
+    from featherstar.environment.slope_current import AntarcticSlopeCurrent
+
+    asc = AntarcticSlopeCurrent()
+    ov = demo.slope_current_overlay(inputs, asc)
+    assert "synthetic" in ov["u_east"].attrs["provenance"]
+    assert "parametric" in ov["u_east"].attrs["provenance"]
+    ux, uy = rotate_to_grid(ov["u_east"].values, ov["v_north"].values,
+                            inputs["grid_convergence"].values)
+    speed = np.hypot(ux, uy)
+    xx, yy = np.meshgrid(inputs["x"].values, inputs["y"].values)
+    ccw = (xx * uy - yy * ux) / np.hypot(xx, yy)  # counter-clockwise round the pole
+    jets = asc.jets(inputs["depth"].values, inputs["x"].values, inputs["y"].values,
+                    inputs["lon"].values, inputs["lat"].values)
+    lon, lat = inputs["lon"].values, inputs["lat"].values
+    slope = inputs["ocean"].values & (np.abs(jets["isobath_distance"]) < 30e3)
+    for name, (west, east) in {"Ross": (165.0, 200.0), "Weddell": (-40.0, -20.0),
+                               "East Antarctica": (60.0, 90.0),
+                               "Amundsen": (-120.0, -100.0)}.items():
+        lon_e = np.mod(lon - west, 360.0)
+        sector = slope & (lon_e < np.mod(east - west, 360.0))
+        assert sector.sum() > 20, name
+        assert np.mean(ccw[sector] > 0) > 0.85, name
+        assert np.median(ccw[sector]) > 0.5 * asc.slope_speed, name
+    assert speed.max() <= max(asc.slope_speed, asc.coastal_speed) + 1e-12
+    wap = slope & (lon > -76) & (lon < -62) & (lat > -68) & (jets["coast_distance"] > 100e3)
+    assert wap.sum() > 5 and np.all(speed[wap] < 1e-3)
+    none = demo.slope_current_overlay(inputs, AntarcticSlopeCurrent(slope_speed=0.0,
+                                                                     coastal_speed=0.0))
+    assert np.all(none["u_east"].values == 0) and np.all(none["v_north"].values == 0)
+
+
+@needs_ferret
 def test_currents_have_no_false_slope_jets(env):
     speed = np.hypot(env["current_x"].values, env["current_y"].values)
     assert np.nanmax(speed) < 0.5  # the thesis's maximum is 0.5 m s-1 (Drake Passage)
