@@ -183,6 +183,9 @@ class DemoSettings:
         First time of the tidal prediction (UTC).
     tide_days, tide_step_hours : float
         Length and step of the prediction window (28 days hourly, thesis Sec 4.7.3).
+    tide_min_depth : float
+        Least depth the tidal transports are divided by, m (10; SPEC §8,
+        :func:`.tides.bounded_depth`).
     suess_cap : bool
         Cap the Suess ratio at 1 (SPEC §8).
     arm_length, cost_of_living : float
@@ -215,6 +218,7 @@ class DemoSettings:
     tide_start: str = "2018-01-01T00:00:00"
     tide_days: float = 28.0
     tide_step_hours: float = 1.0
+    tide_min_depth: float = 10.0
     suess_cap: bool = True
     arm_length: float = 0.142
     cost_of_living: float = 3.5
@@ -1222,7 +1226,7 @@ def demo_environment(settings: DemoSettings | None = None, folder=None) -> xr.Da
     tu, tv, _ = _demo_tides(inputs, settings)
     times = prediction_times(settings.tide_start, settings.tide_days, settings.tide_step_hours)
     tides = tidal_fields(tu, tv, inputs["depth"], times=times, convergence=inputs,
-                         workers=settings.workers)
+                         workers=settings.workers, min_depth=settings.tide_min_depth)
     grid = inputs[["cell_area", "grid_convergence", "south_of_60"]]
     grid.attrs = dict(inputs.attrs)
     env = assemble_environment(

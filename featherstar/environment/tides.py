@@ -3,8 +3,9 @@
 The thesis predicts tidal currents from the circum-Antarctic CATS2008 model (Padman et al. 2002,
 2008; an OTIS inverse model, Egbert & Erofeeva 2002) hourly over 28 days (1-28 January 2018)
 at every grid cell, dividing the model's depth-integrated transports by the grid's own depth
-(Eq 4.96-4.97), and keeps per cell the mean of the flood maxima and of the ebb maxima
-(Fig 5.34) and the direction of the flow (Fig 5.33). SPEC §8 settles the method.
+(Eq 4.96-4.97; here bounded below by h_min = 10 m, SPEC §8, :func:`bounded_depth`), and keeps
+per cell the mean of the flood maxima and of the ebb maxima (Fig 5.34) and the direction of the
+flow (Fig 5.33). SPEC §8 settles the method.
 
 Method
 ------
@@ -72,6 +73,9 @@ THESIS_CONSTITUENTS = ("m2", "s2", "n2", "k2", "k1", "o1", "p1", "q1", "mf", "mm
 #: The thesis's prediction window (1-28 January 2018, hourly).
 THESIS_START = "2018-01-01T00:00:00"
 THESIS_DAYS = 28.0
+#: Least water depth [m] that a tidal transport is divided by (issue 12 item 4; SPEC §8): a
+#: cell whose grid depth is shallower gets the velocity of a 10 m water column.
+MIN_TIDAL_DEPTH = 10.0
 #: Cells per chunk of the prediction (about 90 MB per (time, cells) float64 array at 672 h).
 CHUNK_CELLS = 16384
 
@@ -190,11 +194,41 @@ def harmonic_basis(times, constituents, *, corrections: str = "OTIS", infer_mino
     return basis
 
 
-def transports_to_velocity(transport, depth):
-    """Depth-mean velocity from transport and the grid's own depth (Eq 4.96-4.97).
+def bounded_depth(depth, min_depth: float = MIN_TIDAL_DEPTH):
+    """The water depth a tidal transport is divided by: ``max(d, h_min)`` in the ocean.
 
-    ``u = U / d``. The thesis writes ``u_CATS d_CATS / (100 d_IBCSO)``: CATS2008 velocity in
-    cm s-1 times the model depth is the transport U; here U is already in m^2 s-1.
+    Parameters
+    ----------
+    depth : array_like or xarray.DataArray
+        Water depth of the grid [m], positive down; NaN or <= 0 on land.
+    min_depth : float
+        h_min [m] (:data:`MIN_TIDAL_DEPTH`, 10 m; 0 divides by the grid depth itself).
+
+    Returns
+    -------
+    same type
+        ``max(depth, min_depth)`` [m] where depth > 0, NaN elsewhere.
+    """
+    if min_depth < 0:
+        raise InputError(f"min_depth must be >= 0, got {min_depth}", variable="min_depth",
+                         fix="pass a depth in m, e.g. 10")
+    if isinstance(depth, xr.DataArray):
+        return np.maximum(depth, float(min_depth)).where(depth > 0)
+    d = np.asarray(depth, float)
+    with np.errstate(invalid="ignore"):
+        return np.where(d > 0, np.maximum(d, float(min_depth)), np.nan)
+
+
+def transports_to_velocity(transport, depth, min_depth: float = MIN_TIDAL_DEPTH):
+    """Depth-mean velocity from transport and the grid's own depth, bounded below (Eq 4.96-4.97).
+
+    ``u = U / max(d, h_min)``. The thesis writes ``u_CATS d_CATS / (100 d_IBCSO)``: CATS2008
+    velocity in cm s-1 times the model depth is the transport U; here U is already in m^2 s-1.
+    Dividing by the grid's own depth makes the speed grow without bound in the shallowest cells
+    (a 1 m deep coastal cell got 0.8 m s-1 on the default environment), where an 8 km cell's
+    area-mean depth is a mixture of land, intertidal flats and channels, not the water column
+    that carries the transport; so the depth is bounded below by h_min (SPEC §8; CATS2008
+    itself divides by its own water-column thickness, which has a floor).
 
     Parameters
     ----------
@@ -202,15 +236,15 @@ def transports_to_velocity(transport, depth):
         Depth-integrated transport U or V [m^2 s-1].
     depth : array_like or xarray.DataArray
         Water depth of the grid [m], positive down.
+    min_depth : float
+        h_min [m] (10; see docs/decisions.md).
 
     Returns
     -------
     same type
         Velocity [m s-1]; NaN where depth <= 0 or NaN.
     """
-    d = depth.where(depth > 0) if isinstance(depth, xr.DataArray) else np.where(
-        np.asarray(depth) > 0, depth, np.nan)
-    return transport / d
+    return transport / bounded_depth(depth, min_depth)
 
 
 def principal_axis(u, v, axis: int = 0):
@@ -425,9 +459,10 @@ def _check_depth(depth) -> xr.DataArray:
 # --------------------------------------------------------------------------------------------
 # Prediction
 # --------------------------------------------------------------------------------------------
-def _grid_constants(transport_u, transport_v, depth, convergence):
+def _grid_constants(transport_u, transport_v, depth, convergence,
+                    min_depth: float = MIN_TIDAL_DEPTH):
     """Velocity constants in grid axes [m s-1] as (y, x, K) complex arrays, names, depth and
-    the grid convergence [rad]."""
+    the grid convergence [rad]; transports divided by :func:`bounded_depth`."""
     depth = _check_depth(depth)
     names_u = _constituent_names(transport_u, "transport_u")
     names_v = _constituent_names(transport_v, "transport_v")
@@ -436,8 +471,8 @@ def _grid_constants(transport_u, transport_v, depth, convergence):
                          variable="constituents", fix="subset both to the same constituents")
     cu = _transport_array(transport_u, names_u, "transport_u", depth)
     cv = _transport_array(transport_v, names_v, "transport_v", depth)
-    d = np.asarray(depth.values, float)
-    ocean = np.isfinite(d) & (d > 0)
+    d = bounded_depth(np.asarray(depth.values, float), min_depth)
+    ocean = np.isfinite(d)
     with np.errstate(invalid="ignore", divide="ignore"):
         inv = np.where(ocean, 1.0 / np.where(ocean, d, 1.0), np.nan)[..., None]
     gamma = np.asarray(convergence_on(depth, convergence).values, float)
@@ -480,7 +515,8 @@ def _stats_chunk(basis, cx, cy, dtype=np.float32):
 def tidal_fields(transport_u: xr.Dataset, transport_v: xr.Dataset, depth: xr.DataArray, *,
                  times=None, convergence=None, corrections: str = "OTIS",
                  infer_minor: bool = True, chunk_cells: int = CHUNK_CELLS,
-                 workers: int | None = None) -> xr.Dataset:
+                 workers: int | None = None,
+                 min_depth: float = MIN_TIDAL_DEPTH) -> xr.Dataset:
     """Mean flood/ebb maxima and principal axis of the tidal current at every ocean cell.
 
     Hourly harmonic prediction over 28 days (Sec 4.7.3) from transports divided by the grid's
@@ -510,6 +546,8 @@ def tidal_fields(transport_u: xr.Dataset, transport_v: xr.Dataset, depth: xr.Dat
         computed first; the chunking over cells is this function's own.
     workers : int, optional
         Threads working on chunks (default: CPU count).
+    min_depth : float
+        Least depth the transports are divided by, h_min [m] (:func:`bounded_depth`; 10).
 
     Returns
     -------
@@ -526,7 +564,8 @@ def tidal_fields(transport_u: xr.Dataset, transport_v: xr.Dataset, depth: xr.Dat
         Missing constituents, wrong units, negative depths, or constants on a different grid.
     """
     times = prediction_times() if times is None else np.asarray(times).astype("datetime64[ns]")
-    cx, cy, names, depth, gamma = _grid_constants(transport_u, transport_v, depth, convergence)
+    cx, cy, names, depth, gamma = _grid_constants(transport_u, transport_v, depth, convergence,
+                                                  min_depth)
     shape = cx.shape[:2]
     cx, cy = cx.reshape(-1, len(names)), cy.reshape(-1, len(names))
     cells = np.flatnonzero(np.all(np.isfinite(cx) & np.isfinite(cy), axis=1))
@@ -550,7 +589,8 @@ def tidal_fields(transport_u: xr.Dataset, transport_v: xr.Dataset, depth: xr.Dat
         f"{transport_u.attrs.get('source', 'tide model')} transports U, V "
         f"({', '.join(names)}{' + inferred minor' if infer_minor else ''})",
         f"pyTMD {_pytmd_version()}",
-        f"divided by the grid depth (Eq 4.96-4.97), rotated to grid axes, harmonic prediction "
+        f"divided by the grid depth bounded below at {min_depth:g} m (Eq 4.96-4.97; "
+        f"max(depth, h_min)), rotated to grid axes, harmonic prediction "
         f"with {corrections} nodal corrections at {times.size} times {window}; flood/ebb "
         f"half-cycle maxima and principal axis (featherstar.environment.tides)")
     dims, coords = ("y", "x"), {"y": depth["y"], "x": depth["x"]}
@@ -581,12 +621,13 @@ def tidal_fields(transport_u: xr.Dataset, transport_v: xr.Dataset, depth: xr.Dat
 
 def predict_tidal_currents(transport_u: xr.Dataset, transport_v: xr.Dataset,
                            depth: xr.DataArray, *, times=None, convergence=None,
-                           corrections: str = "OTIS", infer_minor: bool = True) -> xr.Dataset:
+                           corrections: str = "OTIS", infer_minor: bool = True,
+                           min_depth: float = MIN_TIDAL_DEPTH) -> xr.Dataset:
     """Tidal current time series in grid axes (for small regions and Fig 5.34).
 
     Parameters
     ----------
-    transport_u, transport_v, depth, times, convergence, corrections, infer_minor
+    transport_u, transport_v, depth, times, convergence, corrections, infer_minor, min_depth
         As in :func:`tidal_fields`.
 
     Returns
@@ -596,7 +637,8 @@ def predict_tidal_currents(transport_u: xr.Dataset, transport_v: xr.Dataset,
         :func:`tidal_fields` for whole grids.
     """
     times = prediction_times() if times is None else np.asarray(times).astype("datetime64[ns]")
-    cx, cy, names, depth, _ = _grid_constants(transport_u, transport_v, depth, convergence)
+    cx, cy, names, depth, _ = _grid_constants(transport_u, transport_v, depth, convergence,
+                                              min_depth)
     ny, nx, k = cx.shape
     basis = harmonic_basis(times, names, corrections=corrections, infer_minor=infer_minor)
 

@@ -61,6 +61,28 @@ def test_transports_are_divided_by_the_grid_depth():
     assert np.isnan(u[0, 1]) and np.isnan(u[0, 2])
 
 
+def test_shallow_cells_are_divided_by_the_bounded_depth():
+    """A 1 m deep cell gets at most transport / h_min, not transport / 1 m (SPEC §8)."""
+    d = xr.DataArray([[1.0, 5.0, 10.0, 40.0]], dims=("y", "x"))
+    q = xr.DataArray([[2.0, 2.0, 2.0, 2.0]], dims=("y", "x"))
+    u = tides.transports_to_velocity(q, d)
+    h_min = tides.MIN_TIDAL_DEPTH
+    np.testing.assert_allclose(u.values, [[2.0 / h_min, 2.0 / h_min, 2.0 / h_min, 2.0 / 40.0]])
+    np.testing.assert_allclose(tides.transports_to_velocity(q, d, min_depth=0.0).values,
+                               [[2.0, 0.4, 0.2, 0.05]])
+    with pytest.raises(InputError):
+        tides.bounded_depth(d, -1.0)
+    # the whole prediction honours it: an M2 transport over 1 m and over h_min give one speed
+    tu, tv = constants({"m2": 3.0}), constants({"m2": 0.0})
+    depth = depth_field([[1.0, h_min, 3.0 * h_min]] * 3)
+    out = tides.tidal_fields(tu, tv, depth, infer_minor=False)
+    s = out["tidal_speed"].values
+    assert s[0, 0] == pytest.approx(s[0, 1], rel=1e-9)
+    assert s[0, 0] == pytest.approx(3.0 * s[0, 2], rel=1e-6)
+    assert s[0, 0] <= 3.0 / h_min * 1.05  # the bounded value (x the M2 nodal factor)
+    assert "bounded below" in out["tidal_speed"].attrs["provenance"]
+
+
 def test_principal_axis_of_a_rectilinear_series():
     t = np.linspace(0, 10, 500)
     ang = np.deg2rad(-60.0)
