@@ -18,8 +18,12 @@ def _map_axes(fig, n, index, extent):
     return ax, proj
 
 
-def _panel(fig, n, index, ds, values, *, title, cmap, label, norm=None, vmin=None, vmax=None):
-    """One South-Polar-Stereographic map panel; land and ice shelves from the fields."""
+def _panel(fig, n, index, ds, values, *, title, cmap, label, norm=None, vmin=None, vmax=None,
+           arrows=None):
+    """One South-Polar-Stereographic map panel; land and ice shelves from the fields.
+
+    ``arrows``: optional (u_x, u_y) in grid axes (EPSG:3031 = the map's axes), drawn as unit
+    direction arrows on a coarse subsample of the ocean cells."""
     import matplotlib.colors as mcolors
     import numpy as np
 
@@ -42,12 +46,29 @@ def _panel(fig, n, index, ds, values, *, title, cmap, label, norm=None, vmin=Non
     if ocean.any() and not ocean.all():
         ax.contour(x, y, ocean.astype(float), levels=[0.5], colors="0.35", linewidths=0.4,
                    transform=proj, zorder=3)
+    if arrows is not None:
+        _direction_arrows(ax, proj, x, y, ocean, *arrows)
     gl = ax.gridlines(crs=_plate_carree(), linewidth=0.3, color="0.5", alpha=0.6,
                       linestyle=":")
     gl.ylocator = _locator([-80, -70, -60, -50])
     ax.set_title(title, fontsize=9)
     fig.colorbar(image, ax=ax, shrink=0.75, pad=0.02, label=label)
     return ax
+
+
+def _direction_arrows(ax, proj, x, y, ocean, u_x, u_y, n_arrows: int = 45):
+    """Unit arrows of the flow direction on about ``n_arrows`` x ``n_arrows`` ocean cells."""
+    import numpy as np
+
+    step = max(1, int(round(max(x.size, y.size) / n_arrows)))
+    sl = (slice(step // 2, None, step), slice(step // 2, None, step))
+    xx, yy = np.meshgrid(x, y)
+    ux, uy = np.asarray(u_x, float)[sl], np.asarray(u_y, float)[sl]
+    speed = np.hypot(ux, uy)
+    ok = np.asarray(ocean)[sl] & np.isfinite(speed) & (speed > 0)
+    ax.quiver(xx[sl][ok], yy[sl][ok], (ux / np.where(ok, speed, 1.0))[ok],
+              (uy / np.where(ok, speed, 1.0))[ok], transform=proj, color="0.15",
+              scale=n_arrows * 1.3, width=0.0022, headwidth=3.5, zorder=4)
 
 
 def _plate_carree():
@@ -203,10 +224,15 @@ def plot_environment(ds, out_dir: Path, *, dpi: int = 110) -> list[Path]:
                               if "grid_convergence" in ds else 0.0)
     speed = np.hypot(ue, vn)
     bearing = np.degrees(np.arctan2(ue, vn)) % 360.0
+    east_max = float(np.nanpercentile(np.abs(ue[np.isfinite(ue)]), 99)) if np.isfinite(
+        ue).any() else 1.0
     maps("fig5_32_currents.png", [
         dict(values=np.where(speed > 0, bearing, np.nan), title="a direction (from north)",
              label="degree", cmap=cmocean.cm.phase, vmin=0, vmax=360),
-        dict(values=speed, title="b speed", label="m s-1", cmap=cmocean.cm.speed, vmin=0)],
+        dict(values=speed, title="b speed and direction", label="m s-1",
+             cmap=cmocean.cm.speed, vmin=0, arrows=(val("current_x"), val("current_y"))),
+        dict(values=ue, title="c eastward component (westward < 0)", label="m s-1",
+             cmap=cmocean.cm.balance, vmin=-east_max, vmax=east_max)],
         "Fig 5.32 Surface currents")
 
     ts = val("tidal_speed")
