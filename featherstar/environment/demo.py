@@ -9,15 +9,19 @@ ferret-datasets``):
 * **bathymetry and land** from ETOPO5 (5′, NGDC 1988), area-averaged onto the grid; land is
   where the elevation is ≥ 0 (ice shelves are land, as their surface is above sea level);
 * **surface currents, "OSCAR-like"** (:func:`geostrophic_surface_current`,
-  :func:`ekman_surface_drift`): geostrophic velocity from the Levitus (1982) 1° annual T/S
+  :func:`ekman_layer_mean_drift`): geostrophic velocity from the Levitus (1982) 1° annual T/S
   climatology — TEOS-10 dynamic-height anomaly with gsw (IOC et al. 2010, Eq 3.27.1;
   McDougall & Barker 2011), relative to 1000 dbar; where columns are shallower each pair of
   neighbouring columns is referenced to the deepest level both share (referencing each column
-  to its own bottom makes false ≈ 1 m s-1 jets over slopes) — plus the Ekman surface drift of
-  the FNOC monthly winds (1982–1992, averaged to 12 calendar months), speed
-  0.0127·W/√sin|φ| (Ekman 1905; Pond & Pickard 1983, Eq 9.16) at 45° to the left of the wind
-  in the south, the same under sea ice; 12 monthly fields averaged and rotated to grid axes by
-  :func:`featherstar.environment.currents.mean_grid_currents`;
+  to its own bottom makes false ≈ 1 m s-1 jets over slopes) — plus the Ekman drift of the
+  FNOC monthly winds (1982–1992, averaged to 12 calendar months) averaged over the top 30 m as
+  OSCAR defines its surface current (surface speed 0.0127·W/√sin|φ| at 45° to the left of the
+  wind in the south, Ekman depth 4.3·W/√sin|φ|; Ekman 1905; Pond & Pickard 1983; Bonjean &
+  Lagerloef 2002), the same under sea ice — plus the parametric Antarctic Slope and Coastal
+  Current of :mod:`.slope_current`, which the 1° geostrophy cannot resolve; 12 monthly fields
+  averaged and rotated to grid axes by
+  :func:`featherstar.environment.currents.mean_grid_currents`, then no flow into the coast
+  (:func:`featherstar.environment.currents.with_coastal_boundary`);
 * **cloud fraction** from the Esbensen & Kushnir (1981) monthly climatology, filled south of
   its data (70°S) by latitude (:func:`cloud_climatology`);
 * **sea-ice cover** from the COADS monthly SST climatology (Woodruff et al. 1987) where it has
@@ -92,6 +96,7 @@ from .parametric import (
     SeaIceClimatology,
     TidalClimatology,
 )
+from .slope_current import AntarcticSlopeCurrent
 
 __all__ = [
     "DemoSettings",
@@ -103,6 +108,8 @@ __all__ = [
     "coads_ice_cover",
     "demo_environment",
     "demo_inputs",
+    "ekman_depth",
+    "ekman_layer_mean_drift",
     "ekman_surface_drift",
     "ferret_paths",
     "geostrophic_surface_current",
@@ -110,6 +117,7 @@ __all__ = [
     "read_etopo5",
     "real_environment",
     "real_input_files",
+    "slope_current_overlay",
 ]
 
 #: Folder of Debian's ferret-datasets (NOAA/PMEL climatologies).
@@ -156,17 +164,28 @@ class DemoSettings:
         Surface Ekman drift per wind speed at 90° latitude, 0.0127 (speed 0.0127·W/√sin|φ|).
     ekman_angle : float
         Deflection of the surface drift from the wind, degrees (45; to the left in the south).
+    ekman_depth_coefficient : float
+        Ekman depth per wind speed at the pole, m per m s-1 (4.3: D_E = 4.3·W/√sin|φ|).
+    ekman_layer_depth : float
+        Depth over which the Ekman spiral is averaged, m (30: OSCAR's surface current is the
+        0–30 m mean, Bonjean & Lagerloef 2002); see :func:`ekman_layer_mean_drift`.
     ice_ramp : float
         K above the freezing point over which the COADS ice cover falls from 1 to 0.
     ice_salinity : float
         Absolute salinity for the freezing point of surface water, g kg-1.
     chlorophyll, sea_ice, tides : parametric climatologies (:mod:`.parametric`)
+    slope_current : AntarcticSlopeCurrent
+        Parametric Antarctic Slope and Coastal Current added to the background currents
+        (:mod:`.slope_current`; core speeds 0 switch it off).
     variation : InterannualVariation
         Year-to-year modulation (Antarctic Circumpolar Wave).
     tide_start : str
         First time of the tidal prediction (UTC).
     tide_days, tide_step_hours : float
         Length and step of the prediction window (28 days hourly, thesis Sec 4.7.3).
+    tide_min_depth : float
+        Least depth the tidal transports are divided by, m (10; SPEC §8,
+        :func:`.tides.bounded_depth`).
     suess_cap : bool
         Cap the Suess ratio at 1 (SPEC §8).
     arm_length, cost_of_living : float
@@ -175,7 +194,8 @@ class DemoSettings:
         Columns per dask chunk of the monthly NPP chain.
     coastal_boundary, coastal_width : bool, float
         Remove the onshore component of the surface current next to the coast (no flow into
-        land; e-folding width in m, at least 1.5 cells).
+        land): fully in the first 1.5 cells, then with an e-folding width in m
+        (:func:`.currents.coastal_no_normal_flow`; the real build uses the same function).
     workers : int, optional
         Threads (default: CPU count).
     """
@@ -186,15 +206,19 @@ class DemoSettings:
     reference_pressure: float = 1000.0
     ekman_coefficient: float = 0.0127
     ekman_angle: float = 45.0
+    ekman_depth_coefficient: float = 4.3
+    ekman_layer_depth: float = 30.0
     ice_ramp: float = 0.5
     ice_salinity: float = 34.3
     chlorophyll: ChlorophyllClimatology = field(default_factory=ChlorophyllClimatology)
     sea_ice: SeaIceClimatology = field(default_factory=SeaIceClimatology)
     tides: TidalClimatology = field(default_factory=TidalClimatology)
+    slope_current: AntarcticSlopeCurrent = field(default_factory=AntarcticSlopeCurrent)
     variation: InterannualVariation = field(default_factory=InterannualVariation)
     tide_start: str = "2018-01-01T00:00:00"
     tide_days: float = 28.0
     tide_step_hours: float = 1.0
+    tide_min_depth: float = 10.0
     suess_cap: bool = True
     arm_length: float = 0.142
     cost_of_living: float = 3.5
@@ -463,6 +487,91 @@ def ekman_surface_drift(u_wind, v_wind, lat, *, coefficient: float = 0.0127,
     return k * (u * c - v * s), k * (u * s + v * c)
 
 
+def ekman_depth(u_wind, v_wind, lat, *, depth_coefficient: float = 4.3):
+    """Ekman depth D_E = 4.3·W/√sin|φ| of a wind (Pond & Pickard 1983, Eq 9.17).
+
+    Parameters
+    ----------
+    u_wind, v_wind : array_like
+        Eastward and northward wind at 10 m [m s-1].
+    lat : array_like
+        Latitude [degrees] (|φ| ≥ 1° is used to stay finite).
+    depth_coefficient : float
+        D_E per wind speed at the pole [s] (4.3 m per m s-1; Pond & Pickard 1983).
+
+    Returns
+    -------
+    numpy.ndarray
+        Depth at which the Ekman spiral has turned by 180° and decayed to e^-π [m].
+    """
+    phi = np.deg2rad(np.maximum(np.abs(np.asarray(lat, float)), 1.0))
+    return depth_coefficient * np.hypot(u_wind, v_wind) / np.sqrt(np.sin(phi))
+
+
+def ekman_layer_mean_drift(u_wind, v_wind, lat, *, layer_depth: float = 30.0,
+                           coefficient: float = 0.0127, depth_coefficient: float = 4.3,
+                           angle: float = 45.0):
+    """Mean of the Ekman spiral over the top ``layer_depth`` metres (OSCAR's 0–30 m current).
+
+    OSCAR's surface current is the average of the velocity over the top 30 m, not the velocity
+    at the surface (Bonjean & Lagerloef 2002; SPEC §8). Ekman's (1905) spiral under a steady
+    wind, with z ≥ 0 down and a = π/D_E, is ``w(z) = w_0 exp(−(1 ∓ i) a z)`` (complex
+    east + i·north; − in the south, where the drift turns to the left, counter-clockwise, with
+    depth), with the surface drift w_0 of :func:`ekman_surface_drift` (speed
+    V_0 = 0.0127·W/√sin|φ| at 45° to the left of the wind in the south) and the Ekman depth
+    D_E = 4.3·W/√sin|φ| m (:func:`ekman_depth`; Pond & Pickard 1983, Eq 9.16–9.17). Its mean
+    over 0 ≤ z ≤ H is::
+
+        w̄ = w_0 · (1 − exp(−kH)) / (kH),   k = (1 ∓ i)·π/D_E
+
+    For H ≪ D_E it tends to w_0 (the surface drift); for H ≫ D_E to w_0/(kH), the Ekman
+    transport divided by H, directed 90° to the left of the wind in the south.
+
+    Parameters
+    ----------
+    u_wind, v_wind : array_like
+        Eastward and northward wind at 10 m [m s-1] (the demo: FNOC monthly means).
+    lat : array_like
+        Latitude [degrees] (broadcast against the winds; |φ| ≥ 1° is used to stay finite).
+    layer_depth : float
+        H, depth of the layer averaged [m] (30, OSCAR's 0–30 m; > 0).
+    coefficient : float
+        Surface drift per wind speed at the pole, V_0 √sin|φ| / W (0.0127; Pond & Pickard
+        1983, Eq 9.16).
+    depth_coefficient : float
+        Ekman depth per wind speed at the pole [m per m s-1] (4.3; Pond & Pickard 1983).
+    angle : float
+        Deflection of the surface drift from the wind [degrees] (45, Ekman's value; to the
+        left south of the equator).
+
+    Returns
+    -------
+    (u_east, v_north) : numpy.ndarray
+        Layer-mean Ekman drift [m s-1]; 0 where the wind is 0. Not linear in the wind (D_E
+        grows with W): applied to a mean wind it is the drift of that mean wind.
+
+    References
+    ----------
+    Ekman, V. W. (1905). Ark. Mat. Astron. Fys. 2(11), 1–52. Pond, S. & Pickard, G. L. (1983).
+    Introductory Dynamical Oceanography, 2nd ed., Pergamon, Sec 9.4. Bonjean, F. & Lagerloef,
+    G. S. E. (2002). J. Phys. Oceanogr. 32, 2938–2954 (OSCAR: currents averaged over 0–30 m).
+    """
+    if not layer_depth > 0:
+        raise InputError(f"layer_depth must be positive, got {layer_depth}",
+                         variable="layer_depth", fix="pass the layer depth in m, e.g. 30")
+    lat = np.asarray(lat, float)
+    u, v = np.asarray(u_wind, float), np.asarray(v_wind, float)
+    ue0, vn0 = ekman_surface_drift(u, v, lat, coefficient=coefficient, angle=angle)
+    d_e = ekman_depth(u, v, lat, depth_coefficient=depth_coefficient)
+    turn = np.where(lat < 0, -1.0, 1.0)  # k = (1 - i) a in the south, (1 + i) a in the north
+    calm = ~(d_e > 0)
+    a = np.pi / np.where(calm, 1.0, d_e)
+    kh = (1.0 + 1j * turn) * a * layer_depth
+    factor = np.where(calm, 0.0, -np.expm1(-kh) / kh)
+    w = (ue0 + 1j * vn0) * factor
+    return np.real(w), np.imag(w)
+
+
 def _month_index(time_hours, origin_month: int = 0) -> np.ndarray:
     """Calendar month (0–11) of ferret times in hours since a reference (mid-month values)."""
     days = np.asarray(time_hours, float) / 24.0
@@ -628,9 +737,11 @@ def demo_inputs(settings: DemoSettings | None = None, folder=None) -> xr.Dataset
     geo_valid = np.isfinite(geo[0].values) & np.isfinite(geo[1].values)
     wind = _south(_open_ferret(paths["winds"]), "FNOCY")
     uw, vw, wlat, wlon = monthly_winds(wind, source=paths["winds"])
-    ue, ve = ekman_surface_drift(uw, vw, wlat[None, :, None],
-                                 coefficient=settings.ekman_coefficient,
-                                 angle=settings.ekman_angle)
+    ue, ve = ekman_layer_mean_drift(uw, vw, wlat[None, :, None],
+                                    layer_depth=settings.ekman_layer_depth,
+                                    coefficient=settings.ekman_coefficient,
+                                    depth_coefficient=settings.ekman_depth_coefficient,
+                                    angle=settings.ekman_angle)
     ek = [regrid_to(_geographic(a, wlat, wlon, n, {}, lead=("month", month)), grid,
                     "bilinear") for a, n in ((ue, "u"), (ve, "v"))]
 
@@ -673,13 +784,18 @@ def demo_inputs(settings: DemoSettings | None = None, folder=None) -> xr.Dataset
         "long_name": "geostrophic velocity available from the Levitus pairs",
         "provenance": lprov})
     wprov = _prov(f"FNOC monthly winds 1982-1992 ({ferret} {paths['winds'].name})",
-                  f"12 calendar-month means; surface Ekman drift "
+                  f"12 calendar-month means; Ekman spiral (surface drift "
                   f"{settings.ekman_coefficient}*W/sqrt(sin|lat|) at {settings.ekman_angle} deg "
-                  "to the left of the wind (Ekman 1905; Pond & Pickard 1983); bilinear")
+                  f"to the left of the wind, Ekman depth {settings.ekman_depth_coefficient}*W/"
+                  f"sqrt(sin|lat|); Ekman 1905; Pond & Pickard 1983) averaged over the top "
+                  f"{settings.ekman_layer_depth:g} m as OSCAR's surface current (Bonjean & "
+                  "Lagerloef 2002); bilinear")
     for name, arr in (("u_ekman", ek[0]), ("v_ekman", ek[1])):
         comp = "eastward" if name.startswith("u") else "northward"
         ds[name] = (dims3, np.asarray(arr.values, float), {
-            "long_name": f"{comp} surface Ekman drift", "units": "m s-1", "provenance": wprov})
+            "long_name": f"{comp} Ekman drift, mean over the top "
+                         f"{settings.ekman_layer_depth:g} m", "units": "m s-1",
+            "provenance": wprov})
     ds["cloud_fraction"] = (dims3, np.clip(np.asarray(cloud.values, float), 0, 1), {
         "long_name": "cloud fraction", "units": "1", "provenance": _prov(
             f"Esbensen & Kushnir (1981) monthly cloudiness ({ferret} {paths['clouds'].name})",
@@ -736,33 +852,10 @@ def coast_distance(inputs: xr.Dataset) -> np.ndarray:
     Euclidean distance transform of the ocean mask on the grid (``scipy.ndimage``), in grid
     metres; used for the coastal polynyas of :class:`~.parametric.SeaIceClimatology`.
     """
-    from scipy.ndimage import distance_transform_edt
+    from .currents import coast_distance_of
 
-    ocean = np.asarray(inputs["ocean"].values, bool)
     x = np.asarray(inputs["x"].values, float)
-    if ocean.all():
-        return np.full(ocean.shape, np.inf)
-    return distance_transform_edt(ocean) * abs(x[1] - x[0])
-
-
-def _apply_coastal_boundary(env: xr.Dataset, inputs: xr.Dataset, settings) -> None:
-    """No flow into the coast (:func:`.currents.coastal_no_normal_flow`), in place."""
-    from .currents import coastal_no_normal_flow, speed_and_direction
-
-    res = abs(float(inputs["x"][1] - inputs["x"][0]))
-    ux, uy = coastal_no_normal_flow(env["current_x"].values, env["current_y"].values,
-                                    coast_distance(inputs), inputs["x"].values,
-                                    inputs["y"].values,
-                                    width=max(settings.coastal_width, 1.5 * res))
-    speed, _, bearing = speed_and_direction(ux, uy, env["grid_convergence"].values)
-    note = (f"; onshore component removed next to the coast (no normal flow, e-folding "
-            f"{max(settings.coastal_width, 1.5 * res) / 1e3:.0f} km)")
-    for name, values in (("current_x", ux), ("current_y", uy), ("current_speed", speed),
-                         ("current_bearing", bearing)):
-        attrs = dict(env[name].attrs)
-        attrs["provenance"] = attrs.get("provenance", "") + note
-        env[name] = env[name].copy(data=np.where(env["ocean"].values, values, np.nan))
-        env[name].attrs = attrs
+    return coast_distance_of(inputs["ocean"].values, abs(x[1] - x[0]))
 
 
 def _demo_monthly(inputs: xr.Dataset, settings: DemoSettings):
@@ -828,13 +921,51 @@ def _demo_monthly(inputs: xr.Dataset, settings: DemoSettings):
     return chl_a, cloud_a, thick_a, cover_a
 
 
-def _demo_currents(inputs: xr.Dataset) -> xr.Dataset:
-    """12 monthly OSCAR-like currents: geostrophic + Ekman (east/north, m s-1)."""
+def slope_current_overlay(inputs: xr.Dataset,
+                          current: AntarcticSlopeCurrent | None = None) -> xr.Dataset:
+    """The parametric Antarctic Slope / Coastal Current on the demo grid (east/north).
+
+    Parameters
+    ----------
+    inputs : xarray.Dataset
+        :func:`demo_inputs` (``depth`` [m], ``lon``, ``lat`` [degrees], ``grid_convergence``
+        [rad], coordinates ``x``, ``y`` [m]).
+    current : AntarcticSlopeCurrent, optional
+        Its parameters (defaults of :class:`.slope_current.AntarcticSlopeCurrent`).
+
+    Returns
+    -------
+    xarray.Dataset
+        ``u_east``, ``v_north`` [m s-1] (y, x), provenance marked ``synthetic`` parametric
+        (Thompson et al. 2018; Schubert et al. 2021).
+    """
+    current = current or AntarcticSlopeCurrent()
+    ux, uy = current.grid_velocity(inputs["depth"].values, inputs["x"].values,
+                                   inputs["y"].values, inputs["lon"].values,
+                                   inputs["lat"].values)
+    ue, vn = rotate_from_grid(ux, uy, np.asarray(inputs["grid_convergence"].values, float))
+    prov = _prov("featherstar.environment.slope_current.AntarcticSlopeCurrent (Thompson et al. "
+                 "2018 Rev. Geophys. 56:741; Schubert et al. 2021 The Cryosphere 15:4179)",
+                 f"{current}: westward Gaussian jets along the 1000 m isobath and the coast of "
+                 "the Antarctic margin, coast on the left", synthetic=True)
+    coords = {"y": inputs["y"].values, "x": inputs["x"].values}
+    attrs = {"units": "m s-1", "provenance": prov}
+    return xr.Dataset({"u_east": xr.DataArray(ue, dims=("y", "x"), coords=coords, attrs=attrs),
+                       "v_north": xr.DataArray(vn, dims=("y", "x"), coords=coords,
+                                               attrs=attrs)}, attrs={"provenance": prov})
+
+
+def _demo_currents(inputs: xr.Dataset,
+                   slope_current: AntarcticSlopeCurrent | None = None) -> xr.Dataset:
+    """12 monthly OSCAR-like currents: geostrophic + Ekman (0-30 m) + the parametric slope /
+    coastal current (east/north, m s-1)."""
     months = pd.date_range("2001-01-01", periods=12, freq="MS")
-    u = (inputs["u_geostrophic"] + inputs["u_ekman"]).rename(month="time")
-    v = (inputs["v_geostrophic"] + inputs["v_ekman"]).rename(month="time")
+    overlay = slope_current_overlay(inputs, slope_current)
+    u = (inputs["u_geostrophic"] + inputs["u_ekman"] + overlay["u_east"]).rename(month="time")
+    v = (inputs["v_geostrophic"] + inputs["v_ekman"] + overlay["v_north"]).rename(
+        month="time")
     prov = (inputs["u_geostrophic"].attrs["provenance"] + " + "
-            + inputs["u_ekman"].attrs["provenance"])
+            + inputs["u_ekman"].attrs["provenance"] + " + " + overlay.attrs["provenance"])
     ds = xr.Dataset({"u_east": u.assign_coords(time=months).transpose("time", "y", "x"),
                      "v_north": v.assign_coords(time=months).transpose("time", "y", "x")})
     for n in ds.data_vars:
@@ -880,6 +1011,7 @@ def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.Data
                          ice_drift: xr.Dataset | None = None, ice_cover=None,
                          arm_length: float = 0.142, cost_of_living: float = 3.5,
                          suess_cap: bool = True, min_months: int = 12, workers=None,
+                         coastal_boundary: bool = True, coastal_width: float = 25e3,
                          attrs: dict | None = None) -> xr.Dataset:
     """Run light → NPP → seabed energy → statistics → currents and assemble ENV.nc.
 
@@ -908,6 +1040,12 @@ def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.Data
         Minimum valid months for the mean current of a cell.
     workers : int, optional
         Threads for dask.
+    coastal_boundary : bool
+        Remove the onshore component of the mean current next to the coast
+        (:func:`.currents.with_coastal_boundary`: fully within 1.5 cells, then decaying with
+        ``coastal_width``) — the one place both builds get their coastal treatment.
+    coastal_width : float
+        e-folding distance of that condition beyond the first 1.5 cells [m].
     attrs : dict, optional
         Global attributes.
 
@@ -921,7 +1059,7 @@ def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.Data
         ``habitable_share`` and ``habitable_share_south_of_60`` (year), ``years_habitable``,
         ``current_speed``, ``current_bearing``, ``tidal_*``.
     """
-    from .currents import mean_grid_currents
+    from .currents import coast_distance_of, mean_grid_currents, with_coastal_boundary
     from .food import annual_mean, productivity_statistics, seabed_energy
     from .production import monthly_npp
 
@@ -959,6 +1097,10 @@ def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.Data
                                     cost_of_living=cost_of_living)
 
     cur = mean_grid_currents(currents, ice_drift, convergence=grid, min_months=min_months)
+    if coastal_boundary:
+        res = abs(float(grid["x"][1] - grid["x"][0]))
+        cur = with_coastal_boundary(cur, coast_distance_of(ocean_np, res), convergence=grid,
+                                    width=coastal_width)
 
     dims = ("y", "x")
     coords = {"y": grid["y"], "x": grid["x"]}
@@ -1080,17 +1222,18 @@ def demo_environment(settings: DemoSettings | None = None, folder=None) -> xr.Da
     settings = _replace(settings, years=(first, last))
     inputs = demo_inputs(settings, folder)
     chl, cloud, thickness, cover = _demo_monthly(inputs, settings)
-    currents = _demo_currents(inputs)
+    currents = _demo_currents(inputs, settings.slope_current)
     tu, tv, _ = _demo_tides(inputs, settings)
     times = prediction_times(settings.tide_start, settings.tide_days, settings.tide_step_hours)
     tides = tidal_fields(tu, tv, inputs["depth"], times=times, convergence=inputs,
-                         workers=settings.workers)
+                         workers=settings.workers, min_depth=settings.tide_min_depth)
     grid = inputs[["cell_area", "grid_convergence", "south_of_60"]]
     grid.attrs = dict(inputs.attrs)
     env = assemble_environment(
         grid, inputs["depth"], chl, cloud, thickness, currents, tides, ice_cover=cover,
         arm_length=settings.arm_length, cost_of_living=settings.cost_of_living,
         suess_cap=settings.suess_cap, workers=settings.workers,
+        coastal_boundary=settings.coastal_boundary, coastal_width=settings.coastal_width,
         attrs={"source": "demo", "synthetic": 0,
                "demo_inputs": "ferret-datasets (ETOPO5, Levitus, FNOC winds, Esbensen-Kushnir, "
                               "COADS) + featherstar.environment.parametric (synthetic "
@@ -1098,8 +1241,6 @@ def demo_environment(settings: DemoSettings | None = None, folder=None) -> xr.Da
                "years": f"{first}-{last}",
                "years_note": "synthetic years: climatological months modulated by the "
                              "Antarctic Circumpolar Wave (featherstar.environment.parametric)"})
-    if settings.coastal_boundary:
-        _apply_coastal_boundary(env, inputs, settings)
     env["geostrophic_valid"] = inputs["geostrophic_valid"] & env["ocean"]
     env["geostrophic_valid"].attrs = dict(inputs["geostrophic_valid"].attrs,
                                           grid_mapping="spatial_ref")

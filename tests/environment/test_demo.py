@@ -135,9 +135,10 @@ def test_circumpolar_current_is_eastward(env):
     band = env["ocean"].values & (lat >= -60.0) & (lat <= -50.0)
     assert band.sum() > 1000
     assert np.all(ue[band] > 0.0), "every ocean cell between 50 and 60 S flows eastward"
-    # measured: median eastward 0.127 m s-1 (geostrophic ~0.03 + Ekman ~0.10), speed 0.142
-    assert 0.08 < np.median(ue[band]) < 0.16
-    assert 0.08 < np.median(np.hypot(ue[band], vn[band])) < 0.18
+    # measured: median eastward 0.044 m s-1 (geostrophic ~0.03 + the 0-30 m mean Ekman drift
+    # ~0.015; with the surface Ekman drift it was 0.127), speed 0.058
+    assert 0.025 < np.median(ue[band]) < 0.08
+    assert 0.035 < np.median(np.hypot(ue[band], vn[band])) < 0.10
 
 
 @needs_ferret
@@ -148,6 +149,40 @@ def test_coastal_current_on_the_shelf_is_mostly_westward(env):
     assert shelf.sum() > 200
     assert np.mean(ue[shelf] < 0.0) > 0.7  # measured 0.80
     assert np.median(ue[shelf]) < 0.0
+
+
+@needs_ferret
+def test_slope_current_overlay_is_westward_by_sector_and_absent_at_the_wap(inputs):
+    from featherstar.environment.grid import rotate_to_grid
+    from featherstar.environment.slope_current import AntarcticSlopeCurrent
+
+    asc = AntarcticSlopeCurrent()
+    ov = demo.slope_current_overlay(inputs, asc)
+    assert "synthetic" in ov["u_east"].attrs["provenance"]
+    assert "parametric" in ov["u_east"].attrs["provenance"]
+    ux, uy = rotate_to_grid(ov["u_east"].values, ov["v_north"].values,
+                            inputs["grid_convergence"].values)
+    speed = np.hypot(ux, uy)
+    xx, yy = np.meshgrid(inputs["x"].values, inputs["y"].values)
+    ccw = (xx * uy - yy * ux) / np.hypot(xx, yy)  # counter-clockwise round the pole
+    jets = asc.jets(inputs["depth"].values, inputs["x"].values, inputs["y"].values,
+                    inputs["lon"].values, inputs["lat"].values)
+    lon, lat = inputs["lon"].values, inputs["lat"].values
+    slope = inputs["ocean"].values & (np.abs(jets["isobath_distance"]) < 30e3)
+    for name, (west, east) in {"Ross": (165.0, 200.0), "Weddell": (-40.0, -20.0),
+                               "East Antarctica": (60.0, 90.0),
+                               "Amundsen": (-120.0, -100.0)}.items():
+        lon_e = np.mod(lon - west, 360.0)
+        sector = slope & (lon_e < np.mod(east - west, 360.0))
+        assert sector.sum() > 20, name
+        assert np.mean(ccw[sector] > 0) > 0.85, name
+        assert np.median(ccw[sector]) > 0.5 * asc.slope_speed, name
+    assert speed.max() <= max(asc.slope_speed, asc.coastal_speed) + 1e-12
+    wap = slope & (lon > -76) & (lon < -62) & (lat > -68) & (jets["coast_distance"] > 100e3)
+    assert wap.sum() > 5 and np.all(speed[wap] < 1e-3)
+    none = demo.slope_current_overlay(inputs, AntarcticSlopeCurrent(slope_speed=0.0,
+                                                                     coastal_speed=0.0))
+    assert np.all(none["u_east"].values == 0) and np.all(none["v_north"].values == 0)
 
 
 @needs_ferret
@@ -204,6 +239,51 @@ def test_ekman_drift_is_45_degrees_left_in_the_south():
     assert np.degrees(np.arctan2(vn, ue)) == pytest.approx(45.0)  # north-east: left of east
     ue_n, vn_n = ekman_surface_drift(10.0, 0.0, 60.0)
     assert np.degrees(np.arctan2(vn_n, ue_n)) == pytest.approx(-45.0)
+
+
+def test_ekman_layer_mean_over_a_thin_layer_is_the_surface_drift():
+    from featherstar.environment.demo import ekman_layer_mean_drift
+
+    for lat in (-60.0, 45.0):
+        ue0, vn0 = ekman_surface_drift(8.0, -3.0, lat)
+        ue, vn = ekman_layer_mean_drift(8.0, -3.0, lat, layer_depth=1e-5)
+        assert ue == pytest.approx(ue0, rel=1e-5) and vn == pytest.approx(vn0, rel=1e-5)
+
+
+def test_ekman_layer_mean_over_a_thick_layer_is_the_transport_over_h_at_90_degrees():
+    from featherstar.environment.demo import ekman_depth, ekman_layer_mean_drift
+
+    wind, lat, h = 10.0, -65.0, 5000.0  # D_E = 45 m << H
+    d_e = ekman_depth(wind, 0.0, lat)
+    assert d_e == pytest.approx(4.3 * wind / np.sqrt(np.sin(np.deg2rad(65.0))))
+    ue, vn = ekman_layer_mean_drift(wind, 0.0, lat, layer_depth=h)
+    # transport of the spiral: V0 D_E / (sqrt(2) pi), 90 degrees left of an eastward wind
+    v0 = 0.0127 * wind / np.sqrt(np.sin(np.deg2rad(65.0)))
+    assert np.hypot(ue, vn) * h == pytest.approx(v0 * d_e / (np.sqrt(2) * np.pi), rel=1e-6)
+    assert np.degrees(np.arctan2(vn, ue)) == pytest.approx(90.0, abs=1e-6)
+    ue_n, vn_n = ekman_layer_mean_drift(wind, 0.0, -lat, layer_depth=h)
+    assert np.degrees(np.arctan2(vn_n, ue_n)) == pytest.approx(-90.0, abs=1e-6)
+
+
+def test_ekman_layer_mean_matches_the_integrated_spiral():
+    """The closed form equals a numerical mean of the spiral w0 exp(-(1 - i) pi z / D_E)."""
+    from featherstar.environment.demo import ekman_depth, ekman_layer_mean_drift
+
+    wind_u, wind_v, lat, h = -6.0, 2.0, -68.0, 30.0
+    ue0, vn0 = ekman_surface_drift(wind_u, wind_v, lat)
+    d_e = ekman_depth(wind_u, wind_v, lat)
+    z = np.linspace(0.0, h, 20001)
+    w = (ue0 + 1j * vn0) * np.exp(-(1 - 1j) * np.pi * z / d_e)
+    mean = np.trapezoid(w, z) / h
+    ue, vn = ekman_layer_mean_drift(wind_u, wind_v, lat, layer_depth=h)
+    assert ue == pytest.approx(mean.real, rel=1e-6) and vn == pytest.approx(mean.imag, rel=1e-6)
+    # weaker than the surface drift and turned further left (counter-clockwise)
+    assert np.hypot(ue, vn) < np.hypot(ue0, vn0)
+    turn = np.angle((ue + 1j * vn) / (ue0 + 1j * vn0))
+    assert 0.0 < turn < np.pi / 2
+    assert ekman_layer_mean_drift(0.0, 0.0, lat) == (0.0, 0.0)
+    with pytest.raises(InputError):
+        ekman_layer_mean_drift(1.0, 0.0, lat, layer_depth=0.0)
 
 
 # --------------------------------------------------------------------------------------------
