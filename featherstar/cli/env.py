@@ -134,6 +134,10 @@ def build(
     resolution: Annotated[float, typer.Option(
         "--resolution", help="Cell size, m (8322.29 gives the thesis's 801 x 801).")
     ] = 8322.29,
+    currents: Annotated[str, typer.Option(
+        "--currents", help="demo: currents of the Antarctic shelf band: parametric (slope and "
+        "coastal current overlay) or pop (CCSM POP 5 m mean of Debian's libncarg-data).")
+    ] = "parametric",
 ) -> None:
     """Build the environment (ENV.nc) of the dispersal model: demo or real data."""
     import time
@@ -151,11 +155,14 @@ def build(
     first_last = parse_years(years)
     t0 = time.perf_counter()
     if kind == "demo":
-        env = demo_environment(DemoSettings(resolution=resolution, years=first_last),
-                               folder=data_dir)
+        env = demo_environment(DemoSettings(resolution=resolution, years=first_last,
+                                            shelf_currents=currents), folder=data_dir)
     elif kind == "real":
         from ..environment.catalog import default_data_dir
 
+        if currents.strip().lower() != "parametric":
+            raise InputError(f"--currents {currents} applies to --source demo only",
+                             source="--currents", fix="the real build uses OSCAR everywhere")
         env = real_environment(data_dir or default_data_dir(), first_last, resolution)
     else:
         raise InputError(f"unknown source {source!r}", source="--source",

@@ -177,6 +177,14 @@ class DemoSettings:
     slope_current : AntarcticSlopeCurrent
         Parametric Antarctic Slope and Coastal Current added to the background currents
         (:mod:`.slope_current`; core speeds 0 switch it off).
+    shelf_currents : {"parametric", "pop"}
+        Source of the currents in the Antarctic shelf-and-slope band: the background plus the
+        parametric overlay (default), or the CCSM POP 1° time-mean 5 m velocity of Debian's
+        libncarg-data (:func:`.readers.read_pop_velocity`), blended in with
+        :func:`.slope_current.shelf_band_weight` (1 on the shelf and to 60 km offshore of
+        the 1000 m isobath, 0 beyond 120 km; the parametric composition where POP has land).
+    pop_file : str or Path, optional
+        The POP file (default :data:`.readers.pop.POP_FILE`).
     variation : InterannualVariation
         Year-to-year modulation (Antarctic Circumpolar Wave).
     tide_start : str
@@ -214,6 +222,8 @@ class DemoSettings:
     sea_ice: SeaIceClimatology = field(default_factory=SeaIceClimatology)
     tides: TidalClimatology = field(default_factory=TidalClimatology)
     slope_current: AntarcticSlopeCurrent = field(default_factory=AntarcticSlopeCurrent)
+    shelf_currents: str = "parametric"
+    pop_file: str | Path | None = None
     variation: InterannualVariation = field(default_factory=InterannualVariation)
     tide_start: str = "2018-01-01T00:00:00"
     tide_days: float = 28.0
@@ -955,17 +965,83 @@ def slope_current_overlay(inputs: xr.Dataset,
                                                attrs=attrs)}, attrs={"provenance": prov})
 
 
+SHELF_CURRENTS = ("parametric", "pop")
+
+
+def pop_shelf_band(inputs: xr.Dataset, slope_current: AntarcticSlopeCurrent | None = None,
+                   path=None) -> xr.Dataset:
+    """The POP 5 m velocity on the demo grid and its weight in the Antarctic shelf band.
+
+    Parameters
+    ----------
+    inputs : xarray.Dataset
+        :func:`demo_inputs`.
+    slope_current : AntarcticSlopeCurrent, optional
+        For the isobath and the band's offshore limits (2 and 4 of its σ_s).
+    path : str or Path, optional
+        ``pop.nc`` (default :data:`.readers.pop.POP_FILE`).
+
+    Returns
+    -------
+    xarray.Dataset
+        ``u_east``, ``v_north`` [m s-1] (y, x; 0 where POP has land) and ``weight`` (0–1, 0
+        where POP has land), with provenance.
+    """
+    from .readers import read_pop_velocity, regrid_to
+    from .slope_current import shelf_band_weight
+
+    asc = slope_current or AntarcticSlopeCurrent()
+    pop = regrid_to(read_pop_velocity(path), inputs, "bilinear")
+    ue = np.asarray(pop["u_east"].values, float) * (0.01 if pop["u_east"].attrs.get(
+        "units") == "cm s-1" else 1.0)
+    vn = np.asarray(pop["v_north"].values, float) * (0.01 if pop["v_north"].attrs.get(
+        "units") == "cm s-1" else 1.0)
+    jets = asc.jets(inputs["depth"].values, inputs["x"].values, inputs["y"].values,
+                    inputs["lon"].values, inputs["lat"].values)
+    has = np.isfinite(ue) & np.isfinite(vn)
+    weight = np.where(has, shelf_band_weight(jets["isobath_distance"], 2 * asc.slope_width,
+                                             4 * asc.slope_width), 0.0)
+    prov = pop["u_east"].attrs.get("provenance", "CCSM POP 5 m") + (
+        f"; cm s-1 -> m s-1; used in the Antarctic shelf band (weight 1 to "
+        f"{2 * asc.slope_width / 1e3:g} km, 0 beyond {4 * asc.slope_width / 1e3:g} km offshore "
+        f"of the {asc.isobath:g} m isobath)")
+    coords = {"y": inputs["y"].values, "x": inputs["x"].values}
+
+    def da(a):
+        return xr.DataArray(a, dims=("y", "x"), coords=coords,
+                            attrs={"units": "m s-1", "provenance": prov})
+
+    out = xr.Dataset({"u_east": da(np.where(has, ue, 0.0)), "v_north": da(np.where(has, vn,
+                                                                                    0.0)),
+                      "weight": da(weight).assign_attrs(units="1")})
+    out.attrs["provenance"] = prov
+    return out
+
+
 def _demo_currents(inputs: xr.Dataset,
-                   slope_current: AntarcticSlopeCurrent | None = None) -> xr.Dataset:
+                   slope_current: AntarcticSlopeCurrent | None = None,
+                   shelf_currents: str = "parametric", pop_file=None) -> xr.Dataset:
     """12 monthly OSCAR-like currents: geostrophic + Ekman (0-30 m) + the parametric slope /
-    coastal current (east/north, m s-1)."""
+    coastal current, or POP in the shelf band (east/north, m s-1)."""
+    kind = str(shelf_currents).strip().lower()
+    if kind not in SHELF_CURRENTS:
+        raise InputError(f"unknown shelf currents {shelf_currents!r}",
+                         variable="shelf_currents",
+                         fix=f"use one of {', '.join(SHELF_CURRENTS)}")
     months = pd.date_range("2001-01-01", periods=12, freq="MS")
     overlay = slope_current_overlay(inputs, slope_current)
-    u = (inputs["u_geostrophic"] + inputs["u_ekman"] + overlay["u_east"]).rename(month="time")
-    v = (inputs["v_geostrophic"] + inputs["v_ekman"] + overlay["v_north"]).rename(
-        month="time")
+    u = inputs["u_geostrophic"] + inputs["u_ekman"] + overlay["u_east"]
+    v = inputs["v_geostrophic"] + inputs["v_ekman"] + overlay["v_north"]
     prov = (inputs["u_geostrophic"].attrs["provenance"] + " + "
             + inputs["u_ekman"].attrs["provenance"] + " + " + overlay.attrs["provenance"])
+    if kind == "pop":
+        pop = pop_shelf_band(inputs, slope_current, pop_file)
+        w, pu, pv = (xr.DataArray(pop[n].values, dims=("y", "x"))
+                     for n in ("weight", "u_east", "v_north"))
+        u = xr.where(w >= 1.0, pu, (1.0 - w) * u + w * pu)
+        v = xr.where(w >= 1.0, pv, (1.0 - w) * v + w * pv)
+        prov = f"({prov}) outside the Antarctic shelf band, blended into {pop.attrs['provenance']}"
+    u, v = u.rename(month="time"), v.rename(month="time")
     ds = xr.Dataset({"u_east": u.assign_coords(time=months).transpose("time", "y", "x"),
                      "v_north": v.assign_coords(time=months).transpose("time", "y", "x")})
     for n in ds.data_vars:
@@ -1222,7 +1298,8 @@ def demo_environment(settings: DemoSettings | None = None, folder=None) -> xr.Da
     settings = _replace(settings, years=(first, last))
     inputs = demo_inputs(settings, folder)
     chl, cloud, thickness, cover = _demo_monthly(inputs, settings)
-    currents = _demo_currents(inputs, settings.slope_current)
+    currents = _demo_currents(inputs, settings.slope_current, settings.shelf_currents,
+                              settings.pop_file)
     tu, tv, _ = _demo_tides(inputs, settings)
     times = prediction_times(settings.tide_start, settings.tide_days, settings.tide_step_hours)
     tides = tidal_fields(tu, tv, inputs["depth"], times=times, convergence=inputs,

@@ -54,7 +54,8 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["AntarcticSlopeCurrent", "antarctic_margin", "raised_cosine_step"]
+__all__ = ["AntarcticSlopeCurrent", "antarctic_margin", "raised_cosine_step",
+           "shelf_band_weight"]
 
 
 def raised_cosine_step(value, start: float, end: float):
@@ -77,6 +78,27 @@ def raised_cosine_step(value, start: float, end: float):
         return (value >= end).astype(float) if end >= start else (value <= end).astype(float)
     t = np.clip((value - start) / (end - start), 0.0, 1.0)
     return 0.5 * (1.0 - np.cos(np.pi * t))
+
+
+def shelf_band_weight(isobath_distance, inner: float = 60e3, outer: float = 120e3):
+    """Weight of the Antarctic shelf-and-slope band: 1 on the shelf and to ``inner`` offshore
+    of the isobath, falling (raised cosine) to 0 at ``outer``.
+
+    Parameters
+    ----------
+    isobath_distance : array_like
+        Signed distance from the margin's isobath, positive offshore [m]
+        (:meth:`AntarcticSlopeCurrent.jets`).
+    inner, outer : float
+        Offshore distances where the weight starts to fall and reaches 0 [m] (60 and 120 km:
+        2 and 4 σ of the default slope jet).
+
+    Returns
+    -------
+    numpy.ndarray
+        Weight in [0, 1].
+    """
+    return raised_cosine_step(isobath_distance, outer, inner)
 
 
 def _pole_index(x, y):

@@ -34,10 +34,13 @@ from .neo import (
 )
 from .oceancolor import read_oceancolor_l3m
 from .oscar import read_oscar
+from .pop import POP_FILE, POP_INSTALL, read_pop_velocity
 
 __all__ = [
     "NEO_CHL_PALETTE",
     "NEO_CLOUD_PALETTE",
+    "POP_FILE",
+    "POP_INSTALL",
     "RESAMPLING",
     "PaletteScale",
     "cats2008_model",
@@ -60,6 +63,7 @@ __all__ = [
     "read_nsidc_icemotion",
     "read_oceancolor_l3m",
     "read_oscar",
+    "read_pop_velocity",
     "regrid_to",
     "require_file",
     "require_variables",
