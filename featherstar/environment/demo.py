@@ -1449,8 +1449,12 @@ def real_environment(data_dir, years=(2003, 2018), resolution: float = DEFAULT_R
 
     Bathymetry (IBCSO, cubic), NEO chlorophyll and cloud fraction (bilinear), GIOMAS ice
     thickness (curvilinear interpolation), OSCAR currents with NSIDC ice drift in the gaps
-    (monthly means), CATS2008 tides through pyTMD, BedMachine ice shelves (optional; their
-    cells are not ocean). See :func:`real_input_files` for the layout.
+    (monthly means), CATS2008 tides through pyTMD (transport ÷ max(depth, 10 m)), BedMachine
+    ice shelves (optional; their cells are not ocean). The mean current gets the same coastal
+    boundary as the default build (no onshore flow within 1.5 cells of the coast,
+    :func:`.currents.with_coastal_boundary` in :func:`assemble_environment`); OSCAR is
+    already the 0–30 m mean and resolves the slope current, so no Ekman or slope-current
+    overlay is added. See :func:`real_input_files` for the layout.
 
     Raises
     ------
