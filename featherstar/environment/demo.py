@@ -1453,8 +1453,8 @@ def real_environment(data_dir, years=(2003, 2018), resolution: float = DEFAULT_R
     ice shelves (optional; their cells are not ocean). The mean current gets the same coastal
     boundary as the default build (no onshore flow within 1.5 cells of the coast,
     :func:`.currents.with_coastal_boundary` in :func:`assemble_environment`); OSCAR is
-    already the 0–30 m mean and resolves the slope current, so no Ekman or slope-current
-    overlay is added. See :func:`real_input_files` for the layout.
+    already the 0–30 m mean and, with the ice drift in its gaps, an observed field, so no
+    Ekman or parametric slope-current overlay is added. See :func:`real_input_files` for the layout.
 
     Raises
     ------
