@@ -23,7 +23,7 @@ def _fact(share, sectors, **kw):
     f = dict(share=share, n=int(1000 * share), sectors=list(sectors), west_years=None,
              east_years=None, n_west=0, n_east=0, shelf=False, median_lat=None,
              median_dlon=None, origin_lat=-70.0, years_to_all=None, distance_km=1.0,
-             seeded=False)
+             seeded=False, nearest_habitable_km=1.0, nearest_shelf_km=100.0, ring_years=None)
     f.update(kw)
     return f
 
