@@ -4,7 +4,9 @@ DeepLabCut (Mathis et al. 2018, Nath et al. 2019) writes one row per video frame
 part, three columns ``x``, ``y`` (pixels, origin at the top-left corner, y downwards) and
 ``likelihood`` (0-1). Its CSV has a three-row header (``scorer``, ``bodyparts``, ``coords``; the
 multi-animal version adds ``individuals`` as a fourth row); its HDF5 holds the same table as a
-pandas DataFrame with a column MultiIndex, under the key ``df_with_missing``.
+pandas DataFrame with a column MultiIndex, under the key ``df_with_missing``; it is read without
+pandas' HDFStore, which would unpickle (and so run) whatever a crafted file holds (see
+:mod:`featherstar.tracking.dlc_hdf5`).
 
 The featherstar image-points CSV is the hand-tracking equivalent (long format)::
 
@@ -193,18 +195,9 @@ def read_deeplabcut(path, *, key: str | None = None, individual: str | None = No
         raise InputError("file not found", source=path, fix="give a DeepLabCut .csv or .h5 file")
     suffix = path.suffix.lower()
     if suffix in (".h5", ".hdf5", ".hdf"):
-        try:
-            with pd.HDFStore(path, mode="r") as store:
-                keys = [k.lstrip("/") for k in store.keys()]
-                if key is None:
-                    key = "df_with_missing" if "df_with_missing" in keys else (
-                        keys[0] if len(keys) == 1 else None)
-                if key is None or key not in keys:
-                    raise InputError(f"HDF5 keys are {', '.join(keys) or 'none'}", source=path,
-                                     variable="key", fix="pass key=... naming the table")
-                df = store[key]
-        except (OSError, ValueError, ImportError) as exc:
-            raise InputError(f"cannot read HDF5 ({exc})", source=path) from None
+        from .dlc_hdf5 import read_deeplabcut_hdf5
+
+        df = read_deeplabcut_hdf5(path, key)
     else:
         with path.open(encoding="utf-8-sig") as fh:
             head = [fh.readline().split(",", 1)[0].strip().lower() for _ in range(4)]

@@ -1,0 +1,374 @@
+"""DeepLabCut HDF5 predictions read without ever unpickling.
+
+DeepLabCut writes its predictions with ``DataFrame.to_hdf`` (key ``df_with_missing``), through
+pandas' HDFStore on PyTables. Reading that back with pandas (or with plain PyTables) calls
+:func:`pickle.loads` on attributes and on object columns, so a crafted ``.h5`` file runs any code
+its author likes. This module reads the same two pandas layouts from the raw HDF5 content:
+
+``fixed`` (``to_hdf`` default)
+    numeric ``block<i>_values`` arrays, column labels as fixed-width string arrays
+    (``block<i>_items_level<k>`` / ``_label<k>``), row index ``axis1``;
+``table`` (``format="table"``, what DeepLabCut itself writes)
+    one PyTables table with an ``index`` field and numeric ``values_block_<i>`` fields; pandas
+    keeps the column labels in protocol-0 pickle *attributes* (``values_block_<i>_kind``,
+    ``info``), which are decoded here by :func:`decode_data_pickle`, a reader of the
+    plain-data subset of the pickle opcodes (strings, numbers, lists, tuples, dicts) that refuses
+    every opcode able to import or call anything.
+
+While a file is open, PyTables' own calls to ``pickle.loads`` are replaced by one that refuses
+(PyTables then keeps the raw bytes), and nodes that hold pickled Python objects (``VLArray`` with
+an object atom: pandas' object columns) are refused before they are read.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import pickletools
+import threading
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+
+#: Pickle opcodes that only build plain data (no import, no call, no persistent id).
+_DATA_OPCODES = frozenset("""
+    PROTO FRAME STOP MARK POP POP_MARK DUP NONE NEWTRUE NEWFALSE
+    INT BININT BININT1 BININT2 LONG LONG1 LONG4 FLOAT BINFLOAT
+    STRING BINSTRING SHORT_BINSTRING BINBYTES SHORT_BINBYTES BINBYTES8 BYTEARRAY8
+    UNICODE BINUNICODE SHORT_BINUNICODE BINUNICODE8
+    EMPTY_LIST LIST APPEND APPENDS EMPTY_TUPLE TUPLE TUPLE1 TUPLE2 TUPLE3
+    EMPTY_DICT DICT SETITEM SETITEMS EMPTY_SET ADDITEMS FROZENSET
+    PUT BINPUT LONG_BINPUT MEMOIZE GET BINGET LONG_BINGET
+""".split())
+
+_MARK = object()
+_LOCK = threading.Lock()
+
+
+class UnsafePickle(ValueError):
+    """A pickle that would import or call something (or is malformed)."""
+
+
+def decode_data_pickle(data: bytes):
+    """Decode a pickle that holds plain data only, without :mod:`pickle` (nothing is executed).
+
+    Parameters
+    ----------
+    data : bytes
+        Pickle bytes (any protocol).
+
+    Returns
+    -------
+    object
+        The value: ``None``, bool, int, float, str, bytes, list, tuple, dict, set or frozenset.
+
+    Raises
+    ------
+    UnsafePickle
+        The pickle uses an opcode that imports, calls or builds an object (``GLOBAL``,
+        ``STACK_GLOBAL``, ``REDUCE``, ``BUILD``, ``INST``, ``OBJ``, ``NEWOBJ``, ``EXT*``,
+        ``PERSID``...), or is malformed.
+    """
+    stack: list = []
+    memo: dict = {}
+
+    def pop_mark():
+        for i in range(len(stack) - 1, -1, -1):
+            if stack[i] is _MARK:
+                items = stack[i + 1:]
+                del stack[i:]
+                return items
+        raise UnsafePickle("MARK missing")
+
+    try:
+        for op, arg, _pos in pickletools.genops(bytes(data)):
+            name = op.name
+            if name not in _DATA_OPCODES:
+                raise UnsafePickle(f"opcode {name} would import or call code")
+            if name in ("PROTO", "FRAME"):
+                continue
+            if name == "STOP":
+                if len(stack) != 1:
+                    raise UnsafePickle("malformed pickle")
+                return stack[0]
+            if name == "MARK":
+                stack.append(_MARK)
+            elif name == "POP":
+                stack.pop()
+            elif name == "POP_MARK":
+                pop_mark()
+            elif name == "DUP":
+                stack.append(stack[-1])
+            elif name == "NONE":
+                stack.append(None)
+            elif name in ("NEWTRUE", "NEWFALSE"):
+                stack.append(name == "NEWTRUE")
+            elif name in ("EMPTY_LIST", "EMPTY_DICT", "EMPTY_SET", "EMPTY_TUPLE"):
+                stack.append({"EMPTY_LIST": list, "EMPTY_DICT": dict, "EMPTY_SET": set,
+                              "EMPTY_TUPLE": tuple}[name]())
+            elif name == "LIST":
+                stack.append(pop_mark())
+            elif name == "TUPLE":
+                stack.append(tuple(pop_mark()))
+            elif name in ("TUPLE1", "TUPLE2", "TUPLE3"):
+                n = int(name[-1])
+                items = tuple(stack[-n:])
+                del stack[-n:]
+                stack.append(items)
+            elif name == "DICT":
+                items = pop_mark()
+                stack.append(dict(zip(items[::2], items[1::2], strict=True)))
+            elif name == "FROZENSET":
+                stack.append(frozenset(pop_mark()))
+            elif name == "APPEND":
+                value = stack.pop()
+                stack[-1].append(value)
+            elif name == "APPENDS":
+                items = pop_mark()
+                stack[-1].extend(items)
+            elif name == "ADDITEMS":
+                items = pop_mark()
+                stack[-1].update(items)
+            elif name == "SETITEM":
+                value = stack.pop()
+                key = stack.pop()
+                stack[-1][key] = value
+            elif name == "SETITEMS":
+                items = pop_mark()
+                stack[-1].update(zip(items[::2], items[1::2], strict=True))
+            elif name in ("PUT", "BINPUT", "LONG_BINPUT"):
+                memo[arg] = stack[-1]
+            elif name == "MEMOIZE":
+                memo[len(memo)] = stack[-1]
+            elif name in ("GET", "BINGET", "LONG_BINGET"):
+                stack.append(memo[arg])
+            elif name == "BYTEARRAY8":
+                stack.append(bytearray(arg))
+            else:  # numbers, strings, bytes: genops has decoded the argument
+                stack.append(arg)
+    except UnsafePickle:
+        raise
+    except (ValueError, KeyError, IndexError, TypeError, AttributeError) as exc:
+        raise UnsafePickle(f"malformed pickle ({exc})") from None
+    raise UnsafePickle("pickle without STOP")
+
+
+class _RefusingPickle:
+    """Stands in for :mod:`pickle` inside PyTables: every ``loads`` is refused."""
+
+    class Refused(Exception):
+        pass
+
+    @staticmethod
+    def loads(*_args, **_kwargs):
+        raise _RefusingPickle.Refused("unpickling refused")
+
+    @staticmethod
+    def dumps(*_args, **_kwargs):
+        raise _RefusingPickle.Refused("pickling refused")
+
+
+@contextlib.contextmanager
+def _pytables_without_pickle():
+    """Open PyTables files with ``pickle.loads`` disabled in PyTables (a pickled attribute is
+    then returned as its raw bytes, and an object atom cannot be decoded)."""
+    import tables.atom
+    import tables.attributeset
+
+    modules = (tables.attributeset, tables.atom)
+    with _LOCK:
+        saved = [m.pickle for m in modules]
+        for m in modules:
+            m.pickle = _RefusingPickle
+        try:
+            yield tables
+        finally:
+            for m, p in zip(modules, saved, strict=True):
+                m.pickle = p
+
+
+def _attr(node, name, default=None):
+    attrs = node._v_attrs
+    if name not in attrs._v_attrnames:
+        return default
+    value = getattr(attrs, name)
+    if isinstance(value, np.generic):
+        value = value.item()
+    return value
+
+
+def _text(value):
+    if isinstance(value, bytes):
+        if value.endswith(b"."):  # a pickled attribute kept raw: decode the data only
+            return decode_data_pickle(value)
+        return value.decode("utf-8", "replace")
+    return value
+
+
+def _read_leaf(tables, node, source, *, allow_text=False):
+    """Read a numeric (or, with *allow_text*, fixed-width string) array; refuse anything else."""
+    if isinstance(node, tables.VLArray) or not isinstance(node, (tables.Array, tables.Table)):
+        raise InputError(f"node {node._v_pathname} holds pickled Python objects "
+                         "(an object column); refusing to unpickle it", source=source,
+                         variable=node._v_name,
+                         fix="export the predictions again with DeepLabCut (numeric columns)")
+    if isinstance(node, tables.Table):
+        kinds = {node.coldtypes[c].base.kind for c in node.colnames}
+    else:
+        kinds = {node.dtype.kind}
+    allowed = set("biuf") | (set("SU") if allow_text else set())
+    if not kinds <= allowed:
+        raise InputError(f"node {node._v_pathname} has non-numeric values "
+                         f"(dtype kinds {''.join(sorted(kinds))})", source=source,
+                         variable=node._v_name, fix="the coordinates must be numbers")
+    return node.read()
+
+
+def _strings(arr) -> list[str]:
+    return [v.decode("utf-8") if isinstance(v, bytes) else str(v) for v in np.asarray(arr)]
+
+
+def _fixed_index(tables, group, prefix, source):
+    """A pandas fixed-format Index/MultiIndex as (list of label tuples, names)."""
+    variety = _text(_attr(group, f"{prefix}_variety"))
+    if variety == "multi":
+        nlevels = int(_attr(group, f"{prefix}_nlevels"))
+        levels, codes, names = [], [], []
+        for k in range(nlevels):
+            lev = getattr(group, f"{prefix}_level{k}")
+            levels.append(_strings(_read_leaf(tables, lev, source, allow_text=True)))
+            codes.append(np.asarray(_read_leaf(tables, getattr(group, f"{prefix}_label{k}"),
+                                               source), dtype=int))
+            name = _text(_attr(lev, "name"))
+            names.append(name if isinstance(name, str) else None)
+        n = codes[0].size if codes else 0
+        tuples = [tuple(levels[k][codes[k][i]] if codes[k][i] >= 0 else "" for k in
+                        range(nlevels)) for i in range(n)]
+        return tuples, names
+    if variety == "regular":
+        node = getattr(group, prefix)
+        values = _read_leaf(tables, node, source, allow_text=True)
+        name = _text(_attr(node, "name"))
+        return list(values), [name if isinstance(name, str) else None]
+    raise InputError(f"unsupported pandas index layout {variety!r} for {prefix}", source=source,
+                     variable=prefix, fix="export the predictions again with DeepLabCut")
+
+
+def _read_fixed(tables, group, source):
+    import pandas as pd
+
+    columns, names = _fixed_index(tables, group, "axis0", source)
+    n_blocks = int(_attr(group, "nblocks", 0))
+    by_col = {}
+    for i in range(n_blocks):
+        node = getattr(group, f"block{i}_values")
+        values = np.asarray(_read_leaf(tables, node, source), dtype=float)
+        if not _attr(node, "transposed", False):
+            values = values.T
+        items, _ = _fixed_index(tables, group, f"block{i}_items", source)
+        if values.ndim != 2 or values.shape[1] != len(items):
+            raise InputError(f"block{i}_values has shape {values.shape} for {len(items)} "
+                             "columns", source=source, variable=f"block{i}_values")
+        for j, col in enumerate(items):
+            by_col[col] = values[:, j]
+    missing = [c for c in columns if c not in by_col]
+    if missing:
+        raise InputError(f"column {missing[0]} has no values", source=source, variable="axis0")
+    rows, _ = _fixed_index(tables, group, "axis1", source)
+    data = np.column_stack([by_col[c] for c in columns]) if columns else np.empty((0, 0))
+    index = rows if len(rows) == data.shape[0] else None
+    cols = (pd.MultiIndex.from_tuples(columns, names=names) if columns and
+            isinstance(columns[0], tuple) else pd.Index(columns, name=names[0]))
+    return pd.DataFrame(data, columns=cols, index=index)
+
+
+def _read_table(tables, group, source):
+    import pandas as pd
+
+    table = group.table
+    rows = _read_leaf(tables, table, source)
+    blocks = [n for n in table.colnames if n.startswith("values_block_")]
+    others = [n for n in table.colnames if n != "index" and n not in blocks]
+    if others:
+        raise InputError(f"unexpected data column(s) {', '.join(others)}", source=source,
+                         variable=others[0], fix="export the predictions again with DeepLabCut")
+    try:
+        info = _text(_attr(group, "info", b"N.")) or {}
+        names = list((info.get(1) or {}).get("names") or [])
+        columns, parts = [], []
+        for b in blocks:
+            kind = _text(_attr(table, f"{b}_kind"))
+            if not isinstance(kind, list):
+                raise UnsafePickle(f"{b}_kind is not a list of column labels")
+            values = np.asarray(rows[b], dtype=float).reshape(len(rows), -1)
+            if values.shape[1] != len(kind):
+                raise UnsafePickle(f"{b} has {values.shape[1]} values for {len(kind)} labels")
+            columns += [tuple(c) if isinstance(c, (list, tuple)) else c for c in kind]
+            parts.append(values)
+    except UnsafePickle as exc:
+        raise InputError(f"refusing a pickled attribute ({exc})", source=source,
+                         variable="column labels",
+                         fix="export the predictions again with DeepLabCut") from None
+    data = np.concatenate(parts, axis=1) if parts else np.empty((len(rows), 0))
+    if columns and all(isinstance(c, tuple) for c in columns):
+        nl = len(columns[0])
+        cols = pd.MultiIndex.from_tuples(columns, names=(names + [None] * nl)[:nl]
+                                         if len(names) != nl else names)
+    else:
+        cols = pd.Index([str(c) for c in columns])
+    index = rows["index"] if "index" in table.colnames else None
+    return pd.DataFrame(data, columns=cols, index=index)
+
+
+def read_deeplabcut_hdf5(path, key: str | None = None):
+    """Read a DeepLabCut ``.h5`` predictions table as a DataFrame, never unpickling anything.
+
+    Parameters
+    ----------
+    path : str or Path
+        DeepLabCut ``.h5`` file (pandas ``fixed`` or ``table`` layout).
+    key : str, optional
+        HDF5 key; default ``df_with_missing`` or the file's only table.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Numeric values, column labels (a MultiIndex ``scorer, [individuals,] bodyparts,
+        coords``) and the frame index.
+
+    Raises
+    ------
+    InputError
+        Unreadable or corrupt HDF5, a missing key, an object (pickled) column, a pickled
+        attribute that is more than plain data, or non-numeric coordinates.
+    """
+    path = Path(path)
+    try:
+        with _pytables_without_pickle() as tables, tables.open_file(str(path), "r") as h5:
+            groups = [g for g in h5.walk_groups("/")
+                      if _attr(g, "pandas_type") is not None]
+            keys = {g._v_pathname.lstrip("/"): g for g in groups}
+            if key is None:
+                key = "df_with_missing" if "df_with_missing" in keys else (
+                    next(iter(keys)) if len(keys) == 1 else None)
+            key = None if key is None else key.lstrip("/")
+            if key is None or key not in keys:
+                raise InputError(f"HDF5 keys are {', '.join(sorted(keys)) or 'none'}",
+                                 source=path, variable="key", fix="pass key=... naming the table")
+            group = keys[key]
+            kind = _text(_attr(group, "pandas_type"))
+            if kind == "frame":
+                return _read_fixed(tables, group, path)
+            if kind == "frame_table":
+                return _read_table(tables, group, path)
+            raise InputError(f"HDF5 table {key!r} is a pandas {kind!r}, not a DataFrame",
+                             source=path, variable="key", fix="give a DeepLabCut .h5 file")
+    except InputError:
+        raise
+    except (UnsafePickle, _RefusingPickle.Refused) as exc:
+        raise InputError(f"refusing pickled content ({exc})", source=path,
+                         fix="export the predictions again with DeepLabCut") from None
+    except Exception as exc:  # PyTables/HDF5 raise many types on a corrupt file  # noqa: BLE001
+        raise InputError(f"cannot read HDF5 ({type(exc).__name__}: {exc})", source=path,
+                         fix="give an uncorrupted DeepLabCut .h5 file") from None
