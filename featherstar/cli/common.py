@@ -1,19 +1,107 @@
-"""Helpers shared by CLI commands: JSON output, one-line errors."""
+"""Helpers shared by CLI commands: JSON output, plain-text messages, one-line errors.
+
+Every message the CLI prints about a problem is plain text (never rich markup: a path such as
+``x[/b].nc`` or a hint with ``[...]`` is printed as it is) on one line of stderr. The one place
+that turns exceptions into such a line is :func:`report_error`, used by :func:`cli_errors` (per
+command) and by :class:`ErrorHandlingGroup` (around every command of the ``featherstar`` app,
+including ``demo`` and ``reproduction``).
+"""
 
 from __future__ import annotations
 
+import errno
 import json
+import os
 import sys
 from functools import wraps
 
 import typer
+import typer.core
 from rich.console import Console
 
 from ..errors import FeatherStarError
 from ..io import jsonable
 
-console = Console()
-err_console = Console(stderr=True)
+#: Consoles for tables and progress; markup off so that user text is printed verbatim.
+console = Console(markup=False, highlight=False)
+err_console = Console(stderr=True, markup=False, highlight=False)
+
+#: Set this environment variable to get the Python traceback of an unexpected error.
+DEBUG_ENV = "FEATHERSTAR_DEBUG"
+
+_OS_FIXES = {
+    errno.ENOSPC: "free disk space or write elsewhere, then run again",
+    errno.EDQUOT: "free disk space or write elsewhere, then run again",
+    errno.EACCES: "check the permissions or choose another path",
+    errno.EPERM: "check the permissions or choose another path",
+    errno.EROFS: "the file system is read-only: choose another path",
+    errno.ENOENT: "check the path",
+    errno.ENOTDIR: "a part of the path is a file, not a folder",
+    errno.EISDIR: "the path is a folder: give a file name",
+    errno.ECONNREFUSED: "check the address and that the server runs",
+}
+
+
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
+def echo_error(message: str) -> None:
+    """Print ``error: <message>`` as one plain line on stderr."""
+    typer.echo(f"error: {_one_line(message)}", err=True)
+
+
+def echo_warning(message) -> None:
+    """Print ``warning: <message>`` as one plain line on stderr."""
+    typer.echo(f"warning: {_one_line(message)}", err=True)
+
+
+def error_message(exc: BaseException) -> tuple[str, int]:
+    """The one-line message and the exit code for *exc*.
+
+    Parameters
+    ----------
+    exc : BaseException
+        The exception a command raised.
+
+    Returns
+    -------
+    str, int
+        Message (without the ``error:`` prefix) and exit code: 2 for bad input (our
+        :class:`~featherstar.errors.FeatherStarError`, OS errors, undecodable text), 130 for
+        an interrupt, 1 for anything unexpected (an internal error: the message says how to get
+        the traceback).
+    """
+    if isinstance(exc, FeatherStarError):
+        return str(exc), 2
+    if isinstance(exc, UnicodeDecodeError):
+        return (f"a text input is not UTF-8 ({exc.reason} at byte {exc.start}) "
+                "(save the file as UTF-8 text)"), 2
+    if isinstance(exc, OSError):
+        name = exc.filename if exc.filename is not None else ""
+        what = exc.strerror or str(exc) or type(exc).__name__
+        fix = _OS_FIXES.get(exc.errno)
+        text = f"{name}: {what}" if name else what
+        return (f"{text} ({fix})" if fix else text), 2
+    if isinstance(exc, KeyboardInterrupt):
+        return "interrupted", 130
+    if isinstance(exc, MemoryError):
+        return ("out of memory (use a coarser resolution, fewer years or fewer particles)"), 2
+    return (f"internal error {type(exc).__name__}: {exc} (please report it; set "
+            f"{DEBUG_ENV}=1 to see the traceback)"), 1
+
+
+def report_error(exc: BaseException) -> int:
+    """Print *exc* as one line on stderr and return the exit code (see :func:`error_message`)."""
+    message, code = error_message(exc)
+    echo_error(message)
+    return code
+
+
+def _passes_through(exc: BaseException) -> bool:
+    # typer's own exits and usage errors (typer vendors click) are printed by typer
+    return isinstance(exc, typer.Exit | typer.Abort | typer.TyperException | SystemExit
+                      | GeneratorExit) or bool(os.environ.get(DEBUG_ENV))
 
 
 def emit_json(obj) -> None:
@@ -22,14 +110,35 @@ def emit_json(obj) -> None:
 
 
 def cli_errors(func):
-    """Turn FeatherStar (and OS) errors into one clear stderr line and exit code 2."""
+    """Turn any error of a command into one clear stderr line and a non-zero exit code."""
 
     @wraps(func)
     def wrapper(*args, **kwargs):
         try:
             return func(*args, **kwargs)
-        except (FeatherStarError, OSError) as exc:
-            err_console.print(f"[bold red]error:[/] {exc}", highlight=False, soft_wrap=True)
-            raise typer.Exit(code=2) from None
+        except BaseException as exc:  # noqa: BLE001  (the one place errors become a line)
+            if _passes_through(exc):
+                raise
+            raise typer.Exit(code=report_error(exc)) from None
 
     return wrapper
+
+
+class ErrorHandlingGroup(typer.core.TyperGroup):
+    """The ``featherstar`` command group: any error of any sub-command becomes one line."""
+
+    def invoke(self, ctx):
+        try:
+            return super().invoke(ctx)
+        except BaseException as exc:  # noqa: BLE001
+            if _passes_through(exc):
+                raise
+            raise typer.Exit(code=report_error(exc)) from None
+
+
+def plain_help(app: typer.Typer) -> None:
+    """Render the help of *app* and of its sub-apps without rich markup (keeps ``[...]``)."""
+    app.rich_markup_mode = None
+    for group in app.registered_groups:
+        if group.typer_instance is not None:
+            plain_help(group.typer_instance)

@@ -10,7 +10,7 @@ from typing import Annotated
 import typer
 
 from ..errors import InputError
-from .common import cli_errors, console, emit_json, err_console
+from .common import cli_errors, console, echo_warning, emit_json
 
 
 def _scenario(origins, pelagic_days, no_swim, tides, years, productivity, maturity_delay,
@@ -79,8 +79,7 @@ def register(app: typer.Typer) -> None:
                            checkpoint_every_years=checkpoint_every)
         for w in caught:
             if issubclass(w.category, UserWarning):
-                err_console.print(f"[yellow]warning:[/] {w.message}", highlight=False,
-                                  soft_wrap=True)
+                echo_warning(w.message)
         summary = summarize(run)
         write_run(run, out, summary=summary)
         written = [out]
@@ -151,8 +150,7 @@ def register(app: typer.Typer) -> None:
                                     checkpoint_every_years=checkpoint_every)
         for w in caught:
             if issubclass(w.category, UserWarning):
-                err_console.print(f"[yellow]warning:[/] {w.message}", highlight=False,
-                                  soft_wrap=True)
+                echo_warning(w.message)
         written = [out / "ensemble.nc", out / "comparison.csv", out / "comparison.md"]
         if not no_panel:
             from ..dispersal.panel import plot_scenario_panel
@@ -207,8 +205,7 @@ def register(app: typer.Typer) -> None:
                                    particles_per_cell=particles_per_cell, tides=tides)
         for w in caught:
             if issubclass(w.category, UserWarning):
-                err_console.print(f"[yellow]warning:[/] {w.message}", highlight=False,
-                                  soft_wrap=True)
+                echo_warning(w.message)
         if as_json:
             emit_json(result)
             return

@@ -8,6 +8,7 @@ import logging
 import typer
 
 from . import locomotion
+from .common import ErrorHandlingGroup, plain_help
 
 app = typer.Typer(
     name="featherstar",
@@ -15,6 +16,8 @@ app = typer.Typer(
     no_args_is_help=True,
     pretty_exceptions_enable=False,
     add_completion=False,
+    cls=ErrorHandlingGroup,  # every command's errors become one plain line (issue 8)
+    rich_markup_mode=None,
 )
 locomotion.register(app)
 
@@ -60,8 +63,15 @@ def reproduction(
     typer.echo(f"wrote {path}")
 
 
+plain_help(app)
+
+
 def main() -> None:  # console-script entry point
     # libraries such as pyTMD configure the root logger; keep dask's scheduler chatter out of
     # the command's output (warnings still show)
     logging.getLogger("distributed").setLevel(logging.WARNING)
     app()
+
+
+if __name__ == "__main__":  # python -m featherstar.cli.main
+    main()
