@@ -1,38 +1,331 @@
-"""Atomic output helpers: write to a temporary file in the target folder, then rename."""
+"""Safe outputs: checked before the work starts, locked while it runs, written then swapped.
+
+The rules every command follows (issue 8):
+
+* **check first** — :class:`Outputs` checks every output path before any work starts (a folder
+  where a file is expected, an unwritable or missing parent, an output that is one of the
+  inputs, a wrong suffix) and raises one :class:`~featherstar.errors.InputError`;
+* **lock** — while a command runs it holds a lock file ``.<name>.lock`` next to each target
+  (:func:`output_lock`, ``fcntl.flock``: released by the kernel when the process ends, even on
+  SIGKILL, so a stale lock file never blocks); a second run writing the same target is refused
+  with a clear message;
+* **write, then swap** — :func:`atomic_path` writes into a temporary file next to the target
+  and renames it onto the target on success; inside an :class:`Outputs` block the rename of
+  the registered outputs is deferred until the whole command succeeded, so a failing map or
+  figure step leaves every earlier output untouched;
+* **never delete what we did not create** — only our own temporaries
+  (``.<name>.part-<8 random characters><suffix>``, left by a killed run) are removed, and only
+  while holding the target's lock.
+"""
 
 from __future__ import annotations
 
 import contextlib
+import contextvars
+import errno
 import json
 import math
 import os
+import re
 import tempfile
+import threading
 from pathlib import Path
+
+from .errors import InputError
+
+#: Locks held by this process: resolved target -> [file descriptor, depth].
+_HELD: dict = {}
+_HELD_GUARD = threading.Lock()
+#: The :class:`Outputs` block in force (deferred renames), if any.
+_CURRENT: contextvars.ContextVar = contextvars.ContextVar("featherstar_outputs", default=None)
+
+
+def _key(path) -> Path:
+    return Path(os.path.abspath(Path(path).expanduser()))
+
+
+def lock_path(path) -> Path:
+    """The lock file of *path*: ``.<name>.lock`` in the same folder."""
+    path = _key(path)
+    return path.with_name(f".{path.name}.lock")
+
+
+@contextlib.contextmanager
+def output_lock(path, *, option: str | None = None):
+    """Hold the exclusive lock of the output *path* (re-entrant within one process).
+
+    Parameters
+    ----------
+    path : str or Path
+        Output file or folder.
+    option : str, optional
+        Command-line option that named it (for the message).
+
+    Raises
+    ------
+    InputError
+        Another process holds the lock.
+    """
+    import fcntl
+
+    target = _key(path)
+    with _HELD_GUARD:
+        held = _HELD.get(target)
+        if held is not None:
+            held[1] += 1
+    if held is not None:
+        try:
+            yield target
+        finally:
+            with _HELD_GUARD:
+                held[1] -= 1
+        return
+    lock = lock_path(target)
+    lock.parent.mkdir(parents=True, exist_ok=True)
+    while True:
+        fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError as exc:
+            os.close(fd)
+            if exc.errno not in (errno.EAGAIN, errno.EACCES, errno.EWOULDBLOCK):
+                raise
+            try:
+                owner = lock.read_text().strip() or "?"
+            except OSError:
+                owner = "?"
+            raise InputError(f"another featherstar run (pid {owner}) is writing {target}",
+                             source=option, fix="wait until it has finished, or write "
+                             "elsewhere") from None
+        try:  # the file may have been removed by its previous owner in between: retry
+            same = os.path.samestat(os.fstat(fd), os.stat(lock))
+        except FileNotFoundError:
+            same = False
+        if same:
+            break
+        os.close(fd)
+    os.ftruncate(fd, 0)
+    os.write(fd, str(os.getpid()).encode())
+    with _HELD_GUARD:
+        _HELD[target] = [fd, 1]
+    try:
+        remove_stale_temporaries(target)
+        yield target
+    finally:
+        with _HELD_GUARD:
+            _HELD[target][1] -= 1
+            last = _HELD[target][1] == 0
+            if last:
+                del _HELD[target]
+        if last:
+            with contextlib.suppress(OSError):
+                lock.unlink()
+            os.close(fd)
+
+
+def remove_stale_temporaries(path) -> list[Path]:
+    """Remove the temporaries of *path* that a killed run left (call with its lock held).
+
+    Only names of the form ``.<name>.part-<8 characters of mkstemp><suffix>`` are removed:
+    files that :func:`atomic_path` created, never anything else.
+    """
+    path = _key(path)
+    if not path.parent.is_dir():
+        return []
+    pattern = re.compile(rf"^\.{re.escape(path.name)}\.part-[a-z0-9_]{{8}}(\.[A-Za-z0-9]+)?$")
+    removed = []
+    for entry in path.parent.iterdir():
+        if pattern.match(entry.name) and entry.is_file() and not entry.is_symlink():
+            with contextlib.suppress(OSError):
+                entry.unlink()
+                removed.append(entry)
+    return removed
 
 
 @contextlib.contextmanager
 def atomic_path(path, suffix=None):
     """Yield a temporary path next to *path*; rename it onto *path* on success.
 
-    Nothing is left behind when the block raises: the temporary file is removed.
+    Nothing is left behind when the block raises: the temporary file is removed. The target's
+    lock (:func:`output_lock`) is held meanwhile. Inside an :class:`Outputs` block that
+    registered *path*, the rename happens when the block ends successfully.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(
-        prefix=f".{path.name}.", suffix=suffix or path.suffix or ".tmp", dir=path.parent
-    )
-    os.close(fd)
-    tmp = Path(tmp)
-    umask = os.umask(0)
-    os.umask(umask)
-    try:
-        yield tmp
-        if tmp.exists():
-            os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; give the usual mode
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+    with output_lock(path):
+        fd, tmp = tempfile.mkstemp(
+            prefix=f".{path.name}.part-", suffix=suffix or path.suffix or ".tmp",
+            dir=path.parent
+        )
+        os.close(fd)
+        tmp = Path(tmp)
+        umask = os.umask(0)
+        os.umask(umask)
+        staged = False
+        try:
+            yield tmp
+            if tmp.exists():
+                os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; give the usual mode
+            outputs = _CURRENT.get()
+            if outputs is not None and outputs.defers(path):
+                outputs._stage(tmp, path)
+                staged = True
+            else:
+                os.replace(tmp, path)
+        finally:
+            if not staged and tmp.exists():
+                tmp.unlink()
+
+
+def _check_writable_target(path: Path, option, kind: str):
+    if path.exists():
+        if kind == "file" and path.is_dir():
+            raise InputError(f"{path} is a folder", source=option,
+                             fix="give a file name, e.g. inside that folder")
+        if kind == "folder" and not path.is_dir():
+            raise InputError(f"{path} is a file, not a folder", source=option,
+                             fix="give a folder name")
+        if kind == "file" and not path.is_file():
+            raise InputError(f"{path} is not a regular file", source=option,
+                             fix="give a file name")
+        if not os.access(path, os.W_OK):
+            raise InputError(f"{path} is not writable", source=option,
+                             fix="check the permissions or choose another path")
+    parent = path.parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        raise InputError(f"{parent} is a file, not a folder", source=option,
+                         fix="choose an output path whose folders are folders")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError(f"cannot write in {parent}", source=option,
+                         fix="check the permissions or choose another folder")
+
+
+class Outputs:
+    """All outputs of one command: checked now, locked in the block, swapped in at its end.
+
+    Parameters
+    ----------
+    inputs : dict, optional
+        ``{option: path}`` of the command's inputs; an output equal to one is refused (it
+        would destroy the input).
+
+    Examples
+    --------
+    >>> with Outputs({"--env": env}) as outs:          # doctest: +SKIP
+    ...     outs.file(out, "--out", suffixes=(".nc",))
+    ...     write_run(run, out)                          # renamed onto out at the end
+    """
+
+    def __init__(self, inputs: dict | None = None):
+        self._inputs = {opt: _key(p) for opt, p in (inputs or {}).items() if p is not None}
+        self._files: dict[Path, str] = {}
+        self._locks: dict[Path, str] = {}
+        self._staged: list[tuple[Path, Path]] = []
+        self._stack: contextlib.ExitStack | None = None
+        self._token = None
+
+    # -- declaring -------------------------------------------------------------------------
+    def _not_an_input(self, path: Path, option):
+        for opt, inp in self._inputs.items():
+            same = inp == path
+            if not same and inp.exists() and path.exists():
+                with contextlib.suppress(OSError):
+                    same = os.path.samefile(inp, path)
+            if same:
+                raise InputError(f"{path} is also the input {opt}", source=option,
+                                 fix=f"write {option} to another file; the input would be "
+                                 "destroyed")
+        for other, opt in {**self._files, **self._locks}.items():
+            if other == path and opt != option:
+                raise InputError(f"{path} is also given as {opt}", source=option,
+                                 fix="give each output its own path")
+
+    def file(self, path, option: str, *, suffixes=None, defer: bool = True) -> Path:
+        """Check the output file *path* (and lock it inside the block); returns it.
+
+        Parameters
+        ----------
+        path : str or Path
+            Output file.
+        option : str
+            Option or argument that named it (for messages).
+        suffixes : sequence of str, optional
+            Accepted suffixes (lower case, with the dot).
+        defer : bool, optional
+            Rename the finished file onto *path* only when the block succeeds (True), or as
+            soon as it is written (False: files reread or resumed during the run).
+        """
+        path = Path(path)
+        key = _key(path)
+        if suffixes is not None and path.suffix.lower() not in suffixes:
+            raise InputError(f"{path} must end in {' or '.join(suffixes)}", source=option,
+                             fix=f"pass e.g. {option} out{suffixes[0]}")
+        _check_writable_target(key, option, "file")
+        self._not_an_input(key, option)
+        (self._files if defer else self._locks)[key] = option
+        if self._stack is not None:
+            self._stack.enter_context(output_lock(key, option=option))
+        return path
+
+    def folder(self, path, option: str) -> Path:
+        """Check the output folder *path* and lock it inside the block; returns it."""
+        path = Path(path)
+        key = _key(path)
+        _check_writable_target(key, option, "folder")
+        for opt, inp in self._inputs.items():
+            if inp == key:
+                raise InputError(f"{path} is also the input {opt}", source=option,
+                                 fix=f"write {option} to another folder")
+        self._locks[key] = option
+        if self._stack is not None:
+            self._stack.enter_context(output_lock(key, option=option))
+        return path
+
+    def defers(self, path) -> bool:
+        return _key(path) in self._files
+
+    def _stage(self, tmp: Path, path: Path):
+        key = _key(path)
+        for i, (old, target) in enumerate(self._staged):
+            if target == key:  # written twice: keep the newer file
+                with contextlib.suppress(OSError):
+                    old.unlink()
+                del self._staged[i]
+                break
+        self._staged.append((tmp, key))
+
+    # -- the block -------------------------------------------------------------------------
+    def __enter__(self):
+        self._stack = contextlib.ExitStack().__enter__()
+        try:
+            for key, opt in {**self._files, **self._locks}.items():
+                self._stack.enter_context(output_lock(key, option=opt))
+        except BaseException:
+            self._stack.close()
+            raise
+        self._token = _CURRENT.set(self)
+        return self
+
+    def commit(self) -> None:
+        """Rename every finished output onto its target (called at the end of the block)."""
+        while self._staged:
+            tmp, target = self._staged.pop(0)
+            os.replace(tmp, target)
+
+    def __exit__(self, exc_type, exc, tb):
+        try:
+            _CURRENT.reset(self._token)
+            if exc_type is None:
+                self.commit()
+        finally:
+            for tmp, _ in self._staged:
+                with contextlib.suppress(OSError):
+                    tmp.unlink()
+            self._staged.clear()
+            self._stack.close()
+        return False
 
 
 def write_text_atomic(path, text: str) -> Path:

@@ -24,6 +24,10 @@ def _scenario(origins, pelagic_days, no_swim, tides, years, productivity, maturi
     )
 
 
+NETCDF = (".nc", ".nc4", ".netcdf")
+IMAGES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
+
+
 def register(app: typer.Typer) -> None:
     """Add the ``disperse`` and ``scenarios`` commands to *app*."""
 
@@ -66,29 +70,46 @@ def register(app: typer.Typer) -> None:
         Defaults: the P. kerguelensis preset of Tab 5.9 (swim 0.029 m s-1 at 12.3 cal h-1, 2.7 + 0.8 cal d-1, arm length 0.142 m, 75 pelagic days, currents and tides on, max-productivity year).
         """  # noqa: E501  (one line: typer keeps docstring line breaks in --help)
         from ..dispersal import load_environment, simulate, summarize, write_geotiff, write_run
+        from ..dispersal.checkpoint import is_checkpoint_file
+        from ..io import Outputs
 
         scenario = _scenario(origin, pelagic_days, no_swim, tides, years, productivity,
                              maturity_delay, no_currents)
-        if out.suffix.lower() not in (".nc", ".nc4", ".netcdf"):
-            raise InputError("output must be a NetCDF file (.nc)", source="--out",
-                             fix="pass e.g. --out RUN.nc")
-        ds = load_environment(env, productivity=scenario.productivity)
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always", UserWarning)
-            run = simulate(ds, scenario, checkpoint=checkpoint,
-                           checkpoint_every_years=checkpoint_every)
-        for w in caught:
-            if issubclass(w.category, UserWarning):
-                echo_warning(w.message)
-        summary = summarize(run)
-        write_run(run, out, summary=summary)
-        written = [out]
+        outs = Outputs({"--env": env})
+        outs.file(out, "--out", suffixes=NETCDF)
         if geotiff:
-            written += write_geotiff(run, out)
+            stem = out.with_suffix("")
+            for name in ("arrival_time", "mechanism"):
+                outs.file(Path(f"{stem}_{name}.tif"), "--geotiff")
         if map_png is not None:
-            from ..dispersal import plot_arrival_map
+            outs.file(map_png, "--map", suffixes=IMAGES)
+        if checkpoint is not None:
+            outs.file(checkpoint, "--checkpoint", suffixes=(".npz",), defer=False)
+            if not is_checkpoint_file(checkpoint):
+                raise InputError(f"{checkpoint} exists and is not a featherstar checkpoint",
+                                 source="--checkpoint", fix="choose another --checkpoint "
+                                 "path; the file is left as it is")
+        with outs:
+            ds = load_environment(env, productivity=scenario.productivity)
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", UserWarning)
+                run = simulate(ds, scenario, checkpoint=checkpoint,
+                               checkpoint_every_years=checkpoint_every, remove_checkpoint=False)
+            for w in caught:
+                if issubclass(w.category, UserWarning):
+                    echo_warning(w.message)
+            summary = summarize(run)
+            write_run(run, out, summary=summary)
+            written = [out]
+            if geotiff:
+                written += write_geotiff(run, out)
+            if map_png is not None:
+                from ..dispersal import plot_arrival_map
 
-            written.append(plot_arrival_map(run, ds, map_png))
+                written.append(plot_arrival_map(run, ds, map_png))
+        # every output is in place: only now is the checkpoint no longer needed
+        if checkpoint is not None and checkpoint.is_file() and is_checkpoint_file(checkpoint):
+            checkpoint.unlink()
         if as_json:
             emit_json(summary)
             return
@@ -137,26 +158,33 @@ def register(app: typer.Typer) -> None:
         if checkpoint_every is not None and not checkpoint_every > 0:
             raise InputError(f"must be > 0, got {checkpoint_every:g}",
                              source="--checkpoint-every")
-        scenario_list = load_scenarios(config)
         from ..dispersal import load_environment
+        from ..io import Outputs
 
-        modes = sorted({s.productivity for s in scenario_list})
-        ds = load_environment(env, productivity=modes[0])
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always", UserWarning)
-            ensemble = run_ensemble(ds, scenario_list, out_dir=out, workers=workers,
-                                    scheduler=scheduler, serial=serial,
-                                    progress=not no_progress and not as_json,
-                                    checkpoint_every_years=checkpoint_every)
-        for w in caught:
-            if issubclass(w.category, UserWarning):
-                echo_warning(w.message)
+        scenario_list = load_scenarios(config)
+        outs = Outputs({"CONFIG": config, "--env": env})
+        outs.folder(out, "--out")
         written = [out / "ensemble.nc", out / "comparison.csv", out / "comparison.md"]
         if not no_panel:
-            from ..dispersal.panel import plot_scenario_panel
+            written.append(out / "panel.png")
+        for path in written:
+            outs.file(path, "--out")
+        with outs:
+            modes = sorted({s.productivity for s in scenario_list})
+            ds = load_environment(env, productivity=modes[0])
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", UserWarning)
+                ensemble = run_ensemble(ds, scenario_list, out_dir=out, workers=workers,
+                                        scheduler=scheduler, serial=serial,
+                                        progress=not no_progress and not as_json,
+                                        checkpoint_every_years=checkpoint_every)
+            for w in caught:
+                if issubclass(w.category, UserWarning):
+                    echo_warning(w.message)
+            if not no_panel:
+                from ..dispersal.panel import plot_scenario_panel
 
-            written.append(plot_scenario_panel(ensemble, ds, out / "panel.png",
-                                               title=config.stem))
+                plot_scenario_panel(ensemble, ds, out / "panel.png", title=config.stem)
         table = comparison_table(ensemble)
         if as_json:
             emit_json({

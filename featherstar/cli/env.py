@@ -10,6 +10,8 @@ import typer
 from ..errors import InputError
 from .common import cli_errors, console, emit_json
 
+NETCDF = (".nc", ".nc4", ".netcdf")
+
 app = typer.Typer(help="Southern Ocean environment (ENV.nc): build, inspect, synthetic worlds.",
                   no_args_is_help=True)
 
@@ -57,13 +59,16 @@ def synthetic(
 ) -> None:
     """Write an idealised world centred on the South Pole (flat seabed, constant NPP)."""
     from ..environment.synthetic import environment_info, synthetic_environment
-    from ..io import atomic_path
+    from ..io import Outputs, atomic_path
 
-    ds = synthetic_environment(resolution=resolution, half_width=half_width, depth=depth,
-                               npp=npp, current=_parse_current(current),
-                               tidal_speed=tidal_speed)
-    with atomic_path(out, suffix=".nc") as tmp:
-        ds.to_netcdf(tmp)
+    outs = Outputs()
+    outs.file(out, "--out", suffixes=NETCDF)
+    with outs:
+        ds = synthetic_environment(resolution=resolution, half_width=half_width, depth=depth,
+                                   npp=npp, current=_parse_current(current),
+                                   tidal_speed=tidal_speed)
+        with atomic_path(out, suffix=".nc") as tmp:
+            ds.to_netcdf(tmp)
     info = environment_info(ds)
     console.print(
         f"wrote {out}: {info['shape'][0]} x {info['shape'][1]} cells of "
@@ -146,21 +151,25 @@ def build(
     )
     from ..environment.grid import write_netcdf
     from ..environment.synthetic import environment_info
+    from ..io import Outputs
 
     kind = source.strip().lower()
-    first_last = parse_years(years)
-    t0 = time.perf_counter()
-    if kind == "demo":
-        env = demo_environment(DemoSettings(resolution=resolution, years=first_last),
-                               folder=data_dir)
-    elif kind == "real":
-        from ..environment.catalog import default_data_dir
-
-        env = real_environment(data_dir or default_data_dir(), first_last, resolution)
-    else:
+    if kind not in ("demo", "real"):
         raise InputError(f"unknown source {source!r}", source="--source",
                          fix="use --source demo or --source real")
-    write_netcdf(env, out, encoding=_encoding(env))
+    first_last = parse_years(years)
+    outs = Outputs({"--data-dir": data_dir})
+    outs.file(out, "--out", suffixes=NETCDF)
+    t0 = time.perf_counter()
+    with outs:
+        if kind == "demo":
+            env = demo_environment(DemoSettings(resolution=resolution, years=first_last),
+                                   folder=data_dir)
+        else:
+            from ..environment.catalog import default_data_dir
+
+            env = real_environment(data_dir or default_data_dir(), first_last, resolution)
+        write_netcdf(env, out, encoding=_encoding(env))
     summary = environment_info(env)
     console.print(
         f"wrote {out}: {summary['shape'][0]} x {summary['shape'][1]} cells of "
@@ -184,15 +193,18 @@ def plot(
     """Write the Fig 5.20-5.35 family of maps (South Polar Stereographic, offline)."""
 
     from ..environment.synthetic import ENV_REQUIRED_VARIABLES
+    from ..io import Outputs
     from ..report.environment_maps import plot_environment
 
+    folder = out or path.with_name(path.stem + "_maps")
+    outs = Outputs({"PATH": path})
+    outs.folder(folder, "--out")
     ds = _open_env(path)
-    with ds:
+    with ds, outs:
         missing = [v for v in (*ENV_REQUIRED_VARIABLES, "x", "y") if v not in ds.variables]
         if missing:
             raise InputError(f"missing variable(s) {', '.join(missing)}", source=path,
                              variable=missing[0], fix="build the file with `featherstar env "
                              "build` or `env synthetic`")
-        folder = out or path.with_name(path.stem + "_maps")
         files = plot_environment(ds.load(), folder, dpi=dpi)
     console.print(f"wrote {len(files)} maps to {folder}", highlight=False)

@@ -177,10 +177,13 @@ def register(app: typer.Typer) -> None:
         json: Json = False,
     ):
         """Refit the parametric stroke to the published descriptors and rewrite the files."""
+        from ..io import Outputs
         from ..kinematics.reference import fit_reference_stroke
         from ..kinematics.reference_data import load_reference_parameters, write_reference
         from ..morphology import virtual_crinoid
 
+        if out_dir is not None:  # checked before the fit
+            Outputs().folder(out_dir, "--out-dir")
         crinoid = virtual_crinoid()
         start, _ = load_reference_parameters()
         with console.status("fitting the reference stroke ..."):

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import importlib
 import logging
+import math
 
 import typer
 
+from ..errors import InputError
 from . import locomotion
 from .common import ErrorHandlingGroup, plain_help
 
@@ -45,10 +47,20 @@ def demo(
     workers: int = typer.Option(2, help="Local dask workers for the scenarios."),
 ):
     """Run the main job on the embedded default data and write a report."""
+    from ..io import Outputs
     from ..report.demo import run_demo
 
-    run_demo(out, environment=environment, dispersal=dispersal, resolution=resolution,
-             workers=workers)
+    if workers < 1:
+        raise InputError(f"must be >= 1, got {workers}", source="--workers",
+                         fix="pass e.g. --workers 2")
+    if resolution is not None and not (math.isfinite(resolution) and resolution > 0):
+        raise InputError(f"must be a positive number of metres, got {resolution:g}",
+                         source="--resolution", fix="pass e.g. --resolution 25000")
+    outs = Outputs()
+    outs.folder(out, "--out")
+    with outs:
+        run_demo(out, environment=environment, dispersal=dispersal, resolution=resolution,
+                 workers=workers)
 
 
 @app.command()
@@ -56,10 +68,13 @@ def reproduction(
     out: str = typer.Option("docs/reproduction.md", help="Markdown file to write."),
 ):
     """Regenerate docs/reproduction.md: thesis numbers next to ours and the SPEC switches."""
-    from ..io import write_text_atomic
+    from ..io import Outputs, write_text_atomic
     from ..report.reproduction import reproduction_markdown
 
-    path = write_text_atomic(out, reproduction_markdown())
+    outs = Outputs()
+    outs.file(out, "--out", suffixes=(".md",))
+    with outs:
+        path = write_text_atomic(out, reproduction_markdown())
     typer.echo(f"wrote {path}")
 
 

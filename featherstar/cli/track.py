@@ -44,16 +44,24 @@ def frames(
     json: Json = False,
 ):
     """Extract frames at FPS with the ffmpeg bundled in imageio-ffmpeg; writes frames.csv."""
+    from ..io import Outputs
     from ..tracking.video import extract_frames, probe_video
 
-    info = probe_video(video)
-    seq = extract_frames(video, out, fps=fps, size=_size(size), progress=progress and not json)
+    outs = Outputs({"VIDEO": video})
+    outs.folder(out, "--out")
+    if figure is not None:
+        outs.file(figure, "--figure", suffixes=(".png",))
+    with outs:
+        info = probe_video(video)
+        seq = extract_frames(video, out, fps=fps, size=_size(size),
+                             progress=progress and not json)
+        if figure is not None:
+            _frames_figure(seq, figure)
     result = {"video": str(video), "native_fps": info.fps, "duration_s": info.duration,
               "size": list(info.size), "fps": fps, "frames": seq.n_frames,
               "first_time_s": float(seq.times[0]), "last_time_s": float(seq.times[-1]),
               "index": str(seq.index)}
     if figure is not None:
-        _frames_figure(seq, figure)
         result["figure"] = str(figure)
     if json:
         emit_json(result)
@@ -108,15 +116,23 @@ def process(
         over["rectification"] = {"method": method}
     if p_cutoff is not None:
         over["labels"] = {"p_cutoff": p_cutoff}
-    cfg = load_config(camera, **over)
-    kwargs = {"individual": individual} if individual else {}
-    pts = read_points_file(points, **kwargs)
-    result = process_points(pts, cfg, fps=fps)
-    write_result(result, out, source=points)
+    from ..io import Outputs
+
+    outs = Outputs({"POINTS": points, "--camera": camera})
+    outs.file(out, "--out", suffixes=(".csv",))
+    if figure is not None:
+        outs.file(figure, "--figure", suffixes=(".png",))
+    with outs:
+        cfg = load_config(camera, **over)
+        kwargs = {"individual": individual} if individual else {}
+        pts = read_points_file(points, **kwargs)
+        result = process_points(pts, cfg, fps=fps)
+        write_result(result, out, source=points)
+        if figure is not None:
+            process_figure(result, figure)
     summary = result.summary()
     summary["out"] = str(out)
     if figure is not None:
-        process_figure(result, figure)
         summary["figure"] = str(figure)
     if json:
         emit_json(summary)
@@ -167,6 +183,22 @@ def average(
     json: Json = False,
 ):
     """Cut, time-normalise, synchronise and average stroke cycles (Eq 4.30-4.35)."""
+    from ..io import Outputs
+
+    outs = Outputs({f"CYCLES[{i}]": p for i, p in enumerate(cycles)})
+    outs.file(out, "--out", suffixes=(".csv",))
+    if figure is not None:
+        outs.file(figure, "--figure", suffixes=(".png",))
+    with outs:
+        report, avg = _average(cycles, out, cut, arm, fps, start, swim_speed, performance,
+                               species, figure)
+    if json:
+        emit_json(report)
+        return
+    _print_average(report, avg, performance)
+
+
+def _average(cycles, out, cut, arm, fps, start, swim_speed, performance, species, figure):
     from ..kinematics.points import read_tracks, write_tracks
     from ..tracking.cycles import average_cycles, cycles_from_arm
 
@@ -189,9 +221,10 @@ def average(
     if figure is not None:
         _average_figure(avg, figure)
         report["figure"] = str(figure)
-    if json:
-        emit_json(report)
-        return
+    return report, avg
+
+
+def _print_average(report, avg, performance):
     console.print(f"{report['n_cycles']} cycles, mean period {avg.mean_period:.3f} s "
                   f"-> {report['frames']} frames; arm length {avg.arm_length * 1e3:.1f} mm; "
                   f"angle s.d. mean {report['mean_angle_sd_deg']:.1f} deg")
@@ -206,7 +239,7 @@ def average(
                 c = perf["cycles"][k]
                 t.add_row(k, f"{v:.4g}", f"{c['mean']:.4g} ± {c['sd']:.2g}")
         console.print(t)
-    console.print(f"wrote {out}")
+    console.print(f"wrote {report['out']}")
 
 
 def _performance(avg, cycles, species):

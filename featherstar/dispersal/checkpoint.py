@@ -29,6 +29,7 @@ from ..io import atomic_path
 __all__ = [
     "CHECKPOINT_FORMAT",
     "environment_fingerprint",
+    "is_checkpoint_file",
     "load_checkpoint",
     "run_key",
     "save_checkpoint",
@@ -118,6 +119,22 @@ def save_checkpoint(path, key: str, state: dict, *, event: int, t0: float,
     with atomic_path(path, suffix=".npz") as tmp, open(tmp, "wb") as fh:
         np.savez(fh, meta=meta, **{f: state[f] for f in STATE_FIELDS})
     return path
+
+
+def is_checkpoint_file(path) -> bool:
+    """Whether *path* is absent, empty or (even truncated) a checkpoint of ours.
+
+    A checkpoint is an ``.npz`` (zip) whose first member is ``meta.npy``; anything else at a
+    checkpoint path (an environment, a user's data) must never be overwritten or removed.
+    """
+    path = Path(path)
+    if not path.exists():
+        return True
+    if not path.is_file():
+        return False
+    with open(path, "rb") as fh:
+        head = fh.read(64)
+    return not head or (head.startswith(b"PK\x03\x04") and b"meta.npy" in head)
 
 
 def load_checkpoint(path, key: str, n: int) -> dict | None:

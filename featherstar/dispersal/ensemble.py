@@ -41,7 +41,7 @@ import xarray as xr
 
 from ..errors import InputError
 from ..io import atomic_path, write_text_atomic
-from .checkpoint import environment_fingerprint, run_key
+from .checkpoint import environment_fingerprint, is_checkpoint_file, run_key
 from .outputs import NAMED_SECTORS, summarize, write_run
 from .scenario import Scenario
 
@@ -265,7 +265,8 @@ def _simulate_task(env: xr.Dataset, geometry, scenario: Scenario, checkpoint=Non
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", UserWarning)
         run = simulate(env, scenario, geometry=geometry, checkpoint=checkpoint,
-                       checkpoint_every_years=checkpoint_every_years)
+                       checkpoint_every_years=checkpoint_every_years,
+                       remove_checkpoint=False)  # kept until the run file is written
     return run, [str(w.message) for w in caught if issubclass(w.category, UserWarning)]
 
 
@@ -418,6 +419,9 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir,
 
         def done(i, run, warns):
             results[i] = _store(run, paths[i], keys[i], fingerprint)
+            ckpt_file = ckpt(i)[0]
+            if ckpt_file is not None and is_checkpoint_file(ckpt_file):
+                Path(ckpt_file).unlink(missing_ok=True)  # the result is safely on disk now
             messages.update(dict.fromkeys(f"{scenarios[i].name}: {w}" for w in warns))
             if bar is not None:
                 bar.update(task, advance=1, description=scenarios[i].name)

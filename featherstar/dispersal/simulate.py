@@ -503,7 +503,8 @@ def _empty_like_grid(env: xr.Dataset) -> xr.Dataset:
 
 def simulate(env: xr.Dataset, scenario: Scenario, *,
              geometry: EdgeGeometry | None = None, checkpoint=None,
-             checkpoint_every_years: float = 10.0) -> xr.Dataset:
+             checkpoint_every_years: float = 10.0,
+             remove_checkpoint: bool = True) -> xr.Dataset:
     """Earliest colonisation time and mechanism of every cell (SPEC §9; thesis Sec 4.8, 5.8).
 
     Parameters
@@ -524,6 +525,9 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
         file is removed when the run completes (:mod:`featherstar.dispersal.checkpoint`).
     checkpoint_every_years : float, optional
         Simulated years between checkpoints (10; > 0).
+    remove_checkpoint : bool, optional
+        Remove the checkpoint when the run completes (True); pass False to keep it until the
+        result is safely written (what the CLI and the ensemble do), then remove it.
 
     Returns
     -------
@@ -566,7 +570,7 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
         ckpt = (checkpoint, float(checkpoint_every_years) * DAYS_PER_YEAR, key)
     arrival, mech, converged, stopped = _run(geom.n_nodes, idx, graphs.swim, graphs.drift,
                                              graphs.habitable, scenario, cycling, ckpt)
-    if ckpt is not None:
+    if ckpt is not None and remove_checkpoint:
         Path(checkpoint).unlink(missing_ok=True)
     shape = geom.shape
     years = np.where(np.isfinite(arrival), arrival / DAYS_PER_YEAR, np.nan).reshape(shape)

@@ -7,8 +7,11 @@ of the video (ffmpeg ``fps`` filter); the times are written to ``frames.csv`` ne
 
 from __future__ import annotations
 
+import os
 import re
+import shutil
 import subprocess
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -107,6 +110,50 @@ def probe_video(video) -> VideoInfo:
 _TIME = re.compile(r"out_time_(?:us|ms)=(\d+)")
 
 
+def _listed_frames(out_dir: Path) -> list[Path]:
+    """Frame files listed in the ``frames.csv`` of an earlier extraction into *out_dir*."""
+    index = out_dir / "frames.csv"
+    if not index.is_file():
+        return []
+    try:
+        lines = index.read_text(encoding="utf-8").splitlines()[1:]
+    except (OSError, UnicodeDecodeError):
+        return []
+    names = [line.rsplit(",", 1)[-1].strip() for line in lines if line.count(",") >= 2]
+    return [out_dir / n for n in names if n and "/" not in n and n not in (".", "..")]
+
+
+def _run_ffmpeg(video: Path, folder: Path, pattern: str, fps: float, size, info,
+                progress: bool) -> None:
+    vf = f"fps={fps:g}"
+    if size is not None:
+        vf += f",scale={int(size[0])}:{int(size[1])}"
+    cmd = [ffmpeg_executable(), "-hide_banner", "-loglevel", "error", "-nostats", "-y",
+           "-i", str(video), "-vf", vf, "-start_number", "0", "-progress", "pipe:1",
+           str(folder / pattern)]
+    total = max(info.duration, 1e-9)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if progress:
+        from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+        from ..cli.common import err_console
+
+        with Progress(TextColumn("frames {task.description}"), BarColumn(),
+                      TextColumn("{task.percentage:>3.0f}%"), TimeRemainingColumn(),
+                      console=err_console, transient=True) as bar:
+            task = bar.add_task(video.name, total=total)
+            for line in proc.stdout:
+                m = _TIME.match(line.strip())
+                if m:
+                    bar.update(task, completed=min(int(m.group(1)) * 1e-6, total))
+            bar.update(task, completed=total)
+    else:
+        proc.stdout.read()
+    err = proc.stderr.read()
+    if proc.wait() != 0:
+        raise InputError(f"ffmpeg failed: {err.strip()[-400:]}", source=video)
+
+
 def extract_frames(video, out_dir, *, fps: float = THESIS_FPS, size=None,
                    pattern: str = "frame_%05d.png", progress: bool = True,
                    overwrite: bool = True) -> FrameSequence:
@@ -127,7 +174,10 @@ def extract_frames(video, out_dir, *, fps: float = THESIS_FPS, size=None,
     progress : bool
         Show a rich progress bar (on stderr).
     overwrite : bool
-        Replace existing frames matching *pattern*.
+        Replace existing frames; the frames of an earlier extraction (listed in its
+        ``frames.csv``) that the new one does not replace are removed once the new frames and
+        ``frames.csv`` are in place. The frames are extracted into a temporary folder first,
+        so a failing extraction leaves the earlier frames and ``frames.csv`` as they were.
 
     Returns
     -------
@@ -145,47 +195,40 @@ def extract_frames(video, out_dir, *, fps: float = THESIS_FPS, size=None,
     if not np.isfinite(fps) or fps <= 0:
         raise InputError(f"frame rate must be positive, got {fps}", variable="fps")
     out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
+    if not re.search(r"%0?\d*d", pattern):
+        raise InputError(f"pattern {pattern!r} has no frame number", variable="pattern",
+                         fix="use a printf pattern such as frame_%05d.png")
     glob = re.sub(r"%0?\d*d", "*", pattern)
-    if overwrite:
-        for old in out_dir.glob(glob):
-            old.unlink()
     info = probe_video(video)
-    vf = f"fps={fps:g}"
-    if size is not None:
-        vf += f",scale={int(size[0])}:{int(size[1])}"
-    cmd = [ffmpeg_executable(), "-hide_banner", "-loglevel", "error", "-nostats", "-y",
-           "-i", str(video), "-vf", vf, "-start_number", "0", "-progress", "pipe:1",
-           str(out_dir / pattern)]
-    total = max(info.duration, 1e-9)
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    if progress:
-        from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
-
-        from ..cli.common import err_console
-
-        with Progress(TextColumn("[bold]frames[/] {task.description}"), BarColumn(),
-                      TextColumn("{task.percentage:>3.0f}%"), TimeRemainingColumn(),
-                      console=err_console, transient=True) as bar:
-            task = bar.add_task(video.name, total=total)
-            for line in proc.stdout:
-                m = _TIME.match(line.strip())
-                if m:
-                    bar.update(task, completed=min(int(m.group(1)) * 1e-6, total))
-            bar.update(task, completed=total)
-    else:
-        proc.stdout.read()
-    err = proc.stderr.read()
-    if proc.wait() != 0:
-        raise InputError(f"ffmpeg failed: {err.strip()[-400:]}", source=video)
-    paths = sorted(out_dir.glob(glob))
-    if not paths:
-        raise InputError("ffmpeg wrote no frames", source=video,
-                         fix="check that the video holds pictures and fps is not too low")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    for stale in out_dir.glob(".frames-part-*"):  # left by a killed extraction
+        if stale.is_dir():
+            shutil.rmtree(stale, ignore_errors=True)
+    # extract into a temporary folder: a failing run leaves the old frames and frames.csv
+    work = Path(tempfile.mkdtemp(prefix=".frames-part-", dir=out_dir))
+    try:
+        _run_ffmpeg(video, work, pattern, fps, size, info, progress)
+        new = sorted(work.glob(glob))
+        if not new:
+            raise InputError("ffmpeg wrote no frames", source=video,
+                             fix="check that the video holds pictures and fps is not too low")
+        if not overwrite and any((out_dir / p.name).exists() for p in new):
+            raise InputError(f"{out_dir} already holds frames", variable="overwrite",
+                             fix="extract into an empty folder or pass overwrite=True")
+        old = _listed_frames(out_dir) if overwrite else []
+        for p in new:
+            os.replace(p, out_dir / p.name)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    paths = [out_dir / p.name for p in new]
     times = np.arange(len(paths)) / float(fps)
     lines = ["frame,time_s,file"] + [f"{k},{t:.6f},{p.name}"
                                       for k, (t, p) in enumerate(zip(times, paths, strict=True))]
     index = write_text_atomic(out_dir / "frames.csv", "\n".join(lines) + "\n")
+    keep = {p.name for p in paths}
+    for p in old:  # frames of the previous extraction (listed in its frames.csv) only
+        if p.name not in keep and p.is_file():
+            p.unlink()
     return FrameSequence(paths=paths, times=times, fps=float(fps), index=index)
 
 

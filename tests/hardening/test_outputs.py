@@ -1,0 +1,279 @@
+"""Issue 8, items 2 and 6: no lost data, locks, and SIGKILL-then-resume.
+
+The kills are real: the command runs in a subprocess that sends itself SIGKILL at a chosen
+point (after the n-th spawning of a run, or half-way through writing a run file).
+"""
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import numpy as np
+import pytest
+import xarray as xr
+from typer.testing import CliRunner
+
+from featherstar.environment.synthetic import synthetic_environment
+from featherstar.errors import InputError
+from featherstar.io import Outputs, atomic_path, lock_path, output_lock, write_text_atomic
+from featherstar.tracking import video as video_module
+from featherstar.tracking.video import extract_frames, write_test_video
+
+from .helpers import cli_env, error_lines, run_cli, snapshot
+
+KILL_AT_DRIFT = textwrap.dedent("""
+    import os, signal, sys
+    import importlib
+    sm = importlib.import_module("featherstar.dispersal.simulate")
+    orig, calls = sm._drift, [0]
+    def drift(*a, **k):
+        calls[0] += 1
+        if calls[0] == int(os.environ["KILL_AT"]):
+            os.kill(os.getpid(), signal.SIGKILL)
+        return orig(*a, **k)
+    sm._drift = drift
+    from featherstar.cli.main import app
+    app(sys.argv[1:], prog_name="featherstar")
+""")
+
+KILL_WHILE_STORING = textwrap.dedent("""
+    import os, signal, sys
+    import importlib
+    en = importlib.import_module("featherstar.dispersal.ensemble")
+    from featherstar.io import atomic_path
+    orig, calls = en._store, [0]
+    def store(run, path, *a):
+        calls[0] += 1
+        if calls[0] == int(os.environ["KILL_AT"]):
+            with atomic_path(path) as tmp:     # half a file, then the kill
+                tmp.write_bytes(b"CDF partial")
+                os.kill(os.getpid(), signal.SIGKILL)
+        return orig(run, path, *a)
+    en._store = store
+    from featherstar.cli.main import app
+    app(sys.argv[1:], prog_name="featherstar")
+""")
+
+SCENARIOS = """
+[defaults]
+years = 12
+[[scenario]]
+name = "pole"
+origins = [[-90.0, 0.0]]
+[[scenario]]
+name = "drift-only"
+origins = [[-88.0, 45.0]]
+swim = false
+[[scenario]]
+name = "short-larvae"
+origins = [[-88.0, -90.0]]
+pelagic_days = 10
+"""
+
+
+@pytest.fixture(scope="module")
+def env_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("env") / "ENV.nc"
+    synthetic_environment(resolution=25_000.0, half_width=512_500.0, current=(0.02, 0.01),
+                          tidal_speed=0.05).to_netcdf(path)
+    return path
+
+
+def _same_run(a, b):
+    with xr.open_dataset(a) as x, xr.open_dataset(b) as y:
+        np.testing.assert_array_equal(x["arrival_time"].values, y["arrival_time"].values)
+        np.testing.assert_array_equal(x["mechanism"].values, y["mechanism"].values)
+
+
+def _leftovers(folder):
+    return sorted(p.name for p in folder.rglob(".*") if ".part-" in p.name or
+                  p.name.endswith(".lock"))
+
+
+def test_disperse_sigkill_then_resume_is_bit_identical(env_file, tmp_path):
+    args = ["disperse", "--env", env_file, "--origin", "-90,0", "--years", "12"]
+    ref = run_cli([*args, "--out", tmp_path / "ref.nc"], tmp_path)
+    assert ref.returncode == 0, ref.stderr
+    out, ckpt = tmp_path / "RUN.nc", tmp_path / "run.ckpt.npz"
+    run = [*args, "--out", out, "--checkpoint", ckpt, "--checkpoint-every", "1"]
+    killed = run_cli(run, tmp_path, code=KILL_AT_DRIFT, KILL_AT="8")
+    assert killed.returncode == -signal.SIGKILL
+    assert ckpt.is_file() and not out.exists()
+    resumed = run_cli(run, tmp_path)
+    assert resumed.returncode == 0, resumed.stderr
+    _same_run(out, tmp_path / "ref.nc")
+    assert not ckpt.exists()                    # removed only once RUN.nc was in place
+    assert _leftovers(tmp_path) == []           # the stale lock files are gone too
+
+
+def test_scenarios_sigkill_mid_write_then_resume(env_file, tmp_path):
+    config = tmp_path / "set.toml"
+    config.write_text(SCENARIOS, encoding="utf-8")
+    base = ["scenarios", config, "--env", env_file, "--serial", "--no-panel", "--no-progress"]
+    ref = run_cli([*base, "--out", tmp_path / "ref"], tmp_path)
+    assert ref.returncode == 0, ref.stderr
+    out = tmp_path / "out"
+    killed = run_cli([*base, "--out", out], tmp_path, code=KILL_WHILE_STORING, KILL_AT="2")
+    assert killed.returncode == -signal.SIGKILL
+    runs = out / "runs"
+    assert [p.name for p in runs.glob("[!.]*.nc")] == ["pole.nc"]  # the first run was kept
+    assert any(".part-" in p.name for p in runs.iterdir())     # the half-written file
+    resumed = run_cli([*base, "--out", out, "--json"], tmp_path)
+    assert resumed.returncode == 0, resumed.stderr
+    for name in ("pole", "drift-only", "short-larvae"):
+        _same_run(runs / f"{name}.nc", tmp_path / "ref" / "runs" / f"{name}.nc")
+    assert _leftovers(out) == [] and _leftovers(tmp_path) == []
+
+
+def test_second_run_on_the_same_output_is_refused_and_a_killed_lock_is_stale(env_file,
+                                                                            tmp_path):
+    out = tmp_path / "RUN.nc"
+    holder = subprocess.Popen(
+        [sys.executable, "-c", "import sys, time\nfrom featherstar.io import output_lock\n"
+         "with output_lock(sys.argv[1]):\n    print('locked', flush=True)\n    time.sleep(60)",
+         str(out)], env=cli_env(), stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "locked"
+        args = ["disperse", "--env", env_file, "--origin", "-90,0", "--years", "3", "--out", out]
+        res = run_cli(args, tmp_path)
+        assert res.returncode == 2 and not out.exists()
+        lines = error_lines(res.stderr)
+        assert len(lines) == 1 and f"pid {holder.pid}" in lines[0] and "RUN.nc" in lines[0]
+        assert "Traceback" not in res.stderr
+    finally:
+        holder.send_signal(signal.SIGKILL)
+        holder.wait()
+    assert lock_path(out).exists()              # left behind by the killed holder ...
+    res = run_cli(args, tmp_path)               # ... but not locked any more
+    assert res.returncode == 0, res.stderr
+    assert out.is_file() and not lock_path(out).exists()
+
+
+def test_two_concurrent_scenario_runs_on_one_folder(env_file, tmp_path):
+    config = tmp_path / "set.toml"
+    config.write_text(SCENARIOS, encoding="utf-8")
+    out = tmp_path / "out"
+    with output_lock(out):                      # as if another run were busy there
+        res = run_cli(["scenarios", config, "--env", env_file, "--out", out, "--serial"],
+                      tmp_path)
+    assert res.returncode == 2 and "another featherstar run" in res.stderr
+    assert not (out / "ensemble.nc").exists()
+
+
+def test_a_failing_map_replaces_nothing_and_keeps_the_checkpoint(env_file, tmp_path,
+                                                                 monkeypatch):
+    import featherstar.dispersal as dispersal
+    from featherstar.cli.main import app
+
+    out, ckpt = tmp_path / "RUN.nc", tmp_path / "c.npz"
+    out.write_bytes(b"the previous result")
+
+    def broken_map(*args, **kwargs):
+        with atomic_path(args[2]) as tmp:
+            tmp.write_bytes(b"half a png")
+            raise RuntimeError("matplotlib fell over")
+
+    monkeypatch.setattr(dispersal, "plot_arrival_map", broken_map)
+    res = CliRunner().invoke(app, ["disperse", "--env", str(env_file), "--origin", "-90,0",
+                                   "--years", "5", "--out", str(out), "--map",
+                                   str(tmp_path / "map.png"), "--checkpoint", str(ckpt),
+                                   "--checkpoint-every", "1"])
+    assert res.exit_code != 0 and "matplotlib fell over" in res.stderr
+    assert out.read_bytes() == b"the previous result"
+    assert not (tmp_path / "map.png").exists() and ckpt.is_file()
+    assert not list(tmp_path.glob(".*part-*"))
+
+
+def test_outputs_block_swaps_in_only_on_success(tmp_path):
+    a, b = tmp_path / "a.txt", tmp_path / "b.txt"
+    a.write_text("old a")
+    outs = Outputs()
+    outs.file(a, "--a")
+    outs.file(b, "--b")
+    with pytest.raises(RuntimeError), outs:
+        write_text_atomic(a, "new a")
+        assert a.read_text() == "old a"         # deferred
+        raise RuntimeError
+    assert a.read_text() == "old a" and not b.exists()
+    with Outputs() as outs:
+        outs.file(a, "--a")
+        outs.file(b, "--b")
+        write_text_atomic(a, "new a")
+        write_text_atomic(b, "new b")
+    assert a.read_text() == "new a" and b.read_text() == "new b"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt", "b.txt"]
+
+
+def test_outputs_refuse_inputs_folders_and_bad_parents(tmp_path):
+    env = tmp_path / "e.nc"
+    env.write_bytes(b"x")
+    with pytest.raises(InputError, match="is also the input --env"):
+        Outputs({"--env": env}).file(tmp_path / "." / "e.nc", "--out")
+    with pytest.raises(InputError, match="is a folder"):
+        Outputs().file(tmp_path, "--out")
+    with pytest.raises(InputError, match="is a file, not a folder"):
+        Outputs().file(env / "RUN.nc", "--out")
+    with pytest.raises(InputError, match="must end in .nc"):
+        Outputs().file(tmp_path / "map.png", "--out", suffixes=(".nc",))
+    with pytest.raises(InputError, match="also given as --out"):
+        o = Outputs()
+        o.file(tmp_path / "x.nc", "--out")
+        o.file(tmp_path / "x.nc", "--map")
+
+
+def test_only_our_own_temporaries_are_cleaned(tmp_path):
+    target = tmp_path / "x.nc"
+    ours = tmp_path / ".x.nc.part-abcd_123.nc"
+    users = [tmp_path / ".x.nc.backup01.nc", tmp_path / ".x.nc.part-notours.nc.bak",
+             tmp_path / "x.nc.part-abcd_123.nc"]
+    for p in (ours, *users):
+        p.write_bytes(b"data")
+    with atomic_path(target) as tmp:
+        tmp.write_bytes(b"new")
+    assert not ours.exists() and all(p.exists() for p in users)
+    assert target.read_bytes() == b"new"
+
+
+def test_failed_frame_rerun_keeps_the_old_frames(tmp_path, monkeypatch):
+    video = write_test_video(tmp_path / "v.mp4", n_frames=30, fps=30.0)
+    out = tmp_path / "frames"
+    first = extract_frames(video, out, fps=15, progress=False)
+    before = snapshot(out)
+    (out / "notes.txt").write_text("mine")
+
+    def failing(video, folder, pattern, *args):
+        (folder / (pattern % 0)).write_bytes(b"half")
+        raise InputError("ffmpeg failed: disk on fire", source=video)
+
+    monkeypatch.setattr(video_module, "_run_ffmpeg", failing)
+    with pytest.raises(InputError, match="disk on fire"):
+        extract_frames(video, out, fps=30, progress=False)
+    assert snapshot(out) == before | {"notes.txt": snapshot(out)["notes.txt"]}
+    listed = [line.rsplit(",", 1)[1] for line in first.index.read_text().splitlines()[1:]]
+    assert all((out / name).is_file() for name in listed)
+    monkeypatch.undo()
+    again = extract_frames(video, out, fps=5, progress=False)    # fewer frames this time
+    assert sorted(p.name for p in out.glob("frame_*.png")) == [p.name for p in again.paths]
+    assert (out / "notes.txt").read_text() == "mine"             # not ours: kept
+
+
+def test_lock_holder_pid_is_reported(tmp_path):
+    target = tmp_path / "t.nc"
+    code = ("import sys, time\nfrom featherstar.io import output_lock\n"
+            "with output_lock(sys.argv[1]):\n    print('locked', flush=True)\n    time.sleep(30)")
+    p = subprocess.Popen([sys.executable, "-c", code, str(target)], env=cli_env(),
+                         stdout=subprocess.PIPE, text=True)
+    try:
+        assert p.stdout.readline().strip() == "locked"
+        t0 = time.monotonic()
+        with pytest.raises(InputError, match=f"pid {p.pid}"), output_lock(target):
+            pass
+        assert time.monotonic() - t0 < 5        # refused at once, no waiting
+    finally:
+        os.kill(p.pid, signal.SIGKILL)
+        p.wait()
+    with output_lock(target):                   # stale: the holder is dead
+        pass
