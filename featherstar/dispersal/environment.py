@@ -26,6 +26,7 @@ __all__ = [
     "energy_maps",
     "load_environment",
     "validate_environment",
+    "validate_values",
 ]
 
 #: Variables (data and coordinates) the dispersal engine reads from ENV.nc.
@@ -34,6 +35,26 @@ REQUIRED_VARIABLES = (
     "seabed_energy_min", "current_x", "current_y", "tidal_speed", "tidal_axis", "lon", "lat",
 )
 _FIX = "rebuild it with `featherstar env build` or `featherstar env synthetic`"
+
+#: Physical range of every variable the engine reads: (low, high, unit, where). ``where`` is
+#: "ocean" (checked on ocean cells only; land may be NaN) or "all". The bounds are generous
+#: limits of the real ocean, not of the Southern Ocean: fastest currents ~2.5 m s-1 (Gulf
+#: Stream, Agulhas), tidal streams up to ~5 m s-1, deepest trench ~11 km, and a seabed energy
+#: flux far above any NPP (1 g C m-2 d-1 is ~1e4 cal m-2 d-1).
+VALUE_RANGES = {
+    "depth": (0.0, 11_000.0, "m", "ocean"),
+    "current_x": (-5.0, 5.0, "m s-1", "ocean"),
+    "current_y": (-5.0, 5.0, "m s-1", "ocean"),
+    "tidal_speed": (0.0, 5.0, "m s-1", "ocean"),
+    "tidal_axis": (-2 * np.pi, 2 * np.pi, "rad", "ocean"),
+    "seabed_energy": (0.0, 1e6, "cal m-2 d-1", "ocean"),
+    "seabed_energy_max": (0.0, 1e6, "cal m-2 d-1", "ocean"),
+    "seabed_energy_mean": (0.0, 1e6, "cal m-2 d-1", "ocean"),
+    "seabed_energy_min": (0.0, 1e6, "cal m-2 d-1", "ocean"),
+    "seabed_energy_annual": (0.0, 1e6, "cal m-2 d-1", "ocean"),
+    "lat": (-90.0, 90.0, "degrees_north", "all"),
+    "lon": (-180.0, 360.0, "degrees_east", "all"),
+}
 
 
 def annual_energy(env: xr.Dataset) -> xr.DataArray | None:
@@ -86,6 +107,62 @@ def validate_environment(env: xr.Dataset, source=None, *, productivity: str = "m
                          "absent from this environment", source=source,
                          variable="seabed_energy_annual",
                          fix="build ENV.nc with the annual maps, or use --productivity max")
+    validate_values(env, source)
+
+
+def _first_cell(mask: np.ndarray, dims) -> str:
+    index = np.unravel_index(int(np.flatnonzero(mask)[0]), mask.shape)
+    return ", ".join(f"{d}={i}" for d, i in zip(dims, index, strict=True))
+
+
+def validate_values(env: xr.Dataset, source=None) -> None:
+    """Check the values of the variables the engine reads: finite and physically possible.
+
+    Every variable of :data:`VALUE_RANGES` present in *env* must be finite and within its
+    range on the ocean cells (``lat``, ``lon``: on every cell); ``ocean`` must be 0/1.
+
+    Raises
+    ------
+    InputError
+        Naming the variable, how many cells are bad, the first bad cell and its value.
+    """
+    ocean_raw = np.asarray(env["ocean"].transpose("y", "x").values)
+    if ocean_raw.dtype != bool:
+        with np.errstate(invalid="ignore"):
+            bad = ~np.isin(ocean_raw, (0, 1))
+        if bad.any():
+            raise InputError(f"{int(bad.sum())} cells are neither 0 nor 1 (first at "
+                             f"{_first_cell(bad, ('y', 'x'))}: "
+                             f"{ocean_raw[bad].ravel()[0]!r})", source=source,
+                             variable="ocean", fix=_FIX)
+    ocean = ocean_raw.astype(bool)
+    for name, (low, high, unit, where) in VALUE_RANGES.items():
+        if name not in env.variables:
+            continue
+        da = env[name]
+        order = [d for d in da.dims if d not in ("y", "x")] + ["y", "x"]
+        if set(da.dims) - set(order) or not {"y", "x"} <= set(da.dims):
+            continue
+        da = da.transpose(*order)
+        values = np.asarray(da.values)
+        if values.dtype.kind not in "biuf":
+            raise InputError(f"values of type {values.dtype} (expected numbers, {unit})",
+                             source=source, variable=name, fix=_FIX)
+        values = values.astype(float, copy=False)
+        cells = np.broadcast_to(ocean, values.shape) if where == "ocean" else np.ones(
+            values.shape, dtype=bool)
+        n_cells = int(cells.sum())
+        with np.errstate(invalid="ignore"):
+            nonfinite = cells & ~np.isfinite(values)
+            outside = cells & np.isfinite(values) & ((values < low) | (values > high))
+        what = "ocean cells" if where == "ocean" else "cells"
+        for mask, kind in ((nonfinite, "NaN or infinite"),
+                           (outside, f"outside [{low:g}, {high:g}] {unit}")):
+            if mask.any():
+                raise InputError(
+                    f"{int(mask.sum())} of {n_cells} {what} are {kind} (first at "
+                    f"{_first_cell(mask, order)}: {values[mask].ravel()[0]:g})",
+                    source=source, variable=name, fix=_FIX)
 
 
 def load_environment(path, *, productivity: str = "max") -> xr.Dataset:
