@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import csv
 import io
-import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -141,7 +140,9 @@ def read_tracks(path, *, fps: float | None = None, arm: str | None = None) -> Tr
     path = Path(path)
     if not path.is_file():
         raise InputError("file not found", source=path, fix="give the path of a tracked-points CSV")
-    text = path.read_text(encoding="utf-8-sig")
+    from ..validation import check_number, read_text
+
+    text = read_text(path, what="tracked-points CSV")
     lines = text.splitlines()
     header = [ln for ln in lines if ln.lstrip().startswith("#")]
     body = [ln for ln in lines if ln.strip() and not ln.lstrip().startswith("#")]
@@ -149,7 +150,7 @@ def read_tracks(path, *, fps: float | None = None, arm: str | None = None) -> Tr
     sidecar = path.with_suffix(".toml")
     if sidecar.is_file():
         try:
-            meta.update(tomllib.loads(sidecar.read_text(encoding="utf-8")))
+            meta.update(tomllib.loads(read_text(sidecar, what="side-car TOML")))
         except tomllib.TOMLDecodeError as exc:
             raise InputError(f"invalid TOML: {exc}", source=sidecar) from None
     if fps is not None:
@@ -159,9 +160,14 @@ def read_tracks(path, *, fps: float | None = None, arm: str | None = None) -> Tr
             "no frame rate", source=path, variable="fps",
             fix="add a '# fps: 15' header line, a side-car TOML with fps = 15, or pass --fps",
         )
-    rate = float(meta["fps"])
-    if not math.isfinite(rate) or rate <= 0:
-        raise InputError(f"frame rate must be positive, got {rate}", source=path, variable="fps")
+    rate = meta["fps"]
+    if isinstance(rate, str):
+        try:
+            rate = float(rate)
+        except ValueError:
+            pass
+    rate = check_number(rate, "fps", source=path, low=0.0, low_open=True, high=10_000.0,
+                        unit="frames s-1", fix="give the frame rate, e.g. '# fps: 15'")
     if not body:
         raise InputError("no data rows", source=path, fix=f"columns must be {','.join(COLUMNS)}")
     reader = csv.reader(io.StringIO("\n".join(body)))
@@ -174,6 +180,9 @@ def read_tracks(path, *, fps: float | None = None, arm: str | None = None) -> Tr
         )
     idx = [columns.index(c) for c in COLUMNS]
     rows = [r for r in reader if r]
+    if not rows:
+        raise InputError("no data rows (only a header)", source=path,
+                         fix=f"add rows of {','.join(COLUMNS)}")
     try:
         frame = np.array([int(r[idx[0]]) for r in rows])
         arms = np.array([r[idx[1]].strip() for r in rows])

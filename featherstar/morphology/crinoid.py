@@ -239,7 +239,22 @@ def virtual_crinoid(
         Ambient water; default computed from the species' temperature, pressure and salinity.
     """
     from ..seawater import seawater_properties
+    from ..validation import check_number
 
+    if arm_length is not None:
+        arm_length = check_number(arm_length, "arm_length", low=0.0, low_open=True, high=1.0,
+                                  unit="m", fix="give the arm length in metres, e.g. 0.14")
+    if arms is not None:
+        arms = check_number(arms, "arms", low=1, high=200, integer=True)
+    if pinnule_angle is not None:
+        pinnule_angle = check_number(pinnule_angle, "pinnule_angle", low=0.0, high=90.0,
+                                     unit="deg")
+    if density_excess is not None:
+        density_excess = check_number(density_excess, "density_excess", low=0.0, high=2000.0,
+                                      unit="kg m-3", fix="give the tissue density over "
+                                      "seawater in kg m-3, e.g. 56")
+    if cirri_angle is not None:
+        cirri_angle = check_number(cirri_angle, "cirri_angle", low=0.0, high=90.0, unit="deg")
     sp = species if isinstance(species, Species) else load_species(species)
     if water is None:
         w = sp.water

@@ -13,6 +13,7 @@ from importlib import resources
 from pathlib import Path
 
 from ..errors import InputError
+from ..validation import read_text
 
 PRESETS = {"promachocrinus_kerguelensis": "promachocrinus_kerguelensis.toml"}
 DEFAULT_SPECIES = "promachocrinus_kerguelensis"
@@ -184,8 +185,10 @@ def _validate(sp: Species, src) -> None:
     if not 0.0 <= sp.cirri_angle <= 90.0:
         raise InputError(f"cirri angle {sp.cirri_angle} deg outside 0...90", source=src,
                          variable="cirri.angle")
-    if not math.isfinite(sp.density_excess):
-        raise InputError("must be finite", source=src, variable="body.density_excess")
+    if not (math.isfinite(sp.density_excess) and sp.density_excess >= 0):
+        raise InputError(f"must be a finite number ≥ 0, got {sp.density_excess}", source=src,
+                         variable="body.density_excess", fix="give the tissue density over "
+                         "seawater in kg m-3, e.g. 56")
     if sp.arm_length > 1.0:
         raise InputError(f"arm length {sp.arm_length} m is implausible", source=src,
                          variable="body.arm_length", fix="lengths are in metres (0.14, not 140)")
@@ -218,9 +221,25 @@ def load_species(path_or_name: str | Path | None = None) -> Species:
         if not path.is_file():
             raise InputError("species file not found", source=path,
                              fix=f"give a TOML file or one of the presets {', '.join(PRESETS)}")
-        text, src = path.read_text(encoding="utf-8"), str(path)
+        text, src = read_text(path, what="species file"), str(path)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"invalid TOML ({exc})", source=src) from None
+    if key not in PRESETS:
+        check_species_keys(data, src)
     return species_from_dict(data, source=src)
+
+
+def check_species_keys(data: dict, source=None) -> None:
+    """Refuse unknown keys and wrong types in a species TOML (a typo never passes silently).
+
+    The accepted layout is that of the default preset (every table and key it has, with the
+    type of its value: integers must be whole numbers, numbers finite).
+    """
+    from ..validation import check_table, schema_from_example
+
+    preset = resources.files("featherstar.morphology").joinpath("presets",
+                                                                 PRESETS[DEFAULT_SPECIES])
+    check_table(data, schema_from_example(tomllib.loads(preset.read_text(encoding="utf-8"))),
+                source=source)

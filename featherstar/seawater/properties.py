@@ -20,6 +20,9 @@ TEMPERATURE_RANGE = (-2.0, 40.0)
 #: Valid salinity (NaCl mass fraction) range [kg kg-1] (inclusive), by method. TEOS-10 is an
 #: equation of state for ocean water (0-42 g kg-1); the NaCl model reaches near saturation.
 SALINITY_RANGE = {"kuder2011": (0.0, 0.26), "teos10": (0.0, 0.042)}
+#: Valid pressure [MPa] per method: Rowe & Chou (1970) measured up to 350 kp cm-2
+#: (34.3 MPa); TEOS-10 (gsw) is valid to 10 000 dbar sea pressure (100 MPa).
+PRESSURE_RANGE = {"kuder2011": (0.0, 34.3), "teos10": (0.0, 100.0)}
 #: Names accepted for ``method``.
 METHODS = tuple(SALINITY_RANGE)
 
@@ -94,6 +97,13 @@ def _validated(temperature, pressure, salinity, method):
     if np.any(p < 0.0):
         raise InputError(f"{p[p < 0.0].flat[0]:g} MPa is negative", variable="pressure",
                          fix="give a pressure >= 0 MPa")
+    high = PRESSURE_RANGE[method][1]
+    if np.any(p > high):
+        other = [m for m, (_, h) in PRESSURE_RANGE.items() if np.all(p <= h)]
+        raise InputError(f"{p[p > high].flat[0]:.10g} MPa is beyond the validity of {method} "
+                         f"(0...{high:g} MPa)", variable="pressure",
+                         fix=f"use method {other[0]!r}" if other else
+                         "no method covers this pressure; the deepest ocean is ~110 MPa")
     _check_range(x, "salinity", *SALINITY_RANGE[method], "kg/kg")
     try:
         np.broadcast_shapes(t.shape, p.shape, x.shape)
@@ -157,6 +167,11 @@ def seawater_properties(temperature, pressure, salinity, method="kuder2011"):
     shape = np.broadcast_shapes(t.shape, p.shape, x.shape)
     scalar = shape == ()
     rho, mu = _DISPATCH[method](t, p, x)
+    if not (np.all(np.isfinite(rho)) and np.all(np.asarray(rho) > 0) and np.all(
+            np.isfinite(mu)) and np.all(np.asarray(mu) > 0)):  # never return nonsense
+        raise InputError(f"{method} gives no physical density/viscosity for these inputs",
+                         variable="temperature, pressure, salinity",
+                         fix="stay within the method's validity range")
     rho, mu = _finish(rho, shape, scalar), _finish(mu, shape, scalar)
     nu = _finish(np.asarray(mu) / np.asarray(rho), shape, scalar)
     return SeawaterProperties(density=rho, dynamic_viscosity=mu, kinematic_viscosity=nu,

@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
+from ..validation import read_text
 
 #: DeepLabCut's default likelihood threshold (``pcutoff`` in its config.yaml).
 DEFAULT_P_CUTOFF = 0.6
@@ -115,6 +116,9 @@ class DropReport:
 
 def _from_dataframe(df, source, individual=None) -> ImagePoints:
     """Convert a DeepLabCut DataFrame (column MultiIndex ... bodyparts, coords) to ImagePoints."""
+    if df.shape[0] == 0:
+        raise InputError("no frames (only the header rows)", source=source,
+                         fix="give the predictions of at least one frame")
     cols = df.columns
     names = list(cols.names)
     if cols.nlevels < 2:
@@ -199,8 +203,9 @@ def read_deeplabcut(path, *, key: str | None = None, individual: str | None = No
 
         df = read_deeplabcut_hdf5(path, key)
     else:
-        with path.open(encoding="utf-8-sig") as fh:
-            head = [fh.readline().split(",", 1)[0].strip().lower() for _ in range(4)]
+        lines = read_text(path, what="DeepLabCut CSV").splitlines()[:4]
+        head = [(lines[i] if i < len(lines) else "").split(",", 1)[0].strip().lower()
+                for i in range(4)]
         depth = 4 if head[1] == "individuals" else 3
         if head[0] != "scorer":
             raise InputError("not a DeepLabCut CSV (first header row must start with 'scorer')",
@@ -227,10 +232,14 @@ def read_image_points(path) -> ImagePoints:
     path = Path(path)
     if not path.is_file():
         raise InputError("file not found", source=path, fix="give an image-points CSV")
+    read_text(path, what="image-points CSV")  # UTF-8 or one clear error
     try:
         df = pd.read_csv(path, comment="#", skipinitialspace=True)
     except (ValueError, pd.errors.ParserError) as exc:
         raise InputError(f"unreadable CSV ({exc})", source=path) from None
+    if df.empty:
+        raise InputError("no data rows", source=path,
+                         fix="add rows of frame,label,x_px,y_px[,likelihood]")
     need = ["frame", "label", "x_px", "y_px"]
     miss = [c for c in need if c not in df.columns]
     if miss:
@@ -271,8 +280,8 @@ def read_points_file(path, **kwargs) -> ImagePoints:
                          fix="give a DeepLabCut .csv/.h5 or an image-points CSV")
     if path.suffix.lower() in (".h5", ".hdf5", ".hdf"):
         return read_deeplabcut(path, **kwargs)
-    with path.open(encoding="utf-8-sig") as fh:
-        first = fh.readline().split(",", 1)[0].strip().lower()
+    lines = read_text(path, what="points file").splitlines()
+    first = lines[0].split(",", 1)[0].strip().lower() if lines else ""
     if first == "scorer":
         return read_deeplabcut(path, **kwargs)
     return read_image_points(path)

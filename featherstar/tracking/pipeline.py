@@ -101,6 +101,42 @@ from .swimtrack import SwimTrack, VerticalSpeed, swim_track, vertical_speed
 EXAMPLE_CONFIG = "camera_example.toml"
 
 
+def _config_schema() -> dict:
+    """Every key of the tracking configuration with its type and range (see module docstring)."""
+    from ..validation import AnyKeys, Flag, Items, Number, Text
+
+    px = Items(Items(Number(), length=2))
+    return {
+        "fps": Number(low=0.0, low_open=True, high=10_000.0, unit="frames s-1"),
+        "camera": {"resolution": Items(Number(low=1, high=100_000, integer=True), length=2),
+                   "fov_deg": Items(Number(low=0.0, high=180.0, low_open=True, high_open=True,
+                                           unit="deg"), length=2),
+                   "pitch_deg": Number(low=-90.0, high=90.0, low_open=True, high_open=True,
+                                       unit="deg"),
+                   "roll_deg": Number(low=-180.0, high=180.0, unit="deg"),
+                   "log": Text()},
+        "laser": {"separation_m": Number(low=0.0, high=10.0, low_open=True, unit="m"),
+                  "reference_frame": Number(low=0, integer=True),
+                  "use": Text(("reference", "all"))},
+        "rectification": {"method": Text(("exact", "thesis"))},
+        "organism": {"orientation_deg": Number(low=-360.0, high=360.0, unit="deg"),
+                     "axis_label": Text(), "oblique_arms": Items(Text()),
+                     "oblique_angle_deg": Number(low=0.0, high=90.0, high_open=True,
+                                                 unit="deg"),
+                     "oblique_correction": Text(("divide", "thesis", "off")),
+                     "mirror_left": Flag()},
+        "labels": {"body": Text(), "reference": Text(), "lasers": Items(Text(), length=2),
+                   "arm_pattern": Text(), "p_cutoff": Number(low=0.0, high=1.0),
+                   "max_gap": Number(low=0, high=10_000, integer=True)},
+        "scale": {"regression": Text(("fit", "table", "given", "none")), "sample": Text(),
+                  "table": Text(), "frame_offset": Number(integer=True),
+                  "arms": AnyKeys({"a": Number(), "b": Number(),
+                                   "ref_frame": Number(low=0, integer=True),
+                                   "std": Number(low=0.0)})},
+        "swim": {"seabed_start_px": px, "seabed_end_px": px},
+    }
+
+
 @dataclass
 class TrackConfig:
     """Parsed tracking configuration (see module docstring)."""
@@ -139,15 +175,21 @@ def load_config(path=None, **overrides) -> TrackConfig:
     if not path.is_file():
         raise InputError("camera configuration not found", source=path,
                          fix=f"start from featherstar/data/{EXAMPLE_CONFIG}")
+    from ..validation import check_table, read_text
+
     try:
-        raw = tomllib.loads(path.read_text(encoding="utf-8"))
+        raw = tomllib.loads(read_text(path, what="camera configuration"))
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"invalid TOML: {exc}", source=path) from None
     for key, value in overrides.items():
         if isinstance(value, dict):
+            if not isinstance(raw.get(key, {}), dict):
+                raise InputError("must be a table", source=path, variable=key,
+                                 fix=f"write [{key}] as a table")
             raw.setdefault(key, {}).update(value)
         else:
             raw[key] = value
+    check_table(raw, _config_schema(), source=path)
     return TrackConfig(raw=raw, source=str(path))
 
 
@@ -325,7 +367,11 @@ def process_points(points, config: TrackConfig | None = None, *, fps: float | No
     if not isinstance(points, ImagePoints):
         points = read_points_file(points)
     src = points.source
-    rate = float(fps or cfg.raw.get("fps", 15.0))
+    from ..validation import check_number
+
+    rate = check_number(cfg.raw.get("fps", 15.0) if fps is None else fps, "fps",
+                        source=cfg.source if fps is None else "--fps", low=0.0, low_open=True,
+                        high=10_000.0, unit="frames s-1")
     p_cut = float(cfg.get("labels", "p_cutoff", DEFAULT_P_CUTOFF))
     points, drops = filter_likelihood(points, p_cut)
     xy, filled_mask = fill_gaps(points.xy, int(cfg.get("labels", "max_gap", 3)))
