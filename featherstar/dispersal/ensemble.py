@@ -295,22 +295,64 @@ def _store(run: xr.Dataset, path: Path, key: str, fingerprint: str) -> xr.Datase
 # ---- the ensemble --------------------------------------------------------------------------
 
 @contextlib.contextmanager
+def _quiet_distributed(level=None):
+    """Keep dask.distributed's INFO chatter and its shutdown tracebacks off the user's screen.
+
+    distributed sets its own loggers to INFO when it is imported, and a library elsewhere
+    (pyTMD) may have given the root logger a handler; the ``distributed`` loggers (only
+    these: never the root logger) are set to ERROR while the cluster lives, then restored.
+    """
+    import logging
+
+    level = logging.ERROR if level is None else level
+    names = ["distributed", "distributed.scheduler", "distributed.nanny", "distributed.worker",
+             "distributed.core", "distributed.batched", "distributed.http.proxy",
+             "distributed.comm", "distributed.client"]
+    names += [n for n in logging.root.manager.loggerDict if n.startswith("distributed.")]
+    saved = {n: logging.getLogger(n).level for n in dict.fromkeys(names)}
+    for n in saved:
+        logging.getLogger(n).setLevel(level)
+    try:
+        yield
+    finally:
+        for n, lvl in saved.items():
+            logging.getLogger(n).setLevel(lvl)
+
+
+@contextlib.contextmanager
 def _client(workers, scheduler):
-    """A distributed Client: connected to *scheduler*, or on a new LocalCluster (closed after)."""
+    """A distributed Client: connected to *scheduler*, or on a new LocalCluster (closed after).
+
+    The LocalCluster has no dashboard, and its scheduler's HTTP endpoint listens on a free
+    port of 127.0.0.1 only (never the dashboard's 8787); its logs are silenced.
+    """
+    import logging
+
     from distributed import Client, LocalCluster
 
     if scheduler is not None and not isinstance(scheduler, str):  # an existing Client
         yield scheduler
         return
     if scheduler:
-        with Client(scheduler) as client:
+        if not re.match(r"^(tcp|tls|inproc|ucx|ws|wss)://[^\s/]+(:\d+)?$", scheduler):
+            raise InputError(f"not a scheduler address: {scheduler!r}", source="--scheduler",
+                             fix="give e.g. tcp://host:8786")
+        try:
+            with _quiet_distributed():
+                client = Client(scheduler, timeout=5)
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise InputError(f"cannot reach the dask scheduler at {scheduler} "
+                             f"({type(exc).__name__})", source="--scheduler",
+                             fix="start it (dask scheduler) or leave out --scheduler to use a "
+                             "local cluster") from None
+        with client:
             yield client
         return
-    import logging
-
-    with LocalCluster(n_workers=int(workers or 2), threads_per_worker=1, processes=True,
-                      host="127.0.0.1", dashboard_address=None,
-                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+    with _quiet_distributed(), LocalCluster(
+            n_workers=int(workers or 2), threads_per_worker=1, processes=True,
+            host="127.0.0.1", dashboard_address="127.0.0.1:0",
+            scheduler_kwargs={"dashboard": False}, silence_logs=logging.ERROR) as cluster, \
+            Client(cluster) as client:
         yield client
 
 

@@ -213,6 +213,10 @@ def release_positions(field: LagrangianField, rows, cols, particles_per_cell: in
     owner : numpy.ndarray of int
         Index of the source cell (position in *rows*) of every particle.
     """
+    from ..validation import check_number
+
+    particles_per_cell = check_number(particles_per_cell, "particles_per_cell", low=1,
+                                      high=10_000, integer=True, fix="use 1, 4, 9, 16, ...")
     n = int(round(np.sqrt(particles_per_cell)))
     if particles_per_cell < 1 or n * n != particles_per_cell:
         raise InputError(f"must be a square number ≥ 1, got {particles_per_cell}",

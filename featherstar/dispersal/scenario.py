@@ -88,6 +88,13 @@ def parse_origin(value) -> str | tuple[float, float]:
     return (lat, ((lon + 180.0) % 360.0) - 180.0)
 
 
+#: Why the upper limits are what they are (shown in the message).
+_LIMITS = {
+    "pelagic_days": "larvae drift at most one year (365.25 d) per spawning",
+    "swim_speed": "give the adult swimming speed in m s-1 (0.029 for P. kerguelensis)",
+}
+
+
 def _number(name, value, *, minimum=None, strict=False, maximum=None, integer=False):
     if isinstance(value, bool):
         raise InputError(f"expected a number, got {value!r}", variable=name)
@@ -104,7 +111,8 @@ def _number(name, value, *, minimum=None, strict=False, maximum=None, integer=Fa
         rel = ">" if strict else "≥"
         raise InputError(f"must be {rel} {minimum}, got {value!r}", variable=name)
     if maximum is not None and v > maximum:
-        raise InputError(f"must be ≤ {maximum}, got {value!r}", variable=name)
+        raise InputError(f"must be ≤ {maximum:g}, got {value!r}", variable=name,
+                         fix=_LIMITS.get(name, f"give a value ≤ {maximum:g}"))
     return v
 
 
@@ -210,7 +218,7 @@ class Scenario:
             if not isinstance(getattr(self, flag), bool):
                 raise InputError(f"must be true or false, got {getattr(self, flag)!r}",
                                  variable=flag)
-        put("swim_speed", _number("swim_speed", self.swim_speed, minimum=0.0))
+        put("swim_speed", _number("swim_speed", self.swim_speed, minimum=0.0, maximum=2.0))
         put("swim_cost", _number("swim_cost", self.swim_cost, minimum=0.0, strict=True))
         put("arm_length", _number("arm_length", self.arm_length, minimum=0.0, strict=True))
         put("metabolic_cost", _number("metabolic_cost", self.metabolic_cost, minimum=0.0))
@@ -220,7 +228,8 @@ class Scenario:
                 self.pelagic_days, bool) and self.pelagic_days < 0:
             raise InputError(f"must be ≥ 0, got {self.pelagic_days!r}", variable="pelagic_days",
                              fix="give the larval drift duration in days, e.g. 75 (0: no drift)")
-        put("pelagic_days", _number("pelagic_days", self.pelagic_days, minimum=0.0))
+        put("pelagic_days", _number("pelagic_days", self.pelagic_days, minimum=0.0,
+                                    maximum=DAYS_PER_YEAR))
         put("spawning_date", _spawning_date(self.spawning_date))
         tides = str(self.tides).lower()
         if tides in ("on", "true"):
@@ -236,6 +245,11 @@ class Scenario:
                              fix=f"use one of {', '.join(PRODUCTIVITY_MODES)}")
         put("productivity", mode)
         put("years", int(_number("years", self.years, minimum=1, integer=True)))
+        from ..validation import check_memory
+
+        check_memory(self.years * 400.0, f"{self.years} simulated years (the event list)",
+                     variable="years", fix="simulate fewer years (runs stop early once "
+                     "nothing changes)")
         put("maturity_delay", _number("maturity_delay", self.maturity_delay, minimum=0.0))
         put("time_scale", _number("time_scale", self.time_scale, minimum=0.0, strict=True))
 

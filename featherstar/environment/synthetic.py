@@ -109,6 +109,19 @@ def synthetic_environment(
                          variable="current", fix="pass e.g. --current 0.05,0") from None
     u = _finite(u, "current")
     v = _finite(v, "current")
+    from ..validation import check_memory, check_number
+
+    check_number(depth, "depth", high=11_000.0, unit="m", fix="give a depth in metres ≤ 11000")
+    check_number(max(abs(u), abs(v)), "current", high=5.0, unit="m s-1",
+                 fix="give a current in m s-1 (ocean currents are < 5 m s-1)")
+    check_number(tidal_speed, "tidal_speed", high=5.0, unit="m s-1",
+                 fix="give a tidal speed in m s-1 (< 5)")
+    check_number(npp, "npp", high=100.0, unit="g_C m-2 d-1")
+    resolution = check_number(resolution, "resolution", low=0.0, low_open=True, unit="m")
+    half_width = check_number(half_width, "half_width", low=0.0, low_open=True, unit="m")
+    n = (2.0 * half_width / resolution) ** 2
+    check_memory(n * 8.0 * 40, f"a grid of {n:.3g} cells", variable="resolution",
+                 fix="choose a coarser resolution (or a smaller half-width)")
 
     ds = polar_stereographic_grid(resolution, half_width)
     shape = (ds.sizes["y"], ds.sizes["x"])

@@ -93,7 +93,12 @@ def plot_environment(ds, out_dir: Path, *, dpi: int = 110) -> list[Path]:
     from ..environment.food import habitability_threshold
     from ..environment.grid import rotate_from_grid
     from ..io import atomic_path
+    from ..validation import check_memory, check_number
 
+    dpi = check_number(dpi, "dpi", low=10, high=2400, integer=True,
+                       fix="give --dpi between 10 and 2400, e.g. 110")
+    widest = 5.2 * 4 * 4.6 * dpi**2  # pixels of the widest figure (four panels)
+    check_memory(widest * 4 * 3, f"figures at {dpi} dpi", variable="dpi")
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
