@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Annotated
 
@@ -123,6 +124,24 @@ def _encoding(ds) -> dict:
     return enc
 
 
+#: Width of the thesis grid (801 cells of 8322.29 m), m; the builders cover this square.
+_BUILD_WIDTH = 801 * 8322.29
+
+
+def _check_build_size(resolution: float, first_last) -> None:
+    """Refuse a build whose grid would not fit in memory (estimate in the message)."""
+    from ..validation import check_memory, check_number
+
+    resolution = check_number(resolution, "resolution", source="--resolution", low=0.0,
+                              low_open=True, unit="m", fix="pass e.g. --resolution 8322.29")
+    cells = (_BUILD_WIDTH / resolution) ** 2
+    years = max(int(first_last[1]) - int(first_last[0]) + 1, 1)
+    # ~60 float64 maps plus the per-year and per-month working stacks of the builders
+    check_memory(cells * 8.0 * (60 + 2 * years + 24),
+                 f"a {math.sqrt(cells):.0f} x {math.sqrt(cells):.0f} grid over {years} years",
+                 variable="--resolution", fix="choose a coarser --resolution, e.g. 8322.29")
+
+
 @app.command("build")
 @cli_errors
 def build(
@@ -158,6 +177,7 @@ def build(
         raise InputError(f"unknown source {source!r}", source="--source",
                          fix="use --source demo or --source real")
     first_last = parse_years(years)
+    _check_build_size(resolution, first_last)
     outs = Outputs({"--data-dir": data_dir})
     outs.file(out, "--out", suffixes=NETCDF)
     t0 = time.perf_counter()

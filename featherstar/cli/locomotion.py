@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import io
 from pathlib import Path
 from typing import Annotated
 
@@ -103,6 +104,8 @@ def register(app: typer.Typer) -> None:
         json: Json = False,
     ):
         """Thrust, drag, speeds, payload, energy and COT of one stroke (Sec 4.3-4.5)."""
+        _check_options(fps=fps, pinnule_angle=pinnule_angle, cirri_angle=cirri_angle,
+                       smooth_passes=smooth_passes)
         analysis = _analysis(tracks, arm, species, fps=fps, pinnule_angle=pinnule_angle,
                              pinnules=not no_pinnules, omega=omega, pinnule_z=pinnule_z,
                              pinnule_normal=pinnule_normal, added_mass=added_mass,
@@ -135,6 +138,7 @@ def register(app: typer.Typer) -> None:
         from ..morphology import virtual_crinoid
         from ..units import cot_cal_per_g_km
 
+        _check_options(mass=mass)
         if table is not None:
             rows = read_sweep_table(table)
             m = mass if mass is not None else virtual_crinoid(species).mass_in_air * 1e3
@@ -204,6 +208,20 @@ def register(app: typer.Typer) -> None:
         _print_residuals(params, res, json)
 
 
+def _check_options(**values) -> None:
+    """Command-line numbers: finite and within range, or one clear error naming the option."""
+    from ..validation import check_number
+
+    limits = {"fps": dict(low=0.0, low_open=True, high=10_000.0, unit="frames s-1"),
+              "pinnule_angle": dict(low=0.0, high=90.0, unit="deg"),
+              "cirri_angle": dict(low=0.0, high=90.0, unit="deg"),
+              "smooth_passes": dict(low=0, high=1000, integer=True),
+              "mass": dict(low=0.0, low_open=True, high=1e6, unit="g")}
+    for name, value in values.items():
+        if value is not None:
+            check_number(value, name, source="--" + name.replace("_", "-"), **limits[name])
+
+
 def _print_residuals(params, res, json):
     if json:
         emit_json({"parameters": params.as_dict(), "descriptors": res})
@@ -243,7 +261,9 @@ def read_sweep_table(path) -> list[dict]:
     path = Path(path)
     if not path.is_file():
         raise InputError("file not found", source=path, fix="give a CSV sweep table")
-    with path.open(newline="", encoding="utf-8-sig") as fh:
+    from ..validation import read_text
+
+    with io.StringIO(read_text(path, what="sweep table"), newline="") as fh:
         reader = csv.DictReader(line for line in fh if not line.startswith("#"))
         cols = [c.strip() for c in (reader.fieldnames or [])]
         missing = [c for c in SWEEP_COLUMNS if c not in cols]
@@ -257,8 +277,17 @@ def read_sweep_table(path) -> list[dict]:
             except (TypeError, ValueError):
                 raise InputError(f"row {i} is not numeric", source=path) from None
             if not all(np.isfinite(list(row.values()))):
-                raise InputError(f"row {i} has NaN", source=path, variable="values")
+                raise InputError(f"row {i} has NaN", source=path, variable="values",
+                                 fix="give finite numbers")
+            if any(v <= 0 for v in row.values()):
+                raise InputError(f"row {i} has a value ≤ 0", source=path, variable="values",
+                                 fix="frequencies, speeds and energies are positive")
+            if any(r["frequency_hz"] == row["frequency_hz"] for r in rows):
+                raise InputError(f"row {i} repeats frequency {row['frequency_hz']:g} Hz",
+                                 source=path, variable="frequency_hz",
+                                 fix="give each stroke frequency once")
             rows.append(row)
     if len(rows) < 2:
-        raise InputError("need at least two rows", source=path)
+        raise InputError("need at least two rows", source=path,
+                         fix=f"give rows of {','.join(SWEEP_COLUMNS)}")
     return rows
