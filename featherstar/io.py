@@ -81,6 +81,11 @@ def output_lock(path, *, option: str | None = None):
                 held[1] -= 1
         return
     lock = lock_path(target)
+    created = []  # folders made for the lock file: removed again if still empty at the end
+    parent = lock.parent
+    while not parent.exists():
+        created.append(parent)
+        parent = parent.parent
     lock.parent.mkdir(parents=True, exist_ok=True)
     while True:
         fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o666)
@@ -94,6 +99,9 @@ def output_lock(path, *, option: str | None = None):
                 owner = lock.read_text().strip() or "?"
             except OSError:
                 owner = "?"
+            for folder in created:
+                with contextlib.suppress(OSError):
+                    folder.rmdir()
             raise InputError(f"another featherstar run (pid {owner}) is writing {target}",
                              source=option, fix="wait until it has finished, or write "
                              "elsewhere") from None
@@ -121,6 +129,11 @@ def output_lock(path, *, option: str | None = None):
             with contextlib.suppress(OSError):
                 lock.unlink()
             os.close(fd)
+            for folder in created:  # innermost first; only empty ones go
+                try:
+                    folder.rmdir()
+                except OSError:
+                    break
 
 
 def remove_stale_temporaries(path) -> list[Path]:
@@ -259,10 +272,10 @@ class Outputs:
         """
         path = Path(path)
         key = _key(path)
+        _check_writable_target(key, option, "file")
         if suffixes is not None and path.suffix.lower() not in suffixes:
             raise InputError(f"{path} must end in {' or '.join(suffixes)}", source=option,
                              fix=f"pass e.g. {option} out{suffixes[0]}")
-        _check_writable_target(key, option, "file")
         self._not_an_input(key, option)
         (self._files if defer else self._locks)[key] = option
         if self._stack is not None:

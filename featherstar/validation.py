@@ -85,7 +85,7 @@ def _range_text(low, high, low_open, high_open, unit) -> str:
         return f"{'>' if low_open else '≥'} {low:g}{' ' + unit if unit else ''}"
     if high is not None:
         return f"{'<' if high_open else '≤'} {high:g}{' ' + unit if unit else ''}"
-    return "finite"
+    return ""
 
 
 def check_number(value, name: str, *, source=None, low=None, high=None, low_open=False,
@@ -115,7 +115,7 @@ def check_number(value, name: str, *, source=None, low=None, high=None, low_open
     """
     kind = "an integer" if integer else "a number"
     want = _range_text(low, high, low_open, high_open, unit)
-    hint = fix or f"give {kind} {want}"
+    hint = fix or f"give {kind} {want}".rstrip()
     if isinstance(value, bool) or not isinstance(value, int | float) and not hasattr(
             value, "__float__"):
         raise InputError(f"must be {kind}, got {value!r}", source=source, variable=name,

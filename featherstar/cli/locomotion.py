@@ -219,7 +219,7 @@ def _check_options(**values) -> None:
               "mass": dict(low=0.0, low_open=True, high=1e6, unit="g")}
     for name, value in values.items():
         if value is not None:
-            check_number(value, name, source="--" + name.replace("_", "-"), **limits[name])
+            check_number(value, "--" + name.replace("_", "-"), **limits[name])
 
 
 def _print_residuals(params, res, json):

@@ -206,10 +206,13 @@ def load_scenarios(path) -> list[Scenario]:
     if not path.is_file():
         raise InputError("file not found", source=path,
                          fix=f"start from a copy of {thesis_scenarios_path()}")
+    from ..validation import read_text
+
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise InputError(f"not valid TOML ({exc})", source=path) from None
+        data = tomllib.loads(read_text(path, what="scenario file"))
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"not valid TOML ({exc})", source=path,
+                         fix="fix the TOML syntax") from None
     _check_keys(data, _TOP_KEYS, path, "")
     defaults = data.get("defaults", {})
     if not isinstance(defaults, Mapping):
@@ -442,7 +445,6 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir,
             validate_environment(env, source=env_path_or_ds, productivity=mode)
     out_dir = Path(out_dir)
     runs_dir = out_dir / "runs"
-    runs_dir.mkdir(parents=True, exist_ok=True)
     fingerprint = environment_fingerprint(env)
     keys = [run_key(s, fingerprint) for s in scenarios]
     paths = [runs_dir / run_file_name(s) for s in scenarios]
@@ -455,7 +457,11 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir,
             return (None, 10.0)
         return (str(paths[i].with_suffix(".ckpt.npz")), float(checkpoint_every_years))
 
-    with _progress_bar(progress, len(scenarios)) as bar:
+    stack = contextlib.ExitStack()
+    # connect first: an unreachable scheduler fails before anything is written
+    client = stack.enter_context(_client(workers, scheduler)) if todo and not serial else None
+    with stack, _progress_bar(progress, len(scenarios)) as bar:
+        runs_dir.mkdir(parents=True, exist_ok=True)
         task = None if bar is None else bar.add_task("", total=len(scenarios),
                                                      completed=len(scenarios) - len(todo))
 
@@ -475,7 +481,7 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir,
         elif todo:
             from distributed import as_completed
 
-            with _client(workers, scheduler) as client:
+            if client is not None:
                 env_f = client.scatter(env, broadcast=True)
                 geom_f = client.scatter(geometry, broadcast=True)
                 futures = {}

@@ -259,9 +259,11 @@ def _bilinear(field: LagrangianField, px, py):
 def _schedule(pelagic_days: float, dt: float, record_interval: float) -> tuple[int, int, int]:
     """(records, RK4 steps per record, total RK4 steps) of a run; validates the times."""
     if not np.isfinite(pelagic_days) or pelagic_days < 0:
-        raise InputError(f"must be ≥ 0, got {pelagic_days}", variable="pelagic_days")
+        raise InputError(f"must be ≥ 0, got {pelagic_days}", variable="pelagic_days",
+                         fix="give the drift duration in days, e.g. 75")
     if not np.isfinite(dt) or dt <= 0:
-        raise InputError(f"must be > 0, got {dt}", variable="dt")
+        raise InputError(f"must be > 0, got {dt}", variable="dt",
+                         fix="give the time step in seconds, e.g. 3600")
     steps_per_record = max(1, int(round(record_interval / dt)))
     total_steps = int(round(pelagic_days * _SECONDS_PER_DAY / dt))
     n_records = int(np.ceil(total_steps / steps_per_record)) if total_steps else 0

@@ -97,19 +97,23 @@ _LIMITS = {
 
 def _number(name, value, *, minimum=None, strict=False, maximum=None, integer=False):
     if isinstance(value, bool):
-        raise InputError(f"expected a number, got {value!r}", variable=name)
+        raise InputError(f"expected a number, got {value!r}", variable=name,
+                         fix="give a number, not true/false")
     try:
         v = int(value) if integer else float(value)
         if integer and float(value) != v:
             raise ValueError
     except (TypeError, ValueError):
         kind = "an integer" if integer else "a number"
-        raise InputError(f"expected {kind}, got {value!r}", variable=name) from None
+        raise InputError(f"expected {kind}, got {value!r}", variable=name,
+                         fix=f"give {kind}, without quotes") from None
     if not math.isfinite(v):
-        raise InputError(f"must be finite, got {value!r}", variable=name)
+        raise InputError(f"must be finite, got {value!r}", variable=name,
+                         fix="give a finite number")
     if minimum is not None and (v <= minimum if strict else v < minimum):
         rel = ">" if strict else "≥"
-        raise InputError(f"must be {rel} {minimum}, got {value!r}", variable=name)
+        raise InputError(f"must be {rel} {minimum}, got {value!r}", variable=name,
+                         fix=f"give a value {rel} {minimum}")
     if maximum is not None and v > maximum:
         raise InputError(f"must be ≤ {maximum:g}, got {value!r}", variable=name,
                          fix=_LIMITS.get(name, f"give a value ≤ {maximum:g}"))

@@ -45,10 +45,12 @@ def _finite(value, name, *, positive=False, nonnegative=False):
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise InputError(f"not a number: {value!r}", variable=name) from None
+        raise InputError(f"not a number: {value!r}", variable=name,
+                         fix="give a finite number") from None
     if not np.isfinite(v) or (positive and v <= 0) or (nonnegative and v < 0):
         need = "positive" if positive else "non-negative" if nonnegative else "finite"
-        raise InputError(f"must be {need}, got {value!r}", variable=name)
+        raise InputError(f"must be {need}, got {value!r}", variable=name,
+                         fix=f"give a {need} number")
     return v
 
 

@@ -370,5 +370,8 @@ def read_deeplabcut_hdf5(path, key: str | None = None):
         raise InputError(f"refusing pickled content ({exc})", source=path,
                          fix="export the predictions again with DeepLabCut") from None
     except Exception as exc:  # PyTables/HDF5 raise many types on a corrupt file  # noqa: BLE001
-        raise InputError(f"cannot read HDF5 ({type(exc).__name__}: {exc})", source=path,
-                         fix="give an uncorrupted DeepLabCut .h5 file") from None
+        detail = " ".join(str(exc).split())
+        if "HDF5 error back trace" in detail or type(exc).__name__ == "HDF5ExtError":
+            detail = "not an HDF5 file, or corrupt or truncated"
+        raise InputError(f"cannot read HDF5 ({type(exc).__name__}: {detail[:200]})",
+                         source=path, fix="give an uncorrupted DeepLabCut .h5 file") from None

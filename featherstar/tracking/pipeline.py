@@ -369,8 +369,9 @@ def process_points(points, config: TrackConfig | None = None, *, fps: float | No
     src = points.source
     from ..validation import check_number
 
-    rate = check_number(cfg.raw.get("fps", 15.0) if fps is None else fps, "fps",
-                        source=cfg.source if fps is None else "--fps", low=0.0, low_open=True,
+    rate = check_number(cfg.raw.get("fps", 15.0) if fps is None else fps,
+                        "fps" if fps is None else "--fps",
+                        source=cfg.source if fps is None else None, low=0.0, low_open=True,
                         high=10_000.0, unit="frames s-1")
     p_cut = float(cfg.get("labels", "p_cutoff", DEFAULT_P_CUTOFF))
     points, drops = filter_likelihood(points, p_cut)
