@@ -176,7 +176,15 @@ def atomic_path(path, suffix=None):
         os.umask(umask)
         staged = False
         try:
-            yield tmp
+            try:
+                yield tmp
+            except Exception as exc:
+                if not isinstance(exc, InputError) and _disk_full(path.parent, tmp):
+                    raise InputError(f"the disk filled up while writing {path} "
+                                     f"({type(exc).__name__}: {exc})", source=path,
+                                     fix="free disk space or write elsewhere, then run "
+                                     "again; nothing was replaced") from None
+                raise
             if tmp.exists():
                 os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; give the usual mode
             outputs = _CURRENT.get()
@@ -188,6 +196,18 @@ def atomic_path(path, suffix=None):
         finally:
             if not staged and tmp.exists():
                 tmp.unlink()
+
+
+def _disk_full(folder: Path, tmp: Path) -> bool:
+    """Whether a failed write into *folder* is explained by a full file system."""
+    import shutil
+
+    try:
+        free = shutil.disk_usage(folder).free
+        written = tmp.stat().st_size if tmp.exists() else 0
+    except OSError:
+        return False
+    return free < max(1 << 20, written // 10)
 
 
 def _check_writable_target(path: Path, option, kind: str):

@@ -277,3 +277,25 @@ def test_lock_holder_pid_is_reported(tmp_path):
         p.wait()
     with output_lock(target):                   # stale: the holder is dead
         pass
+
+
+def test_a_full_disk_is_one_clear_error_and_replaces_nothing(tmp_path):
+    """A real full file system: a 300 kB tmpfs (skipped where mounting is not allowed)."""
+    full = tmp_path / "full"
+    full.mkdir()
+    mount = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=300k", "tmpfs", str(full)],
+                           capture_output=True, text=True)
+    if mount.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs here ({mount.stderr.strip()})")
+    try:
+        (full / "x.nc").write_bytes(b"the previous file")
+        res = run_cli(["env", "synthetic", "--out", full / "x.nc", "--resolution", "10000"],
+                      tmp_path)
+        lines = error_lines(res.stderr)
+        assert res.returncode == 2 and len(lines) == 1, res.stderr
+        assert "disk filled up" in lines[0] and "x.nc" in lines[0]
+        assert "Traceback" not in res.stderr
+        assert sorted(p.name for p in full.iterdir()) == ["x.nc"]
+        assert (full / "x.nc").read_bytes() == b"the previous file"
+    finally:
+        subprocess.run(["umount", str(full)], check=False)
