@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import importlib
 import logging
+import math
 from pathlib import Path
 
 import typer
 
+from ..errors import InputError
 from . import locomotion
+from .common import ErrorHandlingGroup, plain_help
 
 app = typer.Typer(
     name="featherstar",
@@ -16,6 +19,8 @@ app = typer.Typer(
     no_args_is_help=True,
     pretty_exceptions_enable=False,
     add_completion=False,
+    cls=ErrorHandlingGroup,  # every command's errors become one plain line (issue 8)
+    rich_markup_mode=None,
 )
 locomotion.register(app)
 
@@ -43,10 +48,20 @@ def demo(
     workers: int = typer.Option(2, help="Local dask workers for the scenarios."),
 ):
     """Run the main job on the embedded default data and write a report."""
+    from ..io import Outputs
     from ..report.demo import run_demo
 
-    run_demo(out, environment=environment, dispersal=dispersal, resolution=resolution,
-             workers=workers)
+    if workers < 1:
+        raise InputError(f"must be >= 1, got {workers}", source="--workers",
+                         fix="pass e.g. --workers 2")
+    if resolution is not None and not (math.isfinite(resolution) and resolution > 0):
+        raise InputError(f"must be a positive number of metres, got {resolution:g}",
+                         source="--resolution", fix="pass e.g. --resolution 25000")
+    outs = Outputs()
+    outs.folder(out, "--out")
+    with outs:
+        run_demo(out, environment=environment, dispersal=dispersal, resolution=resolution,
+                 workers=workers)
 
 
 @app.command()
@@ -60,19 +75,20 @@ def reproduction(
                                     help="Skip the grid-vs-Parcels drift check."),
 ):
     """Regenerate docs/reproduction.md: thesis numbers next to ours and the SPEC switches."""
-    from pathlib import Path
-
-    from ..io import write_text_atomic
+    from ..io import Outputs, write_text_atomic
     from ..report.dispersal_outcomes import existing_block, splice
     from ..report.reproduction import reproduction_markdown
 
-    block = None
-    if dispersal_env is not None:
-        block = _dispersal_block(dispersal_env, compare=not no_compare)
-    old = Path(out).read_text(encoding="utf-8") if Path(out).is_file() else ""
-    if block is None:
-        block = existing_block(old)
-    path = write_text_atomic(out, splice(reproduction_markdown(), block))
+    outs = Outputs({"--dispersal-env": dispersal_env} if dispersal_env else None)
+    outs.file(out, "--out", suffixes=(".md",))
+    with outs:
+        block = None
+        if dispersal_env is not None:
+            block = _dispersal_block(dispersal_env, compare=not no_compare)
+        old = Path(out).read_text(encoding="utf-8") if Path(out).is_file() else ""
+        if block is None:
+            block = existing_block(old)
+        path = write_text_atomic(out, splice(reproduction_markdown(), block))
     typer.echo(f"wrote {path}")
 
 
@@ -99,8 +115,15 @@ def _dispersal_block(env_path: str, *, compare: bool) -> str:
                              progress=lambda name: typer.echo(f"  ran {name}", err=True))
 
 
+plain_help(app)
+
+
 def main() -> None:  # console-script entry point
     # libraries such as pyTMD configure the root logger; keep dask's scheduler chatter out of
     # the command's output (warnings still show)
     logging.getLogger("distributed").setLevel(logging.WARNING)
     app()
+
+
+if __name__ == "__main__":  # python -m featherstar.cli.main
+    main()

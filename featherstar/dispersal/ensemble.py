@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import re
 import warnings
 from collections.abc import Iterable
 from pathlib import Path
@@ -32,7 +33,7 @@ import xarray as xr
 
 from ..errors import InputError
 from ..io import atomic_path, write_text_atomic
-from .checkpoint import environment_fingerprint, run_key
+from .checkpoint import environment_fingerprint, is_checkpoint_file, run_key
 from .comparison import SUMMARY_VARIABLES, comparison_markdown, comparison_table
 from .outputs import NAMED_SECTORS, summarize, write_run
 from .scenario import Scenario
@@ -50,7 +51,8 @@ def _simulate_task(env: xr.Dataset, geometry, scenario: Scenario, checkpoint=Non
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", UserWarning)
         run = simulate(env, scenario, geometry=geometry, checkpoint=checkpoint,
-                       checkpoint_every_years=checkpoint_every_years)
+                       checkpoint_every_years=checkpoint_every_years,
+                       remove_checkpoint=False)  # kept until the run file is written
     return run, [str(w.message) for w in caught if issubclass(w.category, UserWarning)]
 
 
@@ -77,22 +79,64 @@ def _store(run: xr.Dataset, path: Path, key: str, fingerprint: str) -> xr.Datase
 
 
 @contextlib.contextmanager
+def _quiet_distributed(level=None):
+    """Keep dask.distributed's INFO chatter and its shutdown tracebacks off the user's screen.
+
+    distributed sets its own loggers to INFO when it is imported, and a library elsewhere
+    (pyTMD) may have given the root logger a handler; the ``distributed`` loggers (only
+    these: never the root logger) are set to ERROR while the cluster lives, then restored.
+    """
+    import logging
+
+    level = logging.ERROR if level is None else level
+    names = ["distributed", "distributed.scheduler", "distributed.nanny", "distributed.worker",
+             "distributed.core", "distributed.batched", "distributed.http.proxy",
+             "distributed.comm", "distributed.client"]
+    names += [n for n in logging.root.manager.loggerDict if n.startswith("distributed.")]
+    saved = {n: logging.getLogger(n).level for n in dict.fromkeys(names)}
+    for n in saved:
+        logging.getLogger(n).setLevel(level)
+    try:
+        yield
+    finally:
+        for n, lvl in saved.items():
+            logging.getLogger(n).setLevel(lvl)
+
+
+@contextlib.contextmanager
 def _client(workers, scheduler):
-    """A distributed Client: connected to *scheduler*, or on a new LocalCluster (closed after)."""
+    """A distributed Client: connected to *scheduler*, or on a new LocalCluster (closed after).
+
+    The LocalCluster has no dashboard, and its scheduler's HTTP endpoint listens on a free
+    port of 127.0.0.1 only (never the dashboard's 8787); its logs are silenced.
+    """
+    import logging
+
     from distributed import Client, LocalCluster
 
     if scheduler is not None and not isinstance(scheduler, str):  # an existing Client
         yield scheduler
         return
     if scheduler:
-        with Client(scheduler) as client:
+        if not re.match(r"^(tcp|tls|inproc|ucx|ws|wss)://[^\s/]+(:\d+)?$", scheduler):
+            raise InputError(f"not a scheduler address: {scheduler!r}", source="--scheduler",
+                             fix="give e.g. tcp://host:8786")
+        try:
+            with _quiet_distributed():
+                client = Client(scheduler, timeout=5)
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise InputError(f"cannot reach the dask scheduler at {scheduler} "
+                             f"({type(exc).__name__})", source="--scheduler",
+                             fix="start it (dask scheduler) or leave out --scheduler to use a "
+                             "local cluster") from None
+        with client:
             yield client
         return
-    import logging
-
-    with LocalCluster(n_workers=int(workers or 2), threads_per_worker=1, processes=True,
-                      host="127.0.0.1", dashboard_address=None,
-                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+    with _quiet_distributed(), LocalCluster(
+            n_workers=int(workers or 2), threads_per_worker=1, processes=True,
+            host="127.0.0.1", dashboard_address="127.0.0.1:0",
+            scheduler_kwargs={"dashboard": False}, silence_logs=logging.ERROR) as cluster, \
+            Client(cluster) as client:
         yield client
 
 
@@ -192,7 +236,6 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir=None,
     else:
         out_dir = Path(out_dir)
         runs_dir = out_dir / "runs"
-        runs_dir.mkdir(parents=True, exist_ok=True)
         paths = [runs_dir / run_file_name(s) for s in scenarios]
         results = [_read_run(p, k) for p, k in zip(paths, keys, strict=True)]
     todo = [i for i, r in enumerate(results) if r is None]
@@ -203,13 +246,21 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir=None,
             return (None, 10.0)
         return (str(paths[i].with_suffix(".ckpt.npz")), float(checkpoint_every_years))
 
-    with _progress_bar(progress, len(scenarios)) as bar:
+    stack = contextlib.ExitStack()
+    # connect first: an unreachable scheduler fails before anything is written
+    client = stack.enter_context(_client(workers, scheduler)) if todo and not serial else None
+    with stack, _progress_bar(progress, len(scenarios)) as bar:
+        if out_dir is not None:
+            runs_dir.mkdir(parents=True, exist_ok=True)
         task = None if bar is None else bar.add_task("", total=len(scenarios),
                                                      completed=len(scenarios) - len(todo))
 
         def done(i, run, warns):
             results[i] = run if paths[i] is None else _store(run, paths[i], keys[i],
                                                              fingerprint)
+            ckpt_file = ckpt(i)[0]
+            if ckpt_file is not None and is_checkpoint_file(ckpt_file):
+                Path(ckpt_file).unlink(missing_ok=True)  # the result is safely on disk now
             messages.update(dict.fromkeys(f"{scenarios[i].name}: {w}" for w in warns))
             if bar is not None:
                 bar.update(task, advance=1, description=scenarios[i].name)
@@ -221,7 +272,7 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir=None,
         elif todo:
             from distributed import as_completed
 
-            with _client(workers, scheduler) as client:
+            if client is not None:
                 env_f = client.scatter(env, broadcast=True)
                 geom_f = client.scatter(geometry, broadcast=True)
                 futures = {}

@@ -175,10 +175,13 @@ def load_scenarios(path) -> list[Scenario]:
     if not path.is_file():
         raise InputError("file not found", source=path,
                          fix=f"start from a copy of {thesis_scenarios_path()}")
+    from ..validation import read_text
+
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise InputError(f"not valid TOML ({exc})", source=path) from None
+        data = tomllib.loads(read_text(path, what="scenario file"))
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"not valid TOML ({exc})", source=path,
+                         fix="fix the TOML syntax") from None
     _check_keys(data, _TOP_KEYS, path, "")
     defaults = data.get("defaults", {})
     if not isinstance(defaults, Mapping):

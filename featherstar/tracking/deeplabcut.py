@@ -4,7 +4,9 @@ DeepLabCut (Mathis et al. 2018, Nath et al. 2019) writes one row per video frame
 part, three columns ``x``, ``y`` (pixels, origin at the top-left corner, y downwards) and
 ``likelihood`` (0-1). Its CSV has a three-row header (``scorer``, ``bodyparts``, ``coords``; the
 multi-animal version adds ``individuals`` as a fourth row); its HDF5 holds the same table as a
-pandas DataFrame with a column MultiIndex, under the key ``df_with_missing``.
+pandas DataFrame with a column MultiIndex, under the key ``df_with_missing``; it is read without
+pandas' HDFStore, which would unpickle (and so run) whatever a crafted file holds (see
+:mod:`featherstar.tracking.dlc_hdf5`).
 
 The featherstar image-points CSV is the hand-tracking equivalent (long format)::
 
@@ -32,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
+from ..validation import read_text
 
 #: DeepLabCut's default likelihood threshold (``pcutoff`` in its config.yaml).
 DEFAULT_P_CUTOFF = 0.6
@@ -113,6 +116,9 @@ class DropReport:
 
 def _from_dataframe(df, source, individual=None) -> ImagePoints:
     """Convert a DeepLabCut DataFrame (column MultiIndex ... bodyparts, coords) to ImagePoints."""
+    if df.shape[0] == 0:
+        raise InputError("no frames (only the header rows)", source=source,
+                         fix="give the predictions of at least one frame")
     cols = df.columns
     names = list(cols.names)
     if cols.nlevels < 2:
@@ -193,21 +199,13 @@ def read_deeplabcut(path, *, key: str | None = None, individual: str | None = No
         raise InputError("file not found", source=path, fix="give a DeepLabCut .csv or .h5 file")
     suffix = path.suffix.lower()
     if suffix in (".h5", ".hdf5", ".hdf"):
-        try:
-            with pd.HDFStore(path, mode="r") as store:
-                keys = [k.lstrip("/") for k in store.keys()]
-                if key is None:
-                    key = "df_with_missing" if "df_with_missing" in keys else (
-                        keys[0] if len(keys) == 1 else None)
-                if key is None or key not in keys:
-                    raise InputError(f"HDF5 keys are {', '.join(keys) or 'none'}", source=path,
-                                     variable="key", fix="pass key=... naming the table")
-                df = store[key]
-        except (OSError, ValueError, ImportError) as exc:
-            raise InputError(f"cannot read HDF5 ({exc})", source=path) from None
+        from .dlc_hdf5 import read_deeplabcut_hdf5
+
+        df = read_deeplabcut_hdf5(path, key)
     else:
-        with path.open(encoding="utf-8-sig") as fh:
-            head = [fh.readline().split(",", 1)[0].strip().lower() for _ in range(4)]
+        lines = read_text(path, what="DeepLabCut CSV").splitlines()[:4]
+        head = [(lines[i] if i < len(lines) else "").split(",", 1)[0].strip().lower()
+                for i in range(4)]
         depth = 4 if head[1] == "individuals" else 3
         if head[0] != "scorer":
             raise InputError("not a DeepLabCut CSV (first header row must start with 'scorer')",
@@ -234,10 +232,14 @@ def read_image_points(path) -> ImagePoints:
     path = Path(path)
     if not path.is_file():
         raise InputError("file not found", source=path, fix="give an image-points CSV")
+    read_text(path, what="image-points CSV")  # UTF-8 or one clear error
     try:
         df = pd.read_csv(path, comment="#", skipinitialspace=True)
     except (ValueError, pd.errors.ParserError) as exc:
         raise InputError(f"unreadable CSV ({exc})", source=path) from None
+    if df.empty:
+        raise InputError("no data rows", source=path,
+                         fix="add rows of frame,label,x_px,y_px[,likelihood]")
     need = ["frame", "label", "x_px", "y_px"]
     miss = [c for c in need if c not in df.columns]
     if miss:
@@ -278,8 +280,8 @@ def read_points_file(path, **kwargs) -> ImagePoints:
                          fix="give a DeepLabCut .csv/.h5 or an image-points CSV")
     if path.suffix.lower() in (".h5", ".hdf5", ".hdf"):
         return read_deeplabcut(path, **kwargs)
-    with path.open(encoding="utf-8-sig") as fh:
-        first = fh.readline().split(",", 1)[0].strip().lower()
+    lines = read_text(path, what="points file").splitlines()
+    first = lines[0].split(",", 1)[0].strip().lower() if lines else ""
     if first == "scorer":
         return read_deeplabcut(path, **kwargs)
     return read_image_points(path)
