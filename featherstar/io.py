@@ -1,6 +1,6 @@
 """Safe outputs: checked before the work starts, locked while it runs, written then swapped.
 
-The rules every command follows (issue 8):
+The rules every command follows:
 
 * **check first** — :class:`Outputs` checks every output path before any work starts (a folder
   where a file is expected, an unwritable or missing parent, an output that is one of the

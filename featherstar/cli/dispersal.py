@@ -1,5 +1,5 @@
 """``featherstar disperse`` (one dispersal run) and ``featherstar scenarios`` (scenario sets and
-sweeps on dask.distributed) (issue 4 items 4-6, 8; SPEC §9)."""
+sweeps on dask.distributed) (SPEC §9)."""
 
 from __future__ import annotations
 
@@ -222,7 +222,7 @@ def register(app: typer.Typer) -> None:
         as_json: Annotated[bool, typer.Option("--json", help="Print the result as JSON.")
                            ] = False,
     ) -> None:
-        """Grid drift versus a Lagrangian (Parcels) run: Jaccard index of the settlement footprints per origin and wall-clock times (issue 4 item 7)."""  # noqa: E501
+        """Grid drift versus a Lagrangian (Parcels) run: Jaccard index of the settlement footprints per origin and wall-clock times."""  # noqa: E501
         from ..dispersal import load_environment
         from ..dispersal.lagrangian import DEFAULT_ORIGINS, compare_drift
 

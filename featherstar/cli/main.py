@@ -19,7 +19,7 @@ app = typer.Typer(
     no_args_is_help=True,
     pretty_exceptions_enable=False,
     add_completion=False,
-    cls=ErrorHandlingGroup,  # every command's errors become one plain line (issue 8)
+    cls=ErrorHandlingGroup,  # every command's errors become one plain line
     rich_markup_mode=None,
 )
 locomotion.register(app)

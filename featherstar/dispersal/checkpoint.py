@@ -1,4 +1,4 @@
-"""Fingerprints and checkpoints of dispersal runs (issue 4 item 6: checkpoint and resume).
+"""Fingerprints and checkpoints of dispersal runs: checkpoint and resume of long runs.
 
 * :func:`environment_fingerprint` and :func:`run_key` — SHA-256 keys of an environment and of
   a (scenario, environment) pair, stored in every result and checkpoint so that a rerun only

@@ -161,7 +161,7 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir=None,
                  workers: int | None = None, scheduler=None, progress: bool = True,
                  serial: bool = False, checkpoint_every_years: float | None = None,
                  write_outputs: bool = True) -> xr.Dataset:
-    """Run a scenario set on dask.distributed and gather it into one Dataset (issue 4 item 5).
+    """Run a scenario set on dask.distributed and gather it into one Dataset.
 
     Parameters
     ----------
