@@ -458,3 +458,71 @@ def dispersal_section(env: xr.Dataset, *, env_note: str, compare: dict | None = 
                  f"{compare['grid_seconds']:.1f} s, the Lagrangian one "
                  f"{compare['lagrangian_seconds']:.1f} s.\n")
     return text
+
+
+def performance_rows(env: xr.Dataset, performances: dict, *, tides: str = "zigzag",
+                     years: int = 1000, geometry=None, progress=None) -> dict:
+    """The 15 thesis scenarios rerun with other swimming performances (speed, energy at MRV).
+
+    Parameters
+    ----------
+    env : xarray.Dataset
+        Environment (ENV.nc contract).
+    performances : dict
+        {label: (swim_speed m s-1, swim_cost cal h-1)}, e.g. Tab 5.9's (0.029, 12.3) and the MRV
+        of our own strokes (horizontal speed u and energy at the MRV, Sec 4.6).
+    tides : str, optional
+        Tide reading of every run.
+    years : int, optional
+        Simulated years.
+    geometry : EdgeGeometry, optional
+        Pre-built edges of *env*.
+    progress : callable, optional
+        Called with each run's name.
+
+    Returns
+    -------
+    dict
+        {label: {(origin, set): colonised share}}; the drift-only set does not depend on the
+        performance and is run once (shared by every label).
+    """
+    from ..dispersal import load_scenarios, simulate, thesis_scenarios_path
+    from ..dispersal.graph import edge_geometry
+
+    geom = geometry or edge_geometry(env)
+    base = load_scenarios(thesis_scenarios_path())
+    out = {label: {} for label in performances}
+    drift = {}
+    for s in base:
+        origin, kind = s.name.split("-")
+        if not s.swim and kind in drift:
+            continue
+        for label, (speed, cost) in performances.items():
+            if not s.swim and (origin, kind) in drift:
+                out[label][origin, kind] = drift[origin, kind]
+                continue
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", UserWarning)
+                run = simulate(env, s.replace(tides=tides, years=years, swim_speed=speed,
+                                              swim_cost=cost), geometry=geom)
+            share = summarize(run)["colonised_share"] or 0.0
+            out[label][origin, kind] = share
+            if not s.swim:
+                drift[origin, kind] = share
+            if progress is not None:
+                progress(f"{s.name} ({label})")
+    return out
+
+
+def performance_markdown(shares: dict, performances: dict) -> str:
+    """One row per thesis scenario set: the colonised share per origin for each performance."""
+    labels = list(performances)
+    head = ["scenario set", "origin"] + [
+        f"{lab} ({1000 * performances[lab][0]:.1f} mm s⁻¹, {performances[lab][1]:.2f} cal h⁻¹)"
+        for lab in labels]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for kind in SETS:
+        for origin in NAMED_ORIGINS:
+            lines.append("| " + " | ".join(
+                [kind, origin] + [_pct(shares[lab][origin, kind]) for lab in labels]) + " |")
+    return "\n".join(lines) + "\n"
