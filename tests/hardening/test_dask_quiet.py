@@ -43,9 +43,7 @@ def test_local_cluster_binds_no_dashboard_and_logs_nothing(caplog):
     assert logging.getLogger("distributed.scheduler").level != logging.ERROR  # restored
 
 
-def test_unreachable_or_malformed_scheduler_is_one_clear_error():
+def test_malformed_scheduler_is_one_clear_error():
+    # (an unreachable one is a case of the bad-input corpus)
     with pytest.raises(InputError, match="not a scheduler address"), _client(1, "nonsense"):
         pass
-    with pytest.raises(InputError, match="cannot reach the dask scheduler at tcp://127.0.0.1:9"):
-        with _client(1, "tcp://127.0.0.1:9"):
-            pass

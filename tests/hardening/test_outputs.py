@@ -82,6 +82,13 @@ def env_file(tmp_path_factory):
     return path
 
 
+def _in_process(args):
+    """The reference (uninterrupted) run, in this process: no interpreter start-up."""
+    from featherstar.cli.main import app
+
+    return CliRunner().invoke(app, [str(a) for a in args])
+
+
 def _same_run(a, b):
     with xr.open_dataset(a) as x, xr.open_dataset(b) as y:
         np.testing.assert_array_equal(x["arrival_time"].values, y["arrival_time"].values)
@@ -95,8 +102,8 @@ def _leftovers(folder):
 
 def test_disperse_sigkill_then_resume_is_bit_identical(env_file, tmp_path):
     args = ["disperse", "--env", env_file, "--origin", "-90,0", "--years", "12"]
-    ref = run_cli([*args, "--out", tmp_path / "ref.nc"], tmp_path)
-    assert ref.returncode == 0, ref.stderr
+    ref = _in_process([*args, "--out", tmp_path / "ref.nc"])
+    assert ref.exit_code == 0, ref.output
     out, ckpt = tmp_path / "RUN.nc", tmp_path / "run.ckpt.npz"
     run = [*args, "--out", out, "--checkpoint", ckpt, "--checkpoint-every", "1"]
     killed = run_cli(run, tmp_path, code=KILL_AT_DRIFT, KILL_AT="8")
@@ -113,8 +120,8 @@ def test_scenarios_sigkill_mid_write_then_resume(env_file, tmp_path):
     config = tmp_path / "set.toml"
     config.write_text(SCENARIOS, encoding="utf-8")
     base = ["scenarios", config, "--env", env_file, "--serial", "--no-panel", "--no-progress"]
-    ref = run_cli([*base, "--out", tmp_path / "ref"], tmp_path)
-    assert ref.returncode == 0, ref.stderr
+    ref = _in_process([*base, "--out", tmp_path / "ref"])
+    assert ref.exit_code == 0, ref.output
     out = tmp_path / "out"
     killed = run_cli([*base, "--out", out], tmp_path, code=KILL_WHILE_STORING, KILL_AT="2")
     assert killed.returncode == -signal.SIGKILL
