@@ -93,6 +93,10 @@ def _build(params: Mapping, source, where: str) -> Scenario:
 
 
 def _check_keys(table: Mapping, allowed: set, source, where: str) -> None:
+    if not isinstance(table, Mapping):
+        raise InputError(f"must be a table, got {table!r}", source=source,
+                         variable=where or "file", fix=f"write [{where or 'defaults'}] "
+                         "(or [[...]] entries) with key = value lines")
     unknown = sorted(set(table) - allowed)
     if unknown:
         raise InputError(f"unknown key {unknown[0]!r}", source=source,
@@ -216,7 +220,8 @@ def load_scenarios(path) -> list[Scenario]:
     _check_keys(data, _TOP_KEYS, path, "")
     defaults = data.get("defaults", {})
     if not isinstance(defaults, Mapping):
-        raise InputError("must be a table", source=path, variable="defaults")
+        raise InputError("must be a table", source=path, variable="defaults",
+                         fix="write [defaults] followed by key = value lines")
     _check_keys(defaults, _FIELDS - {"name"}, path, "defaults")
     entries, sweeps = data.get("scenario", []), data.get("sweep", [])
     if isinstance(sweeps, Mapping):  # a single [sweep] table
@@ -227,6 +232,12 @@ def load_scenarios(path) -> list[Scenario]:
     out = []
     for k, entry in enumerate(entries):
         where = f"scenario[{k}]"
+        if not isinstance(entry, Mapping):
+            raise InputError(f"must be a table, got {entry!r}", source=path, variable=where,
+                             fix="write each scenario as a [[scenario]] table")
+        if "name" in entry and not isinstance(entry["name"], str):
+            raise InputError(f"must be a string, got {entry['name']!r}", source=path,
+                             variable=f"{where}.name", fix='write name = "..."')
         _check_keys(entry, _FIELDS, path, where)
         if not str(entry.get("name", "")).strip():
             raise InputError("missing name", source=path, variable=f"{where}.name",

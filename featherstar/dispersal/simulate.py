@@ -565,7 +565,8 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
     if checkpoint is not None:
         if not (np.isfinite(checkpoint_every_years) and checkpoint_every_years > 0):
             raise InputError(f"must be > 0, got {checkpoint_every_years!r}",
-                             variable="checkpoint_every_years")
+                             variable="checkpoint_every_years",
+                             fix="give the simulated years between checkpoints, e.g. 10")
         key = run_key(scenario, environment_fingerprint(env)) + f":{geom.shape}:{idx.tolist()}"
         ckpt = (checkpoint, float(checkpoint_every_years) * DAYS_PER_YEAR, key)
     arrival, mech, converged, stopped = _run(geom.n_nodes, idx, graphs.swim, graphs.drift,

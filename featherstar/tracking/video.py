@@ -102,7 +102,9 @@ def probe_video(video) -> VideoInfo:
         reader.close()
         n_frames, duration = imageio_ffmpeg.count_frames_and_secs(str(video))
     except (RuntimeError, OSError, StopIteration) as exc:
-        raise InputError(f"ffmpeg cannot read the video ({exc})", source=video) from None
+        detail = str(exc).splitlines()[0][:200] if str(exc) else type(exc).__name__
+        raise InputError(f"ffmpeg cannot read the video ({detail})", source=video,
+                         fix="give a video file that ffmpeg can play") from None
     return VideoInfo(fps=float(meta.get("fps") or np.nan), duration=float(duration),
                      size=tuple(int(v) for v in meta["size"]), n_frames=int(n_frames))
 

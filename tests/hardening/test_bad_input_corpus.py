@@ -76,6 +76,9 @@ def _files(folder: Path):
     w("camera_half.toml", CAMERA.replace("max_gap = 3", "max_gap = 2.5"))
     w("scen_type.toml", SCENARIO.replace("years = 3", 'years = "three"'))
     w("scen_table.toml", "scenario = 3\n")
+    w("scen_entry.toml", "scenario = [1, 2]\n")
+    w("scen_sweep.toml", "sweep = [1]\n")
+    w("scen_name.toml", SCENARIO.replace('name = "a"', "name = 3"))
     w("scen_pelagic.toml", SCENARIO + "pelagic_days = 400\n")
     w("scen_swim.toml", SCENARIO + "swim_speed = 1e9\n")
     w("scen_typo.toml", SCENARIO + "pelagic_dyas = 10\n")
@@ -178,6 +181,12 @@ CASES = [
      ["fps", "number"]),
     ("scen-type", "scenarios scen_type.toml --env env.nc --out sc --serial", ["years"]),
     ("scen-table", "scenarios scen_table.toml --env env.nc --out sc --serial", ["scenario"]),
+    ("scen-entry", "scenarios scen_entry.toml --env env.nc --out sc --serial",
+     ["scenario[0]", "table"]),
+    ("scen-sweep", "scenarios scen_sweep.toml --env env.nc --out sc --serial", ["sweep"]),
+    ("scen-name", "scenarios scen_name.toml --env env.nc --out sc --serial",
+     ["scenario[0].name"]),
+    ("frames-not-video", "track frames env.nc --out frames", ["env.nc", "ffmpeg"]),
     ("header-tracks", "swim --tracks header_tracks.csv", ["header_tracks.csv", "no data"]),
     ("header-points", "track process header_points.csv --camera camera.toml --out o.csv",
      ["header_points.csv", "no data"]),
