@@ -383,8 +383,8 @@ def _progress_bar(enabled: bool, total: int):
     )
 
     return Progress(TextColumn("scenarios"), BarColumn(), MofNCompleteColumn(),
-                    TimeElapsedColumn(), TextColumn("{task.description}"),
-                    console=Console(stderr=True), transient=False)
+                    TimeElapsedColumn(), TextColumn("{task.description}", markup=False),
+                    console=Console(stderr=True, markup=False), transient=False)
 
 
 def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir,

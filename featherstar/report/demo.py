@@ -131,7 +131,7 @@ def run_demo(out, *, environment: bool = True, dispersal: bool = True,
     from ..kinematics.reference_data import load_reference_tracks, reference_tracks_path
     from ..performance import analyse, build_model, frequency_sweep, pinnule_angle_study
 
-    console = Console(stderr=True)
+    console = Console(stderr=True, markup=False, highlight=False)  # paths print verbatim
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     with console.status("locomotion: reference stroke analysis ..."):

@@ -140,7 +140,7 @@ def _run_ffmpeg(video: Path, folder: Path, pattern: str, fps: float, size, info,
 
         from ..cli.common import err_console
 
-        with Progress(TextColumn("frames {task.description}"), BarColumn(),
+        with Progress(TextColumn("frames {task.description}", markup=False), BarColumn(),
                       TextColumn("{task.percentage:>3.0f}%"), TimeRemainingColumn(),
                       console=err_console, transient=True) as bar:
             task = bar.add_task(video.name, total=total)

@@ -306,3 +306,35 @@ def test_a_full_disk_is_one_clear_error_and_replaces_nothing(tmp_path):
         assert (full / "x.nc").read_bytes() == b"the previous file"
     finally:
         subprocess.run(["umount", str(full)], check=False)
+
+
+def test_a_failing_performance_step_leaves_the_average_untouched(tmp_path, monkeypatch):
+    from featherstar.cli import track
+    from featherstar.kinematics.points import write_tracks
+    from featherstar.kinematics.reference_data import load_reference_tracks
+
+    tracks = tmp_path / "tracks.csv"
+    write_tracks(tracks, list(load_reference_tracks().arms.values()), fps=15.0)
+    out = tmp_path / "avg.csv"
+    out.write_text("the previous average")
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("solver exploded")
+
+    monkeypatch.setattr(track, "_performance", broken)
+    res = CliRunner().invoke(track.app, ["average", str(tracks), "--out", str(out),
+                                         "--performance", "--no-cut"])
+    assert res.exit_code != 0 and "solver exploded" in res.stderr
+    assert out.read_text() == "the previous average"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["avg.csv", "tracks.csv"]
+
+
+def test_markup_in_names_is_printed_verbatim(env_file, tmp_path):
+    """Rich markup in a path or a hint neither crashes the printer nor vanishes."""
+    out = tmp_path / "x[/b]" / "RUN[red].nc"
+    res = run_cli(["disperse", "--env", env_file, "--origin", "-90,0", "--years", "2", "--out",
+                   out], tmp_path)
+    assert res.returncode == 0, res.stderr
+    assert "RUN[red].nc" in res.stdout and out.is_file()
+    helped = run_cli(["swim", "--help"], tmp_path)
+    assert "[deg]" in helped.stdout
