@@ -338,3 +338,24 @@ def test_markup_in_names_is_printed_verbatim(env_file, tmp_path):
     assert "RUN[red].nc" in res.stdout and out.is_file()
     helped = run_cli(["swim", "--help"], tmp_path)
     assert "[deg]" in helped.stdout
+
+
+def test_truncated_and_foreign_checkpoints_are_still_ignored_with_a_warning(env_file, tmp_path):
+    from featherstar.cli.main import app
+
+    runner = CliRunner()
+    base = ["disperse", "--env", str(env_file), "--years", "4", "--checkpoint-every", "1"]
+    other = tmp_path / "other.npz"
+    killed = run_cli([*base, "--origin", "-88,45", "--out", tmp_path / "o.nc",
+                      "--checkpoint", other], tmp_path, code=KILL_AT_DRIFT, KILL_AT="3")
+    assert killed.returncode == -signal.SIGKILL and other.is_file()
+    truncated = tmp_path / "truncated.npz"
+    truncated.write_bytes(other.read_bytes()[: other.stat().st_size // 2])
+    for ckpt, warning in ((truncated, "ignoring unreadable checkpoint"),
+                          (other, "written for other inputs")):
+        out = tmp_path / f"{ckpt.stem}.nc"
+        res = runner.invoke(app, [*base, "--origin", "-90,0", "--out", str(out),
+                                  "--checkpoint", str(ckpt)])
+        assert res.exit_code == 0, res.output
+        assert warning in res.stderr and res.stderr.count("warning:") == 1
+        assert out.is_file() and not ckpt.exists()
