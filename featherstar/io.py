@@ -230,9 +230,13 @@ def _check_writable_target(path: Path, option, kind: str):
     if not parent.is_dir():
         raise InputError(f"{parent} is a file, not a folder", source=option,
                          fix="choose an output path whose folders are folders")
-    if not os.access(parent, os.W_OK | os.X_OK):
-        raise InputError(f"cannot write in {parent}", source=option,
-                         fix="check the permissions or choose another folder")
+    try:  # a real probe: os.access says yes to root even on a read-only file system
+        fd, probe = tempfile.mkstemp(prefix=".featherstar-probe-", dir=parent)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise InputError(f"cannot write in {parent} ({exc.strerror or exc})", source=option,
+                         fix="check the permissions or choose another folder") from None
 
 
 class Outputs:

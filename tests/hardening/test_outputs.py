@@ -359,3 +359,18 @@ def test_truncated_and_foreign_checkpoints_are_still_ignored_with_a_warning(env_
         assert res.exit_code == 0, res.output
         assert warning in res.stderr and res.stderr.count("warning:") == 1
         assert out.is_file() and not ckpt.exists()
+
+
+def test_an_unwritable_out_is_found_before_any_work(tmp_path):
+    """A read-only file system (root's os.access would say yes): refused at the check."""
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    mount = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k,ro", "tmpfs", str(ro)],
+                           capture_output=True, text=True)
+    if mount.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs here ({mount.stderr.strip()})")
+    try:
+        with pytest.raises(InputError, match="cannot write in .*Read-only"):
+            Outputs().file(ro / "sub" / "RUN.nc", "--out")
+    finally:
+        subprocess.run(["umount", str(ro)], check=False)
