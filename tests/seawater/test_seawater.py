@@ -156,8 +156,9 @@ def test_density_increases_with_salinity(t, p, x, dx, method):
     assert hi > lo
 
 
+# dp ≤ 4 MPa keeps p + dp within kuder2011's validity (≤ 34.3 MPa, Rowe & Chou 1970)
 @settings(max_examples=200, deadline=None)
-@given(temperatures, pressures, st.floats(0.0, 0.042), st.floats(0.1, 5.0), methods)
+@given(temperatures, pressures, st.floats(0.0, 0.042), st.floats(0.1, 4.0), methods)
 def test_density_increases_with_pressure(t, p, x, dp, method):
     lo = seawater_properties(t, p, x, method=method).density
     hi = seawater_properties(t, p + dp, x, method=method).density
