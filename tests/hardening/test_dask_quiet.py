@@ -19,7 +19,6 @@ def _status_code(port):
         return exc.code
 
 
-@pytest.mark.slow
 def test_local_cluster_binds_no_dashboard_and_logs_nothing(caplog):
     root = logging.getLogger()
     handler = logging.StreamHandler()         # as pyTMD's basicConfig leaves the root logger

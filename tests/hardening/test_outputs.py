@@ -100,6 +100,7 @@ def _leftovers(folder):
                   p.name.endswith(".lock"))
 
 
+@pytest.mark.slow
 def test_disperse_sigkill_then_resume_is_bit_identical(env_file, tmp_path):
     args = ["disperse", "--env", env_file, "--origin", "-90,0", "--years", "12"]
     ref = _in_process([*args, "--out", tmp_path / "ref.nc"])
@@ -116,6 +117,7 @@ def test_disperse_sigkill_then_resume_is_bit_identical(env_file, tmp_path):
     assert _leftovers(tmp_path) == []           # the stale lock files are gone too
 
 
+@pytest.mark.slow
 def test_scenarios_sigkill_mid_write_then_resume(env_file, tmp_path):
     config = tmp_path / "set.toml"
     config.write_text(SCENARIOS, encoding="utf-8")
@@ -145,8 +147,8 @@ def test_second_run_on_the_same_output_is_refused_and_a_killed_lock_is_stale(env
     try:
         assert holder.stdout.readline().strip() == "locked"
         args = ["disperse", "--env", env_file, "--origin", "-90,0", "--years", "3", "--out", out]
-        res = run_cli(args, tmp_path)
-        assert res.returncode == 2 and not out.exists()
+        res = _in_process(args)                 # the lock is held by another process
+        assert res.exit_code == 2 and not out.exists()
         lines = error_lines(res.stderr)
         assert len(lines) == 1 and f"pid {holder.pid}" in lines[0] and "RUN.nc" in lines[0]
         assert "Traceback" not in res.stderr
@@ -154,8 +156,8 @@ def test_second_run_on_the_same_output_is_refused_and_a_killed_lock_is_stale(env
         holder.send_signal(signal.SIGKILL)
         holder.wait()
     assert lock_path(out).exists()              # left behind by the killed holder ...
-    res = run_cli(args, tmp_path)               # ... but not locked any more
-    assert res.returncode == 0, res.stderr
+    res = _in_process(args)                     # ... but not locked any more
+    assert res.exit_code == 0, res.output
     assert out.is_file() and not lock_path(out).exists()
 
 
@@ -332,11 +334,13 @@ def test_a_failing_performance_step_leaves_the_average_untouched(tmp_path, monke
 def test_markup_in_names_is_printed_verbatim(env_file, tmp_path):
     """Rich markup in a path or a hint neither crashes the printer nor vanishes."""
     out = tmp_path / "x[/b]" / "RUN[red].nc"
-    res = run_cli(["disperse", "--env", env_file, "--origin", "-90,0", "--years", "2", "--out",
-                   out], tmp_path)
-    assert res.returncode == 0, res.stderr
+    res = _in_process(["disperse", "--env", env_file, "--origin", "-90,0", "--years", "2",
+                       "--out", out])
+    assert res.exit_code == 0, res.output
     assert "RUN[red].nc" in res.stdout and out.is_file()
-    helped = run_cli(["swim", "--help"], tmp_path)
+    missing = _in_process(["swim", "--tracks", tmp_path / "x[/b].csv"])
+    assert missing.exit_code == 2 and "x[/b].csv: file not found" in missing.stderr
+    helped = _in_process(["swim", "--help"])
     assert "[deg]" in helped.stdout
 
 
