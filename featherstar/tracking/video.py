@@ -102,7 +102,9 @@ def probe_video(video) -> VideoInfo:
         reader.close()
         n_frames, duration = imageio_ffmpeg.count_frames_and_secs(str(video))
     except (RuntimeError, OSError, StopIteration) as exc:
-        raise InputError(f"ffmpeg cannot read the video ({exc})", source=video) from None
+        detail = str(exc).splitlines()[0][:200] if str(exc) else type(exc).__name__
+        raise InputError(f"ffmpeg cannot read the video ({detail})", source=video,
+                         fix="give a video file that ffmpeg can play") from None
     return VideoInfo(fps=float(meta.get("fps") or np.nan), duration=float(duration),
                      size=tuple(int(v) for v in meta["size"]), n_frames=int(n_frames))
 
@@ -138,7 +140,7 @@ def _run_ffmpeg(video: Path, folder: Path, pattern: str, fps: float, size, info,
 
         from ..cli.common import err_console
 
-        with Progress(TextColumn("frames {task.description}"), BarColumn(),
+        with Progress(TextColumn("frames {task.description}", markup=False), BarColumn(),
                       TextColumn("{task.percentage:>3.0f}%"), TimeRemainingColumn(),
                       console=err_console, transient=True) as bar:
             task = bar.add_task(video.name, total=total)

@@ -82,6 +82,13 @@ def env_file(tmp_path_factory):
     return path
 
 
+def _in_process(args):
+    """The reference (uninterrupted) run, in this process: no interpreter start-up."""
+    from featherstar.cli.main import app
+
+    return CliRunner().invoke(app, [str(a) for a in args])
+
+
 def _same_run(a, b):
     with xr.open_dataset(a) as x, xr.open_dataset(b) as y:
         np.testing.assert_array_equal(x["arrival_time"].values, y["arrival_time"].values)
@@ -93,10 +100,11 @@ def _leftovers(folder):
                   p.name.endswith(".lock"))
 
 
+@pytest.mark.slow
 def test_disperse_sigkill_then_resume_is_bit_identical(env_file, tmp_path):
     args = ["disperse", "--env", env_file, "--origin", "-90,0", "--years", "12"]
-    ref = run_cli([*args, "--out", tmp_path / "ref.nc"], tmp_path)
-    assert ref.returncode == 0, ref.stderr
+    ref = _in_process([*args, "--out", tmp_path / "ref.nc"])
+    assert ref.exit_code == 0, ref.output
     out, ckpt = tmp_path / "RUN.nc", tmp_path / "run.ckpt.npz"
     run = [*args, "--out", out, "--checkpoint", ckpt, "--checkpoint-every", "1"]
     killed = run_cli(run, tmp_path, code=KILL_AT_DRIFT, KILL_AT="8")
@@ -109,12 +117,13 @@ def test_disperse_sigkill_then_resume_is_bit_identical(env_file, tmp_path):
     assert _leftovers(tmp_path) == []           # the stale lock files are gone too
 
 
+@pytest.mark.slow
 def test_scenarios_sigkill_mid_write_then_resume(env_file, tmp_path):
     config = tmp_path / "set.toml"
     config.write_text(SCENARIOS, encoding="utf-8")
     base = ["scenarios", config, "--env", env_file, "--serial", "--no-panel", "--no-progress"]
-    ref = run_cli([*base, "--out", tmp_path / "ref"], tmp_path)
-    assert ref.returncode == 0, ref.stderr
+    ref = _in_process([*base, "--out", tmp_path / "ref"])
+    assert ref.exit_code == 0, ref.output
     out = tmp_path / "out"
     killed = run_cli([*base, "--out", out], tmp_path, code=KILL_WHILE_STORING, KILL_AT="2")
     assert killed.returncode == -signal.SIGKILL
@@ -138,8 +147,8 @@ def test_second_run_on_the_same_output_is_refused_and_a_killed_lock_is_stale(env
     try:
         assert holder.stdout.readline().strip() == "locked"
         args = ["disperse", "--env", env_file, "--origin", "-90,0", "--years", "3", "--out", out]
-        res = run_cli(args, tmp_path)
-        assert res.returncode == 2 and not out.exists()
+        res = _in_process(args)                 # the lock is held by another process
+        assert res.exit_code == 2 and not out.exists()
         lines = error_lines(res.stderr)
         assert len(lines) == 1 and f"pid {holder.pid}" in lines[0] and "RUN.nc" in lines[0]
         assert "Traceback" not in res.stderr
@@ -147,8 +156,8 @@ def test_second_run_on_the_same_output_is_refused_and_a_killed_lock_is_stale(env
         holder.send_signal(signal.SIGKILL)
         holder.wait()
     assert lock_path(out).exists()              # left behind by the killed holder ...
-    res = run_cli(args, tmp_path)               # ... but not locked any more
-    assert res.returncode == 0, res.stderr
+    res = _in_process(args)                     # ... but not locked any more
+    assert res.exit_code == 0, res.output
     assert out.is_file() and not lock_path(out).exists()
 
 
@@ -299,3 +308,73 @@ def test_a_full_disk_is_one_clear_error_and_replaces_nothing(tmp_path):
         assert (full / "x.nc").read_bytes() == b"the previous file"
     finally:
         subprocess.run(["umount", str(full)], check=False)
+
+
+def test_a_failing_performance_step_leaves_the_average_untouched(tmp_path, monkeypatch):
+    from featherstar.cli import track
+    from featherstar.kinematics.points import write_tracks
+    from featherstar.kinematics.reference_data import load_reference_tracks
+
+    tracks = tmp_path / "tracks.csv"
+    write_tracks(tracks, list(load_reference_tracks().arms.values()), fps=15.0)
+    out = tmp_path / "avg.csv"
+    out.write_text("the previous average")
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("solver exploded")
+
+    monkeypatch.setattr(track, "_performance", broken)
+    res = CliRunner().invoke(track.app, ["average", str(tracks), "--out", str(out),
+                                         "--performance", "--no-cut"])
+    assert res.exit_code != 0 and "solver exploded" in res.stderr
+    assert out.read_text() == "the previous average"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["avg.csv", "tracks.csv"]
+
+
+def test_markup_in_names_is_printed_verbatim(env_file, tmp_path):
+    """Rich markup in a path or a hint neither crashes the printer nor vanishes."""
+    out = tmp_path / "x[/b]" / "RUN[red].nc"
+    res = _in_process(["disperse", "--env", env_file, "--origin", "-90,0", "--years", "2",
+                       "--out", out])
+    assert res.exit_code == 0, res.output
+    assert "RUN[red].nc" in res.stdout and out.is_file()
+    missing = _in_process(["swim", "--tracks", tmp_path / "x[/b].csv"])
+    assert missing.exit_code == 2 and "x[/b].csv: file not found" in missing.stderr
+    helped = _in_process(["swim", "--help"])
+    assert "[deg]" in helped.stdout
+
+
+def test_truncated_and_foreign_checkpoints_are_still_ignored_with_a_warning(env_file, tmp_path):
+    from featherstar.cli.main import app
+
+    runner = CliRunner()
+    base = ["disperse", "--env", str(env_file), "--years", "4", "--checkpoint-every", "1"]
+    other = tmp_path / "other.npz"
+    killed = run_cli([*base, "--origin", "-88,45", "--out", tmp_path / "o.nc",
+                      "--checkpoint", other], tmp_path, code=KILL_AT_DRIFT, KILL_AT="3")
+    assert killed.returncode == -signal.SIGKILL and other.is_file()
+    truncated = tmp_path / "truncated.npz"
+    truncated.write_bytes(other.read_bytes()[: other.stat().st_size // 2])
+    for ckpt, warning in ((truncated, "ignoring unreadable checkpoint"),
+                          (other, "written for other inputs")):
+        out = tmp_path / f"{ckpt.stem}.nc"
+        res = runner.invoke(app, [*base, "--origin", "-90,0", "--out", str(out),
+                                  "--checkpoint", str(ckpt)])
+        assert res.exit_code == 0, res.output
+        assert warning in res.stderr and res.stderr.count("warning:") == 1
+        assert out.is_file() and not ckpt.exists()
+
+
+def test_an_unwritable_out_is_found_before_any_work(tmp_path):
+    """A read-only file system (root's os.access would say yes): refused at the check."""
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    mount = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k,ro", "tmpfs", str(ro)],
+                           capture_output=True, text=True)
+    if mount.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs here ({mount.stderr.strip()})")
+    try:
+        with pytest.raises(InputError, match="cannot write in .*Read-only"):
+            Outputs().file(ro / "sub" / "RUN.nc", "--out")
+    finally:
+        subprocess.run(["umount", str(ro)], check=False)
