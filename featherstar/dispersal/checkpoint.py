@@ -164,7 +164,7 @@ def load_checkpoint(path, key: str, n: int) -> dict | None:
     if not path.is_file():
         return None
     try:
-        with np.load(path, allow_pickle=False) as data:
+        with open(path, "rb") as fh, np.load(fh, allow_pickle=False) as data:
             meta = json.loads(str(data["meta"]))
             state = {f: np.array(data[f]) for f in STATE_FIELDS}
     except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:

@@ -372,11 +372,12 @@ def frouin_clear_sky_par(cos_zenith, day_of_year, coefficients: FrouinCoefficien
     day = cz > 0.0
     mu = np.where(day, cz, 1.0)  # safe denominator; masked below
     d_ratio = earth_sun_distance_ratio(day_of_year)
-    transmission = np.exp(-(k.a + k.b / k.visibility) / mu) / (
-        1.0 - k.reflectance * (k.a_prime + k.b_prime / k.visibility)
-    )
-    vapour = np.exp(-k.a_v * (k.water_vapour / mu) ** k.b_v)
-    ozone = np.exp(-k.a_o * (k.ozone / mu) ** k.b_o)
+    with np.errstate(over="ignore"):  # a sun at the horizon: the path terms go to 0
+        transmission = np.exp(-(k.a + k.b / k.visibility) / mu) / (
+            1.0 - k.reflectance * (k.a_prime + k.b_prime / k.visibility)
+        )
+        vapour = np.exp(-k.a_v * (k.water_vapour / mu) ** k.b_v)
+        ozone = np.exp(-k.a_o * (k.ozone / mu) ** k.b_o)
     irradiance = k.i0 / d_ratio**2 * mu * transmission * vapour * ozone
     return np.where(day, irradiance, 0.0)
 

@@ -134,7 +134,15 @@ def _run_ffmpeg(video: Path, folder: Path, pattern: str, fps: float, size, info,
            "-i", str(video), "-vf", vf, "-start_number", "0", "-progress", "pipe:1",
            str(folder / pattern)]
     total = max(info.duration, 1e-9)
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    with subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                          text=True) as proc:
+        err = _follow_ffmpeg(proc, video, total, progress)
+    if proc.returncode != 0:
+        raise InputError(f"ffmpeg failed: {err.strip()[-400:]}", source=video)
+
+
+def _follow_ffmpeg(proc, video: Path, total: float, progress: bool) -> str:
+    """Read ffmpeg's progress lines (a progress bar when asked); returns its stderr."""
     if progress:
         from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
@@ -152,8 +160,8 @@ def _run_ffmpeg(video: Path, folder: Path, pattern: str, fps: float, size, info,
     else:
         proc.stdout.read()
     err = proc.stderr.read()
-    if proc.wait() != 0:
-        raise InputError(f"ffmpeg failed: {err.strip()[-400:]}", source=video)
+    proc.wait()
+    return err
 
 
 def extract_frames(video, out_dir, *, fps: float = THESIS_FPS, size=None,

@@ -30,13 +30,11 @@ def test_extract_count_and_times(video, tmp_path):
 
 
 def test_extract_resizes_and_shows_progress(video, tmp_path):
-    import imageio_ffmpeg
+    import matplotlib.image as mpimg
 
     seq = extract_frames(video, tmp_path / "g", fps=10, size=(32, 24), progress=True)
     assert seq.n_frames == 20
-    reader = imageio_ffmpeg.read_frames(str(seq.paths[0]))
-    assert next(reader)["size"] == (32, 24)
-    reader.close()
+    assert mpimg.imread(seq.paths[0]).shape[:2] == (24, 32)   # rows, columns
 
 
 def test_missing_video(tmp_path):
