@@ -4,7 +4,7 @@
 import pytest
 
 from featherstar.kinematics.reference_data import load_reference_tracks
-from featherstar.performance import analyse, build_model, frequency_sweep
+from featherstar.locomotion import analyse, build_model, frequency_sweep
 
 
 @pytest.fixture(scope="module")

@@ -2,15 +2,12 @@
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 from typing import Annotated
 
-import numpy as np
 import typer
 from rich.table import Table
 
-from ..errors import InputError
 from .common import cli_errors, console, emit_json
 
 Json = Annotated[bool, typer.Option("--json", help="Print machine-readable JSON.")]
@@ -103,11 +100,13 @@ def register(app: typer.Typer) -> None:
         json: Json = False,
     ):
         """Thrust, drag, speeds, payload, energy and COT of one stroke (Sec 4.3-4.5)."""
-        analysis = _analysis(tracks, arm, species, fps=fps, pinnule_angle=pinnule_angle,
+        from ..locomotion import analyse
+
+        analysis = analyse(_model(tracks, arm, species, fps=fps, pinnule_angle=pinnule_angle,
                              pinnules=not no_pinnules, omega=omega, pinnule_z=pinnule_z,
                              pinnule_normal=pinnule_normal, added_mass=added_mass,
                              smooth_passes=smooth_passes, cirri_angle=cirri_angle,
-                             seawater_method=seawater_method)
+                             seawater_method=seawater_method))
         out = analysis.as_dict()
         if json:
             emit_json(out)
@@ -131,25 +130,16 @@ def register(app: typer.Typer) -> None:
         json: Json = False,
     ):
         """Stroke-frequency sweep 6-15 fps and the maximum range velocity (Sec 4.6, Tab 5.7)."""
-        from ..energetics import maximum_range_velocity
-        from ..morphology import virtual_crinoid
-        from ..units import cot_cal_per_g_km
-
         if table is not None:
-            rows = read_sweep_table(table)
-            m = mass if mass is not None else virtual_crinoid(species).mass_in_air * 1e3
-            v, u, E = (np.array([r[k] for r in rows]) for k in ("v_mm_s", "u_mm_s",
-                                                                 "energy_cal_h"))
-            res = maximum_range_velocity(v / 1e3, u / 1e3, E, m)
-            out = res.as_dict()
-            out["sweep"] = [r | {"cot_cal_g_km": float(cot_cal_per_g_km(r["energy_cal_h"], m,
-                                                                          r["v_mm_s"] / 1e3))}
-                            for r in rows]
-        else:
-            from ..performance import frequency_sweep
+            from ..locomotion import mrv_from_sweep_table
+            from ..morphology import virtual_crinoid
 
-            analysis = _analysis(tracks, arm, species, omega=omega)
-            out = frequency_sweep(analysis.model, omega=omega).as_dict()
+            m = mass if mass is not None else virtual_crinoid(species).mass_in_air * 1e3
+            out = mrv_from_sweep_table(table, m).as_dict()
+        else:
+            from ..locomotion import frequency_sweep
+
+            out = frequency_sweep(_model(tracks, arm, species, omega=omega)).as_dict()
         if json:
             emit_json(out)
         else:
@@ -177,8 +167,8 @@ def register(app: typer.Typer) -> None:
         json: Json = False,
     ):
         """Refit the parametric stroke to the published descriptors and rewrite the files."""
-        from ..kinematics.reference import fit_reference_stroke
         from ..kinematics.reference_data import load_reference_parameters, write_reference
+        from ..locomotion.stroke_fit import fit_reference_stroke
         from ..morphology import virtual_crinoid
 
         crinoid = virtual_crinoid()
@@ -215,47 +205,17 @@ def _print_residuals(params, res, json):
     console.print(t)
 
 
-def _analysis(tracks, arm, species, *, fps=None, pinnule_angle=None, pinnules=True,
-              omega="joint", pinnule_z="drop", pinnule_normal="separate", added_mass=True,
-              smooth_passes=2, cirri_angle=None, seawater_method=None):
+def _model(tracks, arm, species, *, fps=None, pinnule_angle=None, pinnules=True,
+           omega="joint", pinnule_z="drop", pinnule_normal="separate", added_mass=True,
+           smooth_passes=2, cirri_angle=None, seawater_method=None):
     from ..hydrodynamics import HydroOptions
     from ..kinematics import read_tracks
     from ..kinematics.reference_data import load_reference_tracks
-    from ..performance import AnalysisOptions, analyse, build_model
+    from ..locomotion import AnalysisOptions, build_model
 
     points = load_reference_tracks() if tracks is None else read_tracks(tracks, arm=arm)
     opts = AnalysisOptions(pinnule_angle=pinnule_angle, pinnules=pinnules, omega=omega,
                            added_mass=added_mass, smooth_passes=smooth_passes, fps=fps,
                            cirri_angle=cirri_angle, seawater_method=seawater_method,
                            hydro=HydroOptions(pinnule_z=pinnule_z, pinnule_normal=pinnule_normal))
-    model = build_model(points.arm(arm), species, opts)
-    return analyse(model, omega=omega, added_mass=added_mass)
-
-
-SWEEP_COLUMNS = ("frequency_hz", "v_mm_s", "u_mm_s", "energy_cal_h")
-
-
-def read_sweep_table(path) -> list[dict]:
-    """Read a user's sweep table (CSV with frequency_hz,v_mm_s,u_mm_s,energy_cal_h)."""
-    path = Path(path)
-    if not path.is_file():
-        raise InputError("file not found", source=path, fix="give a CSV sweep table")
-    with path.open(newline="", encoding="utf-8-sig") as fh:
-        reader = csv.DictReader(line for line in fh if not line.startswith("#"))
-        cols = [c.strip() for c in (reader.fieldnames or [])]
-        missing = [c for c in SWEEP_COLUMNS if c not in cols]
-        if missing:
-            raise InputError(f"missing column(s) {', '.join(missing)}", source=path,
-                             variable="columns", fix=f"columns must be {','.join(SWEEP_COLUMNS)}")
-        rows = []
-        for i, raw in enumerate(reader, start=2):
-            try:
-                row = {c: float(raw[c]) for c in SWEEP_COLUMNS}
-            except (TypeError, ValueError):
-                raise InputError(f"row {i} is not numeric", source=path) from None
-            if not all(np.isfinite(list(row.values()))):
-                raise InputError(f"row {i} has NaN", source=path, variable="values")
-            rows.append(row)
-    if len(rows) < 2:
-        raise InputError("need at least two rows", source=path)
-    return rows
+    return build_model(points.arm(arm), species, opts)

@@ -5,7 +5,6 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated
 
-import numpy as np
 import typer
 from rich.table import Table
 
@@ -53,32 +52,14 @@ def frames(
               "first_time_s": float(seq.times[0]), "last_time_s": float(seq.times[-1]),
               "index": str(seq.index)}
     if figure is not None:
-        _frames_figure(seq, figure)
+        from ..tracking.figures import plot_frames
+
+        plot_frames(seq, figure)
         result["figure"] = str(figure)
     if json:
         emit_json(result)
     else:
         console.print(f"{seq.n_frames} frames at {fps:g} fps -> {out} (index {seq.index.name})")
-
-
-def _frames_figure(seq, path):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from ..io import atomic_path
-
-    picks = np.unique(np.linspace(0, seq.n_frames - 1, min(6, seq.n_frames)).astype(int))
-    fig, axes = plt.subplots(1, picks.size, figsize=(3 * picks.size, 2.4), squeeze=False)
-    for ax, k in zip(axes[0], picks, strict=True):
-        ax.imshow(plt.imread(seq.paths[k]))
-        ax.set_title(f"#{k}  t = {seq.times[k]:.3f} s", fontsize=8)
-        ax.axis("off")
-    fig.tight_layout()
-    with atomic_path(path, suffix=".png") as tmp:
-        fig.savefig(tmp, dpi=90, format="png")
-    plt.close(fig)
 
 
 @app.command()
@@ -185,9 +166,13 @@ def average(
     write_tracks(out, [avg.to_tracked_arm()], fps=avg.fps, metadata=meta)
     report = {"out": str(out), **avg.spread()}
     if performance:
-        report["performance"] = _performance(avg, all_cycles, species)
+        from ..locomotion import cycle_performance
+
+        report["performance"] = cycle_performance(avg, all_cycles, species)
     if figure is not None:
-        _average_figure(avg, figure)
+        from ..tracking.figures import plot_cycle_average
+
+        plot_cycle_average(avg, figure)
         report["figure"] = str(figure)
     if json:
         emit_json(report)
@@ -207,64 +192,3 @@ def average(
                 t.add_row(k, f"{v:.4g}", f"{c['mean']:.4g} ± {c['sd']:.2g}")
         console.print(t)
     console.print(f"wrote {out}")
-
-
-def _performance(avg, cycles, species):
-    """Locomotion analysis of the averaged model and of each cycle (Fig 5.11 filled/open)."""
-    from ..kinematics.points import TrackedArm
-    from ..performance import analyse, build_model
-
-    def run(tr):
-        d = analyse(build_model(tr, species)).as_dict()
-        return {k: float(v) for k, v in d.items() if isinstance(v, int | float)}
-
-    mean = run(avg.to_tracked_arm())
-    per = []
-    for c in cycles:
-        k = avg.arm_length / float(np.mean(_lengths(c)))
-        per.append(run(TrackedArm(arm=c.arm, frames=np.arange(c.n_frames), xy=c.xy * k,
-                                  fps=c.fps)))
-    keys = [k for k in mean if all(k in p for p in per)]
-    stats = {k: {"mean": float(np.nanmean([p[k] for p in per])),
-                 "sd": float(np.nanstd([p[k] for p in per], ddof=1)) if len(per) > 1 else 0.0}
-             for k in keys}
-    return {"average": mean, "cycles": stats, "per_cycle": per}
-
-
-def _lengths(cycle):
-    from ..kinematics import fit_arm_splines
-
-    return fit_arm_splines(cycle.xy).length
-
-
-def _average_figure(avg, path):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from ..io import atomic_path
-
-    fig, ax = plt.subplots(1, 3, figsize=(15, 4.5))
-    n = avg.angles.shape[0]
-    t = np.arange(n) / avg.fps
-    tip = np.degrees(avg.resampled[:, :, -1])
-    for k in range(tip.shape[0]):
-        ax[0].plot(t, tip[k], color="0.7", lw=0.8)
-    ax[0].plot(t, np.degrees(avg.angles[:, -1]), "k", lw=2, label="mean")
-    ax[0].fill_between(t, np.degrees(avg.angles[:, -1] - avg.angle_sd[:, -1]),
-                       np.degrees(avg.angles[:, -1] + avg.angle_sd[:, -1]), alpha=0.3)
-    ax[0].set(title="tip segment angle: cycles (grey), mean ± s.d.", xlabel="t [s]",
-              ylabel="φ [deg]")
-    S = avg.kinematics.slicing_points
-    for k in range(0, n, max(n // 10, 1)):
-        ax[1].plot(S[k, :, 0] * 1e3, S[k, :, 1] * 1e3, lw=1)
-    ax[1].set(title="averaged arm poses", xlabel="x [mm]", ylabel="y [mm]", aspect="equal")
-    im = ax[2].imshow(np.degrees(avg.angle_sd).T, aspect="auto", origin="lower",
-                      extent=(0, t[-1], 0, 1))
-    fig.colorbar(im, ax=ax[2], label="s.d. [deg]")
-    ax[2].set(title="spread over cycles", xlabel="t [s]", ylabel="s/L")
-    fig.tight_layout()
-    with atomic_path(path, suffix=".png") as tmp:
-        fig.savefig(tmp, dpi=100, format="png")
-    plt.close(fig)

@@ -17,10 +17,24 @@ from ..kinematics import ArmKinematics
 from ..morphology import VirtualCrinoid
 from ..units import GRAVITY
 
+#: Moment models of Eq 4.71 (SPEC §5): the true cross product, or the thesis's printed products.
+MOMENT_MODELS = ("cross", "thesis")
+
 
 def cross2(a, b):
     """z-component of the 2-D cross product a x b (arrays with last axis 2)."""
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
+def thesis_moment(r, force):
+    """The moment term of Eq 4.71 as printed, ``R_x y + R_y x`` [N m] (r = (x, y) [m] from the
+    centre of mass to the joint, force R [N]; arrays with last axis 2).
+
+    Not a moment: unlike the cross product ``x R_y - y R_x`` it changes when the axes are
+    rotated, and joint work computed with it does not balance the work of the external forces.
+    Kept only to reproduce the thesis's printed moments (``moment="thesis"``).
+    """
+    return force[..., 0] * r[..., 1] + force[..., 1] * r[..., 0]
 
 
 def added_mass(crinoid: VirtualCrinoid, kin: ArmKinematics) -> np.ndarray:
@@ -85,7 +99,7 @@ class JointLoads:
 
 
 def inverse_dynamics(kin: ArmKinematics, crinoid: VirtualCrinoid, fluid_force, pose, *,
-                     added_mass_on: bool = True) -> JointLoads:
+                     added_mass_on: bool = True, moment: str = "cross") -> JointLoads:
     """Joint forces and moments from tip to base (Eq 4.69-4.72, SPEC §5).
 
     Per segment: ``R_p + R_d + D + F_g = m a`` and
@@ -103,7 +117,16 @@ def inverse_dynamics(kin: ArmKinematics, crinoid: VirtualCrinoid, fluid_force, p
         Pinnule state (for the moment of inertia).
     added_mass_on : bool
         Include the added mass (Sec 4.4.1).
+    moment : {"cross", "thesis"}
+        ``"cross"`` (SPEC §5): moments of the joint reactions as true cross products r x R;
+        ``"thesis"``: Eq 4.71 as printed (:func:`thesis_moment`), a reproduction device that
+        breaks the work balance.
     """
+    if moment not in MOMENT_MODELS:
+        from ..errors import InputError
+
+        raise InputError(f"unknown value {moment!r}", variable="moment",
+                         fix=f"use one of {', '.join(MOMENT_MODELS)}")
     m_air = crinoid.organism_density * crinoid.segment_volume[None, :]
     m_add = added_mass(crinoid, kin) if added_mass_on else 0.0
     mass = np.broadcast_to(m_air + m_add, kin.angle.shape)
@@ -117,8 +140,9 @@ def inverse_dynamics(kin: ArmKinematics, crinoid: VirtualCrinoid, fluid_force, p
     R_next = np.concatenate([R_p[:, 1:], np.zeros_like(R_p[:, :1])], axis=1)  # = -R_d
     half = 0.5 * kin.length[None, :, None] * kin.axis
     r_p, r_d = -half, half
-    # Eq 4.71 with true cross products: M_p = I alpha - M_d - r_p x R_p - r_d x R_d
-    term = inertia * kin.alpha - cross2(r_p, R_p) + cross2(r_d, R_next)
+    # Eq 4.71: M_p = I alpha - M_d - r_p x R_p - r_d x R_d (with R_d = -R_next)
+    arm_moment = cross2 if moment == "cross" else thesis_moment
+    term = inertia * kin.alpha - arm_moment(r_p, R_p) + arm_moment(r_d, R_next)
     M_p = np.flip(np.cumsum(np.flip(term, axis=1), axis=1), axis=1)
     return JointLoads(force=R_p, moment=M_p, mass=np.asarray(mass), inertia=inertia)
 

@@ -12,6 +12,10 @@ fraction p of the cycle: w is the inverse of tau(w) = w + beta (1 - cos 2 pi w) 
 beta = pi (p - 1/2), which is smooth and periodic and monotone for |p - 1/2| < 1/pi.
 The arm is integrated from the base, sampled at 15 fps over one cycle of 29 frames, written
 out as a tracked-points file, and analysed through the same pipeline as a user's tracks.
+
+This module holds the kinematic model and its descriptors only; the fit, which needs the
+hydrodynamics for its thrust and speed targets, lives next to the locomotion chain
+(:mod:`featherstar.locomotion.stroke_fit`).
 """
 
 from __future__ import annotations
@@ -19,7 +23,6 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, fields
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from ..errors import InputError
 from .points import TrackedArm
@@ -198,77 +201,6 @@ def stroke_descriptors(kin, *, speed: float = REFERENCE_SPEED, unfold_ratio: flo
         "power_stroke_fraction": power_fraction,
         "non_thrusting_fraction": non_thrusting,
     }
-
-
-def _kinematics(params: StrokeParameters, brachial_lengths):
-    from .model import arm_kinematics
-
-    return arm_kinematics(stroke_arm(params), brachial_lengths)
-
-
-def fit_reference_stroke(brachial_lengths, initial: StrokeParameters | None = None, *,
-                         calibrate_thrust: bool = True, crinoid=None, max_nfev: int = 400):
-    """Fit the stroke parameters to :data:`DESCRIPTORS` by least squares (SPEC §3).
-
-    The descriptors are measured through the full kinematics pipeline (spline fit, slicing
-    into the given brachials, smoothing, derivatives) on the points the model generates.
-
-    Parameters
-    ----------
-    brachial_lengths : array_like
-        Brachial lengths of the mean arm [m].
-    initial : StrokeParameters, optional
-        Starting point.
-    calibrate_thrust : bool
-        Also fit the published net thrust at zero speed (:data:`THRUST_TARGET`, Tab 5.5).
-        The kinematic descriptors alone leave the stroke's thrust free within about +-30 %.
-    crinoid : VirtualCrinoid, optional
-        Needed when ``calibrate_thrust`` is set.
-    max_nfev : int
-        Maximum number of model evaluations.
-
-    Returns
-    -------
-    params : StrokeParameters
-    residuals : dict
-        Hard (un-smoothed) descriptors next to their targets.
-    """
-    x0 = (initial or StrokeParameters()).as_array()
-    lo, hi = LOWER.as_array(), UPPER.as_array()
-    names = list(DESCRIPTORS)
-    if calibrate_thrust and crinoid is None:
-        raise InputError("calibrate_thrust needs the crinoid", variable="crinoid")
-
-    def resid(x):
-        try:
-            kin = _kinematics(StrokeParameters.from_array(x), brachial_lengths)
-        except InputError:
-            return np.full(len(names) + 2, 1e3)
-        d = stroke_descriptors(kin, soft=True)
-        r = [(d[n] - DESCRIPTORS[n]) / DESCRIPTOR_SCALES[n] for n in names]
-        r.append(min(d["angular_velocity_peak_position"] - 0.75, 0.0) / 0.1)  # "near the tip"
-        if calibrate_thrust:
-            r.append((_zero_speed_thrust(kin, crinoid) - THRUST_TARGET) / THRUST_SCALE)
-        else:
-            r.append(0.0)
-        return np.array(r)
-
-    sol = least_squares(resid, np.clip(x0, lo, hi), bounds=(lo, hi), x_scale="jac",
-                        diff_step=1e-3, max_nfev=max_nfev)
-    params = StrokeParameters.from_array(sol.x)
-    kin = _kinematics(params, brachial_lengths)
-    out = descriptor_residuals(kin)
-    if crinoid is not None:
-        t0 = _zero_speed_thrust(kin, crinoid)
-        out["total_thrust"] = {"target": THRUST_TARGET if calibrate_thrust else None,
-                               "model": t0, "residual": t0 - THRUST_TARGET}
-    return params, out
-
-
-def _zero_speed_thrust(kin, crinoid) -> float:
-    from ..hydrodynamics import arm_forces
-
-    return crinoid.arms * arm_forces(kin, crinoid, 0.0).cycle_mean_y
 
 
 def descriptor_residuals(kin) -> dict:

@@ -129,7 +129,7 @@ def run_demo(out, *, environment: bool = True, dispersal: bool = True,
     from rich.console import Console
 
     from ..kinematics.reference_data import load_reference_tracks, reference_tracks_path
-    from ..performance import analyse, build_model, frequency_sweep, pinnule_angle_study
+    from ..locomotion import analyse, build_model, frequency_sweep, pinnule_angle_study
 
     console = Console(stderr=True)
     out = Path(out)

@@ -49,9 +49,14 @@ def compute(arm=None) -> dict:
     """Run every analysis the reproduction report needs; returns plain numbers."""
     from ..hydrodynamics import HydroOptions
     from ..kinematics.reference_data import load_reference_tracks
+    from ..locomotion import (
+        AnalysisOptions,
+        analyse,
+        build_model,
+        frequency_sweep,
+        pinnule_angle_study,
+    )
     from ..morphology import virtual_crinoid
-    from ..performance import AnalysisOptions, analyse, build_model, frequency_sweep
-    from ..performance.analysis import pinnule_angle_study
     from ..seawater import seawater_properties
     from ..seawater.kuder2011 import kuder2011_viscosity
 

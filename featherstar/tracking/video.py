@@ -160,13 +160,12 @@ def extract_frames(video, out_dir, *, fps: float = THESIS_FPS, size=None,
     total = max(info.duration, 1e-9)
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     if progress:
+        from rich.console import Console
         from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
-
-        from ..cli.common import err_console
 
         with Progress(TextColumn("[bold]frames[/] {task.description}"), BarColumn(),
                       TextColumn("{task.percentage:>3.0f}%"), TimeRemainingColumn(),
-                      console=err_console, transient=True) as bar:
+                      console=Console(stderr=True), transient=True) as bar:
             task = bar.add_task(video.name, total=total)
             for line in proc.stdout:
                 m = _TIME.match(line.strip())

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from featherstar.kinematics.reference_data import load_reference_tracks
-from featherstar.performance import (
+from featherstar.locomotion import (
     AnalysisOptions,
     analyse,
     build_model,

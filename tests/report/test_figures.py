@@ -8,7 +8,7 @@ from matplotlib.figure import Figure
 
 from featherstar.kinematics.reference import StrokeParameters, stroke_arm
 from featherstar.kinematics.reference_data import load_reference_tracks, reference_tracks_path
-from featherstar.performance import analyse, build_model, frequency_sweep
+from featherstar.locomotion import analyse, build_model, frequency_sweep
 from featherstar.report import figures as F
 from featherstar.report import locomotion_figures
 
