@@ -212,3 +212,179 @@ def reynolds_statistics(reynolds) -> dict:
         "share_above_2000": float((re > RE_LAMINAR_MAX).mean()),
         "n": int(re.size),
     }
+
+
+def soft_pinnule_pose(kin: ArmKinematics, swim_speed: float, unfold_ratio: float = 0.6,
+                      width: float = 0.004) -> np.ndarray:
+    """Smoothed pinnule pose in [0, 1] for fitting (tanh step of width *width* [m s-1]).
+
+    The on/off pose of :func:`pinnule_pose` makes the forces jump with the kinematics; the
+    smooth pose ``1/2 (1 + tanh(m / width))`` of the unfold margin
+    ``m = min(b, b - unfold_ratio |w_x|)`` (b the backward speed relative to the fluid) lets a
+    least-squares fit see gradients. :func:`arm_forces` blends the unfolded and folded forces
+    with it. Not used by the analysis itself.
+    """
+    w = relative_velocity(kin, swim_speed)
+    backward = -w[..., 1]
+    margin = np.minimum(backward, backward - unfold_ratio * np.abs(w[..., 0]))
+    return 0.5 * (1.0 + np.tanh(margin / width))
+
+
+class PinnularCrossFlowSum:
+    """Sum over the pinnulars of a segment of their cross-flow drag (Eq 4.45-4.46, 4.48), for
+    one normal velocity per segment-frame: all pinnulars of a segment move with the
+    brachial's centre, so only their diameters and lengths differ.
+
+    With each segment's pinnulars sorted by diameter, those at Re >= 1 (Kuemmel) are a prefix
+    and their sum is closed-form from prefix sums of l d and l d^(1/3); only the Lamb ones
+    (Re < 1) are evaluated one by one. Equals
+    ``cylinder_cross_flow_force(u[:, None], d[seg], l, rho, nu).sum(axis=1)`` to rounding.
+
+    Parameters
+    ----------
+    diameter : ndarray (n_seg, n_p)
+        Pinnular diameters [m].
+    length : ndarray (n_p,)
+        Pinnular lengths [m].
+    rho, nu : float
+        Water density [kg m-3] and kinematic viscosity [m2 s-1].
+    """
+
+    def __init__(self, diameter, length, rho: float, nu: float, *, _rows=None):
+        if _rows is not None:  # a gathered copy for given segment-frames (see :meth:`rows`)
+            self.d, self.length, self.p1, self.p2 = _rows
+        else:
+            d = np.asarray(diameter, dtype=float)
+            lengths = np.broadcast_to(np.asarray(length, dtype=float), d.shape)
+            order = np.argsort(-d, axis=1, kind="stable")
+            self.d = np.take_along_axis(d, order, axis=1)
+            self.length = np.take_along_axis(lengths, order, axis=1)
+            zero = np.zeros((d.shape[0], 1))
+            self.p1 = np.concatenate([zero, np.cumsum(self.length * self.d, axis=1)], axis=1)
+            self.p2 = np.concatenate([zero, np.cumsum(self.length * np.cbrt(self.d), axis=1)],
+                                     axis=1)
+        self.rho, self.nu = rho, nu
+        self.index = np.arange(self.d.shape[0])
+
+    def rows(self, segments) -> PinnularCrossFlowSum:
+        """The sums for one segment-frame per entry of *segments* (segment indices)."""
+        s = np.asarray(segments)
+        return PinnularCrossFlowSum(None, None, self.rho, self.nu,
+                                    _rows=(self.d[s], self.length[s], self.p1[s], self.p2[s]))
+
+    def __call__(self, u) -> np.ndarray:
+        """Summed signed force [N] for the normal velocities *u* [m s-1], one per row."""
+        a = np.abs(u)
+        x = a / self.nu
+        re = x[:, None] * self.d
+        kummel = re >= 1.0
+        k = kummel.sum(axis=1)
+        cd_re = 0.94 * x * self.p1[self.index, k] + 10.0 * np.cbrt(x) * self.p2[self.index, k]
+        rows = np.flatnonzero(k < self.d.shape[1])  # rows with Lamb pinnulars
+        if rows.size:
+            low = ~kummel[rows]
+            with np.errstate(divide="ignore"):  # Re = 0: log 0 = -inf, c_d Re = 0
+                lamb = 8.0 * np.pi / (2.0 - np.log(np.where(low, re[rows], 1.0)))
+            cd_re[rows] += np.where(low, self.length[rows] * lamb, 0.0).sum(axis=1)
+        return -0.5 * self.rho * self.nu * cd_re * u
+
+
+class ArmThrust:
+    """Cycle-mean y-force of one arm as a fast function of the swimming speed at a fixed pose.
+
+    Everything that does not depend on the swimming speed (segment axes, the body-frame flow
+    components, diameters, the unfolded segment-frames and the pinnule geometry) is computed
+    once; a call evaluates only the drag laws. Because the relative velocity is
+    ``w = u + (0, v)``, its axial and radial parts are linear in v (Eq 4.50). The pinnulars'
+    axial (flat-plate) force is separable in the pinnulars and summed in closed form.
+    Equals ``arm_forces(kin, crinoid, v, pose, options).cycle_mean_y`` to rounding.
+
+    Parameters
+    ----------
+    kin : ArmKinematics
+    crinoid : VirtualCrinoid
+    pose : ndarray of bool (n_frames, n_seg)
+        Pinnule state.
+    options : HydroOptions, optional
+    pinnule_sums : PinnularCrossFlowSum, optional
+        The crinoid's sorted pinnular geometry, to share between poses.
+    """
+
+    def __init__(self, kin: ArmKinematics, crinoid: VirtualCrinoid, pose,
+                 options: HydroOptions | None = None,
+                 pinnule_sums: PinnularCrossFlowSum | None = None):
+        opt = options or HydroOptions()
+        pose = np.asarray(pose, dtype=bool)
+        if crinoid.pinnules_per_brachial == 0:
+            pose = np.zeros_like(pose)
+        self.rho, self.nu = crinoid.water_density, crinoid.kinematic_viscosity
+        e_a = kin.axis
+        e_r = np.stack([-e_a[..., 1], e_a[..., 0]], axis=-1)
+        self.ua0 = np.einsum("fsc,fsc->fs", kin.velocity, e_a)
+        self.ur0 = np.einsum("fsc,fsc->fs", kin.velocity, e_r)
+        self.eay, self.ery = e_a[..., 1], e_r[..., 1]
+        self.length = np.broadcast_to(crinoid.brachial_length, pose.shape)
+        self.dia = np.where(pose, crinoid.brachial_diameter, crinoid.fused_diameter)
+        self.n_frames = pose.shape[0]
+        self._memo: dict[float, float] = {}
+        self.n_pin = crinoid.pinnules_per_brachial
+        self.pinnules = bool(self.n_pin and pose.any())
+        self.thesis_z = opt.pinnule_z == "thesis"
+        self.combined = opt.pinnule_normal == "combined"
+        if self.pinnules:
+            f, s = np.nonzero(pose)
+            psi = crinoid.pinnule_angle
+            self.cos, self.sin = np.cos(psi), np.sin(psi)
+            self.pua0, self.pur0 = self.ua0[f, s], self.ur0[f, s]
+            self.peay, self.pery = self.eay[f, s], self.ery[f, s]
+            if pinnule_sums is None:
+                pinnule_sums = PinnularCrossFlowSum(crinoid.pinnular_diameter,
+                                                    crinoid.pinnular_length, self.rho, self.nu)
+            # sum over the pinnulars of the flat-plate law's geometry, d sqrt(l) (Eq 4.47)
+            axial = (crinoid.pinnular_diameter * np.sqrt(crinoid.pinnular_length)).sum(axis=1)
+            self.axial_geometry = axial[s]
+            self.cross_flow = pinnule_sums.rows(s)
+
+    def __call__(self, speed: float) -> float:
+        """Cycle mean of the arm's y-force [N] at swimming speed [m s-1] (Eq 4.58-4.62).
+
+        Values are remembered: root finders evaluate their bracket ends again.
+        """
+        speed = float(speed)
+        value = self._memo.get(speed)
+        if value is None:
+            if len(self._memo) > 256:
+                self._memo.clear()
+            value = self._memo[speed] = self._evaluate(speed)
+        return value
+
+    def _evaluate(self, speed: float) -> float:
+        rho, nu = self.rho, self.nu
+        ua = self.ua0 + speed * self.eay
+        ur = self.ur0 + speed * self.ery
+        fa = cylinder_axial_force(ua, self.dia, self.length, rho, nu)
+        fr = cylinder_cross_flow_force(ur, self.dia, self.length, rho, nu)
+        total = float((fa * self.eay + fr * self.ery).sum())
+        if self.pinnules:
+            pua = self.pua0 + speed * self.peay
+            pur = self.pur0 + speed * self.pery
+            u_pa = pua * self.cos
+            u_pr = pua * self.sin
+            urr = pur
+            f_pa = (-0.664 * np.pi * rho * np.sqrt(nu) * self.axial_geometry
+                    * np.sqrt(np.abs(u_pa)) * u_pa)
+            if self.combined:
+                q = np.hypot(u_pr, urr)
+                f_q = self.cross_flow(q)  # signed against +q
+                safe = np.where(q > 0, q, 1.0)
+                f_pr = f_q * u_pr / safe
+                f_prr = f_q * urr / safe
+            else:
+                f_pr = self.cross_flow(u_pr)
+                f_prr = self.cross_flow(urr)
+            along = f_pa * self.cos + f_pr * self.sin
+            radial = f_prr
+            if self.thesis_z:
+                radial = radial + (-f_pa * self.sin + f_pr * self.cos)
+            total += self.n_pin * float((along * self.peay + radial * self.pery).sum())
+        return total / self.n_frames

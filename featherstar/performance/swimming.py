@@ -8,31 +8,37 @@ fixed-point iteration whose inner step is a bracketing root finder (``scipy.opti
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import brentq
 
 from ..errors import ConvergenceError
 from ..hydrodynamics import ArmForces, HydroOptions, arm_forces, body_drag, pinnule_pose
+from ..hydrodynamics.arm import ArmThrust, PinnularCrossFlowSum
 from ..kinematics import ArmKinematics
 from ..morphology import VirtualCrinoid
 from ..units import GRAVITY
 
 #: Upper bracket of the speed search [m s-1] (two orders above crinoid swimming speeds).
 SPEED_MAX = 2.0
+#: Pinnule poses whose speed-independent force terms a model keeps (:class:`ArmThrust`).
+POSE_CACHE = 8
 
 
 def _bracket(f, start: float, factor: float = 1.3):
-    """Bracket [lo, hi] with f(lo) > 0 >= f(hi), grown geometrically around *start* [m s-1].
+    """Bracket [lo, hi] with f(lo) > 0 >= f(hi), grown around *start* [m s-1].
 
-    Returns None when f(0) <= 0 (no positive root).
+    The step factor squares at every step (1.02, 1.04, 1.08, ...), so a close *start* gives
+    a tight bracket and a far one is still reached in a few steps. Returns None when
+    f(0) <= 0 (no positive root).
     """
     x = float(start)
     if f(x) > 0:
         lo = x
         hi = x * factor
         while f(hi) > 0:
+            factor = min(factor * factor, 4.0)
             lo, hi = hi, hi * factor
             if hi > SPEED_MAX:
                 raise ConvergenceError("no swimming speed below 2 m/s balances the forces")
@@ -40,6 +46,7 @@ def _bracket(f, start: float, factor: float = 1.3):
     hi = x
     lo = x / factor
     while f(lo) <= 0:
+        factor = min(factor * factor, 4.0)
         hi, lo = lo, lo / factor
         if lo < 1e-6 * start:
             return (0.0, hi) if f(0.0) > 0 else None
@@ -53,6 +60,7 @@ class SwimmingModel:
     crinoid: VirtualCrinoid
     kinematics: ArmKinematics
     options: HydroOptions = HydroOptions()
+    _thrust: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def pose(self, speed: float) -> np.ndarray:
         """Pinnule pose at swimming speed [m s-1] (Sec 4.2.3)."""
@@ -63,8 +71,27 @@ class SwimmingModel:
         return arm_forces(self.kinematics, self.crinoid, speed, pose, self.options)
 
     def arm_force(self, speed: float, pose=None) -> float:
-        """Net cycle-mean y-force of all arms [N] (Eq 4.57-4.59, 4.62)."""
-        return self.crinoid.arms * self.forces(speed, pose).cycle_mean_y
+        """Net cycle-mean y-force of all arms [N] (Eq 4.57-4.59, 4.62).
+
+        Evaluated by an :class:`~featherstar.hydrodynamics.arm.ArmThrust` kept per pose (the
+        speed solvers call this many times at few poses).
+        """
+        if pose is None:
+            pose = self.pose(speed)
+        key = np.asarray(pose, dtype=bool).tobytes()
+        thrust = self._thrust.get(key)
+        if thrust is None:
+            sums = self._thrust.get("pinnules")
+            if sums is None and self.crinoid.pinnules_per_brachial:
+                c = self.crinoid
+                sums = self._thrust["pinnules"] = PinnularCrossFlowSum(
+                    c.pinnular_diameter, c.pinnular_length, c.water_density,
+                    c.kinematic_viscosity)
+            if len(self._thrust) > POSE_CACHE:
+                self._thrust.pop(next(k for k in self._thrust if k != "pinnules"))
+            thrust = self._thrust[key] = ArmThrust(self.kinematics, self.crinoid, pose,
+                                                   self.options, sums)
+        return self.crinoid.arms * thrust(speed)
 
     def body_drag(self, speed: float) -> float:
         """Passive-body drag [N] at speed [m s-1]."""
@@ -85,8 +112,9 @@ class SwimmingModel:
 
         Fixed-point iteration on the pose (Sec 4.2.3, Fig 4.11): with the pose of the current
         speed fixed, the smooth force balance is solved by ``brentq`` in a bracket grown around
-        the current speed; the pose of the new speed is taken, until the speed changes by less
-        than *tol* (relative). If the pose keeps alternating, the balance sits on a pose
+        the current speed; the pose of the new speed is taken, until the solved speed's own
+        pose is the one it was solved with (self-consistent) or the speed changes by less than
+        *tol* (relative). If the pose keeps alternating, the balance sits on a pose
         switch and the coupled, piecewise-continuous residual is bracketed and solved instead.
 
         Parameters
@@ -109,22 +137,23 @@ class SwimmingModel:
         pose = self.pose(0.0 if v is None else v)
         seen = set()
         for _ in range(max_iter):
-            bracket = _bracket(lambda s, p=pose: residual(s, p), v or 0.05)
+            f = lambda s, p=pose: residual(s, p)  # noqa: E731
+            bracket = _bracket(f, v or 0.05, 1.02 if v else 1.3)
             if bracket is None:  # this pose cannot hold any speed: use the coupled residual
                 break
-            v_new = brentq(lambda s, p=pose: residual(s, p), *bracket, xtol=1e-12,
-                           rtol=1e-10)
+            v_new = brentq(f, *bracket, xtol=1e-12, rtol=1e-10)
+            new_pose = self.pose(v_new)
+            if np.array_equal(new_pose, pose):  # self-consistent: the pose of its own speed
+                return float(v_new)
             if v is not None and abs(v_new - v) <= tol * abs(v_new):
                 return float(v_new)
+            seen.add(pose.tobytes())
             v = v_new
-            new_pose = self.pose(v)
-            key = new_pose.tobytes()
-            if key in seen:
+            if new_pose.tobytes() in seen:  # the pose alternates: v sits on a pose switch
                 break
-            seen.add(key)
             pose = new_pose
         g = lambda s: residual(s, self.pose(s))  # noqa: E731
-        bracket = _bracket(g, v or 0.05)
+        bracket = _bracket(g, v or 0.05, 1.02 if v else 1.3)
         if bracket is None:
             raise ConvergenceError("no swimming speed balances the forces")
         return float(brentq(g, *bracket, xtol=1e-12, rtol=1e-10))

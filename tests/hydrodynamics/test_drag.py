@@ -139,3 +139,21 @@ def test_reynolds_statistics():
     s = reynolds_statistics([0.5, 10.0, 30.0, 3000.0])
     assert s["share_below_1"] == 0.25 and s["share_below_20"] == 0.5
     assert s["share_above_2000"] == 0.25 and s["max"] == 3000.0
+
+
+def test_fast_arm_thrust_equals_the_blade_element_forces():
+    """ArmThrust (closed-form pinnular sums, cached geometry) == arm_forces, every switch."""
+    from featherstar.hydrodynamics import HydroOptions, arm_forces
+    from featherstar.hydrodynamics.arm import ArmThrust
+    from featherstar.kinematics.reference_data import load_reference_tracks
+    from featherstar.locomotion import AnalysisOptions, build_model
+
+    arm = load_reference_tracks().arm()
+    for hydro in (HydroOptions(), HydroOptions(pinnule_z="thesis"),
+                  HydroOptions(pinnule_normal="combined")):
+        m = build_model(arm, options=AnalysisOptions(hydro=hydro))
+        for v in (0.0, 0.004, 0.02, 0.04, 0.1):
+            pose = m.pose(v)
+            ref = arm_forces(m.kinematics, m.crinoid, v, pose, hydro).cycle_mean_y
+            assert ArmThrust(m.kinematics, m.crinoid, pose, hydro)(v) == pytest.approx(
+                ref, rel=1e-12, abs=1e-18)
