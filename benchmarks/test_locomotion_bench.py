@@ -1,5 +1,6 @@
-"""Locomotion speed targets (issue 2): one analysis, and the 10-frequency sweep with MRV
-(target: under 2 s on the two-core machine). Run with ``make bench``."""
+"""Locomotion speed targets: one analysis; the 10-frequency sweep with MRV (issue 11 target
+<= 0.2 s, was 0.49 s: the per-pose ArmThrust and the self-consistent pose stop); a 20-stroke
+ensemble sweep (issue 11 target <= 5 s) on the two-core machine. Run with ``make bench``."""
 
 import pytest
 
@@ -26,3 +27,24 @@ def test_bench_one_analysis(benchmark, model):
 def test_bench_sweep_with_mrv(benchmark, model):
     s = benchmark.pedantic(frequency_sweep, args=(model,), rounds=3, iterations=1)
     assert s.mrv is not None and len(s.analyses) == 10
+
+
+ENSEMBLE_STROKES = 20
+
+
+@pytest.fixture(scope="module")
+def ensemble_models():
+    """20 strokes of the shipped ensemble (cycled when it has fewer members)."""
+    from featherstar.locomotion import load_stroke_ensemble
+
+    arms = load_stroke_ensemble().arms()
+    return [build_model(arms[k % len(arms)]) for k in range(ENSEMBLE_STROKES)]
+
+
+def test_bench_ensemble_sweep(benchmark, ensemble_models):
+    """Issue 11 target: a 20-stroke ensemble sweep (10 frequencies and the MRV each) <= 5 s."""
+    def run():
+        return [frequency_sweep(m) for m in ensemble_models]
+
+    out = benchmark.pedantic(run, rounds=1, iterations=1)
+    assert len(out) == ENSEMBLE_STROKES and all(s.mrv is not None for s in out)

@@ -1,4 +1,5 @@
-"""Locomotion commands: seawater, morphology, swim, mrv, reference-stroke (thesis ch. 4.1-4.6)."""
+"""Locomotion commands: seawater, morphology, swim, mrv, swimmers, reference-stroke
+(thesis ch. 4.1-4.6, 6.3)."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ from typing import Annotated
 import typer
 from rich.table import Table
 
+from ..errors import InputError
 from .common import cli_errors, console, emit_json
 
 Json = Annotated[bool, typer.Option("--json", help="Print machine-readable JSON.")]
@@ -18,6 +20,21 @@ Species = Annotated[
 Tracks = Annotated[
     Path | None,
     typer.Option("--tracks", help="Tracked-points CSV (default: the shipped reference stroke)."),
+]
+StrokeOpt = Annotated[
+    str | None,
+    typer.Option("--stroke", help="default | speed-calibrated | kinematic-only | FILE (tracks "
+                                  "CSV or stroke TOML); default: the shipped default stroke."),
+]
+EnsembleOpt = Annotated[
+    bool,
+    typer.Option("--stroke-ensemble", help="Run every stroke of the shipped ensemble and report "
+                                           "the median and range of each output."),
+]
+Moment = Annotated[
+    str,
+    typer.Option(help="Joint moments: 'cross' (r x R, SPEC §5) or 'thesis' (Eq 4.71 as printed; "
+                      "a reproduction device that breaks the work balance)."),
 ]
 
 
@@ -78,6 +95,8 @@ def register(app: typer.Typer) -> None:
     @cli_errors
     def swim(
         tracks: Tracks = None,
+        stroke: StrokeOpt = None,
+        stroke_ensemble: EnsembleOpt = False,
         arm: Annotated[str | None, typer.Option(help="Arm id in the tracks file.")] = None,
         fps: Annotated[float | None, typer.Option(help="Replay frame rate [s-1].")] = None,
         pinnule_angle: Annotated[
@@ -86,6 +105,7 @@ def register(app: typer.Typer) -> None:
                                                   help="Arms without pinnules.")] = False,
         omega: Annotated[str, typer.Option(help="Joint power with 'joint' or 'segment' omega.")]
         = "joint",
+        moment: Moment = "cross",
         pinnule_z: Annotated[str, typer.Option(help="'drop' or 'thesis' (SPEC §4).")] = "drop",
         pinnule_normal: Annotated[str, typer.Option(help="'separate' or 'combined'.")]
         = "separate",
@@ -100,14 +120,21 @@ def register(app: typer.Typer) -> None:
         json: Json = False,
     ):
         """Thrust, drag, speeds, payload, energy and COT of one stroke (Sec 4.3-4.5)."""
-        from ..locomotion import analyse
+        opts = _options(fps=fps, pinnule_angle=pinnule_angle, pinnules=not no_pinnules,
+                        omega=omega, moment=moment, pinnule_z=pinnule_z,
+                        pinnule_normal=pinnule_normal, added_mass=added_mass,
+                        smooth_passes=smooth_passes, cirri_angle=cirri_angle,
+                        seawater_method=seawater_method)
+        if stroke_ensemble:
+            from ..locomotion import ensemble_swim
 
-        analysis = analyse(_model(tracks, arm, species, fps=fps, pinnule_angle=pinnule_angle,
-                             pinnules=not no_pinnules, omega=omega, pinnule_z=pinnule_z,
-                             pinnule_normal=pinnule_normal, added_mass=added_mass,
-                             smooth_passes=smooth_passes, cirri_angle=cirri_angle,
-                             seawater_method=seawater_method))
-        out = analysis.as_dict()
+            _no_stroke_with_ensemble(tracks, stroke)
+            out = ensemble_swim(None, species, opts)
+            _print_ensemble(out, "Swimming performance over the stroke ensemble", json)
+            return
+        from ..locomotion import analyse, build_model
+
+        out = analyse(build_model(_arm(tracks, stroke, arm), species, opts)).as_dict()
         if json:
             emit_json(out)
         else:
@@ -119,6 +146,8 @@ def register(app: typer.Typer) -> None:
     @cli_errors
     def mrv(
         tracks: Tracks = None,
+        stroke: StrokeOpt = None,
+        stroke_ensemble: EnsembleOpt = False,
         table: Annotated[Path | None, typer.Option(
             help="CSV with frequency_hz,v_mm_s,u_mm_s,energy_cal_h to fit instead of the model.")]
         = None,
@@ -126,20 +155,41 @@ def register(app: typer.Typer) -> None:
         = None,
         arm: Annotated[str | None, typer.Option(help="Arm id in the tracks file.")] = None,
         omega: Annotated[str, typer.Option(help="'joint' or 'segment'.")] = "joint",
+        moment: Moment = "cross",
         species: Species = None,
+        write_performance: Annotated[Path | None, typer.Option(
+            "--write-performance",
+            help="Write a copy of the species file with the stroke's MRV as its [performance] "
+                 "table (swim_speed, swim_cost; for the dispersal engine); with "
+                 "--stroke-ensemble the ensemble's ranges are added.")] = None,
         json: Json = False,
     ):
         """Stroke-frequency sweep 6-15 fps and the maximum range velocity (Sec 4.6, Tab 5.7)."""
+        opts = _options(omega=omega, moment=moment)
         if table is not None:
             from ..locomotion import mrv_from_sweep_table
             from ..morphology import virtual_crinoid
 
+            if write_performance is not None:
+                raise InputError("--write-performance needs a stroke, not --table",
+                                 variable="--write-performance")
             m = mass if mass is not None else virtual_crinoid(species).mass_in_air * 1e3
             out = mrv_from_sweep_table(table, m).as_dict()
-        else:
-            from ..locomotion import frequency_sweep
+        elif stroke_ensemble and write_performance is None:
+            from ..locomotion import ensemble_mrv
 
-            out = frequency_sweep(_model(tracks, arm, species, omega=omega)).as_dict()
+            _no_stroke_with_ensemble(tracks, stroke)
+            _print_ensemble(ensemble_mrv(None, species, opts), "MRV over the stroke ensemble",
+                            json)
+            return
+        else:
+            from ..locomotion import build_model, frequency_sweep
+
+            sweep = frequency_sweep(build_model(_arm(tracks, stroke, arm), species, opts))
+            out = sweep.as_dict()
+            if write_performance is not None:
+                out["performance"] = _write_performance(sweep, tracks, stroke, species, opts,
+                                                        write_performance, stroke_ensemble)
         if json:
             emit_json(out)
         else:
@@ -152,70 +202,256 @@ def register(app: typer.Typer) -> None:
             console.print(t)
             console.print(_table("MRV", {k: v for k, v in out.items()
                                          if isinstance(v, float)}))
+            if "performance" in out:
+                console.print(f"wrote {out['performance']['file']}")
 
-    ref = typer.Typer(help="The shipped reference stroke (SPEC §3).")
+    @app.command()
+    @cli_errors
+    def swimmers(
+        tracks: Tracks = None,
+        stroke: StrokeOpt = None,
+        arm: Annotated[str | None, typer.Option(help="Arm id in the tracks file.")] = None,
+        species: Species = None,
+        figure: Annotated[Path | None, typer.Option(
+            help="Write the COT-against-mass figure (PNG and SVG, suffix added).")] = None,
+        json: Json = False,
+    ):
+        """Our MRV next to a fish of the same mass (Sec 6.3, Tab 6.1, Fig 6.3)."""
+        from ..locomotion import build_model, frequency_sweep, stroke_label
+        from ..locomotion.swimmers import swimmer_comparison
+
+        model = build_model(_arm(tracks, stroke, arm), species)
+        sweep = frequency_sweep(model)
+        if sweep.mrv is None:
+            raise InputError("the sweep has no MRV (energy does not rise with speed)",
+                             variable="stroke")
+        out = swimmer_comparison(model, sweep)
+        out["stroke"] = stroke_label(tracks if tracks is not None else stroke)
+        if figure is not None:
+            from ..report.figures import plot_cot_mass
+
+            out["figure"] = [str(p) for p in plot_cot_mass({out["stroke"]: out},
+                                                            figure.with_suffix(""))]
+        if json:
+            emit_json(out)
+            return
+        t = Table(title=f"Against a fish of {out['mass_g']:.2f} g ({out['stroke']} stroke)")
+        for col in ("quantity", "P. kerguelensis", "fish"):
+            t.add_column(col, justify="right")
+        for k, v in out["crinoid"].items():
+            f = out["fish"][k]
+            t.add_row(k, f"{v:.4g}", "–" if f is None else f"{f:.4g}")
+        console.print(t)
+        console.print(f"share of thrust left after gravity {out['thrust_share_after_gravity']:.3f}"
+                      f"; Brett & Glass COT {out['brett_glass_cot_cal_g_km']:.3g} cal/g/km")
+        for p in out.get("figure", []):
+            console.print(f"wrote {p}")
+
+    ref = typer.Typer(help="The shipped reference strokes (SPEC §3, issue 11).")
     app.add_typer(ref, name="reference-stroke")
 
     @ref.command("fit")
     @cli_errors
     def reference_fit(
         out_dir: Annotated[Path | None, typer.Option(
-            help="Where to write reference_stroke.toml/.csv (default: the package data).")]
+            help="Where to write the stroke .toml/.csv (default: the package data).")]
         = None,
         calibrate_thrust: Annotated[bool, typer.Option(
             help="Also fit the published zero-speed thrust (13.72 mN).")] = True,
+        calibrate_speed: Annotated[bool, typer.Option(
+            help="Also fit v(15 fps) = 36.3 mm/s (writes reference_stroke_speed_calibrated).")]
+        = False,
+        starts: Annotated[int, typer.Option(help="Number of starts (seeded).")] = 4,
+        seed: Annotated[int, typer.Option(help="Seed of the perturbed starts.")] = 0,
+        spread: Annotated[float, typer.Option(
+            help="Start perturbation, share of each parameter's bound range.")] = 0.15,
+        max_nfev: Annotated[int, typer.Option(
+            help="Evaluations per start with the smoothed pinnule pose.")] = 200,
+        refine_nfev: Annotated[int, typer.Option(
+            help="Evaluations per start of the refine with the real pose.")] = 40,
+        workers: Annotated[int, typer.Option(help="Processes for the starts.")] = 1,
+        write: Annotated[bool, typer.Option(help="Write the fitted stroke files.")] = True,
+        write_ensemble: Annotated[bool, typer.Option(
+            help="With --calibrate-speed: also write the ensemble of equally good starts.")]
+        = False,
         json: Json = False,
     ):
-        """Refit the parametric stroke to the published descriptors and rewrite the files."""
-        from ..kinematics.reference_data import load_reference_parameters, write_reference
-        from ..locomotion.stroke_fit import fit_reference_stroke
+        """Refit the parametric stroke (multi-start, smoothed pose then real pose).
+
+        The starts are the default and the kinematic-only strokes (both, with
+        --calibrate-speed) and seeded perturbations of them, so a rerun with the same
+        options reproduces the shipped files.
+        """
+        from ..kinematics.reference_data import data_dir, write_reference
+        from ..locomotion.stroke_fit import (
+            build_stroke_ensemble,
+            descriptor_misfit,
+            fit_reference_stroke,
+        )
+        from ..locomotion.strokes import ENSEMBLE_NAME, STROKES, load_stroke_parameters
         from ..morphology import virtual_crinoid
 
         crinoid = virtual_crinoid()
-        start, _ = load_reference_parameters()
-        with console.status("fitting the reference stroke ..."):
-            params, res = fit_reference_stroke(crinoid.brachial_length, start, crinoid=crinoid,
-                                               calibrate_thrust=calibrate_thrust)
-        p1, p2 = write_reference(params, res, out_dir, calibrate_thrust=calibrate_thrust)
-        _print_residuals(params, res, json)
-        if not json:
-            console.print(f"wrote {p1} and {p2}")
+        name = "speed-calibrated" if calibrate_speed else (
+            "default" if calibrate_thrust else "kinematic-only")
+        centres = {"speed-calibrated": ["default", "kinematic-only"],
+                   "default": ["default"], "kinematic-only": ["kinematic-only"]}[name]
+        start = [load_stroke_parameters(c) for c in centres]
+        with console.status(f"fitting the {name} stroke ({starts} starts) ..."):
+            fit = fit_reference_stroke(crinoid, start, calibrate_thrust=calibrate_thrust,
+                                       calibrate_speed=calibrate_speed, starts=starts,
+                                       seed=seed, spread=spread, max_nfev=max_nfev,
+                                       refine_nfev=refine_nfev, workers=workers)
+        out = fit.as_dict() | {"stroke": name, "default_descriptor_misfit": descriptor_misfit(
+            load_stroke_parameters("default"), crinoid)}
+        if write:
+            p1, p2 = write_reference(fit.params, fit.residuals, out_dir,
+                                     calibrate_thrust=calibrate_thrust,
+                                     calibrate_speed=calibrate_speed, name=STROKES[name],
+                                     extra={"descriptor_misfit": fit.misfit, "starts": starts,
+                                            "seed": seed, "spread": spread,
+                                            "max_nfev": max_nfev, "refine_nfev": refine_nfev})
+            out["files"] = [str(p1), str(p2)]
+        if write_ensemble:
+            if not calibrate_speed:
+                raise InputError("--write-ensemble needs --calibrate-speed",
+                                 variable="--write-ensemble")
+            folder = out_dir if out_dir is not None else data_dir()
+            ens = build_stroke_ensemble(crinoid, fit=fit, out=Path(folder) / ENSEMBLE_NAME)
+            out["ensemble"] = {k: ens[k] for k in ("members", "criterion", "file", "table")}
+            if ens["file"] is not None:
+                out.setdefault("files", []).append(ens["file"])
+        _print_fit(out, json)
+
+    @ref.command("ensemble")
+    @cli_errors
+    def reference_ensemble(
+        out: Annotated[Path | None, typer.Option(
+            help="Ensemble TOML (default: the package's reference_stroke_ensemble.toml).")]
+        = None,
+        starts: Annotated[int, typer.Option(help="Number of speed-calibrated starts.")] = 40,
+        seed: Annotated[int, typer.Option(help="Seed of the perturbed starts.")] = 1,
+        spread: Annotated[float, typer.Option(
+            help="Start perturbation, share of each parameter's bound range.")] = 0.15,
+        max_nfev: Annotated[int, typer.Option(help="Smoothed-pose evaluations per start.")]
+        = 120,
+        refine_nfev: Annotated[int, typer.Option(help="Real-pose evaluations per start.")]
+        = 20,
+        workers: Annotated[int, typer.Option(help="Processes for the starts.")] = 1,
+        json: Json = False,
+    ):
+        """Fit many speed-calibrated strokes and keep the equally good ones (issue 11)."""
+        from ..kinematics.reference_data import data_dir
+        from ..locomotion.stroke_fit import build_stroke_ensemble
+        from ..locomotion.strokes import ENSEMBLE_NAME, load_stroke_parameters
+        from ..morphology import virtual_crinoid
+
+        centres = [load_stroke_parameters(c) for c in ("default", "kinematic-only")]
+        with console.status(f"fitting {starts} speed-calibrated strokes ..."):
+            res = build_stroke_ensemble(virtual_crinoid(), centres, starts=starts, seed=seed,
+                                        spread=spread, max_nfev=max_nfev,
+                                        refine_nfev=refine_nfev, workers=workers,
+                                        out=out or data_dir() / ENSEMBLE_NAME)
+        if json:
+            emit_json(res)
+        else:
+            console.print(f"{res['members']} of {starts} starts meet: {res['criterion']}")
+            console.print(f"wrote {res['file']}")
 
     @ref.command("show")
     @cli_errors
-    def reference_show(json: Json = False):
-        """Print the committed stroke parameters and descriptor residuals."""
+    def reference_show(stroke: StrokeOpt = None, json: Json = False):
+        """Print a stroke's parameters and its stored residual table."""
         from ..kinematics.reference_data import load_reference_parameters
+        from ..locomotion.strokes import STROKES, stroke_parameters_path
 
-        params, res = load_reference_parameters()
-        _print_residuals(params, res, json)
+        key = stroke or "default"
+        path = stroke_parameters_path(key) if key in STROKES else Path(key)
+        params, res = load_reference_parameters(path)
+        _print_fit({"stroke": key, "parameters": params.as_dict(), "descriptors": res}, json)
 
 
-def _print_residuals(params, res, json):
+def _print_fit(out, json):
     if json:
-        emit_json({"parameters": params.as_dict(), "descriptors": res})
+        emit_json(out)
         return
-    console.print(_table("Stroke parameters", params.as_dict()))
-    t = Table(title="Descriptor residuals")
-    for col in ("descriptor", "target", "model", "residual"):
+    console.print(_table(f"Stroke parameters ({out.get('stroke', '')})", out["parameters"]))
+    t = Table(title="Residual table")
+    for col in ("quantity", "target", "model", "residual"):
         t.add_column(col, justify="right")
-    for name, row in res.items():
+    for name, row in out["descriptors"].items():
         t.add_row(name, *(f"{row.get(k):.4g}" if isinstance(row.get(k), float) else
                           str(row.get(k, "")) for k in ("target", "model", "residual")))
     console.print(t)
+    if "descriptor_misfit" in out:
+        console.print(f"descriptor misfit {out['descriptor_misfit']:.3f} "
+                      f"(default stroke {out['default_descriptor_misfit']:.3f})")
+    if out.get("starts"):
+        t = Table(title="Starts")
+        for col in ("start", "basin", "cost", "descriptor misfit", "T0 [mN]",
+                    "v(15 fps) [mm/s]", "nfev"):
+            t.add_column(col, justify="right")
+        for s in out["starts"]:
+            t.add_row(str(s["start"]), str(s["basin"]), f"{s['cost']:.4g}",
+                      f"{s['descriptor_misfit']:.3f}", f"{s['thrust_mN']:.3f}",
+                      f"{s['v_15fps_mm_s']:.2f}", str(s["nfev"]))
+        console.print(t)
+    for f in out.get("files", []):
+        console.print(f"wrote {f}")
 
 
-def _model(tracks, arm, species, *, fps=None, pinnule_angle=None, pinnules=True,
-           omega="joint", pinnule_z="drop", pinnule_normal="separate", added_mass=True,
-           smooth_passes=2, cirri_angle=None, seawater_method=None):
+def _print_ensemble(out, title, json):
+    if json:
+        emit_json(out)
+        return
+    t = Table(title=f"{title} ({out['members']} strokes)")
+    for col in ("quantity", "median", "min", "max"):
+        t.add_column(col, justify="right")
+
+    def rows(d, prefix=""):
+        for k, v in d.items():
+            if isinstance(v, dict) and "median" in v:
+                t.add_row(prefix + k, *(f"{v[c]:.4g}" if v[c] is not None else "–"
+                                        for c in ("median", "min", "max")))
+            elif isinstance(v, dict):
+                rows(v, f"{prefix}{k} ")
+
+    rows({k: v for k, v in out.items() if k != "sweep"})
+    console.print(t)
+
+
+def _no_stroke_with_ensemble(tracks, stroke):
+    if tracks is not None or stroke is not None:
+        raise InputError("--stroke-ensemble runs the shipped ensemble; leave out --stroke "
+                         "and --tracks", variable="--stroke-ensemble")
+
+
+def _write_performance(sweep, tracks, stroke, species, opts, path, with_ensemble):
+    from ..locomotion import ensemble_mrv, stroke_label, swim_performance_from_mrv
+    from ..locomotion import write_performance as write
+
+    label = stroke_label(tracks if tracks is not None else stroke)
+    ens = ensemble_mrv(None, species, opts) if with_ensemble else None
+    perf = swim_performance_from_mrv(sweep.mrv, label, ensemble=ens)
+    written = write(species, perf, path)
+    return perf.as_dict() | {"file": str(written)}
+
+
+def _options(*, fps=None, pinnule_angle=None, pinnules=True, omega="joint", moment="cross",
+             pinnule_z="drop", pinnule_normal="separate", added_mass=True, smooth_passes=2,
+             cirri_angle=None, seawater_method=None):
     from ..hydrodynamics import HydroOptions
-    from ..kinematics import read_tracks
-    from ..kinematics.reference_data import load_reference_tracks
-    from ..locomotion import AnalysisOptions, build_model
+    from ..locomotion import AnalysisOptions
 
-    points = load_reference_tracks() if tracks is None else read_tracks(tracks, arm=arm)
-    opts = AnalysisOptions(pinnule_angle=pinnule_angle, pinnules=pinnules, omega=omega,
-                           added_mass=added_mass, smooth_passes=smooth_passes, fps=fps,
-                           cirri_angle=cirri_angle, seawater_method=seawater_method,
+    return AnalysisOptions(pinnule_angle=pinnule_angle, pinnules=pinnules, omega=omega,
+                           moment=moment, added_mass=added_mass, smooth_passes=smooth_passes,
+                           fps=fps, cirri_angle=cirri_angle, seawater_method=seawater_method,
                            hydro=HydroOptions(pinnule_z=pinnule_z, pinnule_normal=pinnule_normal))
-    return build_model(points.arm(arm), species, opts)
+
+
+def _arm(tracks, stroke, arm):
+    from ..locomotion import load_stroke
+
+    if tracks is not None and stroke is not None:
+        raise InputError("give --tracks or --stroke, not both", variable="--stroke")
+    return load_stroke(tracks if tracks is not None else stroke, arm=arm)

@@ -40,23 +40,24 @@ def demo(
     dispersal: bool = typer.Option(True, help="Run the demo scenario set."),
     resolution: float = typer.Option(None, help="Environment grid cell size [m]."),
     workers: int = typer.Option(2, help="Local dask workers for the scenarios."),
+    stroke: str = typer.Option("default", help="default | speed-calibrated | kinematic-only | "
+                                               "FILE: the stroke of the locomotion part."),
 ):
     """Run the main job on the embedded default data and write a report."""
     from ..report.demo import run_demo
 
     run_demo(out, environment=environment, dispersal=dispersal, resolution=resolution,
-             workers=workers)
+             workers=workers, stroke=stroke)
 
 
 @app.command()
 def reproduction(
     out: str = typer.Option("docs/reproduction.md", help="Markdown file to write."),
 ):
-    """Regenerate docs/reproduction.md: thesis numbers next to ours and the SPEC switches."""
-    from ..io import write_text_atomic
-    from ..report.reproduction import reproduction_markdown
+    """Regenerate docs/reproduction.md (and its figures/): thesis numbers next to ours."""
+    from ..report.reproduction import write_reproduction
 
-    path = write_text_atomic(out, reproduction_markdown())
+    path = write_reproduction(out)
     typer.echo(f"wrote {path}")
 
 

@@ -48,21 +48,40 @@ def _toml_value(v):
 
 
 def write_reference(params: StrokeParameters, residuals: dict, out_dir=None,
-                    *, calibrate_thrust: bool = True) -> tuple[Path, Path]:
-    """Write the parameters (with descriptor residuals) and the tracked-points file."""
+                    *, calibrate_thrust: bool = True, calibrate_speed: bool = False,
+                    name: str = "reference_stroke", extra: dict | None = None
+                    ) -> tuple[Path, Path]:
+    """Write the parameters (with descriptor residuals) and the tracked-points file.
+
+    Parameters
+    ----------
+    params : StrokeParameters
+    residuals : dict
+        Residual table (target, model, residual per row).
+    out_dir : path, optional
+        Folder (default: the package data).
+    calibrate_thrust, calibrate_speed : bool
+        The targets the stroke was fitted to (recorded in the file).
+    name : str
+        File stem: ``<name>.toml`` and ``<name>.csv``.
+    extra : dict, optional
+        More top-level scalar keys (e.g. the descriptor misfit).
+    """
     out = Path(out_dir) if out_dir else data_dir()
     lines = ["# Reference stroke of the parametric arm model (SPEC §3), fitted by",
              "# `featherstar reference-stroke fit`. Angles in rad; see",
              "# featherstar/kinematics/reference.py for the model.",
-             f"calibrate_thrust = {'true' if calibrate_thrust else 'false'}", "",
-             "[parameters]"]
+             f"calibrate_thrust = {'true' if calibrate_thrust else 'false'}",
+             f"calibrate_speed = {'true' if calibrate_speed else 'false'}"]
+    lines += [f"{k} = {_toml_value(v)}" for k, v in (extra or {}).items()]
+    lines += ["", "[parameters]"]
     lines += [f"{k} = {float(v)!r}" for k, v in params.as_dict().items()]
-    for name, row in residuals.items():
-        lines += ["", f"[descriptors.{name}]"]
+    for row_name, row in residuals.items():
+        lines += ["", f"[descriptors.{row_name}]"]
         lines += [f"{k} = {_toml_value(v)}" for k, v in row.items()]
-    p_params = write_text_atomic(out / PARAMS_NAME, "\n".join(lines) + "\n")
+    p_params = write_text_atomic(out / f"{name}.toml", "\n".join(lines) + "\n")
     arm = stroke_arm(params)
-    p_tracks = write_tracks(out / TRACKS_NAME, [arm], fps=FPS,
+    p_tracks = write_tracks(out / f"{name}.csv", [arm], fps=FPS,
                             metadata={"source": "featherstar reference stroke (SPEC §3)",
                                       "arm": arm.arm, "side": "right"})
     return p_params, p_tracks

@@ -2,13 +2,19 @@
 
 A species is described by a TOML file (see ``presets/promachocrinus_kerguelensis.toml``);
 :func:`load_species` validates it at load time and returns a frozen :class:`Species`.
+
+The optional ``[performance]`` table carries the swimming speed and cost at the maximum range
+velocity (MRV, Sec 4.6, Tab 5.9) with their provenance, for the dispersal engine:
+``featherstar mrv --species FILE --write-performance OUT.toml`` writes it from a stroke's MRV
+(:func:`species_toml_with_performance`).
 """
 
 from __future__ import annotations
 
 import math
+import re
 import tomllib
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 
@@ -53,6 +59,94 @@ class Water:
 
 
 @dataclass(frozen=True)
+class SwimPerformance:
+    """Swimming at the maximum range velocity, with its provenance (``[performance]``).
+
+    Attributes
+    ----------
+    swim_speed : float
+        Swimming speed at the MRV [m s-1] (the vertical MRV speed, Tab 5.7, 5.9).
+    swim_cost : float
+        Metabolic cost of swimming at the MRV [cal h-1] (E_MRV, Tab 5.7, 5.9).
+    stroke : str
+        Stroke the numbers come from (``default``, ``speed-calibrated``, a file name, or
+        ``thesis`` for the printed Tab 5.9 values).
+    source : str
+        Who computed them (e.g. ``featherstar 0.1.0 mrv``, or the thesis table).
+    date : str
+        ISO date of the computation ("" when unknown).
+    swim_speed_range, swim_cost_range : (float, float) or None
+        Range over a stroke ensemble [m s-1], [cal h-1], when one was run.
+    """
+
+    swim_speed: float = 0.029
+    swim_cost: float = 12.3
+    stroke: str = "thesis"
+    source: str = "Owsianowski thesis Tab 5.9 (MRV)"
+    date: str = ""
+    swim_speed_range: tuple[float, float] | None = None
+    swim_cost_range: tuple[float, float] | None = None
+
+    def as_dict(self) -> dict:
+        out = {"swim_speed": self.swim_speed, "swim_cost": self.swim_cost,
+               "stroke": self.stroke, "source": self.source, "date": self.date}
+        if self.swim_speed_range is not None:
+            out["swim_speed_range"] = list(self.swim_speed_range)
+        if self.swim_cost_range is not None:
+            out["swim_cost_range"] = list(self.swim_cost_range)
+        return out
+
+
+#: The keys of ``[performance]`` (the others are rejected as typos).
+PERFORMANCE_KEYS = ("swim_speed", "swim_cost", "stroke", "source", "date", "swim_speed_range",
+                    "swim_cost_range")
+
+
+def performance_from_dict(table: dict, source=None) -> SwimPerformance:
+    """Build and validate :class:`SwimPerformance` from a ``[performance]`` table."""
+    if not isinstance(table, dict):
+        raise InputError("[performance] must be a table", source=source, variable="performance")
+    unknown = sorted(set(table) - set(PERFORMANCE_KEYS))
+    if unknown:
+        raise InputError(f"unknown key(s) {', '.join(unknown)}", source=source,
+                         variable="performance", fix=f"use {', '.join(PERFORMANCE_KEYS)}")
+    out = {}
+    for key, upper, unit in (("swim_speed", 1.0, "m s-1"), ("swim_cost", 1e4, "cal h-1")):
+        if key not in table:
+            raise InputError(f"missing key {key!r} in [performance]", source=source,
+                             variable=f"performance.{key}")
+        try:
+            v = float(table[key])
+        except (TypeError, ValueError):
+            raise InputError("must be a number", source=source,
+                             variable=f"performance.{key}") from None
+        if not (math.isfinite(v) and 0 <= v <= upper):
+            raise InputError(f"{v} {unit} outside 0...{upper:g}", source=source,
+                             variable=f"performance.{key}",
+                             fix="swim_speed is in m/s (0.029, not 29)" if key == "swim_speed"
+                             else None)
+        out[key] = v
+        rng = table.get(f"{key}_range")
+        if rng is not None:
+            try:
+                lo, hi = (float(x) for x in rng)
+            except (TypeError, ValueError):
+                raise InputError("must be [min, max]", source=source,
+                                 variable=f"performance.{key}_range") from None
+            if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo <= hi):
+                raise InputError(f"[{lo}, {hi}] is not a range of non-negative numbers",
+                                 source=source, variable=f"performance.{key}_range")
+            out[f"{key}_range"] = (lo, hi)
+    for key in ("stroke", "source", "date"):
+        if key in table:
+            if not isinstance(table[key], str):
+                raise InputError("must be a string", source=source,
+                                 variable=f"performance.{key}")
+            out[key] = table[key]
+    return SwimPerformance(**out)
+
+
+@dataclass(frozen=True)
 class Species:
     """Morphological blueprint of a feather star (thesis Sec 4.1, 5.1; SPEC §2).
 
@@ -84,9 +178,18 @@ class Species:
     muscle_efficiency: float = 0.25
     metabolic_cost: float = 2.7  # cal d-1
     reproductive_cost: float = 0.8  # cal d-1
-    swim_speed: float = 0.029  # m s-1
-    swim_cost: float = 12.3  # cal h-1
+    performance: SwimPerformance = field(default_factory=SwimPerformance)
     source: str | None = None
+
+    @property
+    def swim_speed(self) -> float:
+        """Swimming speed at the MRV [m s-1] (``[performance] swim_speed``)."""
+        return self.performance.swim_speed
+
+    @property
+    def swim_cost(self) -> float:
+        """Metabolic cost of swimming at the MRV [cal h-1] (``[performance] swim_cost``)."""
+        return self.performance.swim_cost
 
     def with_(self, **changes) -> Species:
         """Return a copy with some fields replaced (validated)."""
@@ -122,6 +225,19 @@ def species_from_dict(data: dict, source=None) -> Species:
                              fix="see the shipped preset for the layout")
     w, b, br, pi, ci = sec["water"], sec["body"], sec["brachial"], sec["pinnule"], sec["cirri"]
     en = data.get("energetics", {})
+    legacy = {k: en[k] for k in ("swim_speed", "swim_cost") if k in en}
+    if "performance" in data:
+        if legacy:
+            raise InputError("swim_speed/swim_cost in both [energetics] and [performance]",
+                             source=s, variable="energetics.swim_speed",
+                             fix="keep them in [performance] only")
+        perf = performance_from_dict(data["performance"], s)
+    elif legacy:  # older species files: the MRV numbers in [energetics], no provenance
+        perf = performance_from_dict({"swim_speed": legacy.get("swim_speed", 0.029),
+                                      "swim_cost": legacy.get("swim_cost", 12.3),
+                                      "stroke": "unknown", "source": "[energetics]"}, s)
+    else:
+        perf = SwimPerformance()
     sp = Species(
         name=str(_get(sec["species"], "name", s, "species")),
         water=Water(float(_get(w, "temperature", s, "water")),
@@ -157,8 +273,7 @@ def species_from_dict(data: dict, source=None) -> Species:
         muscle_efficiency=float(en.get("muscle_efficiency", 0.25)),
         metabolic_cost=float(en.get("metabolic_cost", 2.7)),
         reproductive_cost=float(en.get("reproductive_cost", 0.8)),
-        swim_speed=float(en.get("swim_speed", 0.029)),
-        swim_cost=float(en.get("swim_cost", 12.3)),
+        performance=perf,
         source=None if source is None else str(source),
     )
     _validate(sp, source)
@@ -193,6 +308,75 @@ def _validate(sp: Species, src) -> None:
         raise InputError("must be at most 1", source=src, variable="energetics.muscle_efficiency")
 
 
+def species_text(path_or_name: str | Path | None = None) -> tuple[str, str]:
+    """TOML text and source label of a species preset or file."""
+    if path_or_name is None:
+        path_or_name = DEFAULT_SPECIES
+    key = str(path_or_name)
+    if key in PRESETS:
+        preset = resources.files("featherstar.morphology").joinpath("presets", PRESETS[key])
+        return preset.read_text(encoding="utf-8"), f"preset:{key}"
+    path = Path(path_or_name)
+    if not path.is_file():
+        raise InputError("species file not found", source=path,
+                         fix=f"give a TOML file or one of the presets {', '.join(PRESETS)}")
+    return path.read_text(encoding="utf-8"), str(path)
+
+
+def _toml_scalar(v) -> str:
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, tuple | list):
+        return "[" + ", ".join(_toml_scalar(x) for x in v) + "]"
+    return repr(float(v))
+
+
+_TABLE = re.compile(r"^\s*\[")
+
+
+def species_toml_with_performance(text: str, performance: SwimPerformance) -> str:
+    """A species TOML text with its ``[performance]`` table replaced by *performance*.
+
+    The rest of the file (comments included) is kept; swim_speed/swim_cost lines of an old
+    ``[energetics]`` table are dropped so that the file has one source of them.
+    """
+    out, section = [], None
+    for line in text.splitlines():
+        if _TABLE.match(line):
+            section = line.strip().split("]")[0].lstrip("[").strip()
+        if section == "performance":
+            continue
+        if section == "energetics" and re.match(r"^\s*(swim_speed|swim_cost)\s*=", line):
+            continue
+        out.append(line)
+    while out and not out[-1].strip():
+        out.pop()
+    out += ["", "[performance]                # swimming at the MRV (Sec 4.6, Tab 5.9)"]
+    for k, v in performance.as_dict().items():
+        out.append(f"{k} = {_toml_scalar(v)}")
+    return "\n".join(out) + "\n"
+
+
+def write_species_with_performance(path_or_name, performance: SwimPerformance, out) -> Path:
+    """Write a copy of a species preset or file with *performance* as its ``[performance]``
+    table to *out*, and check that the result loads.
+
+    Parameters
+    ----------
+    path_or_name : str or Path or None
+        Species preset name or TOML file (None: the default preset).
+    performance : SwimPerformance
+    out : str or Path
+        The new species TOML.
+    """
+    from ..io import write_text_atomic
+
+    text, src = species_text(path_or_name)
+    new = species_toml_with_performance(text, performance)
+    species_from_dict(tomllib.loads(new), source=out)  # validate before writing
+    return write_text_atomic(out, new)
+
+
 def load_species(path_or_name: str | Path | None = None) -> Species:
     """Load a species preset by name (``promachocrinus_kerguelensis``) or from a TOML file.
 
@@ -206,19 +390,7 @@ def load_species(path_or_name: str | Path | None = None) -> Species:
     InputError
         Unknown preset, missing file, invalid TOML or invalid values.
     """
-    if path_or_name is None:
-        path_or_name = DEFAULT_SPECIES
-    key = str(path_or_name)
-    if key in PRESETS:
-        preset = resources.files("featherstar.morphology").joinpath("presets", PRESETS[key])
-        text = preset.read_text(encoding="utf-8")
-        src = f"preset:{key}"
-    else:
-        path = Path(path_or_name)
-        if not path.is_file():
-            raise InputError("species file not found", source=path,
-                             fix=f"give a TOML file or one of the presets {', '.join(PRESETS)}")
-        text, src = path.read_text(encoding="utf-8"), str(path)
+    text, src = species_text(path_or_name)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

@@ -108,7 +108,8 @@ def dispersal_report(table, panel: Path, habitat: Path, out: Path) -> str:
 
 
 def run_demo(out, *, environment: bool = True, dispersal: bool = True,
-             resolution: float | None = None, workers: int = 2) -> Path:
+             resolution: float | None = None, workers: int = 2,
+             stroke: str | None = "default") -> Path:
     """The main job on the embedded default data, written to *out*.
 
     Locomotion on the shipped reference stroke; the default environment built from Debian's
@@ -125,17 +126,27 @@ def run_demo(out, *, environment: bool = True, dispersal: bool = True,
         Grid cell size of the environment [m] (default 8 322.29 m, 801 x 801).
     workers : int
         Workers of the local dask cluster for the scenarios.
+    stroke : str, optional
+        ``default``, ``speed-calibrated``, ``kinematic-only`` or a stroke file
+        (:func:`featherstar.locomotion.load_stroke`).
     """
     from rich.console import Console
 
-    from ..kinematics.reference_data import load_reference_tracks, reference_tracks_path
-    from ..locomotion import analyse, build_model, frequency_sweep, pinnule_angle_study
+    from ..kinematics.reference_data import reference_tracks_path
+    from ..locomotion import (
+        analyse,
+        build_model,
+        frequency_sweep,
+        load_stroke,
+        pinnule_angle_study,
+        stroke_label,
+    )
 
     console = Console(stderr=True)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     with console.status("locomotion: reference stroke analysis ..."):
-        arm = load_reference_tracks().arm()
+        arm = load_stroke(stroke)
         model = build_model(arm)
         analysis = analyse(model)
         sweep = frequency_sweep(model)
@@ -146,7 +157,8 @@ def run_demo(out, *, environment: bool = True, dispersal: bool = True,
         figures = locomotion_figures(analysis, sweep, out / "figures")
     results = {"locomotion": {"swim": analysis.as_dict(), "mrv": sweep.as_dict(),
                               "pinnule_study": study,
-                              "tracks": str(reference_tracks_path())}}
+                              "tracks": str(reference_tracks_path()),
+                              "stroke": stroke_label(stroke)}}
     sections = [locomotion_report(analysis, sweep, study, figures, out)]
     if environment:
         env, info, maps = _demo_environment(out, resolution, console)
@@ -159,7 +171,7 @@ def run_demo(out, *, environment: bool = True, dispersal: bool = True,
     write_json_atomic(out / "results.json", results)
     text = "\n".join(["# FeatherStar demo report", "",
                       "The main job on the embedded default data: the shipped reference stroke "
-                      f"(`{reference_tracks_path().name}`) through the locomotion engine, the "
+                      f"(`{stroke_label(stroke)}`) through the locomotion engine, the "
                       "default Southern Ocean environment and a small set of the thesis's "
                       "dispersal scenarios.", "", *sections])
     path = write_text_atomic(out / "report.md", text)

@@ -48,6 +48,7 @@ SIZES = {
     "thrust": (11.0, 5.0),
     "joint_loads": (15.0, 4.8),
     "cot": (11.0, 4.8),
+    "cot_mass": (7.5, 5.5),
 }
 
 #: File names (without suffix) written by :func:`locomotion_figures`.
@@ -433,6 +434,59 @@ def make_cot_figure(sweep) -> Figure:
 def plot_cost_of_transport(sweep, path) -> list[Path]:
     """Write Fig 5.19 (cost of transport over speed, MRV) to ``path.{png,svg}``."""
     return save_figure(make_cot_figure(sweep), path)
+
+
+# ----------------------------------------------------------------------------- Fig 6.3
+
+
+def make_cot_mass_figure(comparisons: dict, masses_g=(0.1, 1e5)) -> Figure:
+    """Fig 6.3 / Tab 6.1: cost of transport per distance against body mass, log-log.
+
+    Lines: Videler (1993) ``COT = 1.1 m^-0.38`` J kg-1 m-1 (fish at their MRV) and Brett &
+    Glass (1973) ``COT = 1.416 m^-0.25`` cal g-1 km-1 (sockeye salmon); points: our crinoid at
+    its horizontal MRV for each stroke in *comparisons*, and the thesis's 21.3 cal g-1 km-1.
+
+    Parameters
+    ----------
+    comparisons : dict
+        Label -> :func:`featherstar.locomotion.swimmers.swimmer_comparison` result.
+    masses_g : (float, float)
+        Mass range of the lines [g].
+    """
+    from ..locomotion.swimmers import brett_glass_cot, videler_cot
+
+    fig = _new_figure("cot_mass")
+    ax = fig.subplots()
+    m = np.geomspace(*masses_g, 200)
+    ax.loglog(m, videler_cot(m / 1e3), color="k", lw=1.2, gid="videler",
+              label=r"fish, Videler (1993): $1.1\,m^{-0.38}$ J kg$^{-1}$ m$^{-1}$")
+    ax.loglog(m, brett_glass_cot(m), color="0.45", lw=1.2, ls="--", gid="brett-glass",
+              label=r"sockeye salmon, Brett & Glass (1973): $1.416\,m^{-0.25}$")
+    colours = [cmocean.cm.amp(0.8), cmocean.cm.deep(0.6), cmocean.cm.algae(0.7),
+               cmocean.cm.thermal(0.5)]
+    for k, (label, c) in enumerate(comparisons.items()):
+        ax.loglog([c["mass_g"]], [c["crinoid"]["cot_cal_g_km"]], marker="o", ms=9, ls="none",
+                  color=colours[k % len(colours)], gid=f"crinoid-{k}",
+                  label=f"P. kerguelensis, {label} stroke: "
+                        f"{c['crinoid']['cot_cal_g_km']:.1f} cal g$^{{-1}}$ km$^{{-1}}$")
+    if comparisons:
+        mass = next(iter(comparisons.values()))["mass_g"]
+        ax.loglog([mass], [21.3], marker="*", ms=13, ls="none", color="k", gid="thesis",
+                  label=r"P. kerguelensis, thesis Tab 6.1: 21.3 cal g$^{-1}$ km$^{-1}$")
+        ax.loglog([mass], [float(videler_cot(mass / 1e3))], marker="s", ms=7, ls="none",
+                  mfc="white", color="k", gid="fish",
+                  label=f"fish of {mass:.2f} g: {float(videler_cot(mass / 1e3)):.2f}")
+    ax.set_xlabel("Body mass m [g]")
+    ax.set_ylabel(r"COT [$\mathrm{cal\,g^{-1}\,km^{-1}}$] (horizontal, at the MRV)")
+    ax.set_title("Cost of transport against body mass (Sec 6.3, Fig 6.3)", loc="left")
+    ax.grid(True, which="both", lw=0.3, alpha=0.5)
+    ax.legend(fontsize="small")
+    return fig
+
+
+def plot_cot_mass(comparisons: dict, path) -> list[Path]:
+    """Write the COT-against-mass figure to ``path.{png,svg}``."""
+    return save_figure(make_cot_mass_figure(comparisons), path)
 
 
 # ----------------------------------------------------------------------------- all

@@ -7,9 +7,11 @@ file comes from this module running the model.
 from __future__ import annotations
 
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 
+from ..errors import FeatherStarError
 from . import thesis_values as T
 
 
@@ -45,18 +47,73 @@ def kinematic_only_stroke():
     return stroke_arm(load_reference_parameters(path)[0])
 
 
+def _loads(a) -> dict:
+    """Peak joint loads of Sec 5.4 from an analysis (power / recovery stroke split)."""
+    power = a.performance.forces.pose.mean(axis=1) > 0.4  # power-stroke frames (Sec 5.2)
+    base_moment = np.abs(a.loads.moment[:, 0]) * 1e3
+    return {"max_lateral_force_mN": float(a.loads.force[..., 0].max() * 1e3),
+            "max_backward_force_mN": float(a.loads.force[..., 1].min() * 1e3),
+            "max_moment_mNm": float(base_moment[power].max()) if power.any() else None,
+            "recovery_moment_mNm": float(base_moment[~power].max())
+            if (~power).any() else None}
+
+
+def _payload_at_mrv(sweep):
+    rows = sweep.table()
+    v = np.array([r["v_mm_s"] for r in rows])
+    pay = np.array([r["payload_g"] for r in rows])
+    ok = np.isfinite(v)
+    return float(np.interp(sweep.mrv.v_mrv * 1e3, v[ok], pay[ok])) if sweep.mrv else None
+
+
+def stroke_results(arm, *, study: bool = True, swimmers: bool = True) -> dict:
+    """Everything the report shows for one stroke (default options)."""
+    from ..locomotion import analyse, build_model, frequency_sweep, pinnule_angle_study
+    from ..locomotion.stroke_fit import descriptor_misfit
+    from ..locomotion.swimmers import swimmer_comparison
+
+    model = build_model(arm)
+    a = analyse(model)
+    sweep = frequency_sweep(model)
+    out = {"swim": a.as_dict() | {"peak_base_moment_mNm": a.peak_base_moment * 1e3},
+           "loads": _loads(a), "sweep": sweep.as_dict(), "payload_mrv_g": _payload_at_mrv(sweep),
+           "descriptor_misfit": descriptor_misfit(model.kinematics)}
+    if study:
+        out["pinnule_study"] = pinnule_angle_study(arm)
+    if swimmers and sweep.mrv is not None:
+        out["swimmers"] = swimmer_comparison(model, sweep)
+    th = analyse(model, moment="thesis")
+    out["thesis_moment"] = th.as_dict() | {"peak_base_moment_mNm": th.peak_base_moment * 1e3}
+    out["thesis_moment_loads"] = _loads(th)
+    return out
+
+
+def _angle_key(angle) -> str:
+    return "without" if angle is None else f"{angle:g}"
+
+
+def _ensemble_results(ensemble) -> dict:
+    from ..locomotion import summarise
+
+    rows = []
+    for arm in ensemble.arms():
+        r = stroke_results(arm, swimmers=False)
+        r["sweep"]["sweep"] = {f"{x['fps']:g}": x for x in r["sweep"]["sweep"]}
+        r["pinnule_study"] = {_angle_key(x["pinnule_angle_deg"]): x for x in r["pinnule_study"]}
+        rows.append(r)
+    out = summarise(rows)
+    out["members"] = len(rows)
+    out["criterion"] = ensemble.criterion
+    return out
+
+
 def compute(arm=None) -> dict:
     """Run every analysis the reproduction report needs; returns plain numbers."""
     from ..hydrodynamics import HydroOptions
     from ..kinematics.reference_data import load_reference_tracks
-    from ..locomotion import (
-        AnalysisOptions,
-        analyse,
-        build_model,
-        frequency_sweep,
-        pinnule_angle_study,
-    )
-    from ..morphology import virtual_crinoid
+    from ..locomotion import AnalysisOptions, analyse, build_model, frequency_sweep
+    from ..locomotion.strokes import load_stroke, load_stroke_ensemble
+    from ..morphology import load_species, virtual_crinoid
     from ..seawater import seawater_properties
     from ..seawater.kuder2011 import kuder2011_viscosity
 
@@ -68,17 +125,18 @@ def compute(arm=None) -> dict:
         pure = float(kuder2011_viscosity(t, p, x, water_density="pure"))
         res["seawater"][(t, p, x)] = {"kuder2011": k, "teos10": g, "pure_mu": pure}
     res["morphology"] = virtual_crinoid().summary()
+    res["strokes"] = {"default": stroke_results(arm)}
+    try:
+        res["strokes"]["speed-calibrated"] = stroke_results(load_stroke("speed-calibrated"))
+    except FeatherStarError:  # not shipped in this installation
+        pass
+    try:
+        res["ensemble"] = _ensemble_results(load_stroke_ensemble())
+    except FeatherStarError:
+        res["ensemble"] = None
     base = AnalysisOptions()
     model = build_model(arm, options=base)
-    a = analyse(model)
-    res["default"] = a.as_dict()
-    power = a.performance.forces.pose.mean(axis=1) > 0.4  # power-stroke frames (Sec 5.2)
-    base_moment = np.abs(a.loads.moment[:, 0]) * 1e3
-    res["loads"] = {"max_lateral_force_mN": float(a.loads.force[..., 0].max() * 1e3),
-                    "max_backward_force_mN": float(a.loads.force[..., 1].min() * 1e3),
-                    "max_moment_mNm": float(base_moment[power].max()) if power.any() else None,
-                    "recovery_moment_mNm": float(base_moment[~power].max())
-                    if (~power).any() else None}
+    res["default"] = res["strokes"]["default"]["swim"]
     res["no_added_mass"] = analyse(model, added_mass=False).as_dict()
     alternatives = {
         "pinnule_z = thesis": replace(base, hydro=HydroOptions(pinnule_z="thesis")),
@@ -88,8 +146,6 @@ def compute(arm=None) -> dict:
     res["alternatives"] = {}
     for name, opt in alternatives.items():
         res["alternatives"][name] = analyse(build_model(arm, options=opt)).as_dict()
-    from ..morphology import load_species
-
     sp = load_species()
     teos = replace(sp, water=replace(sp.water, method="teos10"))
     res["alternatives"]["seawater = teos10"] = analyse(build_model(arm, teos, base)).as_dict()
@@ -97,34 +153,117 @@ def compute(arm=None) -> dict:
     if kin_only is not None:
         res["alternatives"]["stroke fitted to the kinematic descriptors only"] = analyse(
             build_model(kin_only, options=base)).as_dict()
-    sweep = frequency_sweep(model)
-    res["sweep"] = sweep.as_dict()
+    res["sweep"] = res["strokes"]["default"]["sweep"]
     res["sweep_segment"] = frequency_sweep(model, omega="segment").as_dict()
-    rows = sweep.table()
-    v = np.array([r["v_mm_s"] for r in rows])
-    pay = np.array([r["payload_g"] for r in rows])
-    ok = np.isfinite(v)
-    res["payload_mrv_g"] = (float(np.interp(sweep.mrv.v_mrv * 1e3, v[ok], pay[ok]))
-                            if sweep.mrv else None)
-    res["pinnule_study"] = pinnule_angle_study(arm)
+    res["sweep_thesis_moment"] = frequency_sweep(model, moment="thesis").as_dict()
     return res
 
 
-def reproduction_markdown(res: dict | None = None) -> str:
-    """Render ``docs/reproduction.md`` from :func:`compute` results."""
+def _rng(d, digits=3):
+    """Ensemble range "min–max" of a summary entry (or "–")."""
+    if not isinstance(d, dict) or d.get("min") is None:
+        return "–"
+    return f"{_f(d['min'], digits)}–{_f(d['max'], digits)}"
+
+
+def _pct_rng(d):
+    if not isinstance(d, dict) or d.get("min") is None:
+        return "–"
+    return f"{d['min']:+.2%} … {d['max']:+.2%}"
+
+
+def _get(d, *keys):
+    for k in keys:
+        if not isinstance(d, dict) or k not in d:
+            return None
+        d = d[k]
+    return d
+
+
+def _acceptance_rows(cal: dict) -> list:
+    """Issue 11 acceptance of the speed-calibrated stroke, computed against the thesis."""
+    rows = []
+    s, sw = cal["swim"], cal["sweep"]
+
+    def row(name, ours, thesis, lo, hi):
+        dev = 100.0 * (ours - thesis) / thesis if ours is not None and np.isfinite(ours) else None
+        ok = dev is not None and lo <= dev <= hi
+        rows.append([name, _f(thesis), _f(ours), "–" if dev is None else f"{dev:+.1f} %",
+                     f"{lo:+g} … {hi:+g} %", "yes" if ok else "**no**"])
+
+    row("T0 [mN]", s["thrust_mN"], T.SEC_5_3["thrust_mN"], -3, 3)
+    row("v at 15 fps [mm s⁻¹]", s["vertical_speed_mm_s"], T.SEC_5_3["vertical_speed_mm_s"], -3, 3)
+    for i, r in enumerate(sw["sweep"]):
+        fps = int(round(r["fps"]))
+        if fps == 15:
+            continue
+        band = 12 if fps == 6 else 6
+        row(f"v at {fps} fps [mm s⁻¹]", r["v_mm_s"], T.TAB_5_7["v_mm_s"][i], -band, band)
+    row("MRV v [mm s⁻¹]", sw.get("v_mrv_mm_s"), T.MRV["v_mrv_mm_s"], -8, 8)
+    for i, r in enumerate(sw["sweep"]):
+        row(f"u at {r['fps']:g} fps [mm s⁻¹]", r["u_mm_s"], T.TAB_5_7["u_mm_s"][i], -15, 0)
+    row("MRV u [mm s⁻¹]", sw.get("u_mrv_mm_s"), T.MRV["u_mrv_mm_s"], -15, 0)
+    return rows
+
+
+def reproduction_markdown(res: dict | None = None, figure_dir: str | None = None) -> str:
+    """Render ``docs/reproduction.md`` from :func:`compute` results.
+
+    *figure_dir* is the folder of the figures, relative to the Markdown file, that
+    :func:`write_reproduction` writes (linked when given).
+    """
     res = res or compute()
     d = res["default"]
+    strokes = res["strokes"]
+    names = list(strokes)
+    ens = res.get("ensemble")
+    cal = strokes.get("speed-calibrated")
+    n_ens = ens["members"] if ens else 0
     lines = [
         "# Reproduction of the thesis's locomotion numbers",
         "",
         "Generated by `featherstar reproduction --out docs/reproduction.md` (module",
-        "`featherstar.report.reproduction`): every *ours* number below comes from running the",
-        "model on the shipped reference stroke with the defaults of `../shared/SPEC.md`.",
-        "Thesis values are as printed. *Δ* is ours relative to the thesis.",
+        "`featherstar.report.reproduction`): every number below that is not the thesis's comes",
+        "from running the model with the defaults of `../shared/SPEC.md`. Thesis values are as",
+        "printed. *Δ* is ours relative to the thesis.",
         "",
-        "## Tab 5.6 — seawater",
+        "Three kinds of stroke are shown (`featherstar swim --stroke default|speed-calibrated`,",
+        "`--stroke-ensemble`):",
+        "",
+        "- **default** — fitted to the published kinematic descriptors and T₀ = 13.72 mN: the",
+        "  stroke that honours the published kinematics (descriptor misfit "
+        f"{_f(strokes['default']['descriptor_misfit'])}).",
+    ]
+    if cal:
+        lines += ["- **speed-calibrated** — fitted to the descriptors, T₀ and v(15 fps) = 36.3 "
+                  "mm s⁻¹; it gives up descriptor fit for the speed (descriptor misfit "
+                  f"{_f(cal['descriptor_misfit'])}; 1 = every descriptor off by its fit scale)."]
+    if ens:
+        lines += [f"- **ensemble** — {n_ens} strokes the published data do not tell apart: "
+                  f"{ens['criterion']}. Shown as the range min–max."]
+    lines += [
+        "",
+        "## What the published data pin down",
+        "",
+        "- **Pinned down:** the zero-speed thrust T₀ and the payload T₀/g (fitted; Tab 5.4–5.5),",
+        "  the body's mass and weight (Tab 5.1), the seawater (Tab 5.6), and — once v(15 fps) is",
+        "  calibrated — the vertical speeds at the other stroke frequencies and the MRV speed",
+        "  (held out of the fit; see the acceptance table).",
+        "- **Not pinned down:** the swimming energy E and everything built on it (COT, E at the",
+        "  MRV), the joint moments, and the share of Reynolds numbers below 1. Strokes of equal",
+        "  descriptor misfit and equal speed disagree on them (ensemble ranges below); no number",
+        "  is claimed for them beyond the ensemble range and the floor (net work on the water",
+        "  ÷ η), which every physical option stays above. The horizontal speed u stays low by",
+        "  about a tenth with every stroke.",
         "",
     ]
+    if cal:
+        lines += ["## Acceptance of the speed-calibrated stroke (issue 11)", "",
+                  "T₀ and v(15 fps) are fitted; every other row is held out of the fit.", ""]
+        lines.append(_table(["quantity", "thesis", "speed-calibrated", "Δ", "band", "within"],
+                            _acceptance_rows(cal)))
+        lines += [""]
+    lines += ["## Tab 5.6 — seawater", ""]
     rows = []
     for key, (rho, mu, nu) in T.TAB_5_6.items():
         s = res["seawater"][key]
@@ -143,34 +282,55 @@ def reproduction_markdown(res: dict | None = None) -> str:
     lines += ["", "`kuder2011` reproduces every printed digit only with the seawater density fed "
               "into the pure-water viscosity (SPEC §1). TEOS-10 with Sharqawy (2010) is denser "
               "and more viscous; its effect on the swimming numbers is in the alternatives "
-              "table below.",
+              "table below. The water does not depend on the stroke.",
               "", "## Tab 5.1 — virtual crinoid (kinematic mean model)", ""]
     m = res["morphology"]
     rows = [[k, _f(v), _f(m[k], 4), _dev(m[k], v)] for k, v in T.TAB_5_1.items()]
     lines.append(_table(["quantity", "thesis", "ours", "Δ"], rows))
+
+    head = ["quantity", "thesis", *[f"{n}" for n in names]] + (["ensemble range"] if ens else [])
+
+    def compare(label, thesis, values, ens_entry, digits=3):
+        cells = [label, _f(thesis, digits) if isinstance(thesis, float | int) else
+                 (thesis if thesis is not None else "–")]
+        for v in values:
+            cells.append(_f(v, digits) + (f" ({_dev(v, thesis)})" if isinstance(thesis, float)
+                                          and v is not None else ""))
+        if ens:
+            cells.append(_rng(ens_entry, digits))
+        return cells
+
     lines += ["", "## Sec 5.3 — force split, speeds and energy at 15 fps", ""]
     keys = ["thrust_mN", "arm_drag_mN", "weight_mN", "body_drag_mN", "vertical_speed_mm_s",
-            "horizontal_speed_mm_s", "payload_g", "energy_cal_h", "cot_cal_g_km"]
-    rows = [[k, _f(T.SEC_5_3[k]), _f(d[k]), _dev(d[k], T.SEC_5_3[k])] for k in keys]
-    rows.append(["energy_cal_h with omega = segment", _f(T.SEC_5_3["energy_cal_h"]),
-                 _f(d["energy_other_omega_cal_h"]),
-                 _dev(d["energy_other_omega_cal_h"], T.SEC_5_3["energy_cal_h"])])
-    rows.append(["net work on the water and against gravity, as metabolic energy (lower "
-                 "bound of energy_cal_h)", "–", _f(d["fluid_work_energy_cal_h"]), "–"])
+            "horizontal_speed_mm_s", "payload_g"]
+    rows = [compare(k, T.SEC_5_3[k], [strokes[n]["swim"][k] for n in names],
+                    _get(ens, "swim", k)) for k in keys]
+    for k, label in (("energy_cal_h", "energy_cal_h (not identified)"),
+                     ("cot_cal_g_km", "cot_cal_g_km (not identified)"),
+                     ("energy_other_omega_cal_h", "energy_cal_h with omega = segment"),
+                     ("fluid_work_energy_cal_h", "floor: net work on the water and against "
+                                                 "gravity ÷ η")):
+        thesis = T.SEC_5_3.get(k, T.SEC_5_3["energy_cal_h"] if "omega" in k else None)
+        rows.append(compare(label, thesis, [strokes[n]["swim"][k] for n in names],
+                            _get(ens, "swim", k)))
     rows.append(["work-balance residual (added mass on, pose switching)", "–",
-                 f"{d['work_balance_residual']:+.2%}", "–"])
-    lines.append(_table(["quantity", "thesis", "ours", "Δ"], rows))
+                 *[f"{strokes[n]['swim']['work_balance_residual']:+.2%}" for n in names],
+                 *([_pct_rng(_get(ens, "swim", "work_balance_residual"))] if ens else [])])
+    lines.append(_table(head, rows))
     lines += ["", "### Reynolds numbers (Fig 5.10)", ""]
-    rows = [[k, _f(v), _f(d["reynolds"][k]), _dev(d["reynolds"][k], v)]
-            for k, v in T.REYNOLDS.items()]
-    rows.append(["share_above_2000", "0", _f(d["reynolds"]["share_above_2000"]), "–"])
-    lines.append(_table(["statistic", "thesis", "ours", "Δ"], rows))
-    lines += ["", "### SPEC switches and model alternatives", "",
+    rows = [compare(k, v, [strokes[n]["swim"]["reynolds"][k] for n in names],
+                    _get(ens, "swim", "reynolds", k)) for k, v in T.REYNOLDS.items()]
+    rows.append(compare("share_above_2000", "0",
+                        [strokes[n]["swim"]["reynolds"]["share_above_2000"] for n in names],
+                        _get(ens, "swim", "reynolds", "share_above_2000")))
+    lines.append(_table(["statistic", *head[1:]], rows))
+    lines += ["", "### SPEC switches and model alternatives (default stroke)", "",
               "Each row changes one switch from the default; listed when it moves a number by "
               "more than 2 %.", ""]
+    akeys = keys + ["energy_cal_h", "cot_cal_g_km"]
     rows = []
     for name, alt in res["alternatives"].items():
-        moved = {k: alt[k] for k in keys if np.isfinite(d[k]) and d[k] != 0
+        moved = {k: alt[k] for k in akeys if np.isfinite(d[k]) and d[k] != 0
                  and abs(alt[k] - d[k]) > 0.02 * abs(d[k])}
         if not moved:
             rows.append([name, "all within 2 %", ""])
@@ -184,72 +344,151 @@ def reproduction_markdown(res: dict | None = None) -> str:
     rows.append(["omega = segment (Eq 4.81 literal)",
                  f"energy_cal_h {_f(d['energy_other_omega_cal_h'])} "
                  f"({_dev(d['energy_other_omega_cal_h'], d['energy_cal_h'])} vs default)", ""])
-    lines.append(_table(["alternative", "effect", ""], rows))
+    for n in names:
+        th = strokes[n]["thesis_moment"]
+        rows.append([f"moment = thesis (Eq 4.71 as printed; reproduction device), {n} stroke",
+                     f"energy_cal_h {_f(th['energy_cal_h'])} (omega = segment "
+                     f"{_f(th['energy_other_omega_cal_h'])}), peak base moment "
+                     f"{_f(th['peak_base_moment_mNm'])} mN m, work-balance residual "
+                     f"{th['work_balance_residual']:+.0%}; floor "
+                     f"{_f(th['fluid_work_energy_cal_h'])} cal h⁻¹",
+                     "below the floor: not physical" if th["energy_cal_h"]
+                     < th["fluid_work_energy_cal_h"] else ""])
+    lines.append(_table(["alternative", "effect", "note"], rows))
     lines += ["", "## Tab 5.4 — body mass and payload", ""]
-    rows = [["wet mass [g]", "5.57", _f(m["mass_g"]), _dev(m["mass_g"], 5.57)],
-            ["mass in water [g]", "0.29", _f(m["weight_in_water_g"]),
-             _dev(m["weight_in_water_g"], 0.29)],
-            ["max payload Avg_kin [g]", "1.40", _f(d["payload_g"]), _dev(d["payload_g"], 1.40)],
-            ["max payload at MRV [g]", "0.73", _f(res["payload_mrv_g"]),
-             _dev(res["payload_mrv_g"], 0.73)],
-            ["max payload Avg_dyn (53 cycles) [g]", "1.36 ± 0.26", "– (needs the 53 tracked "
-             "cycles, not published)", "–"]]
-    lines.append(_table(["quantity", "thesis", "ours", "Δ"], rows))
+    rows = [["wet mass [g]", "5.57", *[_f(m["mass_g"])] * len(names),
+             *([_f(m["mass_g"])] if ens else [])],
+            ["mass in water [g]", "0.29", *[_f(m["weight_in_water_g"])] * len(names),
+             *([_f(m["weight_in_water_g"])] if ens else [])],
+            compare("max payload Avg_kin [g]", 1.40, [strokes[n]["swim"]["payload_g"]
+                                                      for n in names], _get(ens, "swim",
+                                                                            "payload_g")),
+            compare("max payload at MRV [g]", 0.73, [strokes[n]["payload_mrv_g"] for n in names],
+                    _get(ens, "payload_mrv_g")),
+            ["max payload Avg_dyn (53 cycles) [g]", "1.36 ± 0.26",
+             *["– (needs the 53 tracked cycles, not published)"] * len(names),
+             *(["–"] if ens else [])]]
+    lines.append(_table(head, rows))
     lines += ["", "## Tab 5.5 — pinnule angle of attack", ""]
     rows = []
-    for r in res["pinnule_study"]:
+    for i, r in enumerate(strokes["default"]["pinnule_study"]):
         ang = r["pinnule_angle_deg"]
         key = None if ang is None else int(round(ang))
         tm, tt, tv = T.TAB_5_5[key]
-        rows.append(["without" if ang is None else f"{ang:g}°", _f(tm), _f(r["payload_g"]),
-                     _f(tt), _f(r["thrust_mN"]), _dev(r["thrust_mN"], tt), _f(tv),
-                     _f(r["vertical_speed_mm_s"])])
-    lines.append(_table(["angle", "mass thesis [g]", "mass ours", "thrust thesis [mN]",
-                         "thrust ours", "Δ thrust", "v thesis [mm s⁻¹]", "v ours"], rows))
-    lines += ["", "## Tab 5.7 — stroke-frequency sweep and MRV", ""]
+        label = "without" if ang is None else f"{ang:g}°"
+        for qty, thesis, digits in (("thrust_mN", tt, 3), ("vertical_speed_mm_s", tv, 3)):
+            vals = [strokes[n]["pinnule_study"][i][qty] for n in names]
+            rows.append(compare(f"{label} {qty}", thesis, vals,
+                                _get(ens, "pinnule_study", _angle_key(ang), qty), digits))
+    lines.append(_table(["angle, quantity", *head[1:]], rows))
+    lines += ["", "Payload = thrust / g in every row (Tab 5.5 mass column).", "",
+              "## Tab 5.7 — stroke-frequency sweep and MRV", ""]
+    for col, label in (("v_mm_s", "v [mm s⁻¹]"), ("u_mm_s", "u [mm s⁻¹]"),
+                       ("energy_cal_h", "E [cal h⁻¹] (not identified)"),
+                       ("cot_cal_g_km", "COT [cal g⁻¹ km⁻¹] (not identified)")):
+        rows = []
+        for i, r in enumerate(strokes["default"]["sweep"]["sweep"]):
+            fps = r["fps"]
+            vals = [strokes[n]["sweep"]["sweep"][i][col] for n in names]
+            rows.append(compare(f"{fps:g} fps ({T.TAB_5_7['frequency_hz'][i]:.2f} Hz)",
+                                float(T.TAB_5_7[col][i]), vals,
+                                _get(ens, "sweep", "sweep", f"{fps:g}", col)))
+        lines += [f"**{label}**", ""]
+        lines.append(_table(["fps", *head[1:]], rows))
+        lines += [""]
     rows = []
-    for i, r in enumerate(res["sweep"]["sweep"]):
-        rows.append([f"{r['fps']:g}",
-                     f"{T.TAB_5_7['frequency_hz'][i]:.2f} / {r['frequency_hz']:.2f}",
-                     f"{T.TAB_5_7['v_mm_s'][i]} / {_f(r['v_mm_s'])}",
-                     f"{T.TAB_5_7['u_mm_s'][i]} / {_f(r['u_mm_s'])}",
-                     f"{T.TAB_5_7['energy_cal_h'][i]} / {_f(r['energy_cal_h'])}",
-                     f"{T.TAB_5_7['cot_cal_g_km'][i]} / {_f(r['cot_cal_g_km'])}"])
-    lines.append(_table(["fps", "f [Hz] thesis / ours", "v [mm s⁻¹]", "u [mm s⁻¹]",
-                         "E [cal h⁻¹]", "COT [cal g⁻¹ km⁻¹]"], rows))
-    lines += [""]
-    s, sg = res["sweep"], res["sweep_segment"]
-    rows = [[k, _f(v), _f(s.get(k)), _dev(s.get(k), v), _f(sg.get(k))] for k, v in T.MRV.items()]
-    lines.append(_table(["MRV", "thesis", "ours (omega = joint)", "Δ", "ours (omega = segment)"],
-                        rows))
+    for k, v in T.MRV.items():
+        rows.append(compare(k + ("" if k in ("v_mrv_mm_s", "u_mrv_mm_s") else
+                                 " (not identified)"), v,
+                            [strokes[n]["sweep"].get(k) for n in names], _get(ens, "sweep", k)))
+    s_seg, s_th = res["sweep_segment"], res["sweep_thesis_moment"]
+    rows.append(["energy_mrv_cal_h, default stroke, omega = segment", _f(T.MRV["energy_mrv_cal_h"]),
+                 _f(s_seg.get("energy_mrv_cal_h")), *["–"] * (len(names) - 1),
+                 *(["–"] if ens else [])])
+    rows.append(["energy_mrv_cal_h, default stroke, moment = thesis",
+                 _f(T.MRV["energy_mrv_cal_h"]), _f(s_th.get("energy_mrv_cal_h")),
+                 *["–"] * (len(names) - 1), *(["–"] if ens else [])])
+    lines.append(_table(["MRV", *head[1:]], rows))
     lines += ["", "The MRV fit itself reproduces the thesis exactly on Tab 5.7's own columns "
               "(v 17.59, E 12.35, u 28.96, COT 35.0 / 21.3; `tests/energetics/test_mrv.py`).",
-              "", "## Sec 5.4 — joint loads", ""]
-    rows = [[k, _f(v), _f(res["loads"][k]), _dev(res["loads"][k], v)]
+              "", "## Sec 5.4 — joint loads (not identified)", ""]
+    rows = [compare(k, v, [strokes[n]["loads"][k] for n in names], _get(ens, "loads", k))
             for k, v in T.SEC_5_4.items()]
-    lines.append(_table(["quantity", "thesis", "ours", "Δ"], rows))
+    for k in ("max_moment_mNm", "recovery_moment_mNm"):
+        rows.append(compare(f"{k}, moment = thesis", T.SEC_5_4[k],
+                            [strokes[n]["thesis_moment_loads"][k] for n in names],
+                            _get(ens, "thesis_moment_loads", k)))
+    lines.append(_table(head, rows))
+    lines += ["", "## Sec 6.3, Tab 6.1 — against other swimmers", "",
+              "Horizontal swimming at the MRV (u_MRV, horizontal COT), as in Tab 6.1. COT per "
+              "time = COT per distance × u; effective COT = COT per time × the share of thrust "
+              "left after gravity, √(1 − (W/T)²) at the MRV stroke frequency (thesis: 0.92); "
+              "drag = that horizontal thrust. The fish is of the same mass: Videler (1993) "
+              "u_MRV = 0.47 m^0.17, COT = 1.1 m^−0.38 J kg⁻¹ m⁻¹ (m in kg); drag from Eq "
+              "6.1–6.3 (Nesteruk et al. 2014, Bilo & Nachtigall 1980) × 3 for undulation. "
+              "`featherstar swimmers --species FILE --stroke …` gives the same for any species.",
+              ""]
+    sw_names = [n for n in names if "swimmers" in strokes[n]]
+    rows = []
+    labels = {"u_mrv_mm_s": "u_MRV [mm s⁻¹]", "cot_cal_g_km": "COT [cal g⁻¹ km⁻¹]",
+              "cot_cal_g_h": "COT [cal g⁻¹ h⁻¹]",
+              "cot_effective_cal_g_h": "COT_eff [cal g⁻¹ h⁻¹]", "drag_mN": "drag [mN]",
+              "drag_at_fish_speed_mN": "drag at the fish's u_MRV [mN]"}
+    for k, label in labels.items():
+        tc, tf = T.TAB_6_1[k]
+        fish = strokes[sw_names[0]]["swimmers"]["fish"][k] if sw_names else None
+        rows.append([label, _f(tc), *[_f(strokes[n]["swimmers"]["crinoid"][k]) for n in sw_names],
+                     _f(tf), _f(fish)])
+    if sw_names:
+        first = strokes[sw_names[0]]["swimmers"]
+        rows.append(["share of thrust left after gravity", "0.92",
+                     *[_f(strokes[n]["swimmers"]["thrust_share_after_gravity"])
+                       for n in sw_names], "–", "–"])
+        rows.append(["Brett & Glass (1973) COT of the same mass [cal g⁻¹ km⁻¹]", "–",
+                     *["–"] * len(sw_names), _f(T.BRETT_GLASS_COT),
+                     _f(first["brett_glass_cot_cal_g_km"])])
+    lines.append(_table(["quantity", "thesis: P. kerguelensis",
+                         *[f"ours: {n}" for n in sw_names], "thesis: fish", "ours: fish"], rows))
+    if figure_dir is not None:
+        lines += ["", f"![COT against body mass]({figure_dir}/cot_mass.png)"]
     lines += ["", "## Where we differ by more than 10 %, and why", "", *WHY, ""]
     return "\n".join(lines)
 
 
+def write_reproduction(out="docs/reproduction.md", res: dict | None = None) -> Path:
+    """Write the reproduction report and its figure (``figures/cot_mass.png`` next to it)."""
+    from ..io import write_text_atomic
+    from .figures import plot_cot_mass
+
+    out = Path(out)
+    res = res or compute()
+    comparisons = {n: r["swimmers"] for n, r in res["strokes"].items() if "swimmers" in r}
+    plot_cot_mass(comparisons, out.parent / "figures" / "cot_mass")
+    return write_text_atomic(out, reproduction_markdown(res, figure_dir="figures"))
+
+
 WHY = [
-    "- **The stroke itself.** The thesis's 53 tracked cycles are not published. The reference "
+    "- **The stroke itself.** The thesis's 53 tracked cycles are not published. The default "
     "stroke is a parametric arm fitted to the published kinematic descriptors and to the "
-    "published zero-speed thrust (`featherstar reference-stroke show` lists the residuals). "
-    "Everything that depends on the detailed distribution of velocity along the arm and over "
-    "the cycle — how fast arm drag grows with swimming speed, hence v and u; the pinnule "
-    "pose; the joint moments — can differ from the tracked stroke although the descriptors "
-    "agree.",
-    "- **Energy and COT.** With the joint angular velocity (SPEC §5 default, Winter 2009) the "
-    "power |M (ω_i − ω_(i−1))| is small because neighbouring brachials turn almost together; the "
-    "literal Eq 4.81 with the segment's own ω counts every joint moment times the whole arm's "
-    "rotation. The thesis's 33.6 cal h⁻¹ lies between the two; its own value cannot be "
-    "reproduced without its moment arms (Eq 4.71 as printed is not a cross product) and its "
-    "tracked stroke. The MRV speed depends only on how E grows with v, and is reported for both. "
-    "A floor is the net work the arms do on the water per cycle divided by η (the row 'net work "
-    "on the water' above): the joint-ω energy lies above it, as it must (joints also absorb "
-    "work); the thesis's 33.6 cal h⁻¹ is several times this floor and the literal segment-ω "
-    "value far above it.",
+    "published zero-speed thrust (`featherstar reference-stroke show` lists the residuals); it "
+    "swims too slowly (v, u, MRV). The 8-parameter family cannot meet T₀, v(15 fps) and the "
+    "descriptors together — any two can be met — so the speed-calibrated stroke meets T₀ and "
+    "v(15) and misses descriptors instead (its descriptor misfit is printed above). Everything "
+    "that depends on the detailed distribution of velocity along the arm and over the cycle — "
+    "the pinnule pose, the joint moments, the energy — can differ from the tracked stroke "
+    "although the descriptors agree; the ensemble range shows by how much.",
+    "- **Energy and COT.** Not identified by the published data: strokes of equal descriptor "
+    "misfit and equal speed give the ensemble range above. With the joint angular velocity "
+    "(SPEC §5 default, Winter 2009) the power |M (ω_i − ω_(i−1))| is small because neighbouring "
+    "brachials turn almost together; the literal Eq 4.81 with the segment's own ω counts every "
+    "joint moment times the whole arm's rotation. The thesis's 33.6 cal h⁻¹ lies between the "
+    "two. The floor (the net work on the water and against gravity ÷ η) holds for every "
+    "physical option (tested); the thesis's printed moment (`moment = thesis`) can fall below "
+    "it because it is not a moment, so no reading of Eq 4.71 reproduces all of the thesis's "
+    "energy numbers.",
+    "- **Horizontal speed u.** Low by about a tenth with every stroke, also when v is "
+    "calibrated: the thesis's horizontal balance (Eq 4.65–4.66) is read with arm drag (SPEC §4), "
+    "and the printed 4.66 omits it.",
     "- **Reynolds numbers below 1.** The thesis counts 23 % of 190 008 segment-frames below "
     "Re 1; our cross-flow Reynolds numbers of brachials, fused cylinders and unfolded "
     "pinnulars give far fewer. The thesis's count (190 008 per cycle) does not match 29 frames × "
@@ -258,11 +497,15 @@ WHY = [
     "- **Joint moments.** The thesis's peak moment (0.12 mN m) and its 1:4 power/recovery "
     "ratio come from Eq 4.71 as printed (products R_x y_p + R_y x_p, not cross products); with "
     "true moments (SPEC §5) the recovery stroke, with the arm swung forward against the flow, "
-    "loads the base joint about as much as the power stroke.",
+    "loads the base joint about as much as the power stroke. Not identified: see the ensemble "
+    "range.",
     "- **Arms without pinnules.** Bare brachials (pinnules removed) push back less in the power "
-    "stroke than they drag in the recovery stroke of this reference stroke, so the net thrust is "
-    "slightly negative where the thesis finds +0.25 mN; both are far below the weight.",
+    "stroke than they drag in the recovery stroke of these strokes, so the net thrust is "
+    "small or negative where the thesis finds +0.25 mN; both are far below the weight.",
     "- **Pinnule angle study.** The radial flow of a brachial is normal to its pinnules at any "
     "angle (SPEC §4), so only the axial share of the flow depends on ψ; with a stroke dominated "
     "by radial motion the thrust varies less with ψ than the thesis's Tab 5.5.",
+    "- **Against other swimmers.** The thesis's 21.3 cal g⁻¹ km⁻¹ rests on its 33.6 cal h⁻¹ "
+    "energy, which the published data do not pin down; our COT is the default or calibrated "
+    "stroke's, with the ensemble's spread behind it. The fish side reproduces the thesis.",
 ]

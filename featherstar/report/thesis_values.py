@@ -45,3 +45,10 @@ REYNOLDS = {"mean": 8.6, "max": 138.0, "share_below_1": 0.23, "share_below_20": 
 #: Inverse dynamics of Sec 5.4: peak joint loads.
 SEC_5_4 = {"max_lateral_force_mN": 1.54, "max_backward_force_mN": -2.56,
            "max_moment_mNm": 0.12, "recovery_moment_mNm": 0.03}
+
+#: Tab 6.1: P. kerguelensis vs a fish of 5.57 g (Sec 6.3). (crinoid, fish); None = not given.
+TAB_6_1 = {"u_mrv_mm_s": (29.0, 195.0), "cot_cal_g_km": (21.3, 1.9), "cot_cal_g_h": (2.2, 1.3),
+           "cot_effective_cal_g_h": (2.0, None), "drag_mN": (6.5, 2.0),
+           "drag_at_fish_speed_mN": (293.9, 2.0)}
+#: Sec 6.3: Brett & Glass (1973) COT of a 5.57 g sockeye salmon [cal g-1 km-1].
+BRETT_GLASS_COT = 0.9

@@ -66,3 +66,15 @@ def test_work_balance_holds_to_1_percent(crinoid, pose_value):
     bal = work_balance(loads, kin, forces.total, _gravity(crinoid, forces.total.shape))
     assert abs(bal["external_work_J"]) > 0
     assert abs(bal["residual"]) < 0.01
+
+
+def test_thesis_moment_is_not_invariant_under_a_rotation_of_the_axes():
+    """Eq 4.71 as printed (R_x y + R_y x) changes with the axes; r x R does not."""
+    from featherstar.dynamics import cross2, thesis_moment
+
+    rng = np.random.default_rng(0)
+    r, f = rng.normal(size=(50, 2)), rng.normal(size=(50, 2))
+    a = 0.7
+    rot = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+    np.testing.assert_allclose(cross2(r @ rot.T, f @ rot.T), cross2(r, f), atol=1e-12)
+    assert not np.allclose(thesis_moment(r @ rot.T, f @ rot.T), thesis_moment(r, f))
