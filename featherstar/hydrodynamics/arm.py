@@ -252,7 +252,7 @@ class PinnularCrossFlowSum:
 
     def __init__(self, diameter, length, rho: float, nu: float, *, _rows=None):
         if _rows is not None:  # a gathered copy for given segment-frames (see :meth:`rows`)
-            self.d, self.length, self.p1, self.p2 = _rows
+            self.d, self.length, self.p1, self.p2, self.scale, self.shape = _rows
         else:
             d = np.asarray(diameter, dtype=float)
             lengths = np.broadcast_to(np.asarray(length, dtype=float), d.shape)
@@ -263,28 +263,53 @@ class PinnularCrossFlowSum:
             self.p1 = np.concatenate([zero, np.cumsum(self.length * self.d, axis=1)], axis=1)
             self.p2 = np.concatenate([zero, np.cumsum(self.length * np.cbrt(self.d), axis=1)],
                                      axis=1)
+            # the pinnular diameters are a brachial's diameter times one shape (Eq 5.2): then
+            # the Kuemmel count is a search in that shape
+            self.scale, self.shape = self.d[:, 0], self.d[0] / self.d[0, 0]
+            separable = (np.all(self.d[:, 0] > 0) and np.all(np.diff(self.shape) < 0)
+                         and np.allclose(self.d, self.scale[:, None] * self.shape, rtol=1e-12,
+                                         atol=0.0))
+            if not separable:
+                self.scale = self.shape = None
         self.rho, self.nu = rho, nu
         self.index = np.arange(self.d.shape[0])
+        self.columns = np.arange(self.d.shape[1])
 
     def rows(self, segments) -> PinnularCrossFlowSum:
         """The sums for one segment-frame per entry of *segments* (segment indices)."""
         s = np.asarray(segments)
+        scale = None if self.scale is None else self.scale[s]
         return PinnularCrossFlowSum(None, None, self.rho, self.nu,
-                                    _rows=(self.d[s], self.length[s], self.p1[s], self.p2[s]))
+                                    _rows=(self.d[s], self.length[s], self.p1[s], self.p2[s],
+                                           scale, self.shape))
 
     def __call__(self, u) -> np.ndarray:
         """Summed signed force [N] for the normal velocities *u* [m s-1], one per row."""
         a = np.abs(u)
         x = a / self.nu
-        re = x[:, None] * self.d
-        kummel = re >= 1.0
-        k = kummel.sum(axis=1)
+        n_p = self.d.shape[1]
+        if self.shape is not None:
+            xs = x * self.scale  # Re of each row's thickest pinnular
+            with np.errstate(divide="ignore"):
+                k = np.searchsorted(-self.shape, -1.0 / xs, side="right")
+            rows = np.flatnonzero(k < n_p)
+            if rows.size:
+                low = self.columns >= k[rows, None]
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    # 2 - ln Re = (2 - ln xs) - ln(shape); Re = 0 gives +inf, c_d Re = 0
+                    lamb = 8.0 * np.pi / ((2.0 - np.log(xs[rows]))[:, None]
+                                          - np.log(self.shape))
+        else:
+            re = x[:, None] * self.d
+            kummel = re >= 1.0
+            k = kummel.sum(axis=1)
+            rows = np.flatnonzero(k < n_p)
+            if rows.size:
+                low = ~kummel[rows]
+                with np.errstate(divide="ignore"):  # Re = 0: log 0 = -inf, c_d Re = 0
+                    lamb = 8.0 * np.pi / (2.0 - np.log(np.where(low, re[rows], 1.0)))
         cd_re = 0.94 * x * self.p1[self.index, k] + 10.0 * np.cbrt(x) * self.p2[self.index, k]
-        rows = np.flatnonzero(k < self.d.shape[1])  # rows with Lamb pinnulars
-        if rows.size:
-            low = ~kummel[rows]
-            with np.errstate(divide="ignore"):  # Re = 0: log 0 = -inf, c_d Re = 0
-                lamb = 8.0 * np.pi / (2.0 - np.log(np.where(low, re[rows], 1.0)))
+        if rows.size:  # rows with Lamb pinnulars (Re < 1)
             cd_re[rows] += np.where(low, self.length[rows] * lamb, 0.0).sum(axis=1)
         return -0.5 * self.rho * self.nu * cd_re * u
 

@@ -157,3 +157,25 @@ def test_fast_arm_thrust_equals_the_blade_element_forces():
             ref = arm_forces(m.kinematics, m.crinoid, v, pose, hydro).cycle_mean_y
             assert ArmThrust(m.kinematics, m.crinoid, pose, hydro)(v) == pytest.approx(
                 ref, rel=1e-12, abs=1e-18)
+
+
+@pytest.mark.parametrize("separable", [True, False])
+def test_pinnular_cross_flow_sum_equals_the_elementwise_law(separable):
+    """Closed-form Kuemmel prefix sums + Lamb terms == the drag law summed element by element,
+    for a separable (Eq 5.2) and a scrambled diameter table, across Re = 0 ... 100."""
+    from featherstar.hydrodynamics.arm import PinnularCrossFlowSum
+
+    rng = np.random.default_rng(1)
+    shape = np.exp(-0.054 * np.arange(20))
+    scale = rng.uniform(5e-5, 3e-4, 12)
+    d = scale[:, None] * shape
+    if not separable:
+        d = d * rng.uniform(0.5, 1.5, d.shape)
+    lengths = rng.uniform(2e-4, 8e-4, 20)
+    sums = PinnularCrossFlowSum(d, lengths, 1027.0, 1.8e-6)
+    assert (sums.shape is not None) == separable
+    seg = rng.integers(0, 12, 400)
+    u = rng.normal(0, 0.02, 400)
+    u[:5] = 0.0
+    ref = cylinder_cross_flow_force(u[:, None], d[seg], lengths, 1027.0, 1.8e-6).sum(axis=1)
+    np.testing.assert_allclose(sums.rows(seg)(u), ref, rtol=1e-12, atol=1e-20)
