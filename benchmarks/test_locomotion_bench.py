@@ -33,18 +33,21 @@ ENSEMBLE_STROKES = 20
 
 
 @pytest.fixture(scope="module")
-def ensemble_models():
+def ensemble20():
     """20 strokes of the shipped ensemble (cycled when it has fewer members)."""
-    from featherstar.locomotion import load_stroke_ensemble
+    from featherstar.locomotion import StrokeEnsemble, load_stroke_ensemble
 
-    arms = load_stroke_ensemble().arms()
-    return [build_model(arms[k % len(arms)]) for k in range(ENSEMBLE_STROKES)]
+    ens = load_stroke_ensemble()
+    pick = [k % len(ens) for k in range(ENSEMBLE_STROKES)]
+    return StrokeEnsemble(members=tuple(ens.members[k] for k in pick),
+                          info=tuple(ens.info[k] for k in pick), criterion=ens.criterion)
 
 
-def test_bench_ensemble_sweep(benchmark, ensemble_models):
-    """Issue 11 target: a 20-stroke ensemble sweep (10 frequencies and the MRV each) <= 5 s."""
-    def run():
-        return [frequency_sweep(m) for m in ensemble_models]
+def test_bench_ensemble_sweep(benchmark, ensemble20):
+    """Issue 11 target: a 20-stroke ensemble sweep (model, 10 frequencies and the MRV each,
+    summarised) <= 5 s on the two-core machine (two worker processes)."""
+    from featherstar.locomotion import ensemble_mrv
 
-    out = benchmark.pedantic(run, rounds=1, iterations=1)
-    assert len(out) == ENSEMBLE_STROKES and all(s.mrv is not None for s in out)
+    out = benchmark.pedantic(ensemble_mrv, args=(ensemble20,), kwargs={"workers": 2},
+                             rounds=1, iterations=1)
+    assert out["members"] == ENSEMBLE_STROKES and out["v_mrv_mm_s"]["n"] == ENSEMBLE_STROKES

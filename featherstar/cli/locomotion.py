@@ -162,6 +162,8 @@ def register(app: typer.Typer) -> None:
             help="Write a copy of the species file with the stroke's MRV as its [performance] "
                  "table (swim_speed, swim_cost; for the dispersal engine); with "
                  "--stroke-ensemble the ensemble's ranges are added.")] = None,
+        workers: Annotated[int, typer.Option(
+            help="Processes for the ensemble members.")] = 1,
         json: Json = False,
     ):
         """Stroke-frequency sweep 6-15 fps and the maximum range velocity (Sec 4.6, Tab 5.7)."""
@@ -179,8 +181,8 @@ def register(app: typer.Typer) -> None:
             from ..locomotion import ensemble_mrv
 
             _no_stroke_with_ensemble(tracks, stroke)
-            _print_ensemble(ensemble_mrv(None, species, opts), "MRV over the stroke ensemble",
-                            json)
+            _print_ensemble(ensemble_mrv(None, species, opts, workers=workers),
+                            "MRV over the stroke ensemble", json)
             return
         else:
             from ..locomotion import build_model, frequency_sweep
@@ -189,7 +191,8 @@ def register(app: typer.Typer) -> None:
             out = sweep.as_dict()
             if write_performance is not None:
                 out["performance"] = _write_performance(sweep, tracks, stroke, species, opts,
-                                                        write_performance, stroke_ensemble)
+                                                        write_performance, stroke_ensemble,
+                                                        workers)
         if json:
             emit_json(out)
         else:
@@ -426,12 +429,12 @@ def _no_stroke_with_ensemble(tracks, stroke):
                          "and --tracks", variable="--stroke-ensemble")
 
 
-def _write_performance(sweep, tracks, stroke, species, opts, path, with_ensemble):
+def _write_performance(sweep, tracks, stroke, species, opts, path, with_ensemble, workers):
     from ..locomotion import ensemble_mrv, stroke_label, swim_performance_from_mrv
     from ..locomotion import write_performance as write
 
     label = stroke_label(tracks if tracks is not None else stroke)
-    ens = ensemble_mrv(None, species, opts) if with_ensemble else None
+    ens = ensemble_mrv(None, species, opts, workers=workers) if with_ensemble else None
     perf = swim_performance_from_mrv(sweep.mrv, label, ensemble=ens)
     written = write(species, perf, path)
     return perf.as_dict() | {"file": str(written)}

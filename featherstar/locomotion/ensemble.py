@@ -82,17 +82,42 @@ def ensemble_sweeps(ensemble: StrokeEnsemble | None = None, species=None,
     return [frequency_sweep(build_model(a, species, options), fps_values) for a in ens.arms()]
 
 
+def _member_mrv(job) -> dict:
+    arm, species, options, fps_values = job
+    d = frequency_sweep(build_model(arm, species, options), fps_values).as_dict()
+    table = d.pop("sweep")
+    d["sweep"] = {f"{r['fps']:g}": r for r in table}
+    return d
+
+
 def ensemble_mrv(ensemble: StrokeEnsemble | None = None, species=None,
-                 options: AnalysisOptions | None = None, fps_values=SWEEP_FPS) -> dict:
+                 options: AnalysisOptions | None = None, fps_values=SWEEP_FPS, *,
+                 workers: int = 1) -> dict:
     """Median and range of every ``featherstar mrv`` output over the ensemble (the MRV and
-    each sweep row, row by row)."""
-    sweeps = ensemble_sweeps(ensemble, species, options, fps_values)
-    rows = []
-    for s in sweeps:
-        d = s.as_dict()
-        table = d.pop("sweep")
-        d["sweep"] = {f"{r['fps']:g}": r for r in table}
-        rows.append(d)
+    each sweep row, row by row).
+
+    Parameters
+    ----------
+    ensemble : StrokeEnsemble, optional
+        Default: the shipped ensemble.
+    species, options :
+        As for :func:`~featherstar.locomotion.build_model`.
+    fps_values : sequence of float
+        Frame rates of the sweep [s-1].
+    workers : int
+        Processes for the members (the result does not depend on it).
+    """
+    ens = ensemble or load_stroke_ensemble()
+    jobs = [(a, species, options, tuple(fps_values)) for a in ens.arms()]
+    if workers > 1 and len(jobs) > 1:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        ctx = multiprocessing.get_context("fork")
+        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+            rows = list(pool.map(_member_mrv, jobs))
+    else:
+        rows = [_member_mrv(j) for j in jobs]
     out = summarise(rows)
     out["sweep"] = [out["sweep"][k] for k in sorted(out.get("sweep", {}), key=float)]
     return out | {"members": len(rows)}

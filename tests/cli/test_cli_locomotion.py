@@ -108,3 +108,74 @@ def test_swim_switches_reach_the_model():
     assert teos["thrust_mN"] > base["thrust_mN"]  # denser, more viscous water
     res = runner.invoke(app, ["swim", "--seawater-method", "nope"])
     assert res.exit_code != 0 and "method" in res.stderr
+
+
+def test_swim_and_mrv_with_the_speed_calibrated_stroke_print_the_same_keys():
+    base = run_json("swim")
+    cal = run_json("swim", "--stroke", "speed-calibrated")
+    assert set(cal) == set(base)
+    assert cal["vertical_speed_mm_s"] > base["vertical_speed_mm_s"]
+    assert cal["thrust_mN"] == pytest.approx(13.72, rel=0.03)
+    assert cal["vertical_speed_mm_s"] == pytest.approx(36.3, rel=0.03)
+
+
+@pytest.mark.slow
+def test_mrv_with_the_speed_calibrated_stroke_prints_the_same_keys():
+    base, cal = run_json("mrv"), run_json("mrv", "--stroke", "speed-calibrated")
+    assert set(cal) == set(base)
+    assert set(cal["sweep"][0]) == set(base["sweep"][0])
+
+
+def test_stroke_file_and_unknown_stroke(tmp_path):
+    from featherstar.locomotion.strokes import stroke_parameters_path
+
+    toml = run_json("swim", "--stroke", str(stroke_parameters_path("speed-calibrated")))
+    assert toml["vertical_speed_mm_s"] == pytest.approx(
+        run_json("swim", "--stroke", "speed-calibrated")["vertical_speed_mm_s"], rel=1e-9)
+    res = runner.invoke(app, ["swim", "--stroke", "fast", "--json"])
+    assert res.exit_code == 2 and "not found" in res.output
+
+
+def test_swim_moment_thesis_changes_energy_not_speed():
+    a, b = run_json("swim"), run_json("swim", "--moment", "thesis")
+    assert a["vertical_speed_mm_s"] == b["vertical_speed_mm_s"]
+    assert a["energy_cal_h"] != b["energy_cal_h"]
+    assert abs(b["work_balance_residual"]) > 0.1
+
+
+def test_swim_stroke_ensemble_reports_median_and_range():
+    out = run_json("swim", "--stroke-ensemble")
+    assert out["members"] >= 2
+    t = out["thrust_mN"]
+    assert t["min"] <= t["median"] <= t["max"]
+    assert t["min"] == pytest.approx(13.72, rel=0.035) and t["max"] == pytest.approx(13.72,
+                                                                                      rel=0.035)
+    e = out["energy_cal_h"]
+    assert e["max"] > e["min"]  # the data do not pin the energy down
+    assert set(out["reynolds"]) >= {"mean", "share_below_1"}
+
+
+@pytest.mark.slow
+def test_mrv_writes_the_performance_table_into_a_species_file(tmp_path):
+    from featherstar.morphology import load_species
+
+    out_file = tmp_path / "pk.toml"
+    out = run_json("mrv", "--stroke", "speed-calibrated", "--write-performance", str(out_file),
+                   "--stroke-ensemble")
+    sp = load_species(out_file)
+    assert sp.swim_speed == pytest.approx(out["v_mrv_mm_s"] / 1e3, rel=1e-12)
+    assert sp.swim_cost == pytest.approx(out["energy_mrv_cal_h"], rel=1e-12)
+    assert sp.performance.stroke == "speed-calibrated"
+    lo, hi = sp.performance.swim_speed_range
+    assert lo <= hi and lo > 0
+    assert out["performance"]["file"] == str(out_file)
+
+
+def test_swimmers_reproduces_the_fish_of_tab_6_1(tmp_path):
+    out = run_json("swimmers", "--figure", str(tmp_path / "cot"))
+    fish = out["fish"]
+    assert fish["u_mrv_mm_s"] == pytest.approx(195, rel=0.01)  # thesis 194.5 at 5.57 g
+    assert fish["cot_cal_g_km"] == pytest.approx(1.9, rel=0.02)
+    assert out["brett_glass_cot_cal_g_km"] == pytest.approx(0.92, rel=0.02)
+    assert 0 < out["thrust_share_after_gravity"] < 1
+    assert (tmp_path / "cot.png").stat().st_size > 10_000
