@@ -250,13 +250,22 @@ def reproduction_markdown(res: dict | None = None, figure_dir: str | None = None
         "  calibrated — the vertical speeds at the other stroke frequencies and the MRV speed",
         "  (held out of the fit; see the acceptance table).",
         "- **Not pinned down:** the swimming energy E and everything built on it (COT, E at the",
-        "  MRV), the joint moments, and the share of Reynolds numbers below 1. Strokes of equal",
-        "  descriptor misfit and equal speed disagree on them (ensemble ranges below); no number",
-        "  is claimed for them beyond the ensemble range and the floor (net work on the water",
-        "  ÷ η), which every physical option stays above. The horizontal speed u stays low by",
-        "  about a tenth with every stroke.",
-        "",
+        "  MRV), the joint moments, and the share of Reynolds numbers below 1. No number is",
+        "  claimed for them beyond the ensemble range and the floor (net work on the water ÷ η),",
+        "  which every physical option stays above. The horizontal speed u stays low by about a",
+        "  tenth with every stroke.",
     ]
+    if ens:
+        e, es = _get(ens, "swim", "energy_cal_h"), _get(ens, "swim", "energy_other_omega_cal_h")
+        mo = _get(ens, "loads", "max_moment_mNm")
+        m0 = strokes["default"]["loads"]["max_moment_mNm"]
+        lines += [f"  E(15 fps) is {_f(d['energy_cal_h'])} cal h⁻¹ for the default stroke and "
+                  f"{_rng(e)} over the ensemble (ω = segment: {_f(d['energy_other_omega_cal_h'])}"
+                  f" and {_rng(es)}); the peak base moment {_f(m0)} and {_rng(mo)} mN m. "
+                  "The ensemble's spread is conditional on its criterion "
+                  "and on the 8-parameter stroke family: it is a lower bound of what the data "
+                  "leave open."]
+    lines += [""]
     if cal:
         lines += ["## Acceptance of the speed-calibrated stroke (issue 11)", "",
                   "T₀ and v(15 fps) are fitted; every other row is held out of the fit.", ""]
