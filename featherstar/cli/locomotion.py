@@ -366,12 +366,18 @@ def register(app: typer.Typer) -> None:
     def reference_show(stroke: StrokeOpt = None, json: Json = False):
         """Print a stroke's parameters and its stored residual table."""
         from ..kinematics.reference_data import load_reference_parameters
-        from ..locomotion.strokes import STROKES, stroke_parameters_path
+        from ..locomotion.stroke_fit import descriptor_misfit
+        from ..locomotion.strokes import STROKES, load_stroke_parameters, stroke_parameters_path
+        from ..morphology import virtual_crinoid
 
         key = stroke or "default"
         path = stroke_parameters_path(key) if key in STROKES else Path(key)
         params, res = load_reference_parameters(path)
-        _print_fit({"stroke": key, "parameters": params.as_dict(), "descriptors": res}, json)
+        crinoid = virtual_crinoid()
+        _print_fit({"stroke": key, "parameters": params.as_dict(), "descriptors": res,
+                    "descriptor_misfit": descriptor_misfit(params, crinoid),
+                    "default_descriptor_misfit": descriptor_misfit(
+                        load_stroke_parameters("default"), crinoid)}, json)
 
 
 def _print_fit(out, json):
