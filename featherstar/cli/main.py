@@ -46,6 +46,8 @@ def demo(
     dispersal: bool = typer.Option(True, help="Run the demo scenario set."),
     resolution: float = typer.Option(None, help="Environment grid cell size [m]."),
     workers: int = typer.Option(2, help="Local dask workers for the scenarios."),
+    stroke: str = typer.Option("default", help="default | speed-calibrated | kinematic-only | "
+                                               "FILE: the stroke of the locomotion part."),
 ):
     """Run the main job on the embedded default data and write a report."""
     from ..io import Outputs
@@ -61,7 +63,7 @@ def demo(
     outs.folder(out, "--out")
     with outs:
         run_demo(out, environment=environment, dispersal=dispersal, resolution=resolution,
-                 workers=workers)
+                 workers=workers, stroke=stroke)
 
 
 @app.command()
@@ -74,10 +76,10 @@ def reproduction(
     no_compare: bool = typer.Option(False, "--no-compare",
                                     help="Skip the grid-vs-Parcels drift check."),
 ):
-    """Regenerate docs/reproduction.md: thesis numbers next to ours and the SPEC switches."""
-    from ..io import Outputs, write_text_atomic
-    from ..report.dispersal_outcomes import existing_block, splice
-    from ..report.reproduction import reproduction_markdown
+    """Regenerate docs/reproduction.md (and its figures/): thesis numbers next to ours."""
+    from ..io import Outputs
+    from ..report.dispersal_outcomes import existing_block
+    from ..report.reproduction import write_reproduction
 
     outs = Outputs({"--dispersal-env": dispersal_env} if dispersal_env else None)
     outs.file(out, "--out", suffixes=(".md",))
@@ -85,10 +87,10 @@ def reproduction(
         block = None
         if dispersal_env is not None:
             block = _dispersal_block(dispersal_env, compare=not no_compare)
-        old = Path(out).read_text(encoding="utf-8") if Path(out).is_file() else ""
         if block is None:
+            old = Path(out).read_text(encoding="utf-8") if Path(out).is_file() else ""
             block = existing_block(old)
-        path = write_text_atomic(out, splice(reproduction_markdown(), block))
+        path = write_reproduction(out, dispersal_block=block)
     typer.echo(f"wrote {path}")
 
 

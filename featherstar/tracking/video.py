@@ -144,13 +144,12 @@ def _run_ffmpeg(video: Path, folder: Path, pattern: str, fps: float, size, info,
 def _follow_ffmpeg(proc, video: Path, total: float, progress: bool) -> str:
     """Read ffmpeg's progress lines (a progress bar when asked); returns its stderr."""
     if progress:
+        from rich.console import Console
         from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
-
-        from ..cli.common import err_console
 
         with Progress(TextColumn("frames {task.description}", markup=False), BarColumn(),
                       TextColumn("{task.percentage:>3.0f}%"), TimeRemainingColumn(),
-                      console=err_console, transient=True) as bar:
+                      console=Console(stderr=True, markup=False), transient=True) as bar:
             task = bar.add_task(video.name, total=total)
             for line in proc.stdout:
                 m = _TIME.match(line.strip())

@@ -311,6 +311,7 @@ def test_a_full_disk_is_one_clear_error_and_replaces_nothing(tmp_path):
 
 
 def test_a_failing_performance_step_leaves_the_average_untouched(tmp_path, monkeypatch):
+    import featherstar.locomotion as locomotion
     from featherstar.cli import track
     from featherstar.kinematics.points import write_tracks
     from featherstar.kinematics.reference_data import load_reference_tracks
@@ -323,7 +324,7 @@ def test_a_failing_performance_step_leaves_the_average_untouched(tmp_path, monke
     def broken(*args, **kwargs):
         raise RuntimeError("solver exploded")
 
-    monkeypatch.setattr(track, "_performance", broken)
+    monkeypatch.setattr(locomotion, "cycle_performance", broken)
     res = CliRunner().invoke(track.app, ["average", str(tracks), "--out", str(out),
                                          "--performance", "--no-cut"])
     assert res.exit_code != 0 and "solver exploded" in res.stderr
@@ -339,7 +340,7 @@ def test_markup_in_names_is_printed_verbatim(env_file, tmp_path):
     assert res.exit_code == 0, res.output
     assert "RUN[red].nc" in res.stdout and out.is_file()
     missing = _in_process(["swim", "--tracks", tmp_path / "x[/b].csv"])
-    assert missing.exit_code == 2 and "x[/b].csv: file not found" in missing.stderr
+    assert missing.exit_code == 2 and "x[/b].csv: stroke file not found" in missing.stderr
     helped = _in_process(["swim", "--help"])
     assert "[deg]" in helped.stdout
 

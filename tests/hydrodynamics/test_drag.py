@@ -139,3 +139,43 @@ def test_reynolds_statistics():
     s = reynolds_statistics([0.5, 10.0, 30.0, 3000.0])
     assert s["share_below_1"] == 0.25 and s["share_below_20"] == 0.5
     assert s["share_above_2000"] == 0.25 and s["max"] == 3000.0
+
+
+def test_fast_arm_thrust_equals_the_blade_element_forces():
+    """ArmThrust (closed-form pinnular sums, cached geometry) == arm_forces, every switch."""
+    from featherstar.hydrodynamics import HydroOptions, arm_forces
+    from featherstar.hydrodynamics.arm import ArmThrust
+    from featherstar.kinematics.reference_data import load_reference_tracks
+    from featherstar.locomotion import AnalysisOptions, build_model
+
+    arm = load_reference_tracks().arm()
+    for hydro in (HydroOptions(), HydroOptions(pinnule_z="thesis"),
+                  HydroOptions(pinnule_normal="combined")):
+        m = build_model(arm, options=AnalysisOptions(hydro=hydro))
+        for v in (0.0, 0.004, 0.02, 0.04, 0.1):
+            pose = m.pose(v)
+            ref = arm_forces(m.kinematics, m.crinoid, v, pose, hydro).cycle_mean_y
+            assert ArmThrust(m.kinematics, m.crinoid, pose, hydro)(v) == pytest.approx(
+                ref, rel=1e-12, abs=1e-18)
+
+
+@pytest.mark.parametrize("separable", [True, False])
+def test_pinnular_cross_flow_sum_equals_the_elementwise_law(separable):
+    """Closed-form Kuemmel prefix sums + Lamb terms == the drag law summed element by element,
+    for a separable (Eq 5.2) and a scrambled diameter table, across Re = 0 ... 100."""
+    from featherstar.hydrodynamics.arm import PinnularCrossFlowSum
+
+    rng = np.random.default_rng(1)
+    shape = np.exp(-0.054 * np.arange(20))
+    scale = rng.uniform(5e-5, 3e-4, 12)
+    d = scale[:, None] * shape
+    if not separable:
+        d = d * rng.uniform(0.5, 1.5, d.shape)
+    lengths = rng.uniform(2e-4, 8e-4, 20)
+    sums = PinnularCrossFlowSum(d, lengths, 1027.0, 1.8e-6)
+    assert (sums.shape is not None) == separable
+    seg = rng.integers(0, 12, 400)
+    u = rng.normal(0, 0.02, 400)
+    u[:5] = 0.0
+    ref = cylinder_cross_flow_force(u[:, None], d[seg], lengths, 1027.0, 1.8e-6).sum(axis=1)
+    np.testing.assert_allclose(sums.rows(seg)(u), ref, rtol=1e-12, atol=1e-20)
