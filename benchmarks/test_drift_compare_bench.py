@@ -95,7 +95,7 @@ def test_default_environment_grid_vs_parcels(benchmark):
     environment and shared with the swimming graph, so the drift-only ratio is the one held
     to the 20x target; the total, geometry included, is reported beside it."""
     pytest.importorskip("parcels", minversion="4")
-    from featherstar.environment.demo import demo_environment
+    from featherstar.environment.builder import demo_environment
 
     env = demo_environment()
 

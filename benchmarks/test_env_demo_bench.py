@@ -1,7 +1,7 @@
 """Benchmark: the full default environment (``env build --source demo``) at 801 x 801.
 
 Issue 3 §10: the demo builds in under 2 minutes at 801 x 801 on two cores. The timed work is
-:func:`featherstar.environment.demo.demo_environment` with the defaults — ferret-datasets
+:func:`featherstar.environment.builder.demo_environment` with the defaults — ferret-datasets
 regridding, Levitus geostrophy and Ekman drift, 16 synthetic years (192 months) of light, NPP
 and seabed energy with dask, productivity statistics, mean currents and 28 days of hourly
 tides at every ocean cell — plus writing ENV.nc. Measured on the 2-core development machine:
@@ -13,15 +13,16 @@ import time
 import numpy as np
 import pytest
 
-from featherstar.environment import demo
+from featherstar.environment import builder, defaults
+from featherstar.environment.contract import environment_info
 from featherstar.environment.grid import write_netcdf
-from featherstar.environment.synthetic import environment_info
+from featherstar.environment.readers import ferret
 
-HAVE_FERRET = all((demo.FERRET_DATA / f).is_file() for f in demo.FERRET_FILES.values())
+HAVE_FERRET = all((ferret.FERRET_DATA / f).is_file() for f in ferret.FERRET_FILES.values())
 
 
 def _build_and_write(path):
-    env = demo.demo_environment(demo.DemoSettings(workers=2))
+    env = builder.demo_environment(defaults.DemoSettings(workers=2))
     write_netcdf(env, path)
     return env
 

@@ -66,7 +66,7 @@ DEFAULT_ENV_ALL_SECONDS = 120.0
 
 @pytest.fixture(scope="module")
 def default_env():
-    from featherstar.environment.demo import demo_environment
+    from featherstar.environment.builder import demo_environment
 
     return demo_environment()
 

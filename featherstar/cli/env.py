@@ -28,21 +28,6 @@ def _parse_current(text: str) -> tuple[float, float]:
                          fix="pass e.g. --current 0.05,-0.02 (m s-1 along grid x, y)") from None
 
 
-def _open_env(path: Path):
-    """Open an ENV.nc file, or raise one clear InputError naming it."""
-    import xarray as xr
-
-    if not path.is_file():
-        raise InputError("file not found", source=path,
-                         fix="build one with `featherstar env build` or `env synthetic`")
-    try:
-        return xr.open_dataset(path)
-    except Exception as exc:  # corrupt or not NetCDF
-        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise InputError(f"cannot read as NetCDF ({first})", source=path,
-                         fix="rebuild the file; partial outputs are never written") from None
-
-
 @app.command("synthetic")
 @cli_errors
 def synthetic(
@@ -59,8 +44,9 @@ def synthetic(
         "--tidal-speed", help="Tidal speed, m s-1.")] = 0.0,
 ) -> None:
     """Write an idealised world centred on the South Pole (flat seabed, constant NPP)."""
-    from ..environment.synthetic import environment_info, synthetic_environment
-    from ..io import Outputs, atomic_path
+    from ..environment.contract import environment_info, write_environment
+    from ..environment.synthetic import synthetic_environment
+    from ..io import Outputs
 
     outs = Outputs()
     outs.file(out, "--out", suffixes=NETCDF)
@@ -68,8 +54,7 @@ def synthetic(
         ds = synthetic_environment(resolution=resolution, half_width=half_width, depth=depth,
                                    npp=npp, current=_parse_current(current),
                                    tidal_speed=tidal_speed)
-        with atomic_path(out, suffix=".nc") as tmp:
-            ds.to_netcdf(tmp)
+        write_environment(ds, out)
     info = environment_info(ds)
     console.print(
         f"wrote {out}: {info['shape'][0]} x {info['shape'][1]} cells of "
@@ -85,10 +70,9 @@ def info(
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
 ) -> None:
     """Summarise an environment: habitable shares, NPP, current and tidal speeds."""
+    from ..environment.contract import environment_info, open_environment
 
-    from ..environment.synthetic import environment_info
-
-    ds = _open_env(path)
+    ds = open_environment(path)
     with ds:
         summary = environment_info(ds, source=path)
     if as_json:
@@ -105,25 +89,6 @@ def info(
 # --------------------------------------------------------------------------------------------
 # env build
 # --------------------------------------------------------------------------------------------
-#: Extra (non-contract) floating variables stored as float32 to keep ENV.nc small.
-_CONTRACT = ("depth", "npp", "seabed_energy", "seabed_energy_max", "seabed_energy_mean",
-             "seabed_energy_min", "current_x", "current_y", "tidal_speed", "tidal_axis")
-
-
-def _encoding(ds) -> dict:
-    import numpy as np
-
-    enc = {}
-    for name, var in ds.data_vars.items():
-        if var.ndim == 0 or name == "spatial_ref":
-            continue
-        e = {"zlib": True, "complevel": 1}
-        if np.issubdtype(var.dtype, np.floating) and name not in _CONTRACT:
-            e["dtype"] = "float32"
-        enc[name] = e
-    return enc
-
-
 #: Width of the thesis grid (801 cells of 8322.29 m), m; the builders cover this square.
 _BUILD_WIDTH = 801 * 8322.29
 
@@ -142,68 +107,111 @@ def _check_build_size(resolution: float, first_last) -> None:
                  variable="--resolution", fix="choose a coarser --resolution, e.g. 8322.29")
 
 
+def _field_option(field: str, examples: str):
+    return typer.Option(f"--{field}", help=f"Source of the {field}: default (offline) or "
+                        f"real ({examples}); overrides --source and --config.")
+
+
 @app.command("build")
 @cli_errors
 def build(
     out: Annotated[Path, typer.Option("--out", help="Output NetCDF file (ENV.nc).")],
     source: Annotated[str, typer.Option(
-        "--source", help="demo: ferret-datasets climatologies + parametric fields; real: the "
-        "thesis datasets in --data-dir.")] = "demo",
+        "--source", help="Every field from demo (ferret-datasets climatologies + parametric "
+        "fields) or real (the thesis datasets in --data-dir); mixed: demo with the per-field "
+        "choices below.")] = "demo",
+    config: Annotated[Path | None, typer.Option(
+        "--config", help="TOML with [sources] per field and data_dir / ferret_dir (see "
+        "docs/decisions.md, Environment).")] = None,
+    bathymetry: Annotated[str | None, _field_option("bathymetry", "ibcso, gebco")] = None,
+    chlorophyll: Annotated[str | None, _field_option("chlorophyll", "modis")] = None,
+    clouds: Annotated[str | None, _field_option("clouds", "modis")] = None,
+    ice: Annotated[str | None, _field_option("ice", "giomas")] = None,
+    currents: Annotated[str | None, typer.Option(
+        "--currents", help="Source of the currents: default (offline) or real (oscar); "
+        "parametric or pop: the default currents with that shelf band (as --shelf-currents)."
+    )] = None,
+    tides: Annotated[str | None, _field_option("tides", "cats2008")] = None,
+    shelf_currents: Annotated[str | None, typer.Option(
+        "--shelf-currents", help="Default currents of the Antarctic shelf band: parametric "
+        "(slope and coastal current overlay) or pop (CCSM POP 5 m mean of Debian's "
+        "libncarg-data).")] = None,
     data_dir: Annotated[Path | None, typer.Option(
-        "--data-dir", help="real: the data directory (default $FEATHERSTAR_DATA or the user "
-        "cache); demo: the ferret-datasets folder (default /usr/share/ferret-vis/data).")
+        "--data-dir", help="The data directory of the real fields (default $FEATHERSTAR_DATA "
+        "or the user cache); when every field is default: the ferret-datasets folder.")
     ] = None,
+    ferret_dir: Annotated[Path | None, typer.Option(
+        "--ferret-dir", help="The ferret-datasets folder of the default fields (default "
+        "/usr/share/ferret-vis/data).")] = None,
     years: Annotated[str, typer.Option(
-        "--years", help="First-last year (demo: synthetic years).")] = "2003-2018",
+        "--years", help="First-last year (default fields: synthetic years).")] = "2003-2018",
     resolution: Annotated[float, typer.Option(
         "--resolution", help="Cell size, m (8322.29 gives the thesis's 801 x 801).")
     ] = 8322.29,
-    currents: Annotated[str, typer.Option(
-        "--currents", help="demo: currents of the Antarctic shelf band: parametric (slope and "
-        "coastal current overlay) or pop (CCSM POP 5 m mean of Debian's libncarg-data).")
-    ] = "parametric",
 ) -> None:
-    """Build the environment (ENV.nc) of the dispersal model: demo or real data."""
+    """Build the environment (ENV.nc) of the dispersal model, each field default or real."""
+    import dataclasses
     import time
 
-    from ..environment.demo import (
-        DemoSettings,
-        demo_environment,
-        parse_years,
-        real_environment,
-    )
-    from ..environment.grid import write_netcdf
-    from ..environment.synthetic import environment_info
+    from ..environment.builder import build_environment
+    from ..environment.contract import environment_info, write_environment
+    from ..environment.defaults import SHELF_CURRENTS, DemoSettings, parse_years
+    from ..environment.sources import EnvironmentSources, load_sources
     from ..io import Outputs
 
-    kind = source.strip().lower()
-    if kind == "real" and currents.strip().lower() != "parametric":
-        raise InputError(f"--currents {currents} applies to --source demo only",
-                         source="--currents", fix="the real build uses OSCAR everywhere")
-    if kind not in ("demo", "real"):
-        raise InputError(f"unknown source {source!r}", source="--source",
-                         fix="use --source demo or --source real")
+    if currents is not None and currents.strip().lower() in SHELF_CURRENTS:
+        if shelf_currents is not None:
+            raise InputError(f"--currents {currents} and --shelf-currents {shelf_currents}",
+                             source="--currents", fix="give the shelf band once")
+        currents, shelf_currents = "default", currents
+    chosen = {"bathymetry": bathymetry, "chlorophyll": chlorophyll, "clouds": clouds,
+              "ice": ice, "currents": currents, "tides": tides}
+    for name, value in chosen.items():
+        if value is not None:
+            _check_choice(name, value)
+    sources = EnvironmentSources.preset(source)
+    if config is not None:
+        sources = load_sources(config, base=sources)
+    sources = dataclasses.replace(sources, **{k: v for k, v in chosen.items() if v is not None})
+    if shelf_currents is not None and sources.is_real("currents"):
+        raise InputError(f"--shelf-currents {shelf_currents} applies to the default currents "
+                         "only", source="--shelf-currents",
+                         fix="the real currents are OSCAR everywhere")
+    if sources.kind == "demo":
+        ferret = ferret_dir or data_dir or sources.ferret_dir
+        sources = dataclasses.replace(sources, ferret_dir=ferret)
+    else:
+        sources = dataclasses.replace(sources, data_dir=data_dir or sources.data_dir,
+                                      ferret_dir=ferret_dir or sources.ferret_dir)
     first_last = parse_years(years)
     _check_build_size(resolution, first_last)
-    outs = Outputs({"--data-dir": data_dir})
+    settings = DemoSettings(resolution=resolution, years=first_last)
+    if shelf_currents is not None:
+        settings = dataclasses.replace(settings, shelf_currents=shelf_currents)
+    outs = Outputs({"--data-dir": data_dir, "--ferret-dir": ferret_dir, "--config": config})
     outs.file(out, "--out", suffixes=NETCDF)
     t0 = time.perf_counter()
     with outs:
-        if kind == "demo":
-            env = demo_environment(DemoSettings(resolution=resolution, years=first_last,
-                                                shelf_currents=currents), folder=data_dir)
-        else:
-            from ..environment.catalog import default_data_dir
-
-            env = real_environment(data_dir or default_data_dir(), first_last, resolution)
-        write_netcdf(env, out, encoding=_encoding(env))
+        env = build_environment(sources, settings)
+        write_environment(env, out)
     summary = environment_info(env)
+    label = sources.kind if sources.kind != "mixed" else "mixed: " + ", ".join(
+        f"{f} {getattr(sources, f)}" for f in sources.real_fields)
     console.print(
         f"wrote {out}: {summary['shape'][0]} x {summary['shape'][1]} cells of "
-        f"{summary['resolution']:.1f} m ({kind}, years {first_last[0]}-{first_last[1]}) in "
+        f"{summary['resolution']:.1f} m ({label}, years {first_last[0]}-{first_last[1]}) in "
         f"{time.perf_counter() - t0:.1f} s; habitable share {summary['habitable_share']:.3f} "
         f"(south of 60 S {summary['habitable_share_south_of_60']:.3f}), mean NPP "
         f"{summary['mean_npp']:.3f} g_C m-2 d-1", highlight=False)
+
+
+def _check_choice(field: str, value: str) -> None:
+    from ..environment.sources import REAL_NAMES
+
+    allowed = ("default", "real", *REAL_NAMES[field])
+    if str(value).strip().lower() not in allowed:
+        raise InputError(f"unknown source {value!r}", source=f"--{field}",
+                         fix=f"use one of {', '.join(allowed)}")
 
 
 # --------------------------------------------------------------------------------------------
@@ -219,19 +227,15 @@ def plot(
 ) -> None:
     """Write the Fig 5.20-5.35 family of maps (South Polar Stereographic, offline)."""
 
-    from ..environment.synthetic import ENV_REQUIRED_VARIABLES
+    from ..environment.contract import open_environment, require_variables
     from ..io import Outputs
     from ..report.environment_maps import plot_environment
 
     folder = out or path.with_name(path.stem + "_maps")
     outs = Outputs({"PATH": path})
     outs.folder(folder, "--out")
-    ds = _open_env(path)
+    ds = open_environment(path)
     with ds, outs:
-        missing = [v for v in (*ENV_REQUIRED_VARIABLES, "x", "y") if v not in ds.variables]
-        if missing:
-            raise InputError(f"missing variable(s) {', '.join(missing)}", source=path,
-                             variable=missing[0], fix="build the file with `featherstar env "
-                             "build` or `env synthetic`")
+        require_variables(ds, source=path)
         files = plot_environment(ds.load(), folder, dpi=dpi)
     console.print(f"wrote {len(files)} maps to {folder}", highlight=False)

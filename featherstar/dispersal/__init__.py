@@ -12,10 +12,10 @@
 * :mod:`.lagrangian` — Lagrangian larval drift (field, engines, footprints, grid cross-check);
 """
 
+from ..environment.contract import load_environment, validate_environment
 from .checkpoint import environment_fingerprint, run_key
 from .comparison import comparison_markdown, comparison_table
 from .ensemble import ensemble_dataset, run_ensemble, write_ensemble
-from .environment import load_environment, validate_environment
 from .graph import EdgeGeometry, drift_graph, edge_geometry, swim_graph
 from .outputs import (
     NAMED_SECTORS,

@@ -205,7 +205,7 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir=None,
     UserWarning
         The runs' warnings (origin snapping, ignored checkpoints), each message once.
     """
-    from .environment import load_environment, validate_environment
+    from ..environment.contract import load_environment, validate_environment
     from .graph import edge_geometry
 
     scenarios = list(scenarios)

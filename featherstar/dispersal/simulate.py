@@ -43,10 +43,11 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from .. import __version__
+from ..environment.contract import validate_environment
 from ..environment.grid import provenance
 from ..errors import InputError
 from .checkpoint import environment_fingerprint, load_checkpoint, run_key, save_checkpoint
-from .environment import energy_maps, validate_environment
+from .environment import energy_maps
 from .graph import (
     EdgeGeometry,
     drift_graph,

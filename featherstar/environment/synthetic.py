@@ -10,7 +10,8 @@ positive down, NaN on land), ``ocean`` (bool), ``npp`` (g_C m-2 d-1), ``seabed_e
 ``tidal_speed`` (m s-1), ``tidal_axis`` (rad from grid x); CF attributes, a grid mapping and a
 ``provenance`` attribute per variable (marked synthetic).
 
-:func:`environment_info` computes the keys of ``featherstar env info --json``.
+The contract itself (variables, ranges, open, validate, describe, write) is
+:mod:`.contract`.
 """
 
 from __future__ import annotations
@@ -19,20 +20,11 @@ import numpy as np
 import xarray as xr
 
 from ..errors import InputError
-from .food import habitability_threshold, seabed_energy
+from .food import seabed_energy
 from .grid import polar_stereographic_grid, provenance
 
-__all__ = [
-    "ENV_REQUIRED_VARIABLES",
-    "synthetic_environment",
-    "environment_info",
-]
+__all__ = ["synthetic_environment"]
 
-#: Variables every ENV.nc must hold (besides the coordinates x, y, lon, lat).
-ENV_REQUIRED_VARIABLES = (
-    "depth", "ocean", "npp", "seabed_energy", "seabed_energy_max", "seabed_energy_mean",
-    "seabed_energy_min", "current_x", "current_y", "tidal_speed", "tidal_axis",
-)
 
 #: Defaults of the idealised world: 40 × 40 cells of 25 km around the pole.
 SYNTHETIC_RESOLUTION = 25_000.0
@@ -183,106 +175,3 @@ def synthetic_environment(
             f"depth={depth} m, npp={npp}, current=({u}, {v}), tidal_speed={tidal_speed}"),
     })
     return ds
-
-
-def _percentile(values: np.ndarray, q: float):
-    values = values[np.isfinite(values)]
-    return float(np.percentile(values, q)) if values.size else None
-
-
-def _mean(values: np.ndarray):
-    values = values[np.isfinite(values)]
-    return float(values.mean()) if values.size else None
-
-
-def environment_info(ds: xr.Dataset, *, arm_length: float = 0.142,
-                     cost_of_living: float = 3.5, source=None) -> dict:
-    """Summary of an environment (the keys of ``featherstar env info --json``).
-
-    Parameters
-    ----------
-    ds : xarray.Dataset
-        An ENV.nc dataset (see :data:`ENV_REQUIRED_VARIABLES`).
-    arm_length : float, optional
-        Arm length of the species, m (habitability, SPEC §8).
-    cost_of_living : float, optional
-        Cost of living, cal d-1.
-    source : str or path, optional
-        File name for error messages.
-
-    Returns
-    -------
-    dict
-        ``shape``, ``resolution`` (m), ``n_cells``, ``n_ocean_cells``,
-        ``n_ocean_cells_south_of_60``, ``habitability_threshold`` (cal m-2 d-1),
-        ``habitable_share`` (of all ocean cells of the grid), ``habitable_share_south_of_60``,
-        ``habitable_share_max`` / ``habitable_share_min`` (from the max / min year maps),
-        ``mean_npp`` and ``mean_npp_south_of_60`` (g_C m-2 d-1), ``mean_seabed_energy``
-        (cal m-2 d-1), ``current_speed_p50`` / ``current_speed_p95`` / ``current_speed_max``
-        (m s-1), ``tidal_speed_p50`` / ``tidal_speed_p95`` (m s-1), ``depth_min`` /
-        ``depth_median`` / ``depth_max`` (m), ``synthetic`` (bool), ``variables``.
-
-    Raises
-    ------
-    InputError
-        When a required variable or coordinate is missing.
-    """
-    missing = [v for v in (*ENV_REQUIRED_VARIABLES, "x", "y", "lat")
-               if v not in ds.variables]
-    if missing:
-        raise InputError(f"missing variable(s) {', '.join(missing)}", source=source,
-                         variable=missing[0],
-                         fix="build the file with `featherstar env build` or `env synthetic`")
-    ocean = np.asarray(ds["ocean"].values).astype(bool)
-    lat = np.asarray(ds["lat"].values, dtype=float)
-    south = ocean & (lat <= -60.0)
-    threshold = habitability_threshold(arm_length, cost_of_living)
-
-    def share(name, mask):
-        energy = np.asarray(ds[name].values, dtype=float)
-        n = int(mask.sum())
-        if n == 0:
-            return None
-        return float(((energy >= threshold) & mask).sum() / n)
-
-    def values(name, mask=ocean):
-        return np.asarray(ds[name].values, dtype=float)[mask]
-
-    speed = np.hypot(values("current_x"), values("current_y"))
-    res = ds.attrs.get("resolution")
-    if res is None and ds.sizes.get("x", 0) > 1:
-        res = float(abs(ds["x"].values[1] - ds["x"].values[0]))
-    # an idealised world as a whole, versus real-data builds some of whose fields are
-    # parametric (the demo's chlorophyll, ice and tides carry "synthetic" in their provenance)
-    synthetic = bool(ds.attrs.get("synthetic", 0)) or str(ds.attrs.get("source", "")) == \
-        "synthetic"
-    synthetic_fields = sorted(v for v in ENV_REQUIRED_VARIABLES if v in ds and "synthetic" in
-                              str(ds[v].attrs.get("provenance", "")))
-    depth = values("depth")
-    return {
-        "shape": [int(ds.sizes["y"]), int(ds.sizes["x"])],
-        "resolution": None if res is None else float(res),
-        "n_cells": int(ds.sizes["y"] * ds.sizes["x"]),
-        "n_ocean_cells": int(ocean.sum()),
-        "n_ocean_cells_south_of_60": int(south.sum()),
-        "habitability_threshold": threshold,
-        "habitable_share": share("seabed_energy", ocean),
-        "habitable_share_south_of_60": share("seabed_energy", south),
-        "habitable_share_max": share("seabed_energy_max", ocean),
-        "habitable_share_min": share("seabed_energy_min", ocean),
-        "mean_npp": _mean(values("npp")),
-        "mean_npp_south_of_60": _mean(values("npp", south)),
-        "mean_seabed_energy": _mean(values("seabed_energy")),
-        "current_speed_p50": _percentile(speed, 50),
-        "current_speed_p95": _percentile(speed, 95),
-        "current_speed_max": _percentile(speed, 100),
-        "tidal_speed_p50": _percentile(values("tidal_speed"), 50),
-        "tidal_speed_p95": _percentile(values("tidal_speed"), 95),
-        "depth_min": _percentile(depth, 0),
-        "depth_median": _percentile(depth, 50),
-        "depth_max": _percentile(depth, 100),
-        "source": str(ds.attrs.get("source", "")) or None,
-        "synthetic": synthetic,
-        "synthetic_fields": synthetic_fields,
-        "variables": sorted(str(v) for v in ds.data_vars),
-    }

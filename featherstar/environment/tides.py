@@ -61,7 +61,7 @@ import numpy as np
 import xarray as xr
 
 from ..errors import InputError
-from .currents import _check_same_grid, convergence_on, grid_angle_to_bearing
+from .currents.mean import _check_same_grid, convergence_on, grid_angle_to_bearing
 from .grid import provenance, rotate_to_grid
 
 #: Time factor of the semi-diurnal cycle c = 2 pi / 43 200 s [rad s-1] (Eq 4.98).

@@ -167,15 +167,15 @@ def run_demo(out, *, environment: bool = True, dispersal: bool = True,
 
 
 def _demo_environment(out: Path, resolution, console):
-    from ..environment.demo import DemoSettings, demo_environment
-    from ..environment.grid import write_netcdf
-    from ..environment.synthetic import environment_info
+    from ..environment.builder import demo_environment
+    from ..environment.contract import environment_info, write_environment
+    from ..environment.defaults import DemoSettings
     from .environment_maps import plot_environment
 
     settings = DemoSettings() if resolution is None else DemoSettings(resolution=resolution)
     with console.status("environment: building the default environment ..."):
         env = demo_environment(settings)
-        write_netcdf(env, out / "env.nc")
+        write_environment(env, out / "env.nc")
     with console.status("environment: maps ..."):
         maps = plot_environment(env, out / "env_maps")
     return env, environment_info(env, source=out / "env.nc"), maps

@@ -5,16 +5,11 @@ import pyproj
 import pytest
 import xarray as xr
 
-from featherstar.environment import demo
-from featherstar.environment.demo import (
-    DemoSettings,
-    cloud_climatology,
-    demo_environment,
-    ekman_surface_drift,
-    ferret_paths,
-    geostrophic_surface_current,
-    parse_years,
-)
+from featherstar.environment import builder, default_fields, real_fields
+from featherstar.environment.builder import demo_environment
+from featherstar.environment.contract import ENV_REQUIRED_VARIABLES, environment_info
+from featherstar.environment.currents import ekman_surface_drift, geostrophic_surface_current
+from featherstar.environment.defaults import DemoSettings, parse_years
 from featherstar.environment.food import habitability_threshold
 from featherstar.environment.grid import rotate_from_grid
 from featherstar.environment.parametric import (
@@ -25,10 +20,11 @@ from featherstar.environment.parametric import (
     month_distance,
     seasonal_ice_cycle,
 )
-from featherstar.environment.synthetic import ENV_REQUIRED_VARIABLES, environment_info
+from featherstar.environment.readers import ferret
+from featherstar.environment.readers.ferret import cloud_climatology, ferret_paths
 from featherstar.errors import InputError
 
-HAVE_FERRET = all((demo.FERRET_DATA / f).is_file() for f in demo.FERRET_FILES.values())
+HAVE_FERRET = all((ferret.FERRET_DATA / f).is_file() for f in ferret.FERRET_FILES.values())
 needs_ferret = pytest.mark.skipif(not HAVE_FERRET, reason="ferret-datasets not installed "
                                   "(apt-get install -y --no-install-recommends ferret-datasets)")
 
@@ -46,7 +42,7 @@ def env():
 def inputs():
     if not HAVE_FERRET:
         pytest.skip("ferret-datasets not installed")
-    return demo.demo_inputs(DemoSettings(resolution=RES))
+    return default_fields.demo_inputs(DemoSettings(resolution=RES))
 
 
 def _east_north(env):
@@ -157,7 +153,7 @@ def test_slope_current_overlay_is_westward_by_sector_and_absent_at_the_wap(input
     from featherstar.environment.slope_current import AntarcticSlopeCurrent
 
     asc = AntarcticSlopeCurrent()
-    ov = demo.slope_current_overlay(inputs, asc)
+    ov = default_fields.slope_current_overlay(inputs, asc)
     assert "synthetic" in ov["u_east"].attrs["provenance"]
     assert "parametric" in ov["u_east"].attrs["provenance"]
     ux, uy = rotate_to_grid(ov["u_east"].values, ov["v_north"].values,
@@ -180,7 +176,7 @@ def test_slope_current_overlay_is_westward_by_sector_and_absent_at_the_wap(input
     assert speed.max() <= max(asc.slope_speed, asc.coastal_speed) + 1e-12
     wap = slope & (lon > -76) & (lon < -62) & (lat > -68) & (jets["coast_distance"] > 100e3)
     assert wap.sum() > 5 and np.all(speed[wap] < 1e-3)
-    none = demo.slope_current_overlay(inputs, AntarcticSlopeCurrent(slope_speed=0.0,
+    none = default_fields.slope_current_overlay(inputs, AntarcticSlopeCurrent(slope_speed=0.0,
                                                                      coastal_speed=0.0))
     assert np.all(none["u_east"].values == 0) and np.all(none["v_north"].values == 0)
 
@@ -242,7 +238,7 @@ def test_ekman_drift_is_45_degrees_left_in_the_south():
 
 
 def test_ekman_layer_mean_over_a_thin_layer_is_the_surface_drift():
-    from featherstar.environment.demo import ekman_layer_mean_drift
+    from featherstar.environment.currents import ekman_layer_mean_drift
 
     for lat in (-60.0, 45.0):
         ue0, vn0 = ekman_surface_drift(8.0, -3.0, lat)
@@ -251,7 +247,7 @@ def test_ekman_layer_mean_over_a_thin_layer_is_the_surface_drift():
 
 
 def test_ekman_layer_mean_over_a_thick_layer_is_the_transport_over_h_at_90_degrees():
-    from featherstar.environment.demo import ekman_depth, ekman_layer_mean_drift
+    from featherstar.environment.currents import ekman_depth, ekman_layer_mean_drift
 
     wind, lat, h = 10.0, -65.0, 5000.0  # D_E = 45 m << H
     d_e = ekman_depth(wind, 0.0, lat)
@@ -267,7 +263,7 @@ def test_ekman_layer_mean_over_a_thick_layer_is_the_transport_over_h_at_90_degre
 
 def test_ekman_layer_mean_matches_the_integrated_spiral():
     """The closed form equals a numerical mean of the spiral w0 exp(-(1 - i) pi z / D_E)."""
-    from featherstar.environment.demo import ekman_depth, ekman_layer_mean_drift
+    from featherstar.environment.currents import ekman_depth, ekman_layer_mean_drift
 
     wind_u, wind_v, lat, h = -6.0, 2.0, -68.0, 30.0
     ue0, vn0 = ekman_surface_drift(wind_u, wind_v, lat)
@@ -324,7 +320,7 @@ def test_demo_inputs_ferret_fields(inputs):
 @needs_ferret
 def test_monthly_chlorophyll_is_realistic(inputs):
     settings = DemoSettings(resolution=RES, years=(2003, 2003))
-    chl, cloud, thickness, cover = demo._demo_monthly(inputs, settings)
+    chl, cloud, thickness, cover = default_fields.default_monthly(inputs, settings)
     chl, cover, thickness = (a.compute() for a in (chl, cover, thickness))
     depth = inputs["depth"].values
     deep = depth > 3000
@@ -438,7 +434,7 @@ def test_cloud_climatology_fills_south_by_latitude():
 # Errors
 # --------------------------------------------------------------------------------------------
 def test_missing_ferret_files_say_how_to_install(tmp_path, monkeypatch):
-    monkeypatch.setattr(demo, "FERRET_DATA", tmp_path)
+    monkeypatch.setattr(ferret, "FERRET_DATA", tmp_path)
     with pytest.raises(InputError) as err:
         demo_environment(DemoSettings(resolution=500_000.0))
     text = str(err.value)
@@ -450,10 +446,10 @@ def test_missing_ferret_files_say_how_to_install(tmp_path, monkeypatch):
 
 
 def test_corrupt_ferret_file_is_named(tmp_path):
-    for name in demo.FERRET_FILES.values():
+    for name in ferret.FERRET_FILES.values():
         (tmp_path / name).write_bytes(b"garbage")
     with pytest.raises(InputError, match="etopo5.cdf.*cannot be read"):
-        demo.demo_inputs(DemoSettings(resolution=500_000.0), folder=tmp_path)
+        default_fields.demo_inputs(DemoSettings(resolution=500_000.0), folder=tmp_path)
 
 
 def test_parse_years():
@@ -467,7 +463,7 @@ def test_parse_years():
 
 def test_real_build_names_every_missing_file(tmp_path):
     with pytest.raises(InputError) as err:
-        demo.real_input_files(tmp_path, (2003, 2004))
+        real_fields.real_input_files(tmp_path, (2003, 2004))
     text = str(err.value)
     for piece in ("IBCSO_v2_bed.tif", "MY1DMM_CHLORA_2003-01.FLOAT.TIFF",
                   "MODAL2_M_CLD_FR_2004-12.FLOAT.TIFF", "heff.H2003", "grid.dat",
@@ -548,7 +544,7 @@ def _real_files(root, year=2003):
 
 def test_real_environment_end_to_end_on_real_format_files(tmp_path):
     _real_files(tmp_path)
-    env = demo.real_environment(tmp_path, (2003, 2003), resolution=250_000.0)
+    env = builder.real_environment(tmp_path, (2003, 2003), resolution=250_000.0)
     for name in ENV_REQUIRED_VARIABLES:
         assert name in env and env[name].dims == ("y", "x"), name
         assert env[name].attrs.get("provenance"), name

@@ -8,12 +8,12 @@ import xarray as xr
 from typer.testing import CliRunner
 
 from featherstar.cli.env import app
-from featherstar.environment import demo
-from featherstar.environment.synthetic import ENV_REQUIRED_VARIABLES
+from featherstar.environment.contract import ENV_REQUIRED_VARIABLES
+from featherstar.environment.readers import ferret
 
 runner = CliRunner()
 
-HAVE_FERRET = all((demo.FERRET_DATA / f).is_file() for f in demo.FERRET_FILES.values())
+HAVE_FERRET = all((ferret.FERRET_DATA / f).is_file() for f in ferret.FERRET_FILES.values())
 needs_ferret = pytest.mark.skipif(not HAVE_FERRET, reason="ferret-datasets not installed")
 
 EXPECTED_MAPS = {
@@ -110,7 +110,7 @@ def test_build_demo_without_ferret_files_says_how_to_install(tmp_path):
 
 
 def test_build_demo_with_the_default_folder_patched(tmp_path, monkeypatch):
-    monkeypatch.setattr(demo, "FERRET_DATA", tmp_path / "nowhere")
+    monkeypatch.setattr(ferret, "FERRET_DATA", tmp_path / "nowhere")
     result = runner.invoke(app, ["build", "--resolution", "500000",
                                  "--out", str(tmp_path / "ENV.nc")])
     assert result.exit_code == 2

@@ -62,18 +62,19 @@ def test_uniform_pop_field_regrids_to_the_same_east_north_vector(tmp_path):
 
 
 def test_pop_shelf_band_replaces_the_currents_on_the_shelf_only(tmp_path):
-    from featherstar.environment import demo
+    from featherstar.environment import default_fields, defaults
+    from featherstar.environment.readers import ferret
 
-    if not all((demo.FERRET_DATA / f).is_file() for f in demo.FERRET_FILES.values()):
+    if not all((ferret.FERRET_DATA / f).is_file() for f in ferret.FERRET_FILES.values()):
         pytest.skip("ferret-datasets not installed")
-    settings = demo.DemoSettings(resolution=200_000.0)
-    inputs = demo.demo_inputs(settings)
+    settings = defaults.DemoSettings(resolution=200_000.0)
+    inputs = default_fields.demo_inputs(settings)
     path = _pop_file(tmp_path / "pop.nc", u_cm=-7.0, v_cm=0.0)
-    band = demo.pop_shelf_band(inputs, path=path)
+    band = default_fields.pop_shelf_band(inputs, path=path)
     w = band["weight"].values
     assert w.max() == pytest.approx(1.0) and w.min() == 0.0
-    both = demo._demo_currents(inputs, shelf_currents="pop", pop_file=path)
-    param = demo._demo_currents(inputs)
+    both = default_fields.default_currents(inputs, shelf_currents="pop", pop_file=path)
+    param = default_fields.default_currents(inputs)
     ocean = inputs["ocean"].values
     full = ocean & (w > 0.999)
     assert full.sum() > 10
@@ -83,4 +84,4 @@ def test_pop_shelf_band_replaces_the_currents_on_the_shelf_only(tmp_path):
     np.testing.assert_allclose(both["u_east"].values[:, off], param["u_east"].values[:, off])
     assert "POP" in both["u_east"].attrs["provenance"]
     with pytest.raises(InputError, match="shelf currents"):
-        demo._demo_currents(inputs, shelf_currents="hycom")
+        default_fields.default_currents(inputs, shelf_currents="hycom")

@@ -10,12 +10,9 @@ import xarray as xr
 from typer.testing import CliRunner
 
 from featherstar.cli.env import app
+from featherstar.environment.contract import ENV_REQUIRED_VARIABLES, environment_info
 from featherstar.environment.food import habitability_threshold
-from featherstar.environment.synthetic import (
-    ENV_REQUIRED_VARIABLES,
-    environment_info,
-    synthetic_environment,
-)
+from featherstar.environment.synthetic import synthetic_environment
 from featherstar.errors import InputError
 
 runner = CliRunner()

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from featherstar.dispersal import simulate
-from featherstar.dispersal.environment import VALUE_RANGES, validate_environment
 from featherstar.dispersal.scenario import Scenario
+from featherstar.environment.contract import VALUE_RANGES, validate_environment
 from featherstar.environment.synthetic import synthetic_environment
 from featherstar.errors import InputError
 
@@ -63,6 +63,6 @@ def test_nan_current_no_longer_colonises_the_world(env):
 
 
 def test_every_engine_variable_has_a_range():
-    from featherstar.dispersal.environment import REQUIRED_VARIABLES
+    from featherstar.environment.contract import DISPERSAL_VARIABLES
 
-    assert set(REQUIRED_VARIABLES) - {"ocean"} <= set(VALUE_RANGES)
+    assert set(DISPERSAL_VARIABLES) - {"ocean"} <= set(VALUE_RANGES)

@@ -34,7 +34,7 @@ def test_demo_locomotion_report(tmp_path):
 
 def test_demo_with_environment_and_dispersal(tmp_path):
     """The whole chain on a coarse default environment: env build -> maps -> 15 scenarios."""
-    from featherstar.environment.demo import ferret_paths
+    from featherstar.environment.readers.ferret import ferret_paths
 
     try:
         ferret_paths()

@@ -5,7 +5,9 @@ onto the model grid (thesis Sec 4.7).
 One module per family: :mod:`.bathymetry` (IBCSO v1/v2, GEBCO), :mod:`.bedmachine`,
 :mod:`.neo` (NEO chlorophyll and cloud fraction), :mod:`.oceancolor` (L3m chlorophyll),
 :mod:`.giomas` (sea-ice thickness), :mod:`.oscar` (surface currents), :mod:`.icedrift`
-(NSIDC sea-ice motion) and :mod:`.cats2008` (tide model files for pyTMD). Every problem with
+(NSIDC sea-ice motion), :mod:`.cats2008` (tide model files for pyTMD), :mod:`.pop`
+(CCSM POP velocity of libncarg-data) and :mod:`.ferret` (the ferret-datasets climatologies of
+the offline default environment). Every problem with
 an input raises :class:`featherstar.errors.InputError` naming the file, variable and fix.
 """
 
@@ -15,6 +17,7 @@ from ._common import (
     check_positive_depth,
     open_netcdf,
     open_raster,
+    pad_longitudes,
     regrid_to,
     require_file,
     require_variables,
@@ -22,6 +25,17 @@ from ._common import (
 from .bathymetry import depth_from_elevation, read_bathymetry_npz, read_gebco, read_ibcso
 from .bedmachine import ice_shelf_mask, read_bedmachine
 from .cats2008 import cats2008_model, find_cats2008
+from .ferret import (
+    FERRET_DATA,
+    FERRET_FILES,
+    FERRET_INSTALL,
+    cloud_climatology,
+    coads_ice_cover,
+    ferret_paths,
+    monthly_winds,
+    read_etopo5,
+    read_ferret,
+)
 from .giomas import read_giomas, read_giomas_grid
 from .icedrift import read_nsidc_icemotion
 from .neo import (
@@ -37,6 +51,9 @@ from .oscar import read_oscar
 from .pop import POP_FILE, POP_INSTALL, read_pop_velocity
 
 __all__ = [
+    "FERRET_DATA",
+    "FERRET_FILES",
+    "FERRET_INSTALL",
     "NEO_CHL_PALETTE",
     "NEO_CLOUD_PALETTE",
     "POP_FILE",
@@ -46,13 +63,20 @@ __all__ = [
     "cats2008_model",
     "check_no_empty_months",
     "check_positive_depth",
+    "cloud_climatology",
+    "coads_ice_cover",
     "depth_from_elevation",
+    "ferret_paths",
     "find_cats2008",
     "ice_shelf_mask",
     "open_netcdf",
+    "monthly_winds",
     "open_raster",
+    "pad_longitudes",
     "read_bathymetry_npz",
     "read_bedmachine",
+    "read_etopo5",
+    "read_ferret",
     "read_gebco",
     "read_giomas",
     "read_giomas_grid",

@@ -181,6 +181,23 @@ def geographic(da, lat="lat", lon="lon") -> xr.DataArray | xr.Dataset:
     return da.rio.write_crs("EPSG:4326")
 
 
+def pad_longitudes(da, pad: int = 2):
+    """Repeat ``pad`` columns of a global [−180, 180) lon/lat field beyond each side, so that
+    GDAL's warping has source pixels on both sides of the antimeridian (else the grid column
+    on 180° gets NaN or edge values)."""
+    attrs, name = dict(da.attrs), da.name
+    lon_sorted = da["lon"].values
+    left = da.isel(lon=slice(-pad, None)).assign_coords(lon=lon_sorted[-pad:] - 360.0)
+    right = da.isel(lon=slice(0, pad)).assign_coords(lon=lon_sorted[:pad] + 360.0)
+    out = xr.concat([left, da, right], dim="lon", combine_attrs="override")
+    out["lon"].attrs = {"standard_name": "longitude", "units": "degrees_east", "axis": "X"}
+    out = out.rio.set_spatial_dims(x_dim="lon", y_dim="lat").rio.write_crs("EPSG:4326")
+    out.attrs = attrs
+    if name is not None:
+        out.name = name
+    return out
+
+
 def check_positive_depth(depth: xr.DataArray, source=None) -> None:
     """Raise :class:`InputError` if a depth field (m, positive down) has negative values."""
     values = np.asarray(depth.values, float)

@@ -1,0 +1,416 @@
+"""The environment build: readers → light → NPP → food → currents → tides → ENV.nc.
+
+One chain for every build (thesis Sec 4.7 chain, results Sec 5.7): :func:`build_environment`
+takes each field — bathymetry, chlorophyll, clouds, ice, currents, tides — from the source
+:class:`.sources.EnvironmentSources` names for it (the offline default of
+:mod:`.default_fields` or the thesis dataset of :mod:`.real_fields`) and hands them to
+:func:`assemble_environment`, the one place the coastal treatment and every derived field are
+decided: clear-sky PAR, clouds, ocean and ice chlorophyll and NPP
+(:func:`.production.monthly_npp`, Eq 4.85–4.92), Suess flux and seabed energy (Eq 4.93),
+annual means, habitability and the max / mean / min year maps
+(:func:`.food.productivity_statistics`, Figs 5.28–5.31), mean currents with no flow into the
+coast (Fig 5.32) and tides (:func:`.tides.tidal_fields`, Eq 4.96–4.97, Figs 5.33–5.34),
+assembled into the ENV.nc contract (:mod:`.contract`).
+
+:func:`demo_environment` (every field default, ``featherstar env build --source demo``) and
+:func:`real_environment` (every field real, ``--source real``) are the two presets.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+
+import numpy as np
+import xarray as xr
+
+from .. import __version__
+from .defaults import DemoSettings, parse_years
+from .sources import EnvironmentSources
+
+__all__ = ["assemble_environment", "build_environment", "demo_environment",
+           "real_environment"]
+
+#: What the offline default of each field is made of (global attribute ``default_inputs``).
+DEFAULT_INPUTS = {
+    "bathymetry": "ETOPO5 (ferret-datasets)",
+    "chlorophyll": "featherstar.environment.parametric (synthetic chlorophyll)",
+    "clouds": "Esbensen-Kushnir (ferret-datasets)",
+    "ice": "COADS (ferret-datasets) + featherstar.environment.parametric (synthetic sea ice)",
+    "currents": "Levitus, FNOC winds (ferret-datasets) + parametric slope current",
+    "tides": "featherstar.environment.parametric (synthetic tides)",
+}
+_DEMO_INPUTS = ("ferret-datasets (ETOPO5, Levitus, FNOC winds, Esbensen-Kushnir, COADS) + "
+                "featherstar.environment.parametric (synthetic chlorophyll, sea ice, tides)")
+_YEARS_NOTE = ("synthetic years: climatological months modulated by the Antarctic "
+               "Circumpolar Wave (featherstar.environment.parametric)")
+
+
+def build_environment(sources: EnvironmentSources | None = None,
+                      settings: DemoSettings | None = None) -> xr.Dataset:
+    """ENV.nc with each field from the source *sources* names for it.
+
+    Parameters
+    ----------
+    sources : EnvironmentSources, optional
+        Per field ``"default"`` or a real dataset, and the data / ferret folders (default:
+        every field default, the demo).
+    settings : DemoSettings, optional
+        Grid, years, the physics of the default fields, the tidal window and the habitability.
+
+    Returns
+    -------
+    xarray.Dataset
+        ENV.nc (:func:`assemble_environment`); global ``source`` (``demo``, ``real`` or
+        ``mixed``) and ``field_sources``; each variable's ``provenance`` names its inputs (the
+        parametric ones carry ``synthetic``).
+
+    Raises
+    ------
+    InputError
+        Before any work: every missing real file of the fields asked for, with how to get
+        each dataset, and every missing ferret file with the apt command.
+    """
+    from .default_fields import (
+        DEFAULT_FIELD_FILES,
+        default_currents,
+        default_monthly,
+        default_tide_transports,
+        demo_inputs,
+        monthly_time,
+    )
+    from .grid import polar_stereographic_grid
+    from .readers.ferret import ferret_paths
+    from .real_fields import (
+        real_bathymetry,
+        real_currents,
+        real_ice_thickness,
+        real_input_files,
+        real_monthly,
+        real_tides,
+    )
+    from .tides import prediction_times, tidal_fields
+
+    sources = sources or EnvironmentSources()
+    settings = settings or DemoSettings()
+    first, last = parse_years(settings.years)
+    settings = dataclasses.replace(settings, years=(first, last))
+    real, default = sources.real_fields, sources.default_fields
+    data_dir = sources.data_dir
+    files: dict = {}
+    if real:
+        if data_dir is None:
+            from .catalog import default_data_dir
+
+            data_dir = default_data_dir()
+        bathy = sources.bathymetry if sources.bathymetry in ("ibcso", "gebco") else None
+        files = real_input_files(data_dir, (first, last), real, bathymetry=bathy)
+    if default:
+        ferret_paths(sources.ferret_dir, {k for f in default for k in DEFAULT_FIELD_FILES[f]})
+
+    grid = polar_stereographic_grid(settings.resolution, settings.half_width)
+    time = monthly_time(first, last)
+    depth = real_bathymetry(files, grid) if sources.is_real("bathymetry") else None
+    inputs = None
+    if default:
+        inputs = demo_inputs(settings, sources.ferret_dir, fields=default, depth=depth)
+        if depth is None:
+            depth = inputs["depth"]
+    chl = cloud = thickness = cover = None
+    if inputs is not None:
+        chl, cloud, thickness, cover = default_monthly(inputs, settings)
+    if sources.is_real("chlorophyll"):
+        chl = real_monthly(files["chlorophyll"], "chlorophyll", grid, time)
+    if sources.is_real("clouds"):
+        cloud = real_monthly(files["cloud"], "cloud_fraction", grid, time)
+    if sources.is_real("ice"):
+        thickness, cover = real_ice_thickness(files, grid, time), None
+    ice_drift = None
+    if sources.is_real("currents"):
+        currents, ice_drift = real_currents(files, grid)
+    else:
+        currents = default_currents(inputs, settings.slope_current, settings.shelf_currents,
+                                    settings.pop_file)
+    times = prediction_times(settings.tide_start, settings.tide_days, settings.tide_step_hours)
+    if sources.is_real("tides"):
+        tides = real_tides(files, grid, depth, workers=settings.workers, times=times,
+                           min_depth=settings.tide_min_depth)
+    else:
+        tu, tv, _ = default_tide_transports(inputs, settings)
+        tides = tidal_fields(tu, tv, depth, times=times, convergence=inputs,
+                             workers=settings.workers, min_depth=settings.tide_min_depth)
+
+    kind = sources.kind
+    attrs = {"source": kind, "synthetic": 0, "field_sources": sources.describe(),
+             "years": f"{first}-{last}"}
+    if kind == "demo":
+        attrs.update(demo_inputs=_DEMO_INPUTS)
+    elif default:
+        attrs.update(default_inputs="; ".join(f"{f}: {DEFAULT_INPUTS[f]}" for f in default))
+    if default:
+        attrs["years_note"] = _YEARS_NOTE if kind == "demo" else (
+            "the default fields have " + _YEARS_NOTE + "; the real ones observed years")
+    if real:
+        attrs["data_dir"] = str(data_dir)
+    env = assemble_environment(
+        grid, depth, chl, cloud, thickness, currents, tides, ice_drift=ice_drift,
+        ice_cover=cover, arm_length=settings.arm_length, cost_of_living=settings.cost_of_living,
+        suess_cap=settings.suess_cap, workers=settings.workers,
+        coastal_boundary=settings.coastal_boundary, coastal_width=settings.coastal_width,
+        attrs=attrs)
+    if not sources.is_real("currents"):
+        env["geostrophic_valid"] = inputs["geostrophic_valid"] & env["ocean"]
+        env["geostrophic_valid"].attrs = dict(inputs["geostrophic_valid"].attrs,
+                                              grid_mapping="spatial_ref")
+    return env
+
+
+def demo_environment(settings: DemoSettings | None = None, folder=None) -> xr.Dataset:
+    """The default environment from ferret-datasets (issue 3 §10; :mod:`.default_fields`).
+
+    Parameters
+    ----------
+    settings : DemoSettings, optional
+        Resolution, years and the parameters of the climatologies.
+    folder : str or Path, optional
+        Folder of the ferret-datasets files; default :data:`.readers.ferret.FERRET_DATA`.
+
+    Returns
+    -------
+    xarray.Dataset
+        ENV.nc, ``source = "demo"``; the parametric fields (chlorophyll, ice, tides) carry
+        ``synthetic`` in their provenance.
+
+    Raises
+    ------
+    InputError
+        When a ferret file is missing (naming it and the apt command) or unreadable.
+    """
+    return build_environment(EnvironmentSources(ferret_dir=folder), settings)
+
+
+def real_environment(data_dir, years=(2003, 2018), resolution: float | None = None,
+                     half_width: float | None = None, *, arm_length: float = 0.142,
+                     cost_of_living: float = 3.5, suess_cap: bool = True,
+                     workers=None) -> xr.Dataset:
+    """ENV.nc from the thesis's real datasets (Sec 4.7) with the readers of :mod:`.readers`.
+
+    Bathymetry (IBCSO, cubic), NEO chlorophyll and cloud fraction (bilinear), GIOMAS ice
+    thickness (curvilinear interpolation), OSCAR currents with NSIDC ice drift in the gaps
+    (monthly means), CATS2008 tides through pyTMD (transport ÷ max(depth, 10 m)), BedMachine
+    ice shelves (optional; their cells are not ocean). The mean current gets the same coastal
+    boundary as the default build (:func:`assemble_environment`); OSCAR is already the 0–30 m
+    mean and, with the ice drift in its gaps, an observed field, so no Ekman or parametric
+    slope-current overlay is added. See :mod:`.real_fields` for the layout.
+
+    Raises
+    ------
+    InputError
+        Naming every missing file and how to get it (before any work is done).
+    """
+    base = DemoSettings()
+    settings = dataclasses.replace(
+        base, years=years, resolution=base.resolution if resolution is None else resolution,
+        half_width=base.half_width if half_width is None else half_width,
+        arm_length=arm_length, cost_of_living=cost_of_living, suess_cap=suess_cap,
+        workers=workers)
+    return build_environment(EnvironmentSources.preset("real", data_dir=data_dir), settings)
+
+
+# ---------------------------------------------------------------------------------------------
+# The chain and the ENV.nc contract
+# ---------------------------------------------------------------------------------------------
+def _compute(objs, workers):
+    import dask
+
+    with dask.config.set(scheduler="threads", num_workers=workers or os.cpu_count() or 1):
+        return dask.compute(*objs)
+
+
+def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.DataArray,
+                         cloud_fraction: xr.DataArray, ice_thickness: xr.DataArray,
+                         currents: xr.Dataset, tides: xr.Dataset, *,
+                         ice_drift: xr.Dataset | None = None, ice_cover=None,
+                         arm_length: float = 0.142, cost_of_living: float = 3.5,
+                         suess_cap: bool = True, min_months: int = 12, workers=None,
+                         coastal_boundary: bool = True, coastal_width: float = 25e3,
+                         attrs: dict | None = None) -> xr.Dataset:
+    """Run light → NPP → seabed energy → statistics → currents and assemble ENV.nc.
+
+    Parameters
+    ----------
+    grid : xarray.Dataset
+        Model grid (:func:`.grid.polar_stereographic_grid`).
+    depth : xarray.DataArray (y, x)
+        Depth, m positive down, NaN on land.
+    chl_sat, cloud_fraction, ice_thickness : xarray.DataArray (time, y, x)
+        Monthly surface chlorophyll (mg m-3, NaN where not seen), cloud fraction (0–1) and
+        effective ice thickness (m) — NumPy- or dask-backed.
+    currents : xarray.Dataset
+        Monthly east/north surface currents ``u_east``, ``v_north`` (time, y, x), m s-1.
+    tides : xarray.Dataset
+        Output of :func:`.tides.tidal_fields` (``tidal_speed``, ``tidal_axis`` …).
+    ice_drift : xarray.Dataset, optional
+        Monthly sea-ice drift to fill the current gaps.
+    ice_cover : xarray.DataArray (time, y, x), optional
+        Ice cover 0–1 (for the ``ice_cover_mean`` map only).
+    arm_length, cost_of_living : float
+        Habitability (m, cal d-1).
+    suess_cap : bool
+        Cap the Suess ratio at 1.
+    min_months : int
+        Minimum valid months for the mean current of a cell.
+    workers : int, optional
+        Threads for dask.
+    coastal_boundary : bool
+        Remove the onshore component of the mean current next to the coast
+        (:func:`.currents.with_coastal_boundary`: fully within 1.5 cells, then decaying with
+        ``coastal_width``) — the one place both builds get their coastal treatment.
+    coastal_width : float
+        e-folding distance of that condition beyond the first 1.5 cells [m].
+    attrs : dict, optional
+        Global attributes.
+
+    Returns
+    -------
+    xarray.Dataset
+        The ENV.nc contract (:data:`.contract.ENV_REQUIRED_VARIABLES`) plus the maps of
+        Figs 5.20–5.34: ``ice_thickness_mean``/``_std``, ``ice_cover_mean``, ``chl_tot_mean``,
+        ``chl_ice_mean``, ``cloud_fraction_mean``, ``par_mean``, ``npp_ocean``, ``npp_ice``,
+        ``npp_std``, ``seabed_energy_std``, ``seabed_energy_annual`` (year, y, x),
+        ``habitable_share`` and ``habitable_share_south_of_60`` (year), ``years_habitable``,
+        ``current_speed``, ``current_bearing``, ``tidal_*``.
+    """
+    from .currents import coast_distance_of, mean_grid_currents, with_coastal_boundary
+    from .food import annual_mean, productivity_statistics, seabed_energy
+    from .production import monthly_npp
+
+    ocean = depth.notnull() & (depth > 0)
+    ocean_np = np.asarray(ocean.values)
+    lat = grid["lat"].drop_vars([c for c in ("lon", "lat") if c in grid["lat"].coords])
+    if chl_sat.chunks is not None:
+        lat = lat.chunk(dict(zip(("y", "x"), chl_sat.chunks[1:], strict=True)))
+    prod = monthly_npp(chl_sat, cloud_fraction, ice_thickness, lat)
+    depth_l = depth
+    if chl_sat.chunks is not None:
+        depth_l = depth.chunk(dict(zip(("y", "x"), chl_sat.chunks[1:], strict=True)))
+    npp_m = prod["npp"].where(ocean)
+    energy_m = seabed_energy(npp_m, depth_l, suess_cap=suess_cap)
+    lazy = {
+        "annual": annual_mean(energy_m),
+        "npp": npp_m.mean("time"),
+        "npp_std": npp_m.std("time"),
+        "energy_std": energy_m.std("time"),
+        "npp_ocean": prod["npp_ocean"].where(ocean).mean("time"),
+        "npp_ice": prod["npp_ice"].where(ocean).mean("time"),
+        "chl_tot": prod["chl_tot"].where(ocean).mean("time"),
+        "chl_ice": prod["chl_ice"].where(ocean).mean("time"),
+        "par": prod["par"].where(ocean).mean("time"),
+        "cloud": cloud_fraction.mean("time"),
+        "ice": ice_thickness.where(ocean).mean("time"),
+        "ice_std": ice_thickness.where(ocean).std("time"),
+    }
+    if ice_cover is not None:
+        lazy["cover"] = ice_cover.where(ocean).mean("time")
+    keys = list(lazy)
+    done = dict(zip(keys, _compute([lazy[k] for k in keys], workers), strict=True))
+    annual = done["annual"].astype("float64")
+    stats = productivity_statistics(annual, ocean, grid["lat"], arm_length=arm_length,
+                                    cost_of_living=cost_of_living)
+
+    cur = mean_grid_currents(currents, ice_drift, convergence=grid, min_months=min_months)
+    if coastal_boundary:
+        res = abs(float(grid["x"][1] - grid["x"][0]))
+        cur = with_coastal_boundary(cur, coast_distance_of(ocean_np, res), convergence=grid,
+                                    width=coastal_width)
+
+    dims = ("y", "x")
+    coords = {"y": grid["y"], "x": grid["x"]}
+    env = grid[["cell_area", "grid_convergence", "south_of_60"]].copy()
+    env["depth"] = depth.assign_coords(coords)
+    env["depth"].attrs.update({"units": "m", "positive": "down"})
+    env["ocean"] = xr.DataArray(ocean_np, dims=dims, coords=coords, attrs={
+        "long_name": "ocean cell (not land)",
+        "provenance": depth.attrs.get("provenance", "") + "; ocean = depth > 0"})
+
+    def put(name, da_, **at):
+        da_ = da_.drop_vars([c for c in da_.coords if c not in da_.dims], errors="ignore")
+        env[name] = da_.assign_coords({k: v for k, v in coords.items() if k in da_.dims})
+        env[name].attrs = at
+
+    npp_prov = prod["npp"].attrs["provenance"]
+    put("npp", done["npp"], long_name="net primary production (combined ocean and sea ice), "
+        "mean of all months", units="g m-2 d-1",
+        standard_name="net_primary_productivity_of_biomass_expressed_as_carbon",
+        provenance=npp_prov + "; mean of all months")
+    put("npp_std", done["npp_std"], long_name="standard deviation of the monthly NPP",
+        units="g m-2 d-1", provenance=npp_prov + "; std of all months")
+    put("npp_ocean", done["npp_ocean"], long_name="ocean NPP, mean of the months observed",
+        units="g m-2 d-1", provenance=prod["npp_ocean"].attrs["provenance"])
+    put("npp_ice", done["npp_ice"], long_name="sea-ice algae NPP, mean of all months",
+        units="g m-2 d-1", provenance=prod["npp_ice"].attrs["provenance"])
+    put("chl_tot_mean", done["chl_tot"], long_name="column chlorophyll (ocean), mean",
+        units="mg m-2", provenance=prod["chl_tot"].attrs["provenance"])
+    put("chl_ice_mean", done["chl_ice"], long_name="effective ice-algae chlorophyll, mean",
+        units="mg m-2", provenance=prod["chl_ice"].attrs["provenance"])
+    put("par_mean", done["par"], long_name="PAR at the sea surface, mean of the monthly "
+        "daily sums", units="J m-2 d-1", provenance=prod["par"].attrs["provenance"])
+    put("cloud_fraction_mean", done["cloud"], long_name="cloud fraction, mean", units="1",
+        provenance=cloud_fraction.attrs.get("provenance", "") + "; mean")
+    put("ice_thickness_mean", done["ice"], long_name="effective sea-ice thickness, mean",
+        units="m", provenance=ice_thickness.attrs.get("provenance", "") + "; mean")
+    put("ice_thickness_std", done["ice_std"], long_name="effective sea-ice thickness, "
+        "standard deviation of the months", units="m",
+        provenance=ice_thickness.attrs.get("provenance", "") + "; std")
+    if "cover" in done:
+        put("ice_cover_mean", done["cover"], long_name="sea-ice cover, mean", units="1",
+            provenance=ice_cover.attrs.get("provenance", "") + "; mean")
+    eprov = stats["seabed_energy_mean"].attrs["provenance"]
+    energy_mean = seabed_energy(env["npp"], env["depth"], suess_cap=suess_cap)
+    put("seabed_energy", energy_mean, long_name="energy of organic matter reaching the seabed "
+        "(mean over the years)", units="cal m-2 d-1",
+        provenance=energy_mean.attrs["provenance"] + " of the mean NPP (= mean of the annual "
+        "means); " + npp_prov)
+    put("seabed_energy_std", done["energy_std"], long_name="standard deviation of the monthly "
+        "seabed energy", units="cal m-2 d-1", provenance=eprov)
+    for stat in ("max", "mean", "min"):
+        put(f"seabed_energy_{stat}", stats[f"seabed_energy_{stat}"],
+            long_name=f"{stat} over years of the annual mean seabed energy",
+            units="cal m-2 d-1", provenance=eprov + "; " + npp_prov)
+    env["seabed_energy_annual"] = stats["seabed_energy_annual"].astype("float32").drop_vars(
+        [c for c in ("lon", "lat") if c in stats["seabed_energy_annual"].coords])
+    env["seabed_energy_annual"].attrs = {
+        "long_name": "annual mean seabed energy", "units": "cal m-2 d-1",
+        "provenance": eprov + "; " + npp_prov}
+    for name in ("habitable_share", "habitable_share_south_of_60"):
+        env[name] = stats[name].astype(float)
+        env[name].attrs = dict(stats[name].attrs)
+    put("years_habitable", stats["years_habitable"],
+        **stats["years_habitable"].attrs)
+    env["year"].attrs = {"long_name": "calendar year", "units": "1"}
+
+    for name in ("current_x", "current_y", "current_speed", "current_bearing"):
+        put(name, cur[name].where(ocean), **cur[name].attrs)
+    for name in ("tidal_speed", "tidal_axis", "tidal_flood", "tidal_ebb", "tidal_speed_std",
+                 "tidal_axis_bearing", "tidal_excursion"):
+        if name in tides:
+            put(name, tides[name].where(ocean), **tides[name].attrs)
+    for name in env.data_vars:
+        if env[name].dims[-2:] == dims:
+            env[name].attrs["grid_mapping"] = "spatial_ref"
+        env[name].encoding.pop("grid_mapping", None)
+    env = env.assign_coords(lon=grid["lon"], lat=grid["lat"])
+    env.attrs = {
+        "title": "FeatherStar environment (ENV.nc)", "Conventions": "CF-1.8",
+        "resolution": grid.attrs["resolution"], "half_width": grid.attrs["half_width"],
+        "habitability_threshold": stats.attrs["habitability_threshold"],
+        "references": "thesis Sec 4.7, 5.7; SPEC section 8; issue 3",
+        "featherstar_version": __version__,
+        **{k: stats.attrs[k] for k in ("most_productive_year", "least_productive_year")
+           if k in stats.attrs},
+        **(attrs or {}),
+    }
+    for key in ("tide_constituents", "tide_window", "tide_n_times"):
+        if key in tides.attrs:
+            env.attrs[key] = tides.attrs[key]
+    return env

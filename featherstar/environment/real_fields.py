@@ -1,0 +1,248 @@
+"""The fields of the environment from the thesis's real datasets (Sec 4.7), one function per
+field on the model grid, with the readers of :mod:`.readers` (regridding happens here).
+
+Layout (``DATA_DIR/<dataset>/…``, as ``featherstar data fetch`` writes it) — each field needs
+only its own files (:data:`REAL_FIELD_DATASETS`):
+
+* bathymetry: ``ibcso_v2/IBCSO_v2_bed.tif`` (or ``ibcso_v1/ibcso_v1_bed.grd``/``.tif``, or
+  ``gebco_2024/GEBCO_2024.nc``); optional ``bedmachine_antarctica/BedMachineAntarctica-v3.nc``
+  (ice shelves);
+* chlorophyll: ``neo_chlorophyll/MY1DMM_CHLORA_YYYY-MM.FLOAT.TIFF`` for every month;
+* clouds: ``neo_cloud_fraction/MODAL2_M_CLD_FR_YYYY-MM.FLOAT.TIFF`` for every month;
+* ice: ``giomas/heff.HYYYY`` (or ``.gz``) for every year and ``giomas/grid.dat``;
+* currents: ``oscar_v1/oscar_vel{YYYY}.nc`` and
+  ``nsidc_icemotion/icemotion_daily_sh_25km_YYYY0101_YYYY1231_v4.1.nc`` for every year;
+* tides: ``cats2008/CATS2008_v2023/CATS2008_v2023.nc`` or ``cats2008/CATS2008/…`` (OTIS).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import xarray as xr
+
+from ..errors import InputError
+from .catalog import how_to_get
+from .defaults import parse_years
+
+__all__ = [
+    "BATHYMETRY_PRODUCTS",
+    "REAL_FIELD_DATASETS",
+    "real_bathymetry",
+    "real_currents",
+    "real_ice_thickness",
+    "real_input_files",
+    "real_monthly",
+    "real_tides",
+]
+
+#: Datasets of each field of a real build (``featherstar data list``).
+REAL_FIELD_DATASETS = {
+    "bathymetry": ("ibcso_v2", "ibcso_v1", "gebco_2024", "bedmachine_antarctica"),
+    "chlorophyll": ("neo_chlorophyll",),
+    "clouds": ("neo_cloud_fraction",),
+    "ice": ("giomas",),
+    "currents": ("oscar_v1", "nsidc_icemotion"),
+    "tides": ("cats2008",),
+}
+#: Bathymetry products in the order they are looked for: (dataset, file names, reader).
+BATHYMETRY_PRODUCTS = (("ibcso_v2", ("IBCSO_v2_bed.tif",), "ibcso"),
+                       ("ibcso_v1", ("ibcso_v1_bed.grd", "ibcso_v1_bed.tif"), "ibcso"),
+                       ("gebco_2024", ("GEBCO_2024.nc",), "gebco"))
+
+
+def _dataset_dir(data_dir, name) -> Path:
+    from .catalog import get_source
+
+    source = get_source(name)
+    return Path(data_dir) / (source.folder or source.name)
+
+
+def _first_existing(folder: Path, names) -> Path | None:
+    for n in names:
+        for candidate in (folder / n, folder / f"{n}.gz"):
+            if candidate.exists():
+                return candidate
+    return None
+
+
+def real_input_files(data_dir, years=(2003, 2018), fields=tuple(REAL_FIELD_DATASETS), *,
+                     bathymetry: str | None = None) -> dict:
+    """The files of the real fields, or one :class:`InputError` naming every missing file.
+
+    Parameters
+    ----------
+    data_dir : str or Path
+        The data directory (layout in the module docstring).
+    years : (int, int) or str
+        First and last year.
+    fields : iterable of str, optional
+        The fields taken from real data (keys of :data:`REAL_FIELD_DATASETS`; default all).
+    bathymetry : {"ibcso", "gebco"}, optional
+        Restrict the bathymetry to one product (default: the first found of
+        :data:`BATHYMETRY_PRODUCTS`).
+
+    Returns
+    -------
+    dict
+        As *fields* ask: ``bathymetry`` (Path, reader name) and ``bedmachine`` (Path or None),
+        ``chlorophyll``, ``cloud`` (lists of Paths), ``giomas`` (list), ``giomas_grid``,
+        ``oscar`` (list), ``icemotion`` (list), ``cats2008`` (folder).
+
+    Raises
+    ------
+    InputError
+        Listing every missing file, grouped by dataset, with how to get each dataset.
+    """
+    from .readers import find_cats2008
+
+    data_dir = Path(data_dir)
+    fields = tuple(fields)
+    first, last = parse_years(years)
+    yrs = range(first, last + 1)
+    missing: dict[str, list[str]] = {}
+    out: dict = {}
+
+    def need(name, filenames):
+        folder = _dataset_dir(data_dir, name)
+        found = []
+        for fn in filenames:
+            p = _first_existing(folder, [fn])
+            if p is None:
+                missing.setdefault(name, []).append(str(folder / fn))
+            found.append(p)
+        return found
+
+    if "bathymetry" in fields:
+        products = [p for p in BATHYMETRY_PRODUCTS if bathymetry in (None, p[2])]
+        bathy = None
+        for name, fns, reader in products:
+            p = _first_existing(_dataset_dir(data_dir, name), fns)
+            if p is not None:
+                bathy = (p, reader)
+                break
+        if bathy is None:
+            name, fns, _ = products[0]
+            missing[name] = [str(_dataset_dir(data_dir, name) / fns[0])]
+        out["bathymetry"] = bathy
+        out["bedmachine"] = _first_existing(_dataset_dir(data_dir, "bedmachine_antarctica"),
+                                            ["BedMachineAntarctica-v3.nc",
+                                             "BedMachineAntarctica_2020-07-15_v02.nc"])
+    if "chlorophyll" in fields:
+        out["chlorophyll"] = need("neo_chlorophyll", [f"MY1DMM_CHLORA_{y}-{m:02d}.FLOAT.TIFF"
+                                                      for y in yrs for m in range(1, 13)])
+    if "clouds" in fields:
+        out["cloud"] = need("neo_cloud_fraction", [f"MODAL2_M_CLD_FR_{y}-{m:02d}.FLOAT.TIFF"
+                                                   for y in yrs for m in range(1, 13)])
+    if "ice" in fields:
+        out["giomas"] = need("giomas", [f"heff.H{y}" for y in yrs])
+        out["giomas_grid"] = need("giomas", ["grid.dat"])[0]
+    if "currents" in fields:
+        out["oscar"] = need("oscar_v1", [f"oscar_vel{y}.nc" for y in yrs])
+        out["icemotion"] = need("nsidc_icemotion", [
+            f"icemotion_daily_sh_25km_{y}0101_{y}1231_v4.1.nc" for y in yrs])
+    if "tides" in fields:
+        cats = _dataset_dir(data_dir, "cats2008")
+        try:
+            find_cats2008(cats)
+            out["cats2008"] = cats
+        except InputError:
+            missing["cats2008"] = [str(cats / "CATS2008_v2023/CATS2008_v2023.nc") + " (or "
+                                   + str(cats / "CATS2008/grid_CATS2008") + " + uv.CATS2008.out)"]
+    if missing:
+        lines = []
+        for name, files in missing.items():
+            shown = files if len(files) <= 4 else [*files[:2], "…", files[-1]]
+            lines.append(f"{name}: {len(files)} file(s) missing: {', '.join(shown)} — "
+                         f"{how_to_get(name)}")
+        n = sum(len(f) for f in missing.values())
+        raise InputError(f"{n} input file(s) of the real build are missing:\n  "
+                         + "\n  ".join(lines), source=data_dir,
+                         fix="fetch or download them (see `featherstar data list`), or take "
+                             "the offline default for those fields (--source demo, or e.g. "
+                             "--chlorophyll default)")
+    return out
+
+
+def _grid_only(da, keep=("time", "y", "x")):
+    return da.drop_vars([c for c in da.coords if c not in keep])
+
+
+def real_bathymetry(files: dict, grid: xr.Dataset) -> xr.DataArray:
+    """Depth [m, NaN on land] on *grid*: IBCSO or GEBCO (cubic), BedMachine ice shelves not
+    ocean (when present)."""
+    from .readers import (
+        depth_from_elevation,
+        ice_shelf_mask,
+        read_bedmachine,
+        read_gebco,
+        read_ibcso,
+        regrid_to,
+    )
+
+    path, reader = files["bathymetry"]
+    elev = (read_ibcso if reader == "ibcso" else read_gebco)(path)
+    depth = depth_from_elevation(regrid_to(elev, grid, "cubic"))
+    if files.get("bedmachine") is not None:
+        bm = regrid_to(read_bedmachine(files["bedmachine"], ("thickness", "surface")), grid,
+                       "bilinear")
+        shelf = ice_shelf_mask(bm)
+        depth = depth.where(~shelf.values)
+        depth.attrs["provenance"] += "; ice shelves (BedMachine) are not ocean"
+    return _grid_only(depth, ("y", "x"))
+
+
+def real_monthly(paths, product: str, grid: xr.Dataset, time) -> xr.DataArray:
+    """NEO monthly ``chlorophyll`` or ``cloud_fraction`` (time, y, x) on *grid* (bilinear),
+    labelled with *time* (one per month)."""
+    from .readers import pad_longitudes, read_neo_series, regrid_to
+
+    parts = [regrid_to(pad_longitudes(read_neo_series(paths[i:i + 12], product)), grid,
+                       "bilinear") for i in range(0, len(paths), 12)]
+    return _months(_grid_only(xr.concat(parts, "time")), time, paths)
+
+
+def _months(da: xr.DataArray, time, paths) -> xr.DataArray:
+    if da.sizes["time"] != time.size:
+        raise InputError(f"{da.name}: {da.sizes['time']} months, expected {time.size}",
+                         source=Path(paths[0]).parent, variable=str(da.name))
+    return da.assign_coords(time=time)
+
+
+def real_ice_thickness(files: dict, grid: xr.Dataset, time) -> xr.DataArray:
+    """GIOMAS monthly effective ice thickness [m] (time, y, x) on *grid*, 0 where none."""
+    from .readers import read_giomas, regrid_to
+
+    heff = xr.concat([regrid_to(read_giomas(p, files["giomas_grid"]), grid, "bilinear")
+                      for p in files["giomas"]], "time")
+    return _months(_grid_only(heff).fillna(0.0), time, files["giomas"])
+
+
+def _monthly_means(ds: xr.Dataset) -> xr.Dataset:
+    return ds.resample(time="MS").mean()
+
+
+def real_currents(files: dict, grid: xr.Dataset) -> tuple[xr.Dataset, xr.Dataset]:
+    """OSCAR monthly currents and NSIDC monthly ice drift on *grid* (bilinear)."""
+    from .readers import pad_longitudes, read_nsidc_icemotion, read_oscar, regrid_to
+
+    oscar = xr.concat([_monthly_means(read_oscar(p)) for p in files["oscar"]], "time")
+    oscar = regrid_to(xr.Dataset({k: pad_longitudes(v) for k, v in oscar.data_vars.items()},
+                                 attrs=oscar.attrs), grid, "bilinear")
+    ice = xr.concat([_monthly_means(read_nsidc_icemotion(p)) for p in files["icemotion"]],
+                    "time")
+    ice = regrid_to(ice.drop_vars([c for c in ("lon", "lat") if c in ice.coords]), grid,
+                    "bilinear")
+    return tuple(d.drop_vars([c for c in ("lon", "lat") if c in d.coords]) for d in (oscar,
+                                                                                    ice))
+
+
+def real_tides(files: dict, grid: xr.Dataset, depth: xr.DataArray, *, workers=None,
+               **kwargs) -> xr.Dataset:
+    """CATS2008 tides through pyTMD on *grid* (transport ÷ bounded depth,
+    :func:`.tides.tidal_fields_from_model`; *kwargs* go to it)."""
+    from .readers import cats2008_model
+    from .tides import tidal_fields_from_model
+
+    return tidal_fields_from_model(cats2008_model(files["cats2008"]), grid.assign(depth=depth),
+                                   workers=workers, **kwargs)

@@ -1,0 +1,148 @@
+"""Which source each field of an environment build takes (issue 10 item 1).
+
+Six fields — ``bathymetry``, ``chlorophyll``, ``clouds``, ``ice``, ``currents``, ``tides`` —
+each from the offline default (``"default"``: ferret-datasets and the parametric climatologies,
+:mod:`.default_fields`) or from the thesis's dataset in a data directory (``"real"``, or the
+dataset's own name: :data:`REAL_NAMES`; :mod:`.real_fields`). A user who has downloaded only
+IBCSO and MODIS builds ``EnvironmentSources(bathymetry="ibcso", chlorophyll="modis")``; every
+field keeps its provenance and the ENV.nc records the choice (global ``field_sources``).
+
+A TOML file says the same (:func:`load_sources`)::
+
+    data_dir = "~/featherstar-data"          # optional: the thesis datasets
+    ferret_dir = "/usr/share/ferret-vis/data" # optional: the ferret-datasets folder
+
+    [sources]                                 # every key optional (default "default")
+    bathymetry = "ibcso"                      # default | real | ibcso | gebco
+    chlorophyll = "modis"                     # default | real | modis
+    clouds = "default"                        # default | real | modis
+    ice = "default"                           # default | real | giomas
+    currents = "default"                      # default | real | oscar
+    tides = "default"                         # default | real | cats2008
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from ..errors import InputError
+
+__all__ = ["FIELDS", "REAL_NAMES", "EnvironmentSources", "load_sources"]
+
+#: The fields of a build whose source is chosen, in the order of the chain.
+FIELDS = ("bathymetry", "chlorophyll", "clouds", "ice", "currents", "tides")
+#: Names of the real dataset(s) each field accepts besides "real".
+REAL_NAMES = {
+    "bathymetry": ("ibcso", "gebco"),
+    "chlorophyll": ("modis",),
+    "clouds": ("modis",),
+    "ice": ("giomas",),
+    "currents": ("oscar",),
+    "tides": ("cats2008",),
+}
+#: The whole-build presets of ``--source``.
+PRESETS = {"demo": "default", "real": "real", "mixed": "default"}
+
+
+def _choice(field: str, value, source=None) -> str:
+    text = str(value).strip().lower()
+    allowed = ("default", "real", *REAL_NAMES[field])
+    if text not in allowed:
+        raise InputError(f"unknown source {value!r} for {field}", source=source,
+                         variable=field, fix=f"use one of {', '.join(allowed)}")
+    return text
+
+
+@dataclass(frozen=True)
+class EnvironmentSources:
+    """Source of each field of a build, and where the inputs are.
+
+    Attributes
+    ----------
+    bathymetry, chlorophyll, clouds, ice, currents, tides : str
+        ``"default"`` (offline: ferret-datasets and parametric climatologies), ``"real"``
+        (the thesis dataset, :mod:`.real_fields`) or a dataset name of :data:`REAL_NAMES`
+        (``"ibcso"`` / ``"gebco"`` restrict the bathymetry to that product).
+    data_dir : str or Path, optional
+        Data directory of the real datasets (default
+        :func:`featherstar.environment.catalog.default_data_dir`).
+    ferret_dir : str or Path, optional
+        Folder of ferret-datasets (default :data:`.readers.ferret.FERRET_DATA`).
+    """
+
+    bathymetry: str = "default"
+    chlorophyll: str = "default"
+    clouds: str = "default"
+    ice: str = "default"
+    currents: str = "default"
+    tides: str = "default"
+    data_dir: str | Path | None = None
+    ferret_dir: str | Path | None = None
+
+    def __post_init__(self):
+        for f in FIELDS:
+            object.__setattr__(self, f, _choice(f, getattr(self, f)))
+
+    @classmethod
+    def preset(cls, source: str = "demo", **changes) -> EnvironmentSources:
+        """Every field from ``"demo"`` (offline default) or ``"real"``, then *changes*
+        (``"mixed"`` is the default preset with the per-field choices of *changes*)."""
+        kind = str(source).strip().lower()
+        if kind not in PRESETS:
+            raise InputError(f"unknown source {source!r}", source="--source",
+                             fix="use --source demo, real or mixed")
+        base = cls(**dict.fromkeys(FIELDS, PRESETS[kind]))
+        return replace(base, **{k: v for k, v in changes.items() if v is not None})
+
+    def is_real(self, field: str) -> bool:
+        """True when *field* comes from a real dataset."""
+        return getattr(self, field) != "default"
+
+    @property
+    def real_fields(self) -> tuple[str, ...]:
+        return tuple(f for f in FIELDS if self.is_real(f))
+
+    @property
+    def default_fields(self) -> tuple[str, ...]:
+        return tuple(f for f in FIELDS if not self.is_real(f))
+
+    @property
+    def kind(self) -> str:
+        """``"demo"`` (all default), ``"real"`` (all real) or ``"mixed"``."""
+        n = len(self.real_fields)
+        return "demo" if n == 0 else "real" if n == len(FIELDS) else "mixed"
+
+    def describe(self) -> str:
+        """``"bathymetry=ibcso chlorophyll=default …"`` (the ``field_sources`` attribute)."""
+        return " ".join(f"{f}={getattr(self, f)}" for f in FIELDS)
+
+
+def load_sources(path, base: EnvironmentSources | None = None) -> EnvironmentSources:
+    """:class:`EnvironmentSources` from a TOML file (layout in the module docstring).
+
+    Parameters
+    ----------
+    path : str or Path
+        The TOML file.
+    base : EnvironmentSources, optional
+        What the keys the file leaves out keep (default: every field default).
+
+    Raises
+    ------
+    InputError
+        Naming the file and key: unknown keys (with the closest known one), values that are
+        not strings, unknown sources.
+    """
+    from ..validation import Text, check_table, read_toml
+
+    path = Path(path)
+    data = read_toml(path, what="environment sources")
+    check_table(data, {"data_dir": Text(), "ferret_dir": Text(),
+                       "sources": {f: Text() for f in FIELDS}}, source=path)
+    table = data.get("sources", {})
+    chosen = {f: _choice(f, table[f], source=path) for f in FIELDS if f in table}
+    for key in ("data_dir", "ferret_dir"):
+        if key in data:
+            chosen[key] = Path(data[key]).expanduser()
+    return replace(base or EnvironmentSources(), **chosen)
