@@ -16,15 +16,7 @@ from .currents import (
 )
 from .default_fields import demo_inputs, slope_current_overlay
 from .defaults import DemoSettings, parse_years
-from .readers.ferret import (
-    FERRET_DATA,
-    FERRET_FILES,
-    FERRET_INSTALL,
-    cloud_climatology,
-    coads_ice_cover,
-    ferret_paths,
-    read_etopo5,
-)
+from .readers.ferret import FERRET_DATA, FERRET_FILES, FERRET_INSTALL, ferret_paths
 from .real_fields import real_input_files
 
 __all__ = [
@@ -34,8 +26,6 @@ __all__ = [
     "FERRET_INSTALL",
     "assemble_environment",
     "build_environment",
-    "cloud_climatology",
-    "coads_ice_cover",
     "demo_environment",
     "demo_inputs",
     "ekman_depth",
@@ -44,7 +34,6 @@ __all__ = [
     "ferret_paths",
     "geostrophic_surface_current",
     "parse_years",
-    "read_etopo5",
     "real_environment",
     "real_input_files",
     "slope_current_overlay",
