@@ -14,8 +14,7 @@ import numpy as np
 import pytest
 
 from featherstar.environment import builder, defaults
-from featherstar.environment.contract import environment_info
-from featherstar.environment.grid import write_netcdf
+from featherstar.environment.contract import environment_info, write_environment
 from featherstar.environment.readers import ferret
 
 HAVE_FERRET = all((ferret.FERRET_DATA / f).is_file() for f in ferret.FERRET_FILES.values())
@@ -23,7 +22,7 @@ HAVE_FERRET = all((ferret.FERRET_DATA / f).is_file() for f in ferret.FERRET_FILE
 
 def _build_and_write(path):
     env = builder.demo_environment(defaults.DemoSettings(workers=2))
-    write_netcdf(env, path)
+    write_environment(env, path)
     return env
 
 

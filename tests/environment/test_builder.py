@@ -175,3 +175,23 @@ def test_write_environment_encoding(tmp_path):
     with pytest.raises(InputError, match="missing variable.*npp"):
         write_environment(ds.drop_vars("npp"), tmp_path / "bad.nc")
     assert not (tmp_path / "bad.nc").exists()
+
+
+@needs_ferret
+def test_real_build_with_default_clouds_and_tides(tmp_path):
+    from test_demo import _real_files
+
+    _real_files(tmp_path)
+    shutil.rmtree(tmp_path / "neo_cloud_fraction")
+    shutil.rmtree(tmp_path / "cats2008")
+    sources = EnvironmentSources.preset("real", clouds="default", tides="default",
+                                        data_dir=tmp_path)
+    env = build_environment(sources, DemoSettings(resolution=250_000.0, years=(2003, 2003)))
+    assert env.attrs["source"] == "mixed"
+    assert "Esbensen" in env["cloud_fraction_mean"].attrs["provenance"]
+    assert "synthetic" in env["tidal_speed"].attrs["provenance"]
+    assert "GIOMAS" in env["ice_thickness_mean"].attrs["provenance"].upper()
+    # real currents: no default geostrophy, and no ice-cover map without the default ice
+    assert "geostrophic_valid" not in env and "ice_cover_mean" not in env
+    ocean = env["ocean"].values
+    assert np.isfinite(env["seabed_energy"].values[ocean]).all()
