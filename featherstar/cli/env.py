@@ -129,7 +129,7 @@ def build(
     ice: Annotated[str | None, _field_option("ice", "giomas")] = None,
     currents: Annotated[str | None, typer.Option(
         "--currents", help="Source of the currents: default (offline) or real (oscar); "
-        "parametric or pop: the default currents with that shelf band (as --shelf-currents)."
+        "parametric or pop: as --shelf-currents (the old meaning)."
     )] = None,
     tides: Annotated[str | None, _field_option("tides", "cats2008")] = None,
     shelf_currents: Annotated[str | None, typer.Option(
@@ -163,7 +163,7 @@ def build(
         if shelf_currents is not None:
             raise InputError(f"--currents {currents} and --shelf-currents {shelf_currents}",
                              source="--currents", fix="give the shelf band once")
-        currents, shelf_currents = "default", currents
+        currents, shelf_currents = None, currents.strip().lower()
     chosen = {"bathymetry": bathymetry, "chlorophyll": chlorophyll, "clouds": clouds,
               "ice": ice, "currents": currents, "tides": tides}
     for name, value in chosen.items():
@@ -173,7 +173,7 @@ def build(
     if config is not None:
         sources = load_sources(config, base=sources)
     sources = dataclasses.replace(sources, **{k: v for k, v in chosen.items() if v is not None})
-    if shelf_currents is not None and sources.is_real("currents"):
+    if shelf_currents not in (None, "parametric") and sources.is_real("currents"):
         raise InputError(f"--shelf-currents {shelf_currents} applies to the default currents "
                          "only", source="--shelf-currents",
                          fix="the real currents are OSCAR everywhere")

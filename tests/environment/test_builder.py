@@ -195,3 +195,9 @@ def test_real_build_with_default_clouds_and_tides(tmp_path):
     assert "geostrophic_valid" not in env and "ice_cover_mean" not in env
     ocean = env["ocean"].values
     assert np.isfinite(env["seabed_energy"].values[ocean]).all()
+
+
+def test_cli_shelf_currents_apply_to_the_default_currents_only(tmp_path):
+    result = runner.invoke(app, ["build", "--source", "real", "--currents", "pop",
+                                 "--data-dir", str(tmp_path), "--out", str(tmp_path / "E.nc")])
+    assert result.exit_code == 2 and "--shelf-currents" in result.output
