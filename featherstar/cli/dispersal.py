@@ -13,10 +13,11 @@ from .common import cli_errors, console, emit_json, relay_warnings
 
 
 def _scenario(origins, pelagic_days, no_swim, tides, years, productivity, maturity_delay,
-              no_currents, snap_radius):
+              no_currents, snap_radius, species=None):
     from ..dispersal.scenario import Scenario
 
-    return Scenario(
+    return Scenario.from_species(
+        species,
         origins=tuple(origins), pelagic_days=pelagic_days, swim=not no_swim, tides=tides,
         years=years, productivity=productivity, maturity_delay=maturity_delay,
         currents=not no_currents, snap_radius=snap_radius,
@@ -52,6 +53,10 @@ def register(app: typer.Typer) -> None:
             "--maturity-delay", help="Days before settled larvae swim or spawn.")] = 0.0,
         no_currents: Annotated[bool, typer.Option(
             "--no-currents", help="Still water (no currents, no passive drift).")] = False,
+        species: Annotated[Path | None, typer.Option(
+            "--species", help="Species TOML (preset by default): swimming speed and energy at "
+            "the MRV ([performance], e.g. from `featherstar mrv --write-performance`), costs "
+            "of living and feeding radius.")] = None,
         snap_radius: Annotated[float, typer.Option(
             "--snap-radius", help="Largest distance an origin moves to a habitable cell, km; "
             "beyond it the origin cell itself is seeded.")] = 50.0,
@@ -77,8 +82,8 @@ def register(app: typer.Typer) -> None:
         from ..io import Outputs
 
         scenario = _scenario(origin, pelagic_days, no_swim, tides, years, productivity,
-                             maturity_delay, no_currents, snap_radius)
-        outs = Outputs({"--env": env})
+                             maturity_delay, no_currents, snap_radius, species)
+        outs = Outputs({"--env": env, "--species": species})
         outs.file(out, "--out", suffixes=NETCDF)
         if geotiff:
             stem = out.with_suffix("")

@@ -302,6 +302,34 @@ class Scenario:
         return out
 
     @classmethod
+    def from_species(cls, species=None, **changes) -> Scenario:
+        """A scenario with the swimming performance and costs of a species (Fig 2.3's link).
+
+        Parameters
+        ----------
+        species : Species, str or path, optional
+            A :class:`featherstar.morphology.Species`, a preset name or a species TOML file
+            (default: the P. kerguelensis preset). Its ``[performance]`` table gives
+            ``swim_speed`` (m s-1) and ``swim_cost`` (cal h-1) at the MRV (e.g. written by
+            ``featherstar mrv --write-performance``), ``[energetics]`` the metabolic and
+            reproductive costs (cal d-1) and the feeding radius (m).
+        **changes
+            Any other Scenario field (origins, pelagic_days, ...).
+
+        Returns
+        -------
+        Scenario
+        """
+        from ..morphology import Species, load_species
+
+        sp = species if isinstance(species, Species) else load_species(species)
+        params = dict(swim_speed=sp.swim_speed, swim_cost=sp.swim_cost,
+                      arm_length=sp.feeding_radius, metabolic_cost=sp.metabolic_cost,
+                      reproductive_cost=sp.reproductive_cost)
+        params.update(changes)
+        return cls(**params)
+
+    @classmethod
     def from_dict(cls, data: Mapping) -> Scenario:
         """Build from a mapping (e.g. a TOML table); unknown keys raise :class:`InputError`."""
         fields = {f.name for f in dataclasses.fields(cls)}

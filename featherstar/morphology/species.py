@@ -179,8 +179,14 @@ class Species:
     muscle_efficiency: float = 0.25
     metabolic_cost: float = 2.7  # cal d-1
     reproductive_cost: float = 0.8  # cal d-1
+    feeding_radius: float = 0.142  # m, radius of the circular feeding area (Tab 5.9)
     performance: SwimPerformance = field(default_factory=SwimPerformance)
     source: str | None = None
+
+    @property
+    def cost_of_living(self) -> float:
+        """Metabolic + reproductive cost E_living [cal d-1] (Tab 5.8; 3.5 for the preset)."""
+        return self.metabolic_cost + self.reproductive_cost
 
     @property
     def swim_speed(self) -> float:
@@ -274,6 +280,8 @@ def species_from_dict(data: dict, source=None) -> Species:
         muscle_efficiency=float(en.get("muscle_efficiency", 0.25)),
         metabolic_cost=float(en.get("metabolic_cost", 2.7)),
         reproductive_cost=float(en.get("reproductive_cost", 0.8)),
+        # the feeding area's radius; a species file without it feeds over its arm length
+        feeding_radius=float(en.get("feeding_radius", _get(b, "arm_length", s, "body"))),
         performance=perf,
         source=None if source is None else str(source),
     )
@@ -283,7 +291,7 @@ def species_from_dict(data: dict, source=None) -> Species:
 
 def _validate(sp: Species, src) -> None:
     positive = ["arm_length", "calyx_diameter", "primibrachial_length", "primibrachial_diameter",
-                "cirrus_length", "muscle_efficiency"]
+                "cirrus_length", "muscle_efficiency", "feeding_radius"]
     for name in positive:
         v = getattr(sp, name)
         if not (math.isfinite(v) and v > 0):

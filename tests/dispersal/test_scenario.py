@@ -60,3 +60,23 @@ def test_bad_values_raise_one_clear_error(kwargs, variable):
 def test_unknown_key_in_dict():
     with pytest.raises(InputError, match="unknown scenario key"):
         Scenario.from_dict({"origin": "AS"})
+
+
+def test_from_species_takes_the_preset_and_a_users_file(tmp_path):
+    """Species is the single source: the preset reproduces Tab 5.9, a user's file its own."""
+    from featherstar.morphology import load_species
+    from featherstar.morphology.species import species_text
+
+    preset = Scenario.from_species()
+    sp = load_species()
+    assert (preset.swim_speed, preset.swim_cost) == (sp.swim_speed, sp.swim_cost)
+    assert (preset.arm_length, preset.cost_of_living) == (sp.feeding_radius, sp.cost_of_living)
+    assert preset == Scenario()          # the defaults are the preset's numbers (Tab 5.9)
+    text, _ = species_text()
+    text = text.replace("swim_speed = 0.029", "swim_speed = 0.018").replace(
+        "swim_cost = 12.3", "swim_cost = 2.35")
+    path = tmp_path / "mine.toml"
+    path.write_text(text, encoding="utf-8")
+    mine = Scenario.from_species(path, origins=["AP"], pelagic_days=10)
+    assert (mine.swim_speed, mine.swim_cost, mine.pelagic_days) == (0.018, 2.35, 10.0)
+    assert mine.origins == ("AP",)
