@@ -190,8 +190,8 @@ def demo_environment(settings: DemoSettings | None = None, folder=None) -> xr.Da
 
 
 def real_environment(data_dir, years=(2003, 2018), resolution: float | None = None,
-                     half_width: float | None = None, *, arm_length: float = 0.142,
-                     cost_of_living: float = 3.5, suess_cap: bool = True,
+                     half_width: float | None = None, *, arm_length: float | None = None,
+                     cost_of_living: float | None = None, suess_cap: bool = True,
                      workers=None) -> xr.Dataset:
     """ENV.nc from the thesis's real datasets (Sec 4.7) with the readers of :mod:`.readers`.
 
@@ -231,7 +231,8 @@ def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.Data
                          cloud_fraction: xr.DataArray, ice_thickness: xr.DataArray,
                          currents: xr.Dataset, tides: xr.Dataset, *,
                          ice_drift: xr.Dataset | None = None, ice_cover=None,
-                         arm_length: float = 0.142, cost_of_living: float = 3.5,
+                         arm_length: float | None = None,
+                         cost_of_living: float | None = None,
                          suess_cap: bool = True, min_months: int = 12, workers=None,
                          coastal_boundary: bool = True, coastal_width: float = 25e3,
                          attrs: dict | None = None) -> xr.Dataset:

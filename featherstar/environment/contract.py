@@ -294,8 +294,8 @@ def _percentile(values: np.ndarray, q: float):
 def _mean(values: np.ndarray):
     values = values[np.isfinite(values)]
     return float(values.mean()) if values.size else None
-def environment_info(ds: xr.Dataset, *, arm_length: float = 0.142,
-                     cost_of_living: float = 3.5, source=None) -> dict:
+def environment_info(ds: xr.Dataset, *, arm_length: float | None = None,
+                     cost_of_living: float | None = None, source=None) -> dict:
     """Summary of an environment (the keys of ``featherstar env info --json``).
 
     Parameters

@@ -81,8 +81,10 @@ class DemoSettings:
         :func:`.tides.bounded_depth`).
     suess_cap : bool
         Cap the Suess ratio at 1 (SPEC §8).
-    arm_length, cost_of_living : float
-        Habitability of P. kerguelensis: 0.142 m, 3.5 cal d-1 (55.25 cal m-2 d-1).
+    arm_length, cost_of_living : float, optional
+        Habitability: feeding radius (m) and cost of living (cal d-1); None takes them from
+        the default species preset (P. kerguelensis: 0.142 m, 3.5 cal d-1 → 55.25 cal m-2
+        d-1, :func:`featherstar.morphology.species.default_habitability`).
     chunk_x : int
         Columns per dask chunk of the monthly NPP chain.
     coastal_boundary, coastal_width : bool, float
@@ -115,8 +117,8 @@ class DemoSettings:
     tide_step_hours: float = 1.0
     tide_min_depth: float = 10.0
     suess_cap: bool = True
-    arm_length: float = 0.142
-    cost_of_living: float = 3.5
+    arm_length: float | None = None
+    cost_of_living: float | None = None
     chunk_x: int = 401
     workers: int | None = None
     coastal_boundary: bool = True

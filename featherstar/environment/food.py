@@ -136,13 +136,25 @@ def seabed_energy(npp, depth, *, suess_cap: bool = True,
     return out
 
 
-def habitability_threshold(arm_length: float = 0.142, cost_of_living: float = 3.5) -> float:
+def _species_defaults(arm_length, cost_of_living):
+    """Fill None with the default species' feeding radius and cost of living."""
+    if arm_length is None or cost_of_living is None:
+        from ..morphology.species import default_habitability
+
+        radius, cost = default_habitability()
+        arm_length = radius if arm_length is None else arm_length
+        cost_of_living = cost if cost_of_living is None else cost_of_living
+    return arm_length, cost_of_living
+
+
+def habitability_threshold(arm_length: float | None = None,
+                           cost_of_living: float | None = None) -> float:
     """Seabed energy needed to cover the cost of living, E_min = C/(π·l²) (SPEC §8).
 
     Parameters
     ----------
     arm_length : float, optional
-        Arm length l (radius of the feeding area), m (0.142 for P. kerguelensis).
+        Arm length l (radius of the feeding area), m (default: the species preset's, 0.142).
     cost_of_living : float, optional
         Metabolic + reproductive cost, cal d-1 (2.7 + 0.8 = 3.5, Tab 5.8).
 
@@ -151,12 +163,14 @@ def habitability_threshold(arm_length: float = 0.142, cost_of_living: float = 3.
     float
         Threshold, cal m-2 d-1 (55.25 with the defaults: 3.5/0.0633 m²).
     """
+    arm_length, cost_of_living = _species_defaults(arm_length, cost_of_living)
     if arm_length <= 0:
         raise InputError("arm length must be positive", variable="arm_length")
     return cost_of_living / (np.pi * arm_length**2)
 
 
-def is_habitable(energy, *, arm_length: float = 0.142, cost_of_living: float = 3.5,
+def is_habitable(energy, *, arm_length: float | None = None,
+                 cost_of_living: float | None = None,
                  depth=None, depth_range=None):
     """Cells where the food on the seabed covers the cost of living, π·l²·E_avl ≥ C.
 
@@ -177,6 +191,7 @@ def is_habitable(energy, *, arm_length: float = 0.142, cost_of_living: float = 3
     -------
     numpy.ndarray or xarray.DataArray of bool
     """
+    arm_length, cost_of_living = _species_defaults(arm_length, cost_of_living)
     ok = np.pi * arm_length**2 * energy >= cost_of_living
     if depth_range is not None:
         if depth is None:
@@ -217,8 +232,8 @@ def productivity_statistics(
     ocean: xr.DataArray,
     latitude: xr.DataArray,
     *,
-    arm_length: float = 0.142,
-    cost_of_living: float = 3.5,
+    arm_length: float | None = None,
+    cost_of_living: float | None = None,
     depth=None,
     depth_range=None,
     time_dim: str = "time",
@@ -259,6 +274,7 @@ def productivity_statistics(
     annual = energy if "year" in energy.dims else annual_mean(energy, time_dim=time_dim)
     ocean = ocean.astype(bool)
     annual = annual.where(ocean)
+    arm_length, cost_of_living = _species_defaults(arm_length, cost_of_living)
     threshold = habitability_threshold(arm_length, cost_of_living)
     habitable = is_habitable(annual, arm_length=arm_length, cost_of_living=cost_of_living,
                              depth=depth, depth_range=depth_range) & ocean

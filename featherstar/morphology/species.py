@@ -11,6 +11,7 @@ velocity (MRV, Sec 4.6, Tab 5.9) with their provenance, for the dispersal engine
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 import tomllib
@@ -409,6 +410,17 @@ def load_species(path_or_name: str | Path | None = None) -> Species:
     if not src.startswith("preset:"):
         check_species_keys(data, src)
     return species_from_dict(data, source=src)
+
+
+@functools.lru_cache(maxsize=1)
+def default_habitability() -> tuple[float, float]:
+    """(feeding radius m, cost of living cal d-1) of the default species preset.
+
+    The one source of the habitability defaults of the environment chain (0.142 m and
+    2.7 + 0.8 = 3.5 cal d-1 for P. kerguelensis, Tab 5.8-5.9).
+    """
+    sp = load_species(DEFAULT_SPECIES)
+    return sp.feeding_radius, sp.cost_of_living
 
 
 def check_species_keys(data: dict, source=None) -> None:
