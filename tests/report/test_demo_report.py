@@ -40,7 +40,14 @@ def test_demo_with_environment_and_dispersal(tmp_path):
         ferret_paths()
     except Exception as exc:  # noqa: BLE001 - the Makefile installs ferret-datasets
         pytest.skip(f"ferret-datasets not installed: {exc}")
-    path = run_demo(tmp_path, resolution=100_000.0, workers=1)
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", UserWarning)
+        path = run_demo(tmp_path, resolution=100_000.0, workers=1)
+    # on 100 km cells some origins have no food within 50 km: the run says so, nothing else
+    assert all("seeded as a source population" in str(w.message) or "snapped" in
+               str(w.message) for w in caught), [str(w.message) for w in caught]
     text = path.read_text()
     assert "## Environment" in text and "## Dispersal" in text
     assert "Thesis statements (Sec 5.8)" in text and text.count("| (") >= 6
