@@ -5,6 +5,7 @@ compare scenarios) with public names only; a block that stops working fails here
 """
 
 import re
+import warnings
 from pathlib import Path
 
 import pytest
@@ -28,6 +29,9 @@ def test_the_tutorial_has_the_three_jobs():
 def test_the_tutorial_runs(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     namespace: dict = {}
+    # a notebook user sees the library's UserWarnings (on 100 km cells the AS origin has no
+    # food within 50 km and is seeded, with a warning); they are not errors here
+    warnings.simplefilter("default", UserWarning)
     for k, code in enumerate(_blocks()):
         for line in code.splitlines():   # public names only
             m = re.match(r"\s*from (featherstar[\w.]*) import", line)
