@@ -1,5 +1,6 @@
 """``featherstar disperse`` (one dispersal run) and ``featherstar scenarios`` (scenario sets and
-sweeps on dask.distributed) (SPEC §9)."""
+sweeps on dask.distributed) (SPEC §9).
+"""
 
 from __future__ import annotations
 
@@ -29,7 +30,7 @@ NETCDF = (".nc", ".nc4", ".netcdf")
 IMAGES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
 
 
-def register(app: typer.Typer) -> None:
+def register(app: typer.Typer) -> None:  # noqa: C901
     """Add the ``disperse`` and ``scenarios`` commands to *app*."""
 
     @app.command("disperse")

@@ -226,7 +226,6 @@ def plot(
     dpi: Annotated[int, typer.Option("--dpi", help="Image resolution.")] = 110,
 ) -> None:
     """Write the Fig 5.20-5.35 family of maps (South Polar Stereographic, offline)."""
-
     from ..environment.contract import open_environment, require_variables
     from ..io import Outputs
     from ..report.environment_maps import plot_environment

@@ -1,5 +1,6 @@
 """Locomotion commands: seawater, morphology, swim, mrv, swimmers, reference-stroke
-(thesis ch. 4.1-4.6, 6.3)."""
+(thesis ch. 4.1-4.6, 6.3).
+"""
 
 from __future__ import annotations
 
@@ -47,7 +48,7 @@ def _table(title: str, rows: dict) -> Table:
     return t
 
 
-def register(app: typer.Typer) -> None:
+def register(app: typer.Typer) -> None:  # noqa: C901
     """Add the locomotion commands to *app*."""
 
     @app.command()

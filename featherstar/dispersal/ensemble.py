@@ -157,7 +157,7 @@ def _progress_bar(enabled: bool, total: int):
                     console=Console(stderr=True, markup=False), transient=False)
 
 
-def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir=None,
+def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir=None,  # noqa: C901
                  workers: int | None = None, scheduler=None, progress: bool = True,
                  serial: bool = False, checkpoint_every_years: float | None = None,
                  write_outputs: bool = True) -> xr.Dataset:

@@ -1,5 +1,6 @@
 """Energetics: joint power, energy per hour, cost of transport, MRV, costs of living
-(thesis Sec 4.5-4.6, 4.8; SPEC §5-§7)."""
+(thesis Sec 4.5-4.6, 4.8; SPEC §5-§7).
+"""
 
 from .living import oxygen_consumption_to_cal_per_day
 from .mrv import MRVResult, maximum_range_velocity

@@ -1,5 +1,6 @@
 """Joint power, energy per hour and the work balance of the arm (thesis Sec 4.5,
-Eq 4.81-4.84; SPEC §5)."""
+Eq 4.81-4.84; SPEC §5).
+"""
 
 from __future__ import annotations
 

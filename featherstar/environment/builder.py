@@ -46,7 +46,7 @@ _YEARS_NOTE = ("synthetic years: climatological months modulated by the Antarcti
                "Circumpolar Wave (featherstar.environment.parametric)")
 
 
-def build_environment(sources: EnvironmentSources | None = None,
+def build_environment(sources: EnvironmentSources | None = None,  # noqa: C901
                       settings: DemoSettings | None = None) -> xr.Dataset:
     """ENV.nc with each field from the source *sources* names for it.
 
@@ -227,7 +227,7 @@ def _compute(objs, workers):
         return dask.compute(*objs)
 
 
-def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.DataArray,
+def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.DataArray,  # noqa: C901
                          cloud_fraction: xr.DataArray, ice_thickness: xr.DataArray,
                          currents: xr.Dataset, tides: xr.Dataset, *,
                          ice_drift: xr.Dataset | None = None, ice_cover=None,

@@ -226,7 +226,8 @@ def _folder(source: DataSource, data_dir) -> Path:
 
 def require_data_file(name: str, filename: str, data_dir=None) -> Path:
     """Path of *filename* of dataset *name* in the data directory, or :class:`InputError`
-    naming the missing file and how to get it."""
+    naming the missing file and how to get it.
+    """
     path = _folder(get_source(name), data_dir) / filename
     if not path.exists():
         raise InputError("missing input file", source=path, fix=how_to_get(name))

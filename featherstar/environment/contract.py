@@ -169,7 +169,8 @@ def load_environment(path, *, productivity: str = "max") -> xr.Dataset:
 # ---------------------------------------------------------------------------------------------
 def require_variables(ds: xr.Dataset, names=None, source=None) -> None:
     """Raise one :class:`InputError` naming the missing variables (default: the required
-    ones and the coordinates ``x``, ``y``, ``lat``)."""
+    ones and the coordinates ``x``, ``y``, ``lat``).
+    """
     names = (*ENV_REQUIRED_VARIABLES, "x", "y", "lat") if names is None else names
     missing = [v for v in names if v not in ds.variables]
     if missing:
@@ -387,7 +388,8 @@ def environment_info(ds: xr.Dataset, *, arm_length: float | None = None,
 # ---------------------------------------------------------------------------------------------
 def environment_encoding(ds: xr.Dataset) -> dict:
     """NetCDF encoding of ENV.nc: zlib level 1 everywhere; the required variables float64,
-    every other floating variable float32 (to keep the file small)."""
+    every other floating variable float32 (to keep the file small).
+    """
     enc = {}
     for name, var in ds.data_vars.items():
         if var.ndim == 0 or name == "spatial_ref":

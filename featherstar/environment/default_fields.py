@@ -259,7 +259,8 @@ def default_clouds(grid: xr.Dataset, path) -> xr.Dataset:
 
 def default_coads_cover(grid: xr.Dataset, path, settings: DemoSettings) -> xr.Dataset:
     """``coads_ice_cover`` where COADS has freezing SST, smoothed, and its weight
-    ``coads_weight`` against the parametric cover (month, y, x)."""
+    ``coads_weight`` against the parametric cover (month, y, x).
+    """
     from .readers import regrid_to
 
     coads = read_ferret(path, "coads")
@@ -493,7 +494,8 @@ def default_currents(inputs: xr.Dataset,
                    slope_current: AntarcticSlopeCurrent | None = None,
                    shelf_currents: str = "parametric", pop_file=None) -> xr.Dataset:
     """12 monthly OSCAR-like currents: geostrophic + Ekman (0-30 m) + the parametric slope /
-    coastal current, or POP in the shelf band (east/north, m s-1)."""
+    coastal current, or POP in the shelf band (east/north, m s-1).
+    """
     kind = str(shelf_currents).strip().lower()
     if kind not in SHELF_CURRENTS:
         raise InputError(f"unknown shelf currents {shelf_currents!r}",

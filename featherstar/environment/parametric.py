@@ -345,7 +345,8 @@ class SeaIceClimatology:
     def cover(self, t, lon, lat, year=None, variation: InterannualVariation | None = None,
               coast_distance=None):
         """Ice concentration in [0, 1]: clip(½ + (φ_edge − φ)/Δφ, 0, 1), opened by coastal
-        polynyas when ``coast_distance`` (m) is given."""
+        polynyas when ``coast_distance`` (m) is given.
+        """
         edge = self.edge_latitude(t, lon, year, variation)
         cover = np.clip(0.5 + (edge - lat) / self.edge_width, 0.0, 1.0)
         if coast_distance is not None:
@@ -360,7 +361,8 @@ class SeaIceClimatology:
     @property
     def weddell_amplitude(self) -> float:
         """h_weddell (m): makes the 12-month mean at the Weddell centre equal
-        ``weddell_mean_thickness`` (ice cover there is 1 all year)."""
+        ``weddell_mean_thickness`` (ice cover there is 1 all year).
+        """
         months = np.arange(12) + 0.5
         pack = self.thickness_min + (self.thickness_max - self.thickness_min) * self.cycle(
             months)

@@ -66,7 +66,7 @@ def _first_existing(folder: Path, names) -> Path | None:
     return None
 
 
-def real_input_files(data_dir, years=(2003, 2018), fields=tuple(REAL_FIELD_DATASETS), *,
+def real_input_files(data_dir, years=(2003, 2018), fields=tuple(REAL_FIELD_DATASETS), *,  # noqa: C901
                      bathymetry: str | None = None) -> dict:
     """The files of the real fields, or one :class:`InputError` naming every missing file.
 
@@ -170,7 +170,8 @@ def _grid_only(da, keep=("time", "y", "x")):
 
 def real_bathymetry(files: dict, grid: xr.Dataset) -> xr.DataArray:
     """Depth [m, NaN on land] on *grid*: IBCSO or GEBCO (cubic), BedMachine ice shelves not
-    ocean (when present)."""
+    ocean (when present).
+    """
     from .readers import (
         depth_from_elevation,
         ice_shelf_mask,
@@ -194,7 +195,8 @@ def real_bathymetry(files: dict, grid: xr.Dataset) -> xr.DataArray:
 
 def real_monthly(paths, product: str, grid: xr.Dataset, time) -> xr.DataArray:
     """NEO monthly ``chlorophyll`` or ``cloud_fraction`` (time, y, x) on *grid* (bilinear),
-    labelled with *time* (one per month)."""
+    labelled with *time* (one per month).
+    """
     from .readers import pad_longitudes, read_neo_series, regrid_to
 
     parts = [regrid_to(pad_longitudes(read_neo_series(paths[i:i + 12], product)), grid,
@@ -240,7 +242,8 @@ def real_currents(files: dict, grid: xr.Dataset) -> tuple[xr.Dataset, xr.Dataset
 def real_tides(files: dict, grid: xr.Dataset, depth: xr.DataArray, *, workers=None,
                **kwargs) -> xr.Dataset:
     """CATS2008 tides through pyTMD on *grid* (transport ÷ bounded depth,
-    :func:`.tides.tidal_fields_from_model`; *kwargs* go to it)."""
+    :func:`.tides.tidal_fields_from_model`; *kwargs* go to it).
+    """
     from .readers import cats2008_model
     from .tides import tidal_fields_from_model
 

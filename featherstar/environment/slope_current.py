@@ -140,7 +140,8 @@ def antarctic_margin(depth, x, y, isobath: float = 1000.0):
 
 def _along_contour(distance, x, y, smooth: float):
     """Unit vector along the contours of ``distance`` with its increase to the right, i.e.
-    the lower values (the coast) on the left: t = (−n_y, n_x), n = ∇distance/|∇distance|."""
+    the lower values (the coast) on the left: t = (−n_y, n_x), n = ∇distance/|∇distance|.
+    """
     from scipy.ndimage import gaussian_filter
 
     res = abs(float(x[1] - x[0]))

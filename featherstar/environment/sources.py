@@ -87,7 +87,8 @@ class EnvironmentSources:
     @classmethod
     def preset(cls, source: str = "demo", **changes) -> EnvironmentSources:
         """Every field from ``"demo"`` (offline default) or ``"real"``, then *changes*
-        (``"mixed"`` is the default preset with the per-field choices of *changes*)."""
+        (``"mixed"`` is the default preset with the per-field choices of *changes*).
+        """
         kind = str(source).strip().lower()
         if kind not in PRESETS:
             raise InputError(f"unknown source {source!r}", source="--source",

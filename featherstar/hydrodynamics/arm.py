@@ -55,7 +55,8 @@ class HydroOptions:
 
 def relative_velocity(kin: ArmKinematics, swim_speed: float) -> np.ndarray:
     """Segment velocity relative to still water [m s-1]: body-frame velocity plus the
-    swimming velocity (0, v) (SPEC §4). Shape (n_frames, n_seg, 2)."""
+    swimming velocity (0, v) (SPEC §4). Shape (n_frames, n_seg, 2).
+    """
     w = kin.velocity.copy()
     w[..., 1] += swim_speed
     return w

@@ -1,5 +1,6 @@
 """Drag of the passive body parts: calyx, cirri and primibrachials (thesis Sec 4.3.7-4.3.8,
-Eq 4.56-4.57, 4.60; SPEC §2, §4)."""
+Eq 4.56-4.57, 4.60; SPEC §2, §4).
+"""
 
 from __future__ import annotations
 

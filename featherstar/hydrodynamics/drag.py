@@ -65,7 +65,8 @@ def cylinder_cross_flow_drag_coefficient(re):
 
 def flat_plate_drag_coefficient(re):
     """Laminar flat-plate skin-friction coefficient ``c_d = 1.328 / sqrt(Re)`` (Eq 4.47;
-    Schlichting et al. 2006, Eq 6.59), Re based on the length along the flow."""
+    Schlichting et al. 2006, Eq 6.59), Re based on the length along the flow.
+    """
     return 1.328 / np.sqrt(np.asarray(re, dtype=float))
 
 

@@ -115,7 +115,7 @@ def _parse_header(lines: list[str]) -> dict:
     return meta
 
 
-def read_tracks(path, *, fps: float | None = None, arm: str | None = None) -> TrackedPoints:
+def read_tracks(path, *, fps: float | None = None, arm: str | None = None) -> TrackedPoints:  # noqa: C901
     """Read a tracked-points CSV file (see module docstring for the format).
 
     Parameters

@@ -115,7 +115,8 @@ class AnalysisOptions:
 @dataclass(frozen=True)
 class LocomotionModel(SwimmingModel):
     """A :class:`~featherstar.performance.SwimmingModel` that remembers the chain's options,
-    so that the later steps (loads, energy, sweep) honour them."""
+    so that the later steps (loads, energy, sweep) honour them.
+    """
 
     analysis_options: AnalysisOptions = field(default_factory=AnalysisOptions)
 
@@ -228,7 +229,8 @@ class SwimAnalysis:
 
 def model_options(model: SwimmingModel, **overrides) -> AnalysisOptions:
     """The chain options of *model* (defaults for a plain SwimmingModel), with *overrides*
-    that are not None applied."""
+    that are not None applied.
+    """
     base = getattr(model, "analysis_options", None) or AnalysisOptions(hydro=model.options)
     changes = {k: v for k, v in overrides.items() if v is not None}
     return replace(base, **changes) if changes else base
@@ -303,7 +305,8 @@ class SweepResult:
 def frequency_sweep(model: SwimmingModel, fps_values=SWEEP_FPS, *, omega: str | None = None,
                     added_mass: bool | None = None, moment: str | None = None) -> SweepResult:
     """Step *sweep*: replay the cycle at each frame rate (Sec 4.6, Tab 4.4) and fit the MRV
-    (SPEC §6). The model's chain options are honoured (keywords override them)."""
+    (SPEC §6). The model's chain options are honoured (keywords override them).
+    """
     opt = model_options(model, omega=omega, added_mass=added_mass, moment=moment)
     analyses = []
     guess = None

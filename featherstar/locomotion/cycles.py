@@ -1,5 +1,6 @@
 """Locomotion analysis of every tracked cycle and of their average (thesis Sec 4.2.2,
-Fig 5.11: the averaged model, filled, against the single cycles, open)."""
+Fig 5.11: the averaged model, filled, against the single cycles, open).
+"""
 
 from __future__ import annotations
 

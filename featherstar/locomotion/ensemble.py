@@ -68,7 +68,8 @@ def ensemble_analyses(ensemble: StrokeEnsemble | None = None, species=None,
 def ensemble_swim(ensemble: StrokeEnsemble | None = None, species=None,
                   options: AnalysisOptions | None = None) -> dict:
     """Median and range of every ``featherstar swim`` output over the ensemble, plus the peak
-    base-joint moment [mN m] (Sec 5.4)."""
+    base-joint moment [mN m] (Sec 5.4).
+    """
     rows = []
     for a in ensemble_analyses(ensemble, species, options):
         rows.append(a.as_dict() | {"peak_base_moment_mNm": a.peak_base_moment * 1e3})

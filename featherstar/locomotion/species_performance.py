@@ -1,5 +1,6 @@
 """The feed into dispersal: a stroke's MRV as a species file's ``[performance]`` table
-(issue 11 item 5; thesis Sec 4.6, Tab 5.7, 5.9)."""
+(issue 11 item 5; thesis Sec 4.6, Tab 5.7, 5.9).
+"""
 
 from __future__ import annotations
 
@@ -45,5 +46,6 @@ def swim_performance_from_mrv(mrv: MRVResult, stroke: str, *,
 
 def write_performance(species, performance: SwimPerformance, out):
     """Write a copy of *species* (preset name or TOML file) with *performance* as its
-    ``[performance]`` table; returns the path."""
+    ``[performance]`` table; returns the path.
+    """
     return write_species_with_performance(species, performance, out)

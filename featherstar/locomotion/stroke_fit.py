@@ -66,7 +66,8 @@ BASIN_DISTANCE = 0.05
 
 def stroke_kinematics(params: StrokeParameters, brachial_lengths):
     """Kinematics of the parametric stroke through the full pipeline (spline, slicing,
-    smoothing, derivatives; SPEC §3)."""
+    smoothing, derivatives; SPEC §3).
+    """
     return arm_kinematics(stroke_arm(params), brachial_lengths)
 
 
@@ -90,7 +91,8 @@ def smoothed_arm_force(kin, crinoid, speed: float, width: float = POSE_WIDTH) ->
 
 def speed_balance(kin, crinoid, speed: float = SPEED_TARGET, *, soft: bool = False) -> float:
     """Vertical force balance ``F_arm(v) - W - D_body(v)`` [N] at swimming speed v (Eq 4.64):
-    zero when the stroke swims at exactly v, positive when it would swim faster."""
+    zero when the stroke swims at exactly v, positive when it would swim faster.
+    """
     f = (smoothed_arm_force(kin, crinoid, speed) if soft
          else crinoid.arms * arm_forces(kin, crinoid, speed).cycle_mean_y)
     return f - crinoid.weight_in_water - float(body_drag(crinoid, speed))
@@ -128,7 +130,8 @@ def fit_residuals(params: StrokeParameters, crinoid, *, calibrate_thrust: bool =
 def descriptor_misfit(params_or_kin, crinoid=None) -> float:
     """RMS of the scaled descriptor residuals with the real (hard) descriptors, including the
     tip condition: the yardstick for "honours the published kinematics" (dimensionless; 1 means
-    every descriptor off by its scale in :data:`DESCRIPTOR_SCALES`)."""
+    every descriptor off by its scale in :data:`DESCRIPTOR_SCALES`).
+    """
     if isinstance(params_or_kin, StrokeParameters):
         kin = stroke_kinematics(params_or_kin, crinoid.brachial_length)
     else:
@@ -191,7 +194,8 @@ class StrokeFit:
 def assign_basins(starts, distance: float = BASIN_DISTANCE) -> list[int]:
     """Basin label of each fitted start: starts whose fitted parameters differ by at most
     *distance* of the bound range in every parameter share a basin (single linkage); basin 0
-    holds the lowest cost."""
+    holds the lowest cost.
+    """
     span = UPPER.as_array() - LOWER.as_array()
     x = np.array([(s.params.as_array() - LOWER.as_array()) / span for s in starts])
     n = len(starts)
@@ -366,7 +370,8 @@ def select_ensemble(starts, *, misfit_factor: float = ENSEMBLE_MISFIT_FACTOR,
                     tolerance: float = ENSEMBLE_TARGET_TOLERANCE,
                     distinct: float = 0.01) -> list[StartResult]:
     """The equally good fits among *starts* (see :func:`ensemble_criterion`), best first;
-    near-duplicates (every parameter within *distinct* of its bound range) are dropped."""
+    near-duplicates (every parameter within *distinct* of its bound range) are dropped.
+    """
     ok = [s for s in starts
           if abs(s.total_thrust / THRUST_TARGET - 1) <= tolerance
           and np.isfinite(s.vertical_speed)

@@ -32,19 +32,22 @@ FISH_VOLUME_PER_MASS = 1e-3
 
 def videler_mrv_speed(mass_kg):
     """Most efficient (maximum range) swimming speed of a fish, ``0.47 m^0.17`` [m s-1]
-    (Videler 1993; thesis Sec 6.3). *mass_kg* [kg]."""
+    (Videler 1993; thesis Sec 6.3). *mass_kg* [kg].
+    """
     return 0.47 * np.asarray(mass_kg, dtype=float) ** 0.17
 
 
 def videler_cot(mass_kg):
     """Cost of transport of a fish at its MRV, ``1.1 m^-0.38`` J kg-1 m-1 (Videler 1993), in
-    cal g-1 km-1 [= 1/4.1868 of the J kg-1 m-1 value]. *mass_kg* [kg]."""
+    cal g-1 km-1 [= 1/4.1868 of the J kg-1 m-1 value]. *mass_kg* [kg].
+    """
     return 1.1 * np.asarray(mass_kg, dtype=float) ** -0.38 * J_PER_KG_M_IN_CAL_PER_G_KM
 
 
 def brett_glass_cot(mass_g):
     """Cost of transport of sockeye salmon, ``1.416 m^-0.25`` [cal g-1 km-1], *mass_g* [g]
-    (Brett & Glass 1973; thesis Sec 6.3)."""
+    (Brett & Glass 1973; thesis Sec 6.3).
+    """
     return 1.416 * np.asarray(mass_g, dtype=float) ** -0.25
 
 
@@ -74,7 +77,8 @@ def fish_drag(mass_kg: float, speed: float, kinematic_viscosity: float, density:
 
 def mrv_frame_rate(sweep) -> float:
     """Frame rate [s-1] at which the sweep's vertical speed equals v_MRV (linear
-    interpolation of v over fps)."""
+    interpolation of v over fps).
+    """
     rows = sweep.table()
     fps = np.array([r["fps"] for r in rows])
     v = np.array([r["v_mm_s"] for r in rows]) / 1e3

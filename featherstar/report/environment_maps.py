@@ -17,7 +17,8 @@ def _panel(fig, n, index, ds, values, *, title, cmap, label, norm=None, vmin=Non
     """One South-Polar-Stereographic map panel; land and ice shelves from the fields.
 
     ``arrows``: optional (u_x, u_y) in grid axes (EPSG:3031 = the map's axes), drawn as unit
-    direction arrows on a coarse subsample of the ocean cells."""
+    direction arrows on a coarse subsample of the ocean cells.
+    """
     import matplotlib.colors as mcolors
     import numpy as np
 
@@ -75,7 +76,7 @@ def _locator(values):
     return mticker.FixedLocator(values)
 
 
-def plot_environment(ds, out_dir: Path, *, dpi: int = 110) -> list[Path]:
+def plot_environment(ds, out_dir: Path, *, dpi: int = 110) -> list[Path]:  # noqa: C901
     """Write the Fig 5.20-5.35 family of maps of an ENV.nc dataset (PNG, offline).
 
     Land (and ice shelves, when an ``ice_shelf`` variable exists) are drawn from the

@@ -221,7 +221,8 @@ def plot_arm_poses(analysis, path) -> list[Path]:
 
 def make_velocity_maps_figure(analysis) -> Figure:
     """Fig 5.8: x- and y-velocity [cm s-1] (a, b) and x- and y-acceleration [cm s-2] (c, d)
-    of the brachial centres, time x arm-position maps."""
+    of the brachial centres, time x arm-position maps.
+    """
     kin = analysis.model.kinematics
     t = _frame_times(kin)
     s = kin.arm_position
@@ -307,7 +308,8 @@ def plot_pinnule_state(analysis, path) -> list[Path]:
 def make_thrust_figure(analysis) -> Figure:
     """Fig 5.13: (a) thrust of every segment over the cycle [mN] (y-component of the brachial
     plus pinnule force at the vertical swimming speed), (b) its cycle mean along the arm;
-    negative values are drag."""
+    negative values are drag.
+    """
     kin = analysis.model.kinematics
     t = _frame_times(kin)
     s = kin.arm_position
@@ -345,7 +347,8 @@ def plot_thrust_distribution(analysis, path) -> list[Path]:
 
 def make_joint_loads_figure(analysis) -> Figure:
     """Fig 5.16-5.17: joint reaction x-force and y-force [mN] and joint moment [mN m] over
-    the cycle; the y-axis is the position of each segment's proximal joint."""
+    the cycle; the y-axis is the position of each segment's proximal joint.
+    """
     kin = analysis.model.kinematics
     t = _frame_times(kin)
     s = joint_positions(kin)

@@ -39,7 +39,7 @@ def cmocean():
 
 
 def polar_projection():
-    """cartopy's SouthPolarStereo with true scale at 71°S: EPSG:3031."""
+    """Cartopy's SouthPolarStereo with true scale at 71°S: EPSG:3031."""
     import cartopy.crs as ccrs
 
     return ccrs.SouthPolarStereo(true_scale_latitude=-71.0)

@@ -206,7 +206,7 @@ def _acceptance_rows(cal: dict) -> list:
     return rows
 
 
-def reproduction_markdown(res: dict | None = None, figure_dir: str | None = None) -> str:
+def reproduction_markdown(res: dict | None = None, figure_dir: str | None = None) -> str:  # noqa: C901
     """Render ``docs/reproduction.md`` from :func:`compute` results.
 
     *figure_dir* is the folder of the figures, relative to the Markdown file, that

@@ -50,7 +50,7 @@ class UnsafePickle(ValueError):
     """A pickle that would import or call something (or is malformed)."""
 
 
-def decode_data_pickle(data: bytes):
+def decode_data_pickle(data: bytes):  # noqa: C901
     """Decode a pickle that holds plain data only, without :mod:`pickle` (nothing is executed).
 
     Parameters
@@ -172,7 +172,8 @@ class _RefusingPickle:
 @contextlib.contextmanager
 def _pytables_without_pickle():
     """Open PyTables files with ``pickle.loads`` disabled in PyTables (a pickled attribute is
-    then returned as its raw bytes, and an object atom cannot be decoded)."""
+    then returned as its raw bytes, and an object atom cannot be decoded).
+    """
     import tables.atom
     import tables.attributeset
 

@@ -1,4 +1,4 @@
-"""The ``track process`` step: tracked image points to body-frame arm points in metres.
+r"""The ``track process`` step: tracked image points to body-frame arm points in metres.
 
 Pipeline (thesis Sec 4.2, 4.2.1):
 
@@ -340,7 +340,7 @@ def _regressions(cfg: TrackConfig, arms, frames_i, ref_i, lengths):
     return {a: table[a] for a in arms}
 
 
-def process_points(points, config: TrackConfig | None = None, *, fps: float | None = None
+def process_points(points, config: TrackConfig | None = None, *, fps: float | None = None  # noqa: C901
                    ) -> ProcessResult:
     """Run the tracking pipeline on image points (see module docstring).
 
@@ -516,7 +516,8 @@ def write_result(result: ProcessResult, out, *, source=None) -> Path:
 
 def process_figure(result: ProcessResult, path) -> Path:
     """Diagnostic figure: raw vs rectified points, scale regression (Fig 5.6), swim track
-    (Fig 5.5). Written with the Agg backend."""
+    (Fig 5.5). Written with the Agg backend.
+    """
     import matplotlib
 
     matplotlib.use("Agg")

@@ -75,7 +75,7 @@ def _rows(frames, n=5):
     return "".join(f"{f},A,{k},{0.01 * k},{0.001 * f}\n" for f in frames for k in range(n))
 
 
-@pytest.mark.parametrize(("text", "needle"), [
+@pytest.mark.parametrize("text, needle", [
     (None, "not found"),
     ("# fps: 15\nframe,arm,x_m,y_m\n0,A,0,0\n", "missing column"),
     ("# fps: 15\nframe,arm,point,x_m,y_m\n" + _rows(range(10)).replace("0.02,0.003", "nan,0.003"),

@@ -51,7 +51,7 @@ class RangeHandler(http.server.SimpleHTTPRequestHandler):
         self.wfile.write(data[start:])
 
 
-@pytest.fixture()
+@pytest.fixture
 def server(tmp_path):
     root = tmp_path / "www"
     root.mkdir()

@@ -54,7 +54,7 @@ def test_convergence_from_longitude_wraps_to_half_open_interval():
     assert g[0] == pytest.approx(np.pi) and g[1] == pytest.approx(np.pi)
 
 
-@pytest.mark.parametrize(("lon", "ex", "ey"), [
+@pytest.mark.parametrize("lon, ex, ey", [
     (0.0, 1.0, 0.0),     # at lon 0 east is grid +x
     (90.0, 0.0, -1.0),   # at 90E east is grid -y (clockwise around the pole)
     (180.0, -1.0, 0.0),  # at 180 east is grid -x

@@ -56,7 +56,7 @@ def _rows(frames, n_points=5):
     return "".join(f"{f},A,{k},{0.01 * k},{0.001 * f}\n" for f in frames for k in range(n_points))
 
 
-@pytest.mark.parametrize(("body", "match"), [
+@pytest.mark.parametrize("body, match", [
     ("frame,arm,point,x_m\n0,A,0,0.1\n", "missing column"),
     ("frame,arm,point,x_m,y_m\n" + _rows(range(10)).replace("3,A,2,0.02,0.003", "3,A,2,nan,0.003"),
      "NaN"),

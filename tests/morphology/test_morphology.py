@@ -77,7 +77,7 @@ def test_user_species_file(tmp_path):
     assert c.volume < virtual_crinoid().volume
 
 
-@pytest.mark.parametrize(("old", "new", "variable"), [
+@pytest.mark.parametrize("old, new, variable", [
     ("arm_length = 0.140", "arm_length = 140", "arm_length"),
     ("angle = 67.1", "angle = 120", "pinnule.angle"),
     ("[calyx]", "[calyxx]", "calyx"),

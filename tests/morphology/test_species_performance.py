@@ -48,7 +48,7 @@ def _with(tmp_path, table: str, energetics_extra: str = ""):
     return p
 
 
-@pytest.mark.parametrize(("table", "needle"), [
+@pytest.mark.parametrize("table, needle", [
     ("[performance]\nswim_speed = 29.0\nswim_cost = 12.3\n", "0.029, not 29"),
     ("[performance]\nswim_speed = -0.01\nswim_cost = 12.3\n", "outside"),
     ("[performance]\nswim_cost = 12.3\n", "missing key 'swim_speed'"),

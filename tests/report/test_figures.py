@@ -222,7 +222,7 @@ def test_save_figure_writes_both_formats(tmp_path):
 def test_unwritable_parent_raises_and_writes_nothing(tmp_path, analysis):
     blocker = tmp_path / "not_a_folder"
     blocker.write_text("x")
-    with pytest.raises(OSError):
+    with pytest.raises(NotADirectoryError):   # a part of the path is a file
         F.plot_thrust_distribution(analysis, blocker / "out" / "fig")
     assert [p.name for p in tmp_path.iterdir()] == ["not_a_folder"]
     assert blocker.read_text() == "x"

@@ -29,7 +29,7 @@ CANADIAN = (10.0, 0.1, 0.0344)
 # --- Tab 5.6, to every printed digit ------------------------------------------------------
 
 @pytest.mark.parametrize(
-    ("condition", "density", "mu", "nu"),
+    "condition, density, mu, nu",
     [(ANTARCTIC, 1026.66, "1.860e-03", "1.812e-06"),
      (CANADIAN, 1024.70, "1.321e-03", "1.289e-06")],
     ids=["antarctic", "canadian"],
@@ -61,7 +61,7 @@ def test_pure_water_density_in_iapws_misses_tab_5_6():
 
 # --- Pure-water cross-checks --------------------------------------------------------------
 
-@pytest.mark.parametrize(("t", "rho"), [(0.0, 999.84), (4.0, 999.97), (20.0, 998.21)])
+@pytest.mark.parametrize("t, rho", [(0.0, 999.84), (4.0, 999.97), (20.0, 998.21)])
 def test_kuder2011_pure_water_density(t, rho):
     assert kuder2011_density(t, 0.1, 0.0) == pytest.approx(rho, rel=5e-4)
 
@@ -183,7 +183,7 @@ def test_kuder2011_viscosity_decreases_with_temperature_brines(t, p, x, dt):
 # --- Input validation ---------------------------------------------------------------------
 
 @pytest.mark.parametrize(
-    ("kwargs", "variable"),
+    "kwargs, variable",
     [({"temperature": -2.1}, "temperature"),
      ({"temperature": 40.5}, "temperature"),
      ({"temperature": np.nan}, "temperature"),

@@ -39,6 +39,6 @@ regression = "{regression}"
 """
 
 
-@pytest.fixture()
+@pytest.fixture
 def rng():
     return np.random.default_rng(1)

@@ -1,4 +1,4 @@
-"""Surface currents on the polar-stereographic grid (thesis Sec 5.7, Fig 5.32; SPEC §8).
+r"""Surface currents on the polar-stereographic grid (thesis Sec 5.7, Fig 5.32; SPEC §8).
 
 The thesis combines 192 monthly OSCAR surface currents (Bonjean & Lagerloef 2002) with sea-ice
 drift where the satellite currents have gaps (under sea ice), averages the months and shows speed

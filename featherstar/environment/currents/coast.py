@@ -1,5 +1,6 @@
 """No flow into the coast: the onshore component of the mean current removed next to land
-(issue 12 item 4; SPEC §8 "No flow into the coast"), and the distance from the coast."""
+(issue 12 item 4; SPEC §8 "No flow into the coast"), and the distance from the coast.
+"""
 
 from __future__ import annotations
 

@@ -169,7 +169,8 @@ def date_from_name(path) -> np.datetime64 | None:
 
 def geographic(da, lat="lat", lon="lon") -> xr.DataArray | xr.Dataset:
     """Put a regular lat/lon field into the layout GDAL expects: lon in [−180, 180) sorted,
-    lat decreasing, duplicates (OSCAR's 20–420°E overlap) dropped, CRS EPSG:4326."""
+    lat decreasing, duplicates (OSCAR's 20–420°E overlap) dropped, CRS EPSG:4326.
+    """
     lon_values = ((da[lon].values + 180.0) % 360.0) - 180.0
     da = da.assign_coords({lon: lon_values})
     _, keep = np.unique(lon_values, return_index=True)
@@ -184,7 +185,8 @@ def geographic(da, lat="lat", lon="lon") -> xr.DataArray | xr.Dataset:
 def pad_longitudes(da, pad: int = 2):
     """Repeat ``pad`` columns of a global [−180, 180) lon/lat field beyond each side, so that
     GDAL's warping has source pixels on both sides of the antimeridian (else the grid column
-    on 180° gets NaN or edge values)."""
+    on 180° gets NaN or edge values).
+    """
     attrs, name = dict(da.attrs), da.name
     lon_sorted = da["lon"].values
     left = da.isel(lon=slice(-pad, None)).assign_coords(lon=lon_sorted[-pad:] - 360.0)
@@ -241,7 +243,8 @@ def _spatial_dims(field) -> tuple[str, str] | None:
 
 def _regrid_curvilinear(field: xr.DataArray, grid: xr.Dataset, method: str) -> xr.DataArray:
     """Scattered-point interpolation (scipy) of a field with 2-D ``lon``/``lat`` coordinates,
-    done in grid x/y so that the antimeridian and the pole need no special case."""
+    done in grid x/y so that the antimeridian and the pole need no special case.
+    """
     lon, lat = field["lon"].values, field["lat"].values
     ydim, xdim = field["lon"].dims
     to_grid = pyproj.Transformer.from_crs("EPSG:4326", grid.rio.crs, always_xy=True)

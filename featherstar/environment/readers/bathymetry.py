@@ -135,7 +135,8 @@ def read_ibcso(path, version: str | None = None, crs=None) -> xr.DataArray:
 
 def read_gebco(path) -> xr.DataArray:
     """Read a GEBCO grid (global NetCDF ``lat``/``lon``/``elevation`` or GeoTIFF) as elevation
-    (m, positive up) on EPSG:4326; the SOmap ``.npz`` is read by :func:`read_bathymetry_npz`."""
+    (m, positive up) on EPSG:4326; the SOmap ``.npz`` is read by :func:`read_bathymetry_npz`.
+    """
     path = Path(path)
     if path.suffix.lower() == ".npz":
         return read_bathymetry_npz(path)

@@ -1,6 +1,7 @@
-"""The NOAA/PMEL Ferret demonstration climatologies of Debian's ``ferret-datasets``
-(``/usr/share/ferret-vis/data``, 28 MB; ``apt-get install -y --no-install-recommends
-ferret-datasets``), the inputs of the offline default environment (issue 3 §10):
+"""Readers of the NOAA/PMEL Ferret climatologies of Debian's ``ferret-datasets``.
+
+``/usr/share/ferret-vis/data`` (28 MB; ``apt-get install -y --no-install-recommends
+ferret-datasets``) holds the inputs of the offline default environment:
 
 * ETOPO5 5′ relief (NGDC 1988) — :func:`read_etopo5`;
 * Levitus (1982) 1° annual T/S — :func:`read_levitus` (geostrophy in
@@ -122,7 +123,8 @@ def _variable(ds: xr.Dataset, name: str, path) -> xr.DataArray:
 
 def ferret_geographic(values, lat, lon, name, attrs, lead=None) -> xr.DataArray:
     """A (…, lat, lon) array as a GDAL-ready EPSG:4326 DataArray, longitudes wrapped so that
-    the antimeridian is crossed without a seam (two columns repeated on each side)."""
+    the antimeridian is crossed without a seam (two columns repeated on each side).
+    """
     dims = ("lat", "lon") if lead is None else (lead[0], "lat", "lon")
     lat = np.asarray(lat, float)
     coords = {"lat": lat, "lon": np.asarray(lon, float)}

@@ -1,4 +1,4 @@
-"""Tidal currents on the polar-stereographic grid (thesis Sec 4.7.3, 4.8.1, Figs 5.33-5.34).
+r"""Tidal currents on the polar-stereographic grid (thesis Sec 4.7.3, 4.8.1, Figs 5.33-5.34).
 
 Modules: :mod:`.harmonics` (constants, excursion, times, pyTMD basis, bounded depth),
 :mod:`.statistics` (principal axis, half-cycle maxima), :mod:`.fields` (prediction on the grid)

@@ -97,7 +97,8 @@ def _check_depth(depth) -> xr.DataArray:
 def _grid_constants(transport_u, transport_v, depth, convergence,
                     min_depth: float = MIN_TIDAL_DEPTH):
     """Velocity constants in grid axes [m s-1] as (y, x, K) complex arrays, names, depth and
-    the grid convergence [rad]; transports divided by :func:`bounded_depth`."""
+    the grid convergence [rad]; transports divided by :func:`bounded_depth`.
+    """
     depth = _check_depth(depth)
     names_u = _constituent_names(transport_u, "transport_u")
     names_v = _constituent_names(transport_v, "transport_v")
