@@ -38,6 +38,10 @@ class LagrangianField:
     flip_rows : bool
         True when the environment's rows run with decreasing y (north-up layout): row r of
         the field is row ny - 1 - r of the environment.
+    tide_u, tide_v : numpy.ndarray or None
+        Tidal vector k·A·ê_tide at the centres, m s-1 of grid coordinates (ny, nx), the
+        axis's sign chosen with a non-negative x component (an axis has no sign; the same
+        field in both engines), 0 on land; None without tides.
     """
 
     x: np.ndarray
@@ -46,6 +50,8 @@ class LagrangianField:
     v: np.ndarray
     ocean: np.ndarray
     flip_rows: bool
+    tide_u: np.ndarray | None = None
+    tide_v: np.ndarray | None = None
 
     @property
     def spacing(self) -> tuple[float, float]:
@@ -53,7 +59,8 @@ class LagrangianField:
         return float(self.x[1] - self.x[0]), float(self.y[1] - self.y[0])
 
 
-def lagrangian_field(env: xr.Dataset, *, currents: bool = True) -> LagrangianField:
+def lagrangian_field(env: xr.Dataset, *, currents: bool = True,
+                     tides: bool = False) -> LagrangianField:
     """Velocity field of *env* for particle advection (grid axes, scale-factor corrected).
 
     Parameters
@@ -63,6 +70,9 @@ def lagrangian_field(env: xr.Dataset, *, currents: bool = True) -> LagrangianFie
         ``lat`` (degrees), ``current_x``, ``current_y`` (m s-1 along grid x, y), ``ocean``.
     currents : bool, optional
         False gives still water (no transport).
+    tides : bool, optional
+        Also build the tidal vectors k·A·(cos θ, sin θ) from ``tidal_speed`` A (m s-1) and
+        ``tidal_axis`` θ (rad from grid x), signed so that their x component is ≥ 0.
 
     Returns
     -------
@@ -93,8 +103,19 @@ def lagrangian_field(env: xr.Dataset, *, currents: bool = True) -> LagrangianFie
     def asc(a):
         return np.ascontiguousarray(a[::-1] if flip else a)
 
+    tu = tv = None
+    if tides:
+        amp = np.asarray(env["tidal_speed"].transpose("y", "x").values, dtype=float)
+        axis = np.asarray(env["tidal_axis"].transpose("y", "x").values, dtype=float)
+        ok = np.isfinite(amp) & np.isfinite(axis) & ocean
+        amp = np.where(ok, np.abs(amp), 0.0)
+        axis = np.where(ok, axis, 0.0)
+        ax, ay = np.cos(axis), np.sin(axis)
+        sign = np.where((ax < 0) | ((ax == 0) & (ay < 0)), -1.0, 1.0)
+        tu, tv = asc(k * amp * sign * ax), asc(k * amp * sign * ay)
     return LagrangianField(x=x, y=y[::-1].copy() if flip else y, u=asc(k * ux),
-                           v=asc(k * uy), ocean=asc(ocean), flip_rows=flip)
+                           v=asc(k * uy), ocean=asc(ocean), flip_rows=flip, tide_u=tu,
+                           tide_v=tv)
 
 
 def release_positions(field: LagrangianField, rows, cols, particles_per_cell: int = 1):
