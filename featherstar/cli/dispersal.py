@@ -14,15 +14,38 @@ from .common import cli_errors, console, emit_json, err_console
 
 
 def _scenario(origins, pelagic_days, no_swim, tides, years, productivity, maturity_delay,
-              no_currents, snap_radius):
+              no_currents, snap_radius, drift="grid"):
     from ..dispersal.scenario import Scenario
 
     return Scenario(
         origins=tuple(origins), pelagic_days=pelagic_days, swim=not no_swim, tides=tides,
         years=years, productivity=productivity, maturity_delay=maturity_delay,
-        currents=not no_currents, snap_radius=snap_radius,
+        currents=not no_currents, snap_radius=snap_radius, drift=drift,
         name="disperse " + "+".join(origins),
     )
+
+
+def footprint_progress():
+    """(context manager, callback) of a rich progress bar on stderr for footprint builds."""
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+    )
+
+    bar = Progress(TextColumn("footprints"), BarColumn(), MofNCompleteColumn(),
+                   TextColumn("cells"), TimeElapsedColumn(), console=err_console,
+                   transient=True)
+    state = {}
+
+    def update(done, total):
+        if "task" not in state:
+            state["task"] = bar.add_task("", total=total)
+        bar.update(state["task"], completed=done)
+
+    return bar, update
 
 
 def register(app: typer.Typer) -> None:
@@ -52,6 +75,9 @@ def register(app: typer.Typer) -> None:
         snap_radius: Annotated[float, typer.Option(
             "--snap-radius", help="Largest distance an origin moves to a habitable cell, km; "
             "beyond it the origin cell itself is seeded.")] = 50.0,
+        drift: Annotated[str, typer.Option(
+            "--drift", help="Larval drift engine: grid (the thesis's edge rule) or lagrangian "
+            "(particle-tracking footprints, cached next to ENV.nc).")] = "grid",
         geotiff: Annotated[bool, typer.Option(
             "--geotiff", help="Also write <out>_arrival_time.tif and <out>_mechanism.tif.")
         ] = False,
@@ -72,15 +98,26 @@ def register(app: typer.Typer) -> None:
         from ..dispersal import load_environment, simulate, summarize, write_geotiff, write_run
 
         scenario = _scenario(origin, pelagic_days, no_swim, tides, years, productivity,
-                             maturity_delay, no_currents, snap_radius)
+                             maturity_delay, no_currents, snap_radius, drift)
         if out.suffix.lower() not in (".nc", ".nc4", ".netcdf"):
             raise InputError("output must be a NetCDF file (.nc)", source="--out",
                              fix="pass e.g. --out RUN.nc")
         ds = load_environment(env, productivity=scenario.productivity)
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", UserWarning)
+            footprints = None
+            if scenario.drift == "lagrangian" and scenario.pelagic_days > 0 \
+                    and scenario.currents:
+                from ..dispersal.lagrangian import cached_footprints
+
+                bar, update = footprint_progress()
+                with bar:
+                    footprints = cached_footprints(
+                        ds, env, pelagic_days=scenario.pelagic_days,
+                        tides=scenario.tides != "off", feeding_area=scenario.feeding_area,
+                        cost_of_living=scenario.cost_of_living, progress=update)
             run = simulate(ds, scenario, checkpoint=checkpoint,
-                           checkpoint_every_years=checkpoint_every)
+                           checkpoint_every_years=checkpoint_every, footprints=footprints)
         for w in caught:
             if issubclass(w.category, UserWarning):
                 err_console.print(f"[yellow]warning:[/] {w.message}", highlight=False,
@@ -159,7 +196,8 @@ def register(app: typer.Typer) -> None:
             ensemble = run_ensemble(ds, scenario_list, out_dir=out, workers=workers,
                                     scheduler=scheduler, serial=serial,
                                     progress=not no_progress and not as_json,
-                                    checkpoint_every_years=checkpoint_every)
+                                    checkpoint_every_years=checkpoint_every,
+                                    footprint_cache=env)
         for w in caught:
             if issubclass(w.category, UserWarning):
                 err_console.print(f"[yellow]warning:[/] {w.message}", highlight=False,

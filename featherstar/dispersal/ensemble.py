@@ -43,14 +43,14 @@ __all__ = ["ensemble_dataset", "run_ensemble", "write_ensemble"]
 
 
 def _simulate_task(env: xr.Dataset, geometry, scenario: Scenario, checkpoint=None,
-                   checkpoint_every_years: float = 10.0):
+                   checkpoint_every_years: float = 10.0, footprints=None):
     """Run one scenario (on a worker); returns (run Dataset, list of warning messages)."""
     from .simulate import simulate
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", UserWarning)
         run = simulate(env, scenario, geometry=geometry, checkpoint=checkpoint,
-                       checkpoint_every_years=checkpoint_every_years)
+                       checkpoint_every_years=checkpoint_every_years, footprints=footprints)
     return run, [str(w.message) for w in caught if issubclass(w.category, UserWarning)]
 
 
@@ -113,10 +113,27 @@ def _progress_bar(enabled: bool, total: int):
                     console=Console(stderr=True), transient=False)
 
 
+def _footprint_group(s: Scenario):
+    """Footprint parameters a Lagrangian-drift scenario needs (None: no footprints)."""
+    if s.drift != "lagrangian" or s.pelagic_days <= 0 or not s.currents:
+        return None
+    return (s.pelagic_days, s.tides != "off", s.feeding_area, s.cost_of_living)
+
+
+def _footprints(env, env_path, groups, fingerprint, client):
+    """{group: Footprints} from the cache next to *env_path* (built on *client* if stale)."""
+    from .lagrangian.cache import cached_footprints
+
+    return {g: cached_footprints(env, env_path, pelagic_days=g[0], tides=g[1],
+                                 feeding_area=g[2], cost_of_living=g[3],
+                                 env_fingerprint=fingerprint, client=client)
+            for g in groups}
+
+
 def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir,
                  workers: int | None = None, scheduler=None, progress: bool = True,
                  serial: bool = False, checkpoint_every_years: float | None = None,
-                 write_outputs: bool = True) -> xr.Dataset:
+                 write_outputs: bool = True, footprint_cache=None) -> xr.Dataset:
     """Run a scenario set on dask.distributed and gather it into one Dataset (issue 4 item 5).
 
     Parameters
@@ -143,6 +160,12 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir,
         many simulated years), for very long runs; the workers must see *out_dir*.
     write_outputs : bool, optional
         Write the ensemble and comparison files (the run files are always written).
+    footprint_cache : str or path, optional
+        The ENV.nc file next to which the Lagrangian footprints of ``drift="lagrangian"``
+        scenarios are cached (:mod:`featherstar.dispersal.lagrangian.cache`; default: the
+        environment path when one is given, else no cache). They are built once per
+        (pelagic days, tides, species) on the same cluster, in parallel blocks, and
+        scattered once to the workers.
 
     Returns
     -------
@@ -180,6 +203,8 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir,
         env = load_environment(env_path_or_ds, productivity=modes[0])
         for mode in modes[1:]:
             validate_environment(env, source=env_path_or_ds, productivity=mode)
+        if footprint_cache is None:
+            footprint_cache = env_path_or_ds
     out_dir = Path(out_dir)
     runs_dir = out_dir / "runs"
     runs_dir.mkdir(parents=True, exist_ok=True)
@@ -206,18 +231,24 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir,
                 bar.update(task, advance=1, description=scenarios[i].name)
 
         geometry = edge_geometry(env) if todo else None  # the expensive geodesic part, once
+        groups = sorted({g for i in todo if (g := _footprint_group(scenarios[i])) is not None})
         if todo and serial:
+            fps = _footprints(env, footprint_cache, groups, fingerprint, None)
             for i in todo:
-                done(i, *_simulate_task(env, geometry, scenarios[i], *ckpt(i)))
+                done(i, *_simulate_task(env, geometry, scenarios[i], *ckpt(i),
+                                        fps.get(_footprint_group(scenarios[i]))))
         elif todo:
             from distributed import as_completed
 
             with _client(workers, scheduler) as client:
+                fps = _footprints(env, footprint_cache, groups, fingerprint, client)
+                fp_f = {g: client.scatter(fp, broadcast=True) for g, fp in fps.items()}
                 env_f = client.scatter(env, broadcast=True)
                 geom_f = client.scatter(geometry, broadcast=True)
                 futures = {}
                 for i in todo:
                     fut = client.submit(_simulate_task, env_f, geom_f, scenarios[i], *ckpt(i),
+                                        fp_f.get(_footprint_group(scenarios[i])),
                                         key=f"featherstar-scenario-{keys[i][:16]}-{i}",
                                         pure=False)
                     futures[fut] = i
@@ -230,6 +261,8 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir,
                         fut.cancel()
                     geom_f.cancel()
                     env_f.cancel()
+                    for f in fp_f.values():
+                        f.cancel()
     for message in messages:
         warnings.warn(message, UserWarning, stacklevel=2)
     ensemble = ensemble_dataset(results, scenarios)

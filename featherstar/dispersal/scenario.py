@@ -24,6 +24,7 @@ from .graph import TIDES_MODES, check_tides
 __all__ = [
     "DAYS_PER_YEAR",
     "NAMED_ORIGINS",
+    "DRIFT_ENGINES",
     "PRODUCTIVITY_MODES",
     "TIDES_MODES",
     "Scenario",
@@ -45,6 +46,8 @@ NAMED_ORIGINS: Mapping[str, tuple[float, float]] = {
 #: Productivity modes: the per-cell max / mean / min of the annual maps, or the annual maps
 #: cycled in order (realistic times; no ×16 scaling needed).
 PRODUCTIVITY_MODES = ("max", "mean", "min", "cycle")
+#: Larval drift engines: the thesis's grid rule (drift graph) or particle-tracking footprints.
+DRIFT_ENGINES = ("grid", "lagrangian")
 #: Largest accepted origin snap radius, km (a quarter of the way across the default grid).
 MAX_SNAP_RADIUS_KM = 1000.0
 
@@ -168,6 +171,11 @@ class Scenario:
     snap_radius : float, optional
         Largest distance an origin is moved to the nearest habitable cell, km (50; 0 to
         1000). Beyond it the origin's own cell is seeded as a source population (SPEC §9).
+    drift : {"grid", "lagrangian"}, optional
+        Larval drift engine: ``"grid"`` (the thesis's edge rule on the drift graph, the
+        reproduction mode) or ``"lagrangian"`` (footprints of particles tracked with RK4,
+        :mod:`featherstar.dispersal.lagrangian.connectivity`; tides ``"zigzag"``/``"slack"``
+        add the tidal velocity of Eq 4.98, ``"off"`` none).
 
     Raises
     ------
@@ -192,6 +200,7 @@ class Scenario:
     maturity_delay: float = 0.0
     time_scale: float = 16.0
     snap_radius: float = 50.0
+    drift: str = "grid"
 
     def __post_init__(self):
         def put(field, value):
@@ -249,6 +258,11 @@ class Scenario:
             raise InputError(f"snap radius {radius:g} km is absurd", variable="snap_radius",
                              fix=f"give at most {MAX_SNAP_RADIUS_KM:g} km (default 50)")
         put("snap_radius", radius)
+        drift = str(self.drift).lower()
+        if drift not in DRIFT_ENGINES:
+            raise InputError(f"unknown drift engine {self.drift!r}", variable="drift",
+                             fix=f"use one of {', '.join(DRIFT_ENGINES)}")
+        put("drift", drift)
 
     # ---- derived quantities -------------------------------------------------------------
     @property

@@ -320,12 +320,19 @@ def _restart_year(state: _State, t: float, aug, edges_src: np.ndarray | None):
 
 
 def _drift(state: _State, t: float, graph, budget: float, habitable_at, delay: float) -> None:
-    """Yearly larval release at *t* from every mature cell (SPEC §9)."""
+    """Yearly larval release at *t* from every mature cell (SPEC §9).
+
+    *graph* is the drift graph (``drift="grid"``) or the Lagrangian
+    :class:`~featherstar.dispersal.lagrangian.connectivity.Footprints` (``"lagrangian"``:
+    the column-wise minimum of the new sources' first-visit rows).
+    """
     new_src = state.final & (state.mature <= t) & ~state.used
     state.used |= new_src
     if graph is None or graph.nnz == 0 or budget <= 0:
         return
-    if new_src.any():
+    if new_src.any() and hasattr(graph, "first_visit"):
+        np.fmin(state.reach, graph.first_visit(np.flatnonzero(new_src)), out=state.reach)
+    elif new_src.any():
         tau = dijkstra(graph, directed=True, indices=np.flatnonzero(new_src), min_only=True,
                        limit=budget)
         np.fmin(state.reach, tau, out=state.reach)
@@ -437,7 +444,8 @@ class _Graphs:
     energy: np.ndarray         # (n,) seabed energy of the first map, cal m-2 d-1
 
 
-def _graphs(env: xr.Dataset, scenario: Scenario, geom: EdgeGeometry) -> _Graphs:
+def _graphs(env: xr.Dataset, scenario: Scenario, geom: EdgeGeometry,
+            footprints=None) -> _Graphs:
     maps, map_years = energy_maps(env, scenario.productivity)
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
     n = ocean.size
@@ -454,7 +462,9 @@ def _graphs(env: xr.Dataset, scenario: Scenario, geom: EdgeGeometry) -> _Graphs:
             graph = swim_graph(geom, hours, hab[k], g)
             swim[k] = _augmented(graph) if graph.nnz else None
     drift = None
-    if scenario.pelagic_days > 0 and scenario.currents:
+    if scenario.pelagic_days > 0 and scenario.currents and scenario.drift == "lagrangian":
+        drift = footprints
+    elif scenario.pelagic_days > 0 and scenario.currents:
         drift = drift_graph(geom, currents=scenario.currents, tides=scenario.tides)
     return _Graphs(hab, swim, drift, map_years, np.asarray(maps[0], dtype=float).ravel())
 
@@ -554,9 +564,56 @@ def _empty_like_grid(env: xr.Dataset) -> xr.Dataset:
     return out
 
 
+def _lagrangian_footprints(env: xr.Dataset, scenario: Scenario, footprints, origins):
+    """The scenario's footprint matrix: *footprints* checked (or built in memory), plus the
+    rows of seeded (non-habitable) origins, which the habitable-cell matrix lacks."""
+    from .lagrangian.connectivity import (
+        DEFAULT_PARTICLES,
+        Footprints,
+        footprint_parameters,
+        footprint_targets,
+        lagrangian_connectivity,
+    )
+
+    if scenario.pelagic_days <= 0 or not scenario.currents:
+        return None
+    targets = footprint_targets(env, feeding_area=scenario.feeding_area,
+                                cost_of_living=scenario.cost_of_living)
+    tides = scenario.tides != "off"
+    if footprints is None:
+        footprints = lagrangian_connectivity(env, targets, pelagic_days=scenario.pelagic_days,
+                                             tides=tides, env_fingerprint="")
+    elif not isinstance(footprints, Footprints):
+        raise InputError(f"expected Footprints, got {type(footprints).__name__}",
+                         variable="footprints")
+    else:
+        p = footprints.params
+        want = footprint_parameters(pelagic_days=scenario.pelagic_days,
+                                    particles_per_cell=p.get("particles_per_cell",
+                                                             DEFAULT_PARTICLES),
+                                    dt=p.get("dt_seconds", 3600.0), tides=tides,
+                                    targets=targets,
+                                    env_fingerprint=p.get("environment_fingerprint", ""))
+        bad = [k for k in ("pelagic_days", "tides", "shape", "targets_sha256")
+               if p.get(k) != want[k]]
+        if bad:
+            raise InputError(f"footprints were built for other {', '.join(bad)} than the "
+                             f"scenario {scenario.name!r}", variable="footprints",
+                             fix="build them with the scenario's pelagic days, tides and "
+                                 "species (featherstar.dispersal.lagrangian.cached_footprints)")
+    missing = np.setdiff1d(np.asarray(origins, dtype=np.int64), footprints.sources)
+    if missing.size:
+        footprints = footprints.merged(lagrangian_connectivity(
+            env, targets, sources=missing, pelagic_days=scenario.pelagic_days,
+            particles_per_cell=footprints.params["particles_per_cell"],
+            dt=footprints.params["dt_seconds"], tides=tides,
+            env_fingerprint=footprints.params["environment_fingerprint"]))
+    return footprints
+
+
 def simulate(env: xr.Dataset, scenario: Scenario, *,
              geometry: EdgeGeometry | None = None, checkpoint=None,
-             checkpoint_every_years: float = 10.0) -> xr.Dataset:
+             checkpoint_every_years: float = 10.0, footprints=None) -> xr.Dataset:
     """Earliest colonisation time and mechanism of every cell (SPEC §9; thesis Sec 4.8, 5.8).
 
     Parameters
@@ -577,6 +634,11 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
         file is removed when the run completes (:mod:`featherstar.dispersal.checkpoint`).
     checkpoint_every_years : float, optional
         Simulated years between checkpoints (10; > 0).
+    footprints : Footprints, optional
+        With ``scenario.drift == "lagrangian"``: the footprint matrix of the habitable cells
+        (:func:`~featherstar.dispersal.lagrangian.cache.cached_footprints`, built once per
+        environment, pelagic days, K and tide setting and shared by every scenario); built
+        in memory when omitted. Ignored for the grid drift. No file is read or written here.
 
     Returns
     -------
@@ -613,6 +675,9 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
         threshold=scenario.cost_of_living / scenario.feeding_area)
     cycling = scenario.productivity == "cycle"
     idx = np.unique([o.index for o in origins])
+    if scenario.drift == "lagrangian":
+        graphs = dataclasses.replace(graphs, drift=_lagrangian_footprints(
+            env, scenario, footprints, idx))
     ckpt = None
     if checkpoint is not None:
         if not (np.isfinite(checkpoint_every_years) and checkpoint_every_years > 0):
@@ -628,7 +693,8 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
     years = np.where(np.isfinite(arrival), arrival / DAYS_PER_YEAR, np.nan).reshape(shape)
     prov = provenance(
         f"featherstar.dispersal.simulate (featherstar {__version__})",
-        processing="earliest arrival by swimming (Dijkstra) and yearly larval drift, SPEC §9; "
+        processing="earliest arrival by swimming (Dijkstra) and yearly larval drift "
+                   f"({scenario.drift} engine), SPEC §9; "
                    f"scenario {json.dumps(scenario.to_dict())}; environment "
                    f"{env.attrs.get('title', 'ENV.nc')}")
     out = _empty_like_grid(env)

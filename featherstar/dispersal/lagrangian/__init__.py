@@ -46,13 +46,28 @@ Delandmeter, P. & van Sebille, E. (2019) The Parcels v2.0 Lagrangian framework: 
 interpolation schemes. Geosci. Model Dev. 12, 3571-3584.
 """
 
+from .cache import cached_footprints, footprint_cache_path, load_footprints, save_footprints
 from .compare import DEFAULT_ORIGINS, compare_drift, jaccard, jaccard_within_one_cell
+from .connectivity import (
+    DEFAULT_PARTICLES,
+    Footprints,
+    footprint_targets,
+    lagrangian_connectivity,
+)
 from .engines import ENGINES, advect_parcels, advect_rk4, parcels_version
 from .field import LagrangianField, lagrangian_field, release_positions
 from .footprints import lagrangian_footprints, visited_cells
 
 __all__ = [
     "DEFAULT_ORIGINS",
+    "DEFAULT_PARTICLES",
+    "Footprints",
+    "cached_footprints",
+    "footprint_cache_path",
+    "footprint_targets",
+    "lagrangian_connectivity",
+    "load_footprints",
+    "save_footprints",
     "ENGINES",
     "LagrangianField",
     "advect_parcels",

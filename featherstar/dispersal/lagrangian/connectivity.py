@@ -361,7 +361,8 @@ def lagrangian_connectivity(env: xr.Dataset, targets: np.ndarray, *, sources=Non
     if targets.shape != shape:
         raise InputError(f"target mask has shape {targets.shape}, grid is {shape}",
                          variable="targets")
-    fingerprint = env_fingerprint or environment_fingerprint(env)
+    fingerprint = (environment_fingerprint(env) if env_fingerprint is None
+                   else env_fingerprint)
     params = footprint_parameters(pelagic_days=p, particles_per_cell=k, dt=step, tides=tides,
                                   targets=targets, env_fingerprint=fingerprint)
     nodes = np.flatnonzero(targets) if sources is None else np.unique(
