@@ -48,6 +48,17 @@ def footprint_progress():
     return bar, update
 
 
+def _local_client(workers):
+    """A dask Client on a new LocalCluster of *workers* processes, or a null context."""
+    import contextlib
+
+    if workers is None:
+        return contextlib.nullcontext(None)
+    from ..dispersal.ensemble import _client
+
+    return _client(workers, None)
+
+
 def register(app: typer.Typer) -> None:
     """Add the ``disperse`` and ``scenarios`` commands to *app*."""
 
@@ -224,6 +235,79 @@ def register(app: typer.Typer) -> None:
                           f"50 % after {fmt(row.years_to_50)}, all after "
                           f"{fmt(row.years_to_all)}, ring closed {fmt(row.ring_closed_years)}",
                           highlight=False)
+
+    @app.command("connectivity")
+    @cli_errors
+    def connectivity_cmd(
+        env: Annotated[Path, typer.Option("--env", help="Environment file (ENV.nc).")],
+        out: Annotated[Path, typer.Option(
+            "--out", help="Output NetCDF (CONN.nc); CONN.png and CONN.json are written "
+            "beside it.")],
+        pelagic_days: Annotated[float, typer.Option(
+            "--pelagic-days", help="Larval drift duration, d (0-365).")] = 75.0,
+        particles: Annotated[int, typer.Option(
+            "--particles", help="Particles released per habitable cell (K).")] = 4,
+        dt: Annotated[float, typer.Option(
+            "--dt", help="RK4 time step, s (must divide a day).")] = 3600.0,
+        tides: Annotated[str, typer.Option(
+            "--tides", help="zigzag or slack: the semi-diurnal tide moves the larvae "
+            "(Eq 4.98); off: mean currents only.")] = "zigzag",
+        regions: Annotated[Path | None, typer.Option(
+            "--regions", help="GeoJSON polygons (EPSG:4326 or EPSG:3031) to aggregate over, "
+            "e.g. marine protected areas (default: the five named Antarctic sectors).")
+        ] = None,
+        workers: Annotated[int | None, typer.Option(
+            "--workers", min=1, help="Build on a dask LocalCluster of this many workers "
+            "(default: in this process, all cores).")] = None,
+        as_json: Annotated[bool, typer.Option("--json", help="Print the region matrix as "
+                                                             "JSON.")] = False,
+    ) -> None:
+        """Larval connectivity of every habitable cell by particle tracking: the sparse cell-to-cell matrix and the region matrix with its heat map (issue 9)."""  # noqa: E501
+        from ..dispersal import Scenario, load_environment
+        from ..dispersal.graph import check_tides
+        from ..dispersal.lagrangian import cached_footprints
+        from ..dispersal.lagrangian.connectivity import check_footprint_parameters
+        from ..dispersal.lagrangian.regions import (
+            connectivity_dataset,
+            geojson_regions,
+            sector_regions,
+            write_connectivity,
+        )
+
+        if out.suffix.lower() not in (".nc", ".nc4", ".netcdf"):
+            raise InputError("output must be a NetCDF file (.nc)", source="--out",
+                             fix="pass e.g. --out CONN.nc")
+        check_footprint_parameters(pelagic_days, particles, dt)
+        tide_on = check_tides(tides) != "off"
+        ds = load_environment(env)
+        names, masks = (sector_regions(ds) if regions is None else
+                        geojson_regions(regions, ds))
+        species = Scenario()
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", UserWarning)
+            bar, update = footprint_progress()
+            client_cm = _local_client(workers)
+            with client_cm as client, bar:
+                fp = cached_footprints(ds, env, pelagic_days=pelagic_days,
+                                       particles_per_cell=particles, dt=dt, tides=tide_on,
+                                       feeding_area=species.feeding_area,
+                                       cost_of_living=species.cost_of_living, client=client,
+                                       progress=update)
+        for w in caught:
+            if issubclass(w.category, UserWarning):
+                err_console.print(f"[yellow]warning:[/] {w.message}", highlight=False,
+                                  soft_wrap=True)
+        conn = connectivity_dataset(fp, ds, names, masks, region_source=str(
+            regions) if regions is not None else "named sectors (Zwally et al. 1983)")
+        written = write_connectivity(conn, out)
+        if as_json:
+            import json
+
+            emit_json(json.loads(written[2].read_text()))
+            return
+        console.print(f"wrote {', '.join(str(p) for p in written)}: {conn.sizes['link']} "
+                      f"links from {fp.sources.size} habitable cells, {len(names)} regions",
+                      highlight=False)
 
     @app.command("compare-drift")
     @cli_errors

@@ -211,7 +211,8 @@ def outcome_rows(facts: dict) -> list[dict]:
 
 
 def thesis_outcomes(env: xr.Dataset, tides=("zigzag", "slack"), *, years: int = 1000,
-                    geometry=None, progress=None) -> dict:
+                    geometry=None, progress=None, drift: str = "grid",
+                    footprints=None) -> dict:
     """Run the 15 thesis scenarios for each tide reading and collect their facts.
 
     Parameters
@@ -226,6 +227,12 @@ def thesis_outcomes(env: xr.Dataset, tides=("zigzag", "slack"), *, years: int = 
         Pre-built edges of *env* (shared by all runs).
     progress : callable, optional
         Called with the scenario name after each run.
+    drift : {"grid", "lagrangian"}, optional
+        Larval drift engine of every run (:attr:`~featherstar.dispersal.Scenario.drift`).
+    footprints : callable or Footprints, optional
+        For ``drift="lagrangian"``: the footprint matrix, or a callable
+        ``footprints(scenario)`` returning it (e.g. from the cache next to ENV.nc); built
+        in memory once per (pelagic days, tides) when omitted.
 
     Returns
     -------
@@ -238,14 +245,33 @@ def thesis_outcomes(env: xr.Dataset, tides=("zigzag", "slack"), *, years: int = 
 
     geom = geometry or edge_geometry(env)
     base = load_scenarios(thesis_scenarios_path())
+    built = {}
+
+    def matrix(s):
+        if s.drift != "lagrangian" or s.pelagic_days <= 0 or not s.currents:
+            return None
+        if callable(footprints):
+            return footprints(s)
+        if footprints is not None:
+            return footprints
+        key = (s.pelagic_days, s.tides != "off")
+        if key not in built:
+            from ..dispersal.lagrangian import footprint_targets, lagrangian_connectivity
+
+            built[key] = lagrangian_connectivity(env, footprint_targets(
+                env, feeding_area=s.feeding_area, cost_of_living=s.cost_of_living),
+                pelagic_days=s.pelagic_days, tides=key[1], env_fingerprint="")
+        return built[key]
+
     out = {}
     for mode in tides:
         facts, msgs = {}, []
         for s in base:
             origin, kind = s.name.split("-")
+            run_s = s.replace(tides=mode, years=years, drift=drift)
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always", UserWarning)
-                run = simulate(env, s.replace(tides=mode, years=years), geometry=geom)
+                run = simulate(env, run_s, geometry=geom, footprints=matrix(run_s))
             msgs += [str(w.message) for w in caught]
             facts[origin, kind] = _facts(run)
             if progress is not None:

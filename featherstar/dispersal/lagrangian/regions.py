@@ -1,0 +1,306 @@
+"""The connectivity product: cell-to-cell and region-to-region matrices (issue 9 item 3).
+
+:func:`connectivity_dataset` turns a :class:`~.connectivity.Footprints` matrix into the
+product connectivity studies publish: the sparse cell-to-cell links (source, target,
+first-visit days, share of the source's particles) and a matrix aggregated over regions —
+the named Antarctic sectors (:data:`~featherstar.dispersal.outputs.NAMED_SECTORS`) by
+default, or the polygons of a GeoJSON file (:func:`geojson_regions`, e.g. marine protected
+areas). :func:`plot_region_matrix` draws the region matrix as a heat map and
+:func:`write_connectivity` writes CONN.nc, its figure and its JSON atomically.
+
+Region matrix (sources and targets are the habitable cells of the footprints):
+
+* ``region_connected_share[A, B]`` — share of A's source cells whose footprint reaches at
+  least one cell of B (1);
+* ``region_first_visit_days[A, B]`` — earliest first visit of B by larvae from A, d (NaN:
+  never within the pelagic days);
+* ``region_sources[A]`` — number of source cells in A.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from ... import __version__
+from ...errors import InputError
+from ...io import atomic_path, write_json_atomic
+from .connectivity import Footprints
+
+__all__ = [
+    "connectivity_dataset",
+    "geojson_regions",
+    "plot_region_matrix",
+    "region_matrix",
+    "sector_regions",
+    "write_connectivity",
+]
+
+
+def sector_regions(env: xr.Dataset) -> tuple[list[str], np.ndarray]:
+    """The named Southern Ocean sectors as (names, (n, ny, nx) bool masks)."""
+    from ..outputs import NAMED_SECTORS, _in_sector
+
+    lon = np.asarray(env["lon"].transpose("y", "x").values, dtype=float)
+    names = list(NAMED_SECTORS)
+    return names, np.stack([_in_sector(lon, *NAMED_SECTORS[k]) for k in names])
+
+
+def _crs_of(doc: dict, source) -> str:
+    crs = doc.get("crs")
+    if crs is None:
+        return "EPSG:4326"          # RFC 7946: GeoJSON is WGS 84 longitude, latitude
+    name = str((crs.get("properties") or {}).get("name", "")) if isinstance(crs, dict) else ""
+    if name.endswith(("3031", "EPSG::3031")):
+        return "EPSG:3031"
+    if name.endswith(("4326", "CRS84")):
+        return "EPSG:4326"
+    raise InputError(f"unsupported CRS {name or crs!r}", source=source, variable="crs",
+                     fix="give the polygons in EPSG:4326 (longitude, latitude) or EPSG:3031")
+
+
+def geojson_regions(path, env: xr.Dataset) -> tuple[list[str], np.ndarray]:
+    """Regions from the Polygon/MultiPolygon features of a GeoJSON file.
+
+    Parameters
+    ----------
+    path : str or path
+        GeoJSON (FeatureCollection, Feature or bare geometry) in EPSG:4326 (default of RFC
+        7946; longitude, latitude in degrees) or EPSG:3031 (declared by a ``crs`` member,
+        e.g. ``"urn:ogc:def:crs:EPSG::3031"``; metres). A feature's name is its
+        ``name``/``NAME`` property (else ``region <k>``).
+    env : xarray.Dataset
+        The grid (cell centres ``x``, ``y``, ``lon``, ``lat``).
+
+    Returns
+    -------
+    names : list of str
+    masks : numpy.ndarray of bool
+        (n_regions, ny, nx): cells whose centre lies inside each region.
+
+    Raises
+    ------
+    InputError
+        Unreadable JSON, a geometry that is not a polygon, an unsupported CRS, coordinates
+        that are not degrees in EPSG:4326, or no polygon at all.
+    """
+    import shapely
+    from shapely.geometry import shape as to_shape
+
+    path = Path(path)
+    try:
+        doc = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise InputError(f"cannot read GeoJSON ({type(exc).__name__})", source=path,
+                         fix="give a GeoJSON FeatureCollection of polygons") from None
+    if not isinstance(doc, dict):
+        raise InputError("not a GeoJSON object", source=path,
+                         fix="give a GeoJSON FeatureCollection of polygons")
+    crs = _crs_of(doc, path)
+    kind = doc.get("type")
+    features = (doc.get("features") or [] if kind == "FeatureCollection" else
+                [doc] if kind == "Feature" else [{"geometry": doc, "properties": {}}])
+    names, geoms = [], []
+    for k, feat in enumerate(features):
+        geom = (feat or {}).get("geometry") or {}
+        if geom.get("type") not in ("Polygon", "MultiPolygon"):
+            raise InputError(f"feature {k} is a {geom.get('type')!r}, not a polygon",
+                             source=path, variable="geometry",
+                             fix="give only Polygon or MultiPolygon features")
+        try:
+            g = to_shape(geom)
+        except Exception as exc:  # noqa: BLE001 - shapely raises several types
+            raise InputError(f"feature {k}: invalid polygon ({exc})", source=path,
+                             variable="geometry") from None
+        props = feat.get("properties") or {}
+        names.append(str(props.get("name") or props.get("NAME") or f"region {k + 1}"))
+        geoms.append(g)
+    if not geoms:
+        raise InputError("no polygon found", source=path,
+                         fix="give a FeatureCollection with Polygon features")
+    if crs == "EPSG:4326":
+        lo, la, hi, ha = np.array([g.bounds for g in geoms]).T
+        if lo.min() < -180 or hi.max() > 360 or la.min() < -90 or ha.max() > 90:
+            raise InputError("coordinates are not longitude/latitude degrees", source=path,
+                             variable="crs", fix="declare \"crs\": EPSG:3031 for metres, or "
+                             "give EPSG:4326 degrees")
+        px = np.asarray(env["lon"].transpose("y", "x").values, dtype=float)
+        py = np.asarray(env["lat"].transpose("y", "x").values, dtype=float)
+    else:
+        px, py = np.meshgrid(env["x"].values, env["y"].values)
+    masks = np.stack([shapely.contains_xy(g, px, py) | (
+        crs == "EPSG:4326" and shapely.contains_xy(g, px % 360.0, py)) for g in geoms])
+    return names, masks
+
+
+def region_matrix(fp: Footprints, masks: np.ndarray):
+    """(connected share (R, R), first-visit days (R, R), sources per region (R,))."""
+    n_reg = masks.shape[0]
+    flat = masks.reshape(n_reg, -1)
+    src, tgt, days, _ = fp.rows(fp.sources)
+    src_mask = np.zeros(fp.n_nodes, dtype=bool)
+    src_mask[fp.sources] = True
+    n_src = (flat & src_mask[None]).sum(axis=1)
+    share = np.full((n_reg, n_reg), np.nan)
+    first = np.full((n_reg, n_reg), np.nan)
+    for b in range(n_reg):
+        sel = flat[b][tgt]
+        best = np.full(fp.n_nodes, np.inf)
+        np.minimum.at(best, src[sel], days[sel].astype(np.float64))
+        for a in range(n_reg):
+            pick = flat[a] & src_mask
+            if n_src[a]:
+                share[a, b] = np.isfinite(best[pick]).sum() / n_src[a]
+                low = best[pick].min()
+                first[a, b] = low if np.isfinite(low) else np.nan
+    return share, first, n_src
+
+
+def connectivity_dataset(fp: Footprints, env: xr.Dataset, names, masks, *,
+                         region_source: str = "named sectors") -> xr.Dataset:
+    """CONN.nc: the sparse cell-to-cell links and the region matrix (CF attributes, CRS).
+
+    Parameters
+    ----------
+    fp : Footprints
+        Footprints of the habitable cells.
+    env : xarray.Dataset
+        Their environment (grid, CRS).
+    names : list of str
+        Region names.
+    masks : numpy.ndarray of bool
+        (n_regions, ny, nx) region masks.
+    region_source : str, optional
+        Where the regions came from (stored in the attributes).
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims ``link`` (cell-to-cell entries, sorted by source), ``region_source``,
+        ``region_target`` and the grid (y, x): ``source``/``target`` (flat cell index
+        row·nx + col), ``source_row``, ``source_col``, ``target_row``, ``target_col``,
+        ``first_visit_days`` (d), ``share`` (1); ``region_connected_share``,
+        ``region_first_visit_days`` (d), ``region_sources``; ``region`` (y, x; index of the
+        first region holding the cell, −1 none) and ``habitable`` (y, x) with
+        ``grid_mapping = spatial_ref``.
+    """
+    from ...environment.grid import provenance
+    from ..simulate import _empty_like_grid
+
+    ny, nx = fp.shape
+    src, tgt, days, share = fp.rows(fp.sources)
+    c_share, c_first, n_src = region_matrix(fp, masks)
+    p = fp.params
+    prov = provenance(
+        f"featherstar.dispersal.lagrangian (featherstar {__version__})",
+        processing=f"RK4 particle tracking, {p['particles_per_cell']} particles per habitable "
+                   f"cell, dt {p['dt_seconds']:g} s, {p['pelagic_days']:g} d, tides "
+                   f"{'on' if p['tides'] else 'off'} (Eq 4.98-4.101); environment "
+                   f"{env.attrs.get('title', 'ENV.nc')} sha256 "
+                   f"{p['environment_fingerprint'][:16]}")
+    out = _empty_like_grid(env)
+    link = {"grid_mapping": "spatial_ref"}
+    out["source"] = ("link", src.astype(np.int64), {
+        "long_name": "source cell (flat index row * nx + col)", **link})
+    out["target"] = ("link", tgt.astype(np.int64), {
+        "long_name": "target cell (flat index row * nx + col)", **link})
+    for name, idx in (("source_row", src // nx), ("source_col", src % nx),
+                      ("target_row", tgt // nx), ("target_col", tgt % nx)):
+        out[name] = ("link", idx.astype(np.int32), {"long_name": name.replace("_", " ")})
+    out["first_visit_days"] = ("link", days, {
+        "long_name": "first visit of the target by the source's larvae", "units": "d"})
+    out["share"] = ("link", share, {
+        "long_name": "share of the source's particles that visit the target", "units": "1"})
+    out = out.assign_coords(region_source=("region_source", list(names)),
+                            region_target=("region_target", list(names)))
+    dims = ("region_source", "region_target")
+    out["region_connected_share"] = (dims, c_share, {
+        "long_name": "share of the source region's cells whose larvae reach the target region",
+        "units": "1"})
+    out["region_first_visit_days"] = (dims, c_first, {
+        "long_name": "earliest first visit of the target region from the source region",
+        "units": "d"})
+    out["region_sources"] = ("region_source", n_src.astype(np.int64), {
+        "long_name": "habitable source cells in the region"})
+    first_region = np.where(masks.any(axis=0), np.argmax(masks, axis=0), -1).astype(np.int16)
+    out["region"] = (("y", "x"), first_region, {
+        "long_name": "index of the (first) region holding the cell, -1 none",
+        "grid_mapping": "spatial_ref"})
+    hab = np.zeros(ny * nx, dtype=np.int8)
+    hab[fp.sources] = 1
+    out["habitable"] = (("y", "x"), hab.reshape(ny, nx), {
+        "long_name": "source (habitable) cell", "flag_values": np.array([0, 1], np.int8),
+        "grid_mapping": "spatial_ref"})
+    out.attrs.update({
+        "title": "FeatherStar larval connectivity (Lagrangian footprints)",
+        "Conventions": "CF-1.8", "regions": region_source,
+        "footprint_parameters": json.dumps(p, sort_keys=True),
+        "references": "thesis Sec 4.7.3, 4.8 (Eq 4.98-4.101); SPEC section 9; Lange & van "
+                      "Sebille (2017) GMD 10, 4175; Delandmeter & van Sebille (2019) GMD 12, "
+                      "3571",
+        "provenance": prov,
+    })
+    return out
+
+
+def plot_region_matrix(conn: xr.Dataset, path) -> Path:
+    """Heat map of ``region_connected_share`` (PNG, written atomically)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = [str(v) for v in conn["region_source"].values]
+    m = np.asarray(conn["region_connected_share"].values, dtype=float)
+    size = max(4.0, 0.7 * len(names) + 2.5)
+    fig, ax = plt.subplots(figsize=(size + 1.0, size))
+    im = ax.imshow(m, vmin=0.0, vmax=1.0, cmap="viridis")
+    ax.set_xticks(range(len(names)), names, rotation=45, ha="right")
+    ax.set_yticks(range(len(names)), names)
+    ax.set_xlabel("target region")
+    ax.set_ylabel("source region")
+    if len(names) <= 12:
+        for (i, j), v in np.ndenumerate(m):
+            if np.isfinite(v):
+                ax.text(j, i, f"{v:.2f}", ha="center", va="center",
+                        color="white" if v < 0.6 else "black", fontsize=8)
+    p = json.loads(conn.attrs["footprint_parameters"])
+    ax.set_title(f"Larval connectivity, {p['pelagic_days']:g} d drift")
+    fig.colorbar(im, ax=ax, label="share of source cells reaching the target")
+    fig.tight_layout()
+    path = Path(path)
+    with atomic_path(path, suffix=".png") as tmp:
+        fig.savefig(tmp, dpi=120, format="png")
+    plt.close(fig)
+    return path
+
+
+def write_connectivity(conn: xr.Dataset, path) -> list[Path]:
+    """Write CONN.nc, CONN.png (heat map) and CONN.json (region matrix), atomically."""
+    path = Path(path)
+    ds = conn.copy()
+    for name in ds.variables:
+        ds[name].encoding = {}
+    enc = {k: {"zlib": True} for k in ("source", "target", "source_row", "source_col",
+                                       "target_row", "target_col", "first_visit_days",
+                                       "share")}
+    with atomic_path(path, suffix=".nc") as tmp:
+        ds.to_netcdf(tmp, encoding=enc)
+    png = plot_region_matrix(conn, path.with_suffix(".png"))
+
+    def clean(a):
+        return [[None if not np.isfinite(v) else float(v) for v in row] for row in a]
+
+    js = write_json_atomic(path.with_suffix(".json"), {
+        "regions": [str(v) for v in conn["region_source"].values],
+        "region_sources": [int(v) for v in conn["region_sources"].values],
+        "connected_share": clean(conn["region_connected_share"].values),
+        "first_visit_days": clean(conn["region_first_visit_days"].values),
+        "links": int(conn.sizes["link"]),
+        "footprint_parameters": json.loads(conn.attrs["footprint_parameters"]),
+        "regions_from": conn.attrs["regions"],
+    })
+    return [path, png, js]
