@@ -297,6 +297,9 @@ def _block(field: LagrangianField, cell_id: np.ndarray, nodes: np.ndarray, nx: i
     t = seconds[valid] / _SECONDS_PER_DAY
     n = int(np.prod(field.ocean.shape))
     key = src * n + tgt
+    if key.size == 0:
+        return (np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0, np.float32),
+                np.zeros(0, np.float32))
     order = np.lexsort((t, key))
     key, t = key[order], t[order]
     first = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])

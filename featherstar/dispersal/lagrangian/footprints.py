@@ -77,7 +77,7 @@ def lagrangian_footprints(env: xr.Dataset, rows, cols, *, pelagic_days: float = 
                           engine: str = "parcels", dt: float = 3600.0,
                           particles_per_cell: int = 1,
                           record_interval: float = _SECONDS_PER_DAY,
-                          currents: bool = True) -> np.ndarray:
+                          currents: bool = True, tides: bool = False) -> np.ndarray:
     """Cells visited by larvae released in each source cell (before habitability).
 
     Parameters
@@ -98,6 +98,8 @@ def lagrangian_footprints(env: xr.Dataset, rows, cols, *, pelagic_days: float = 
         Time between recorded positions, s (tracks are densified in between).
     currents : bool, optional
         False: still water.
+    tides : bool, optional
+        Add the semi-diurnal tide (Eq 4.98; record hourly to resolve its zigzag).
 
     Returns
     -------
@@ -114,11 +116,11 @@ def lagrangian_footprints(env: xr.Dataset, rows, cols, *, pelagic_days: float = 
                          fix=f"use one of {', '.join(ENGINES)}")
     if engine == "parcels":
         _import_parcels()
-    field = lagrangian_field(env, currents=currents)
+    field = lagrangian_field(env, currents=currents, tides=tides)
     px, py, owner = release_positions(field, rows, cols, particles_per_cell)
     advect = advect_parcels if engine == "parcels" else advect_rk4
     tx, ty = advect(field, px, py, pelagic_days=pelagic_days, dt=dt,
-                    record_interval=record_interval)
+                    record_interval=record_interval, tides=tides)
     out = visited_cells(field, tx, ty, owner, np.atleast_1d(rows).size)
     r = np.atleast_1d(np.asarray(rows, dtype=int))
     c = np.atleast_1d(np.asarray(cols, dtype=int))
