@@ -116,6 +116,21 @@ def _kernel(px, py, x0, y0, dx, dy, w, phase, dt, n_steps, cell_id, max_visits, 
                 c = row * nx + col
                 if c == last:
                     continue
+                # entry time: where the segment from the previous sample crosses the cell
+                # boundary (the later crossing when both axes change), linear in the step
+                lcol = last % nx
+                lrow = last // nx
+                g = 0.0
+                fx0 = (x + (k - 1) / m * (xn - x) - x0) / dx
+                fy0 = (y + (k - 1) / m * (yn - y) - y0) / dy
+                fx1 = (sx - x0) / dx
+                fy1 = (sy - y0) / dy
+                if col != lcol and fx1 != fx0:
+                    g = max(g, (0.5 * (col + lcol) - fx0) / (fx1 - fx0))
+                if row != lrow and fy1 != fy0:
+                    g = max(g, (0.5 * (row + lrow) - fy0) / (fy1 - fy0))
+                g = min(max(g, 0.0), 1.0)
+                f = (k - 1 + g) / m
                 last = c
                 tgt = cell_id[c]
                 if tgt == -2:                      # land: beached
