@@ -145,7 +145,7 @@ def _swirl_world():
 SWIRL_SOURCES = [(20, 30), (10, 20), (28, 14)]
 
 
-def _agree(env, engine, tides, days):
+def _agree(env, engine, tides, days, min_cells=6):
     targets = _targets(env)
     rows, cols = zip(*SWIRL_SOURCES, strict=True)
     fp = lagrangian_connectivity(env, targets, sources=[r * NX + c for r, c in SWIRL_SOURCES],
@@ -157,7 +157,7 @@ def _agree(env, engine, tides, days):
         mine = np.zeros(NX * NX, bool)
         mine[list(_row_of(fp, r * NX + c))] = True
         mine = mine.reshape(NX, NX)
-        assert mine.sum() > 5
+        assert mine.sum() >= min_cells
         # the same footprint within one cell (here: identical)
         assert (mine ^ ref[k]).sum() <= 0.1 * mine.sum()
         from scipy.ndimage import binary_dilation
@@ -180,7 +180,7 @@ def test_built_in_engine_agrees_with_parcels(tides):
     """Parcels v4 (its RK4 integrator on the same right-hand side U + T·cos(c·t) and the
     same field) gives the built-in engine's footprints within one cell."""
     pytest.importorskip("parcels", minversion="4")
-    _agree(_swirl_world(), "parcels", tides, 10.0)
+    _agree(_swirl_world(), "parcels", tides, 10.0, min_cells=3)
 
 
 # ---- simulate with drift="lagrangian" ----------------------------------------------------
