@@ -413,3 +413,35 @@ def test_connectivity_cli_writes_the_product(tmp_path):
         assert conn.first_visit_days.attrs["units"] == "d"
         assert float(conn.first_visit_days.max()) <= 30.0
         assert "spatial_ref" in conn.variables
+
+
+@pytest.mark.slow
+def test_blocks_on_the_dask_cluster_equal_the_in_process_build():
+    from featherstar.dispersal.ensemble import _client
+
+    env = world(current=(0.03, 0.01), tidal_speed=0.05)
+    targets = _targets(env)
+    here = lagrangian_connectivity(env, targets, pelagic_days=20.0, env_fingerprint="")
+    done = []
+    with _client(2, None) as client:
+        there = lagrangian_connectivity(env, targets, pelagic_days=20.0, env_fingerprint="",
+                                        client=client, block_cells=400,
+                                        progress=lambda d, n: done.append((d, n)))
+    assert done[-1] == (targets.sum(), targets.sum()) and len(done) == 5
+    for name in ("indptr", "targets", "days", "share", "sources"):
+        np.testing.assert_array_equal(getattr(here, name), getattr(there, name))
+
+
+def test_disperse_cli_with_lagrangian_drift(tmp_path):
+    env_path = tmp_path / "ENV.nc"
+    world(current=(0.05, 0.0)).to_netcdf(env_path)
+    out = tmp_path / "RUN.nc"
+    res = runner.invoke(_app(), ["disperse", "--env", str(env_path), "--out", str(out),
+                                 "--origin", "-90,0", "--no-swim", "--years", "3",
+                                 "--drift", "lagrangian", "--json"])
+    assert res.exit_code == 0, res.output
+    assert json.loads(res.stdout)["n_colonised"] == 21          # the downstream strip
+    assert len(list(tmp_path.glob("ENV.footprints-*.npz"))) == 1
+    res = runner.invoke(_app(), ["disperse", "--env", str(env_path), "--out", str(out),
+                                 "--origin", "-90,0", "--drift", "boat"])
+    assert res.exit_code == 2 and "unknown drift engine" in res.stderr
