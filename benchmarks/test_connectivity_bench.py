@@ -148,3 +148,49 @@ def test_lagrangian_ensemble_against_grid_ensemble(benchmark, default_env, tmp_p
     print(f"\n15 scenarios, 2 workers: grid drift {grid:.1f} s, lagrangian {lagr:.1f} s "
           f"(cached footprints): {ratio:.2f}x (target <= {ENSEMBLE_RATIO:g}x)")
     assert ratio <= ENSEMBLE_RATIO
+
+
+def test_engines_agree_on_the_ring_origins(benchmark):
+    """Issue 9 item 4 on the ring benchmark's world and five origins (K = 4, 75 d, hourly,
+    tide 0.08 m s-1): the built-in engine's footprints against Parcels' (same kernel, same
+    field), counted as cells outside the other's one-cell neighbourhood (target 0)."""
+    pytest.importorskip("parcels", minversion="4")
+    from scipy.ndimage import binary_dilation
+    from test_drift_compare_bench import _origins
+
+    from featherstar.dispersal.lagrangian import lagrangian_footprints
+    from featherstar.dispersal.simulate import resolve_origins
+
+    env = _ring_world()
+    env["tidal_speed"] = env["tidal_speed"].copy(data=np.full(env["tidal_speed"].shape, 0.08))
+    env["tidal_axis"] = env["tidal_axis"].copy(data=np.full(env["tidal_axis"].shape, 0.7))
+    targets = _targets(env)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        cells = resolve_origins(env, _origins(), targets)
+    nx = env.sizes["x"]
+    nodes = [c.row * nx + c.col for c in cells]
+    fp = lagrangian_connectivity(env, targets, sources=nodes, tides=True, env_fingerprint="")
+
+    def run():
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return lagrangian_footprints(env, [c.row for c in cells], [c.col for c in cells],
+                                         engine="parcels", particles_per_cell=4,
+                                         record_interval=3600.0, tides=True)
+
+    ref = benchmark.pedantic(run, rounds=1, iterations=1) & targets[None]
+    box = np.ones((3, 3), bool)
+    rows = []
+    for k, node in enumerate(nodes):
+        mine = np.zeros(targets.size, bool)
+        mine[fp.rows([node])[1]] = True
+        mine = mine.reshape(targets.shape)
+        rows.append((cells[k].label, int(mine.sum()), int(ref[k].sum()),
+                     int((mine ^ ref[k]).sum()),
+                     int((mine & ~binary_dilation(ref[k], box)).sum()
+                         + (ref[k] & ~binary_dilation(mine, box)).sum())))
+    benchmark.extra_info["origins"] = rows
+    print("\nbuilt-in vs Parcels footprints (label, cells, cells, differing, beyond one cell): "
+          + "; ".join(str(r) for r in rows))
+    assert all(r[4] == 0 for r in rows)
