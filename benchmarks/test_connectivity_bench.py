@@ -3,7 +3,7 @@
 * footprints of every habitable cell of the default 801 × 801 environment, K = 4, 75 d,
   hourly RK4 with the tide: ≤ 60 s on the 2-core machine (about 0.4 × 10⁹ particle-steps);
 * particle-steps per second of the built-in (numba) kernel against Parcels v4 on the same
-  field, particles and kernel (RK4 on U + T·cos(c·t)), side by side: goal ≥ 30×;
+  field, particles and RK4 scheme, side by side: goal ≥ 30×;
 * the 15 thesis scenarios through the 2-worker ensemble with ``drift="lagrangian"`` (the
   footprints cached beforehand) against the same ensemble with the grid drift: ≤ 1.5×.
 
@@ -98,7 +98,7 @@ def test_particle_steps_per_second_against_parcels(benchmark):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             return advect_parcels(field, px, py, pelagic_days=days, dt=3600.0,
-                                  record_interval=days * 86400.0, tides=True)
+                                  record_interval=days * 86400.0)
 
     start = time.perf_counter()
     for _ in range(5):

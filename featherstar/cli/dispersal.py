@@ -250,8 +250,8 @@ def register(app: typer.Typer) -> None:
         dt: Annotated[float, typer.Option(
             "--dt", help="RK4 time step, s (must divide a day).")] = 3600.0,
         tides: Annotated[str, typer.Option(
-            "--tides", help="zigzag or slack: the semi-diurnal tide moves the larvae "
-            "(Eq 4.98); off: mean currents only.")] = "zigzag",
+            "--tides", help="zigzag or slack: the tidal excursion A/c widens every larval "
+            "track (Eq 4.101); off: mean currents only.")] = "zigzag",
         regions: Annotated[Path | None, typer.Option(
             "--regions", help="GeoJSON polygons (EPSG:4326 or EPSG:3031) to aggregate over, "
             "e.g. marine protected areas (default: the five named Antarctic sectors).")

@@ -175,7 +175,7 @@ class Scenario:
         Larval drift engine: ``"grid"`` (the thesis's edge rule on the drift graph, the
         reproduction mode) or ``"lagrangian"`` (footprints of particles tracked with RK4,
         :mod:`featherstar.dispersal.lagrangian.connectivity`; tides ``"zigzag"``/``"slack"``
-        add the tidal velocity of Eq 4.98, ``"off"`` none).
+        widen the footprints by the tidal excursion A/c of Eq 4.101, ``"off"`` none)
 
     Raises
     ------

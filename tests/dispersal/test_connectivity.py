@@ -112,9 +112,9 @@ def test_solid_body_rotation_visits_an_arc_of_the_right_angle():
 
 @pytest.mark.parametrize("excursion_cells, reach", [(1.2, 1), (1.8, 2)])
 def test_tide_moves_larvae_by_the_excursion_a_over_c(excursion_cells, reach):
-    """Still water with a tide of amplitude A along x: the tidal velocity A·cos(c·t)
-    (Eq 4.98 from mean sea level) moves a particle ± A/c (Eq 4.101) about its release
-    point, so it visits the cells within A/c (grid metres k·A/c) — and no others."""
+    """Still water with a tide of amplitude A along x: the tide (Eq 4.98) moves a larva
+    ± A/c (Eq 4.101) about its release point, so it visits the cells within A/c (grid
+    metres k·A/c) — and no others; without tides only its own cell."""
     k = float(_scale(world())[CENTRE])
     amp = excursion_cells * RES * TIDAL_FREQUENCY / k
     env = world(tidal_speed=amp, tidal_axis=0.0)
@@ -126,6 +126,22 @@ def test_tide_moves_larvae_by_the_excursion_a_over_c(excursion_cells, reach):
     off = lagrangian_connectivity(env, _targets(env), sources=[node], pelagic_days=2.0,
                                   particles_per_cell=1, tides=False, env_fingerprint="")
     assert sorted(_row_of(off, node)) == [node]
+
+
+def test_tides_never_close_a_cell_nor_delay_a_first_visit():
+    """SPEC §9: tides only widen what is reachable — every (source, target) of the
+    tide-off matrix is in the tide-on one, never later; some are new."""
+    env = _swirl_world()
+    kw = dict(pelagic_days=20.0, env_fingerprint="")
+    on = lagrangian_connectivity(env, _targets(env), tides=True, **kw)
+    off = lagrangian_connectivity(env, _targets(env), tides=False, **kw)
+    n = NX * NX
+    key_on = on.rows(on.sources)[0] * n + on.targets
+    key_off = off.rows(off.sources)[0] * n + off.targets
+    pos = np.searchsorted(key_on, key_off)
+    assert np.array_equal(key_on[np.minimum(pos, key_on.size - 1)], key_off)
+    assert np.all(on.days[pos] <= off.days + 1e-6)
+    assert on.nnz > off.nnz
 
 
 def _swirl_world():
@@ -177,8 +193,8 @@ def test_numba_kernel_agrees_with_the_numpy_rk4(tides):
 @pytest.mark.slow
 @pytest.mark.parametrize("tides", [False, True])
 def test_built_in_engine_agrees_with_parcels(tides):
-    """Parcels v4 (its RK4 integrator on the same right-hand side U + T·cos(c·t) and the
-    same field) gives the built-in engine's footprints within one cell."""
+    """Parcels v4 (AdvectionRK4 on the same field, the same tidal band on its tracks) gives
+    the built-in engine's footprints within one cell."""
     pytest.importorskip("parcels", minversion="4")
     _agree(_swirl_world(), "parcels", tides, 10.0, min_cells=3)
 

@@ -4,7 +4,8 @@ For every ocean cell habitable in any year (the max-productivity map, SPEC §8-9
 (default 4, an n × n lattice of sub-cell centres for a square K, otherwise an R2
 low-discrepancy set) are released at t = 0 and advected with the built-in RK4 kernel
 (:mod:`.kernel`: bilinear currents in true metres through the EPSG:3031 scale factor,
-hourly steps, the semi-diurnal tide as the velocity A·cos(c·t) along its axis, Eq 4.98-4.101)
+hourly steps, the semi-diurnal tide as its excursion band ± A/c along the tidal axis,
+Eq 4.98-4.101)
 for ``pelagic_days``; a particle stops on land or off the grid. The **footprint** of a
 source is the set of habitable cells its particles visit, with the first-visit time (d, the
 earliest over its particles) and the share of its particles that visit. Together they form
@@ -333,8 +334,8 @@ def lagrangian_connectivity(env: xr.Dataset, targets: np.ndarray, *, sources=Non
     dt : float, optional
         RK4 time step, s (3600; must divide a day).
     tides : bool, optional
-        Add the semi-diurnal tide (Eq 4.98-4.101): ``tides="zigzag"``/``"slack"`` of a
-        scenario mean True, ``"off"`` False.
+        Widen the footprints by the tidal excursion band (Eq 4.98-4.101):
+        ``tides="zigzag"``/``"slack"`` of a scenario mean True, ``"off"`` False.
     env_fingerprint : str, optional
         :func:`~featherstar.dispersal.checkpoint.environment_fingerprint` of *env* (computed
         when omitted), stored in ``params``.

@@ -15,7 +15,6 @@ import numpy as np
 import xarray as xr
 
 from ...errors import InputError
-from ..graph import TIDAL_FREQUENCY
 from .field import _SECONDS_PER_DAY, LagrangianField, _bilinear
 
 __all__ = ["ENGINES", "advect_parcels", "advect_rk4", "parcels_version"]
@@ -77,7 +76,7 @@ def _schedule(pelagic_days: float, dt: float, record_interval: float) -> tuple[i
 
 
 def advect_rk4(field: LagrangianField, px, py, *, pelagic_days: float, dt: float = 3600.0,
-               record_interval: float = _SECONDS_PER_DAY, tides: bool = False):
+               record_interval: float = _SECONDS_PER_DAY):
     """Fixed-step classical RK4 advection on the bilinear field (engine ``"rk4"``).
 
     Parameters
@@ -92,9 +91,6 @@ def advect_rk4(field: LagrangianField, px, py, *, pelagic_days: float, dt: float
         Time step, s (3600).
     record_interval : float, optional
         Time between recorded positions, s (one day; rounded to a multiple of *dt*).
-    tides : bool, optional
-        Add the tide T·cos(c·t) of the field (Eq 4.98 from mean sea level; the kernel of
-        :mod:`.kernel`).
 
     Returns
     -------
@@ -110,25 +106,12 @@ def advect_rk4(field: LagrangianField, px, py, *, pelagic_days: float, dt: float
     y[~alive] = np.nan
     tx, ty = [x.copy()], [y.copy()]
     step = 0
-    tide = tides and field.tide_u is not None
-    tidal = LagrangianField(field.x, field.y, field.tide_u, field.tide_v, field.ocean,
-                            field.flip_rows) if tide else None
-
-    def vel(x, y, t):
-        u, v, _ = _bilinear(field, x, y)
-        if tide:
-            tu, tv, _ = _bilinear(tidal, x, y)
-            c = np.cos(TIDAL_FREQUENCY * t)
-            u, v = u + c * tu, v + c * tv
-        return u, v
-
     for _ in range(n_rec):
         for _ in range(min(per_rec, total - step)):
-            t = step * dt
-            k1u, k1v = vel(x, y, t)
-            k2u, k2v = vel(x + 0.5 * dt * k1u, y + 0.5 * dt * k1v, t + 0.5 * dt)
-            k3u, k3v = vel(x + 0.5 * dt * k2u, y + 0.5 * dt * k2v, t + 0.5 * dt)
-            k4u, k4v = vel(x + dt * k3u, y + dt * k3v, t + dt)
+            k1u, k1v, _ = _bilinear(field, x, y)
+            k2u, k2v, _ = _bilinear(field, x + 0.5 * dt * k1u, y + 0.5 * dt * k1v)
+            k3u, k3v, _ = _bilinear(field, x + 0.5 * dt * k2u, y + 0.5 * dt * k2v)
+            k4u, k4v, _ = _bilinear(field, x + dt * k3u, y + dt * k3v)
             x = x + dt / 6.0 * (k1u + 2 * k2u + 2 * k3u + k4u)   # NaN once any stage is out
             y = y + dt / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v)
             step += 1
@@ -137,17 +120,12 @@ def advect_rk4(field: LagrangianField, px, py, *, pelagic_days: float, dt: float
     return np.asarray(tx), np.asarray(ty)
 
 
-def _parcels_fieldset(parcels, field: LagrangianField, tides: bool = False):
-    """Flat-mesh SGRID A-grid FieldSet with U, V (and the tide TU, TV) on the cell centres
-    (Parcels v4)."""
+def _parcels_fieldset(parcels, field: LagrangianField):
+    """Flat-mesh SGRID A-grid FieldSet with U, V on the cell centres (Parcels v4)."""
     dx, dy = field.spacing
     dims = ["time", "depth", "YG", "XG"]
-    data = {"U": (dims, field.u[None, None]), "V": (dims, field.v[None, None])}
-    if tides:
-        data.update({"TU": (dims, field.tide_u[None, None]),
-                     "TV": (dims, field.tide_v[None, None])})
     ds = xr.Dataset(
-        data,
+        {"U": (dims, field.u[None, None]), "V": (dims, field.v[None, None])},
         coords={
             "time": (["time"], [np.timedelta64(0, "s")], {"axis": "T"}),
             "depth": (["depth"], [0.0], {"axis": "Z"}),
@@ -172,34 +150,14 @@ def _delete_out_of_bounds(particles, fieldset):  # pragma: no cover - run inside
     particles[particles.state == _STATUS_OUT_OF_BOUNDS].state = _STATUS_DELETE
 
 
-def _rhs_tide(fieldset, t, z, y, x, particles):  # pragma: no cover - run inside Parcels
-    """Right-hand side U + T·cos(c·t) of the built-in kernel (Eq 4.98), for Parcels' RK4."""
-    u, v = fieldset.UV[t, z, y, x, particles]
-    c = np.cos(TIDAL_FREQUENCY * t)
-    return (u + c * fieldset.TU[t, z, y, x, particles],
-            v + c * fieldset.TV[t, z, y, x, particles])
-
-
-def _advection_rk4_tide(particles, fieldset):  # pragma: no cover - run inside Parcels
-    """Parcels kernel: classical RK4 of the mean current plus the semi-diurnal tide."""
-    from parcels.kernels._integration import RK4
-
-    u, v = RK4(particles, fieldset, _rhs_tide)
-    particles.dx += u * particles.dt
-    particles.dy += v * particles.dt
-
-
 def advect_parcels(field: LagrangianField, px, py, *, pelagic_days: float,
-                   dt: float = 3600.0, record_interval: float = _SECONDS_PER_DAY,
-                   tides: bool = False):
+                   dt: float = 3600.0, record_interval: float = _SECONDS_PER_DAY):
     """Advection with OceanParcels v4 (engine ``"parcels"``), same contract as
     :func:`advect_rk4`.
 
     A :class:`parcels.ParticleSet` of all particles is run with ``[AdvectionRK4,
     delete-out-of-bounds]`` for ``record_interval`` at a time with a fixed ``dt``; positions
     are read after every chunk, indexed by ``particle_id`` (deleted particles get NaN).
-    With *tides* the kernel is Parcels' RK4 integrator on the right-hand side
-    U + T·cos(c·t) (the built-in kernel's, fields TU, TV).
 
     Raises
     ------
@@ -220,15 +178,13 @@ def advect_parcels(field: LagrangianField, px, py, *, pelagic_days: float,
     ids = np.flatnonzero(inside)
     if ids.size == 0 or n_rec == 0:
         return tx, ty
-    tide = tides and field.tide_u is not None
-    fieldset = _parcels_fieldset(parcels, field, tide)
-    advection = _advection_rk4_tide if tide else AdvectionRK4
+    fieldset = _parcels_fieldset(parcels, field)
     pset = parcels.ParticleSet(fieldset, parcels.Particle, x=x0[ids], y=y0[ids],
                                z=np.zeros(ids.size), particle_ids=ids)
     step = 0
     for k in range(1, n_rec + 1):
         steps = min(per_rec, total - step)
-        pset.execute([advection, _delete_out_of_bounds], dt=float(dt),
+        pset.execute([AdvectionRK4, _delete_out_of_bounds], dt=float(dt),
                      runtime=float(steps * dt), verbose_progress=False)
         step += steps
         if len(pset) == 0:

@@ -34,7 +34,8 @@ def _densify(tx, ty, max_step: float):
     return np.concatenate([sx, tx[-1:]]), np.concatenate([sy, ty[-1:]])
 
 
-def visited_cells(field: LagrangianField, tx, ty, owner, n_owners: int) -> np.ndarray:
+def visited_cells(field: LagrangianField, tx, ty, owner, n_owners: int, *,
+                  tides: bool = False) -> np.ndarray:
     """Cells visited by the tracks of every owner, until a particle leaves or beaches.
 
     Parameters
@@ -47,6 +48,9 @@ def visited_cells(field: LagrangianField, tx, ty, owner, n_owners: int) -> np.nd
         Source index of every particle.
     n_owners : int
         Number of sources.
+    tides : bool, optional
+        Also count the tidal band x + λ·(A/c)·ê_tide, λ ∈ [−1, 1], of every track sample
+        (the lateral spread of the built-in kernel, :mod:`.kernel`; Eq 4.101).
 
     Returns
     -------
@@ -67,7 +71,26 @@ def visited_cells(field: LagrangianField, tx, ty, owner, n_owners: int) -> np.nd
     if field.flip_rows:
         row = ny - 1 - row
     own = np.broadcast_to(np.asarray(owner, dtype=np.int64)[None], ok.shape)
-    keys = np.unique(own[ok] * (ny * nx) + row[ok] * nx + col[ok])
+    keys = [own[ok] * (ny * nx) + row[ok] * nx + col[ok]]
+    if tides and field.tide_u is not None:
+        from .kernel import band_samples, interleaved_field
+
+        w = interleaved_field(field, True)
+        n_band = band_samples(w, min(dx, dy))
+        arow = ny - 1 - row if field.flip_rows else row     # back to the field's layout
+        bx, by = w[arow, col, 2], w[arow, col, 3]
+        for q in range(n_band + 1):
+            lam = -1.0 + 2.0 * q / n_band
+            bc = np.rint((np.where(ok, sx, field.x[0]) + lam * bx - field.x[0]) / dx)
+            br = np.rint((np.where(ok, sy, field.y[0]) + lam * by - field.y[0]) / dy)
+            inb = ok & (bc >= 0) & (bc < nx) & (br >= 0) & (br < ny)
+            bc = np.clip(bc, 0, nx - 1).astype(np.int64)
+            br = np.clip(br, 0, ny - 1).astype(np.int64)
+            inb &= field.ocean[br, bc]
+            if field.flip_rows:
+                br = ny - 1 - br
+            keys.append(own[inb] * (ny * nx) + br[inb] * nx + bc[inb])
+    keys = np.unique(np.concatenate(keys))
     out = np.zeros(n_owners * ny * nx, dtype=bool)
     out[keys] = True
     return out.reshape(n_owners, ny, nx)
@@ -99,7 +122,7 @@ def lagrangian_footprints(env: xr.Dataset, rows, cols, *, pelagic_days: float = 
     currents : bool, optional
         False: still water.
     tides : bool, optional
-        Add the semi-diurnal tide (Eq 4.98; record hourly to resolve its zigzag).
+        Widen the footprint by the tidal excursion band (Eq 4.101), as the built-in kernel.
 
     Returns
     -------
@@ -120,8 +143,8 @@ def lagrangian_footprints(env: xr.Dataset, rows, cols, *, pelagic_days: float = 
     px, py, owner = release_positions(field, rows, cols, particles_per_cell)
     advect = advect_parcels if engine == "parcels" else advect_rk4
     tx, ty = advect(field, px, py, pelagic_days=pelagic_days, dt=dt,
-                    record_interval=record_interval, tides=tides)
-    out = visited_cells(field, tx, ty, owner, np.atleast_1d(rows).size)
+                    record_interval=record_interval)
+    out = visited_cells(field, tx, ty, owner, np.atleast_1d(rows).size, tides=tides)
     r = np.atleast_1d(np.asarray(rows, dtype=int))
     c = np.atleast_1d(np.asarray(cols, dtype=int))
     out[np.arange(r.size), r, c] = True          # the source cell, even on a land edge case
