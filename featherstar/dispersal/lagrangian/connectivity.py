@@ -51,8 +51,9 @@ __all__ = [
 
 #: Particles released per source cell (issue 9).
 DEFAULT_PARTICLES = 4
-#: Version of the footprint layout (cache files of another version are rebuilt).
-FOOTPRINT_FORMAT = 1
+#: Version of the footprint layout and kernel (cache files of another version are rebuilt;
+#: 2: the tide as the excursion band).
+FOOTPRINT_FORMAT = 2
 _BLOCK_CELLS = 4096
 
 
