@@ -14,7 +14,7 @@ from .common import cli_errors, console, emit_json, err_console
 
 
 def _scenario(origins, pelagic_days, no_swim, tides, years, productivity, maturity_delay,
-              no_currents, snap_radius, drift="grid"):
+              no_currents, snap_radius, drift="lagrangian"):
     from ..dispersal.scenario import Scenario
 
     return Scenario(
@@ -87,8 +87,8 @@ def register(app: typer.Typer) -> None:
             "--snap-radius", help="Largest distance an origin moves to a habitable cell, km; "
             "beyond it the origin cell itself is seeded.")] = 50.0,
         drift: Annotated[str, typer.Option(
-            "--drift", help="Larval drift engine: grid (the thesis's edge rule) or lagrangian "
-            "(particle-tracking footprints, cached next to ENV.nc).")] = "grid",
+            "--drift", help="Larval drift engine: lagrangian (particle-tracking footprints, "
+            "cached next to ENV.nc) or grid (the thesis's edge rule).")] = "lagrangian",
         geotiff: Annotated[bool, typer.Option(
             "--geotiff", help="Also write <out>_arrival_time.tif and <out>_mechanism.tif.")
         ] = False,

@@ -171,11 +171,12 @@ class Scenario:
     snap_radius : float, optional
         Largest distance an origin is moved to the nearest habitable cell, km (50; 0 to
         1000). Beyond it the origin's own cell is seeded as a source population (SPEC §9).
-    drift : {"grid", "lagrangian"}, optional
-        Larval drift engine: ``"grid"`` (the thesis's edge rule on the drift graph, the
-        reproduction mode) or ``"lagrangian"`` (footprints of particles tracked with RK4,
-        :mod:`featherstar.dispersal.lagrangian.connectivity`; tides ``"zigzag"``/``"slack"``
-        widen the footprints by the tidal excursion A/c of Eq 4.101, ``"off"`` none)
+    drift : {"lagrangian", "grid"}, optional
+        Larval drift engine: ``"lagrangian"`` (default; footprints of particles tracked with
+        RK4, :mod:`featherstar.dispersal.lagrangian.connectivity`; tides ``"zigzag"``/
+        ``"slack"`` widen them by the tidal excursion A/c of Eq 4.101, ``"off"`` not) or
+        ``"grid"`` (the thesis's edge rule on the drift graph: the reproduction mode, pinned
+        in the thesis scenario file). See docs/decisions.md.
 
     Raises
     ------
@@ -200,7 +201,7 @@ class Scenario:
     maturity_delay: float = 0.0
     time_scale: float = 16.0
     snap_radius: float = 50.0
-    drift: str = "grid"
+    drift: str = "lagrangian"
 
     def __post_init__(self):
         def put(field, value):

@@ -210,7 +210,7 @@ def test_lagrangian_drift_equals_the_grid_rule_on_an_axis_current():
     kw = dict(origins=((-90.0, 0.0),), swim=False, pelagic_days=75.0, years=5, tides="off")
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        grid = simulate(env, Scenario(**kw))
+        grid = simulate(env, Scenario(drift="grid", **kw))
         lag = simulate(env, Scenario(drift="lagrangian", **kw))
     tg, tl = grid.arrival_time.values, lag.arrival_time.values
     assert np.array_equal(np.isfinite(tg), np.isfinite(tl))

@@ -34,9 +34,10 @@ def _swim_speed_per_day(env, s: Scenario) -> float:
 
 
 def _run(env, **kw):
+    """One run of the grid rule (the drift graph this module tests; ``drift`` overrides)."""
     with warnings.catch_warnings():
         warnings.simplefilter("error")          # no snapping on cell-centred origins
-        return simulate(env, Scenario(**kw))
+        return simulate(env, Scenario(**{"drift": "grid", **kw}))
 
 
 def test_front_speed_in_still_water_with_bounded_anisotropy(still_world, pole):
@@ -336,7 +337,8 @@ def test_environment_on_another_crs_is_refused(still_world, pole):
 @settings(max_examples=6, deadline=None)
 @given(seed=st.integers(0, 2**31 - 1))
 def test_tides_never_delay_an_arrival(seed):
-    """SPEC §9: tides only widen what is reachable, on random worlds and every scenario kind."""
+    """SPEC §9: tides only widen what is reachable, on random worlds, every scenario kind
+    and both drift engines."""
     rng = np.random.default_rng(seed)
     env = world()
     shape = env["current_x"].shape
@@ -346,14 +348,24 @@ def test_tides_never_delay_an_arrival(seed):
     env["tidal_axis"] = env["tidal_axis"].copy(data=rng.uniform(0, np.pi, shape))
     env = set_energy(env, rng.uniform(0.0, 300.0, shape))
     origin = (float(env.lat.values[20, 20]), float(env.lon.values[20, 20]))
-    for swim, days in ((True, 75.0), (True, 10.0), (False, 75.0)):
+    from featherstar.dispersal.lagrangian import cached_footprints
+
+    species = Scenario()
+    matrices = {("lagrangian", tide): cached_footprints(
+        env, None, pelagic_days=75.0, tides=tide, feeding_area=species.feeding_area,
+        cost_of_living=species.cost_of_living, env_fingerprint="") for tide in (False, True)}
+    for swim, days, drift in ((True, 75.0, "grid"), (True, 10.0, "grid"),
+                              (False, 75.0, "grid"), (True, 75.0, "lagrangian"),
+                              (False, 75.0, "lagrangian")):
         base = Scenario(origins=[origin], swim=swim, pelagic_days=days, years=30,
-                        snap_radius=1000)
+                        snap_radius=1000, drift=drift)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            off = simulate(env, base.replace(tides="off")).arrival_time.values
+            off = simulate(env, base.replace(tides="off"),
+                           footprints=matrices.get((drift, False))).arrival_time.values
             for mode in ("zigzag", "slack"):
-                on = simulate(env, base.replace(tides=mode)).arrival_time.values
+                on = simulate(env, base.replace(tides=mode),
+                              footprints=matrices.get((drift, True))).arrival_time.values
                 reached = np.isfinite(off)
                 assert np.all(np.isfinite(on[reached]))
                 assert np.all(on[reached] <= off[reached] + 1e-12)
