@@ -82,8 +82,10 @@ def _band(p, sx, sy, row, col, t, w, n_band, x0, y0, dx, dy, cell_id, band_last,
     by = w[row, col, 3]
     if bx == 0.0 and by == 0.0:
         return count
-    for q in range(n_band + 1):
-        lam = -1.0 + 2.0 * q / n_band
+    # as few samples as keep them ≤ ¼ cell apart here (most cells: the two ends)
+    nb = min(n_band, max(1, int(math.ceil(2.0 * math.hypot(bx, by) / (0.25 * min(dx, dy))))))
+    for q in range(nb + 1):
+        lam = -1.0 + 2.0 * q / nb
         bc = int(round((sx + lam * bx - x0) / dx))
         br = int(round((sy + lam * by - y0) / dy))
         if bc < 0 or bc >= nx or br < 0 or br >= ny:
