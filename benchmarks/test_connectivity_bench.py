@@ -74,18 +74,18 @@ def test_footprints_of_all_habitable_cells_801(benchmark, default_env):
 
 
 def test_particle_steps_per_second_against_parcels(benchmark):
-    """Same field (the ring world with a tide), same 2 000 particles, same kernel and 5 d
-    of hourly steps; Parcels runs them in one ``execute`` call (its best case)."""
+    """Same field (the ring world with a tide), same 8 000 particles, same RK4 scheme and
+    10 d of hourly steps; Parcels runs them in one ``execute`` call (its best case)."""
     pytest.importorskip("parcels", minversion="4")
     env = _ring_world()
     env["tidal_speed"] = env["tidal_speed"].copy(data=np.full(env["tidal_speed"].shape, 0.08))
     env["tidal_axis"] = env["tidal_axis"].copy(data=np.full(env["tidal_axis"].shape, 0.7))
     targets = _targets(env)
-    nodes = np.flatnonzero(targets)[::4][:500]
+    nodes = np.flatnonzero(targets)[::2][:2000]
     field = lagrangian_field(env, tides=True)
     nx = env.sizes["x"]
     px, py, _ = release_in_cells(field, nodes // nx, nodes % nx, 4)
-    days = 5.0
+    days = 10.0
     steps = int(days * 24)
     ids = _cell_ids(field, targets)
     track_first_visits(field, px[:8], py[:8], n_steps=2, dt=3600.0, tide=True, cell_id=ids)

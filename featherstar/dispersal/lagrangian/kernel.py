@@ -37,7 +37,7 @@ import numpy as np
 __all__ = ["band_samples", "interleaved_field", "track_first_visits"]
 
 
-@numba.njit(inline="always", cache=True)
+@numba.njit(inline="always", cache=True, error_model="numpy")
 def _velocity(x, y, x0, y0, dx, dy, w):
     """(u, v, inside) at (x, y): bilinear mean current of the interleaved field *w*
     (ny, nx, 4: u, v, then the tidal excursion vector, one cache line per corner)."""
@@ -59,7 +59,7 @@ def _velocity(x, y, x0, y0, dx, dy, w):
     return uu, vv, True
 
 
-@numba.njit(inline="always", cache=True)
+@numba.njit(inline="always", cache=True, error_model="numpy")
 def _record(p, tgt, t, count, max_visits, out_cell, out_time, overflow):
     """Append target *tgt* at time *t* to particle *p*'s visits unless already there."""
     for q in range(count):
@@ -73,7 +73,7 @@ def _record(p, tgt, t, count, max_visits, out_cell, out_time, overflow):
     return count
 
 
-@numba.njit(inline="always", cache=True)
+@numba.njit(inline="always", cache=True, error_model="numpy")
 def _band(p, sx, sy, row, col, t, w, n_band, x0, y0, dx, dy, cell_id, band_last, count,
           max_visits, out_cell, out_time, overflow):
     """Record the target cells of the tidal band (sx, sy) + λ·(A/c)·ê_tide, λ ∈ [−1, 1]."""
@@ -100,7 +100,7 @@ def _band(p, sx, sy, row, col, t, w, n_band, x0, y0, dx, dy, cell_id, band_last,
     return count
 
 
-@numba.njit(parallel=True, cache=True)
+@numba.njit(parallel=True, cache=True, error_model="numpy")
 def _kernel(px, py, x0, y0, dx, dy, w, n_band, dt, n_steps, cell_id, max_visits, out_cell,
             out_time, out_count, overflow):
     n = px.size
