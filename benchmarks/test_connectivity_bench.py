@@ -74,7 +74,7 @@ def test_footprints_of_all_habitable_cells_801(benchmark, default_env):
 
 
 def test_particle_steps_per_second_against_parcels(benchmark):
-    """Same field (the ring world with a tide), same 8 000 particles, same RK4 scheme and
+    """Same field (the ring world with a tide), same ~6 300 particles (4 in each of every other ring cell), same RK4 scheme and
     10 d of hourly steps; Parcels runs them in one ``execute`` call (its best case)."""
     pytest.importorskip("parcels", minversion="4")
     env = _ring_world()
