@@ -74,8 +74,9 @@ def test_footprints_of_all_habitable_cells_801(benchmark, default_env):
 
 
 def test_particle_steps_per_second_against_parcels(benchmark):
-    """Same field (the ring world with a tide), same ~6 300 particles (4 in each of every other ring cell), same RK4 scheme and
-    10 d of hourly steps; Parcels runs them in one ``execute`` call (its best case)."""
+    """Same field (the ring world with a tide), same ~6 300 particles (4 in every other
+    ring cell), same RK4 scheme, 10 d of hourly steps; Parcels runs them in one ``execute``
+    call (its best case) and only advects, the built-in engine also records the visits."""
     pytest.importorskip("parcels", minversion="4")
     env = _ring_world()
     env["tidal_speed"] = env["tidal_speed"].copy(data=np.full(env["tidal_speed"].shape, 0.08))
