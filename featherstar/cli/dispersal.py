@@ -10,24 +10,58 @@ from typing import Annotated
 import typer
 
 from ..errors import InputError
-from .common import cli_errors, console, emit_json, relay_warnings
+from .common import cli_errors, console, emit_json, err_console, relay_warnings
 
 
 def _scenario(origins, pelagic_days, no_swim, tides, years, productivity, maturity_delay,
-              no_currents, snap_radius, species=None):
+              no_currents, snap_radius, species=None, drift="lagrangian"):
     from ..dispersal.scenario import Scenario
 
     return Scenario.from_species(
         species,
         origins=tuple(origins), pelagic_days=pelagic_days, swim=not no_swim, tides=tides,
         years=years, productivity=productivity, maturity_delay=maturity_delay,
-        currents=not no_currents, snap_radius=snap_radius,
+        currents=not no_currents, snap_radius=snap_radius, drift=drift,
         name="disperse " + "+".join(origins),
     )
 
 
 NETCDF = (".nc", ".nc4", ".netcdf")
 IMAGES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
+
+
+def footprint_progress():
+    """(context manager, callback) of a rich progress bar on stderr for footprint builds."""
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+    )
+
+    bar = Progress(TextColumn("footprints"), BarColumn(), MofNCompleteColumn(),
+                   TextColumn("cells"), TimeElapsedColumn(), console=err_console,
+                   transient=True)
+    state = {}
+
+    def update(done, total):
+        if "task" not in state:
+            state["task"] = bar.add_task("", total=total)
+        bar.update(state["task"], completed=done)
+
+    return bar, update
+
+
+def _local_client(workers):
+    """A dask Client on a new LocalCluster of *workers* processes, or a null context."""
+    import contextlib
+
+    if workers is None:
+        return contextlib.nullcontext(None)
+    from ..dispersal.ensemble import _client
+
+    return _client(workers, None)
 
 
 def register(app: typer.Typer) -> None:  # noqa: C901
@@ -61,6 +95,9 @@ def register(app: typer.Typer) -> None:  # noqa: C901
         snap_radius: Annotated[float, typer.Option(
             "--snap-radius", help="Largest distance an origin moves to a habitable cell, km; "
             "beyond it the origin cell itself is seeded.")] = 50.0,
+        drift: Annotated[str, typer.Option(
+            "--drift", help="Larval drift engine: lagrangian (particle-tracking footprints, "
+            "cached next to ENV.nc) or grid (the thesis's edge rule).")] = "lagrangian",
         geotiff: Annotated[bool, typer.Option(
             "--geotiff", help="Also write <out>_arrival_time.tif and <out>_mechanism.tif.")
         ] = False,
@@ -83,7 +120,7 @@ def register(app: typer.Typer) -> None:  # noqa: C901
         from ..io import Outputs
 
         scenario = _scenario(origin, pelagic_days, no_swim, tides, years, productivity,
-                             maturity_delay, no_currents, snap_radius, species)
+                             maturity_delay, no_currents, snap_radius, species, drift)
         outs = Outputs({"--env": env, "--species": species})
         outs.file(out, "--out", suffixes=NETCDF)
         if geotiff:
@@ -101,8 +138,20 @@ def register(app: typer.Typer) -> None:  # noqa: C901
         with outs:
             ds = load_environment(env, productivity=scenario.productivity)
             with relay_warnings():
+                footprints = None
+                if scenario.drift == "lagrangian" and scenario.pelagic_days > 0 \
+                        and scenario.currents:
+                    from ..dispersal.lagrangian import cached_footprints
+
+                    bar, update = footprint_progress()
+                    with bar:
+                        footprints = cached_footprints(
+                            ds, env, pelagic_days=scenario.pelagic_days,
+                            tides=scenario.tides != "off", feeding_area=scenario.feeding_area,
+                            cost_of_living=scenario.cost_of_living, progress=update)
                 run = simulate(ds, scenario, checkpoint=checkpoint,
-                               checkpoint_every_years=checkpoint_every, remove_checkpoint=False)
+                               checkpoint_every_years=checkpoint_every, remove_checkpoint=False,
+                               footprints=footprints)
             summary = summarize(run)
             write_run(run, out, summary=summary)
             written = [out]
@@ -187,7 +236,8 @@ def register(app: typer.Typer) -> None:  # noqa: C901
                 ensemble = run_ensemble(ds, scenario_list, out_dir=out, workers=workers,
                                         scheduler=scheduler, serial=serial,
                                         progress=not no_progress and not as_json,
-                                        checkpoint_every_years=checkpoint_every)
+                                        checkpoint_every_years=checkpoint_every,
+                                        footprint_cache=env)
             if not no_panel:
                 from ..report.dispersal_maps import plot_scenario_panel
 
@@ -208,6 +258,74 @@ def register(app: typer.Typer) -> None:  # noqa: C901
                           f"50 % after {fmt(row.years_to_50)}, all after "
                           f"{fmt(row.years_to_all)}, ring closed {fmt(row.ring_closed_years)}",
                           highlight=False)
+
+    @app.command("connectivity")
+    @cli_errors
+    def connectivity_cmd(
+        env: Annotated[Path, typer.Option("--env", help="Environment file (ENV.nc).")],
+        out: Annotated[Path, typer.Option(
+            "--out", help="Output NetCDF (CONN.nc); CONN.png and CONN.json are written "
+            "beside it.")],
+        pelagic_days: Annotated[float, typer.Option(
+            "--pelagic-days", help="Larval drift duration, d (0-365).")] = 75.0,
+        particles: Annotated[int, typer.Option(
+            "--particles", help="Particles released per habitable cell (K).")] = 4,
+        dt: Annotated[float, typer.Option(
+            "--dt", help="RK4 time step, s (must divide a day).")] = 3600.0,
+        tides: Annotated[str, typer.Option(
+            "--tides", help="zigzag or slack: the tidal excursion A/c widens every larval "
+            "track (Eq 4.101); off: mean currents only.")] = "zigzag",
+        regions: Annotated[Path | None, typer.Option(
+            "--regions", help="GeoJSON polygons (EPSG:4326 or EPSG:3031) to aggregate over, "
+            "e.g. marine protected areas (default: the five named Antarctic sectors).")
+        ] = None,
+        workers: Annotated[int | None, typer.Option(
+            "--workers", min=1, help="Build on a dask LocalCluster of this many workers "
+            "(default: in this process, all cores).")] = None,
+        as_json: Annotated[bool, typer.Option("--json", help="Print the region matrix as "
+                                                             "JSON.")] = False,
+    ) -> None:
+        """Larval connectivity of every habitable cell by particle tracking: the sparse cell-to-cell matrix and the region matrix with its heat map (issue 9)."""  # noqa: E501
+        from ..dispersal import Scenario, load_environment
+        from ..dispersal.graph import check_tides
+        from ..dispersal.lagrangian import cached_footprints
+        from ..dispersal.lagrangian.connectivity import check_footprint_parameters
+        from ..dispersal.lagrangian.regions import (
+            connectivity_dataset,
+            geojson_regions,
+            sector_regions,
+            write_connectivity,
+        )
+
+        if out.suffix.lower() not in (".nc", ".nc4", ".netcdf"):
+            raise InputError("output must be a NetCDF file (.nc)", source="--out",
+                             fix="pass e.g. --out CONN.nc")
+        check_footprint_parameters(pelagic_days, particles, dt)
+        tide_on = check_tides(tides) != "off"
+        ds = load_environment(env)
+        names, masks = (sector_regions(ds) if regions is None else
+                        geojson_regions(regions, ds))
+        species = Scenario.from_species()
+        with relay_warnings():
+            bar, update = footprint_progress()
+            client_cm = _local_client(workers)
+            with client_cm as client, bar:
+                fp = cached_footprints(ds, env, pelagic_days=pelagic_days,
+                                       particles_per_cell=particles, dt=dt, tides=tide_on,
+                                       feeding_area=species.feeding_area,
+                                       cost_of_living=species.cost_of_living, client=client,
+                                       progress=update)
+        conn = connectivity_dataset(fp, ds, names, masks, region_source=str(
+            regions) if regions is not None else "named sectors (Zwally et al. 1983)")
+        written = write_connectivity(conn, out)
+        if as_json:
+            import json
+
+            emit_json(json.loads(written[2].read_text()))
+            return
+        console.print(f"wrote {', '.join(str(p) for p in written)}: {conn.sizes['link']} "
+                      f"links from {fp.sources.size} habitable cells, {len(names)} regions",
+                      highlight=False)
 
     @app.command("compare-drift")
     @cli_errors
