@@ -113,7 +113,7 @@ def _dispersal_block(env_path: str, *, compare: bool) -> str:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)
             result = compare_drift(env, engine="parcels")
-    return dispersal_section(env, env_note=note, compare=result,
+    return dispersal_section(env, env_note=note, compare=result, env_path=env_path,
                              progress=lambda name: typer.echo(f"  ran {name}", err=True))
 
 

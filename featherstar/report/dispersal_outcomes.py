@@ -447,8 +447,9 @@ def splice(document: str, block: str | None) -> str:
 
 
 def dispersal_section(env: xr.Dataset, *, env_note: str, compare: dict | None = None,
-                      progress=None) -> str:
-    """The generated dispersal block: thesis outcomes (zigzag and slack) and the drift check.
+                      progress=None, env_path=None) -> str:
+    """The generated dispersal block: thesis outcomes (zigzag, slack, Lagrangian drift) and
+    the grid-vs-Parcels drift check.
 
     Parameters
     ----------
@@ -460,14 +461,32 @@ def dispersal_section(env: xr.Dataset, *, env_note: str, compare: dict | None = 
         Result of :func:`featherstar.dispersal.lagrangian.compare_drift` on *env*.
     progress : callable, optional
         Called with each scenario name.
+    env_path : str or path, optional
+        The ENV.nc *env* was read from: the Lagrangian footprints are cached next to it.
     """
+    from ..dispersal.lagrangian import cached_footprints
+
     res = thesis_outcomes(env, ("zigzag", "slack"), progress=progress)
+
+    def footprints(s):
+        return cached_footprints(env, env_path, pelagic_days=s.pelagic_days,
+                                 tides=s.tides != "off", feeding_area=s.feeding_area,
+                                 cost_of_living=s.cost_of_living)
+
+    lag = thesis_outcomes(env, ("zigzag",), progress=progress, drift="lagrangian",
+                          footprints=footprints)
+    res["zigzag, drift=lagrangian"] = lag["zigzag"]
     text = outcomes_markdown(res, title="Sec 5.8 — colonisation of the shelf (thesis "
                              "statements)", env_note=env_note)
     text += ("\n`tides=zigzag` (default) widens every swim and drift edge by the tidal "
              "excursion; `tides=slack` also lets swimmers ride the along-edge tide (selective "
              "tidal-stream transport), which the thesis's 'tidal currents always support the "
-             "migration' (Sec 6.4) assumes; larvae drift as under zigzag in both.\n")
+             "migration' (Sec 6.4) assumes; larvae drift as under zigzag in both. The first "
+             "two columns use the thesis's grid drift rule (as "
+             "`featherstar/data/thesis_scenarios.toml` pins it); `drift=lagrangian` replaces "
+             "the yearly larval drift by particle-tracking footprints (K = 4 particles per "
+             "habitable cell, hourly RK4, the tide as the excursion band A/c), the library's "
+             "default engine (`docs/decisions.md`).\n")
     if compare is not None:
         text += ("\n### Grid drift vs Lagrangian drift (`featherstar compare-drift`)\n\n"
                  f"One larval release of {compare['pelagic_days']:g} d per origin, tides off "
