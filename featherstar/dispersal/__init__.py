@@ -3,6 +3,7 @@
 * :mod:`.scenario` — the frozen, validated :class:`Scenario` (Tab 5.9-5.10 defaults);
 * :mod:`.environment` — the ENV.nc contract and its validation;
 * :mod:`.graph` — 8-neighbour swimming and drift graphs (sparse, vectorised);
+* :mod:`.origins` — origins placed on the grid; :mod:`.reach` — one larval release;
 * :mod:`.simulate` — the pure, deterministic :func:`simulate` (exact earliest arrival);
 * :mod:`.outputs` — RUN.nc, GeoTIFF and the summary (the maps of Fig 5.35-5.38 are in
   :mod:`featherstar.report.dispersal_maps`);
@@ -17,6 +18,7 @@ from .checkpoint import environment_fingerprint, run_key
 from .comparison import comparison_markdown, comparison_table
 from .ensemble import ensemble_dataset, run_ensemble, write_ensemble
 from .graph import EdgeGeometry, drift_graph, edge_geometry, swim_graph
+from .origins import resolve_origins
 from .outputs import (
     NAMED_SECTORS,
     RING_SECTORS,
@@ -24,9 +26,10 @@ from .outputs import (
     write_geotiff,
     write_run,
 )
+from .reach import drift_reachable, drift_times
 from .scenario import DAYS_PER_YEAR, NAMED_ORIGINS, Scenario
 from .scenario_files import load_scenarios, thesis_scenarios_path
-from .simulate import drift_reachable, drift_times, resolve_origins, simulate
+from .simulate import simulate
 
 __all__ = [
     "DAYS_PER_YEAR",

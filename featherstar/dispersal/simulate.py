@@ -33,11 +33,9 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import warnings
 from pathlib import Path
 
 import numpy as np
-import pyproj
 import xarray as xr
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
@@ -57,7 +55,9 @@ from .graph import (
     swim_ground_speed,
     swimming_hours,
 )
-from .scenario import DAYS_PER_YEAR, NAMED_ORIGINS, Scenario
+from .origins import OriginCell, resolve_origins
+from .reach import _empty_like_grid, drift_reachable, drift_times
+from .scenario import DAYS_PER_YEAR, Scenario
 
 __all__ = [
     "MECHANISM_DRIFT",
@@ -71,159 +71,17 @@ __all__ = [
     "simulate",
 ]
 
+
 MECHANISM_NEVER = -1
+
+
 MECHANISM_ORIGIN = 0
+
+
 MECHANISM_SWIM = 1
+
+
 MECHANISM_DRIFT = 2
-_GEOD = pyproj.Geod(ellps="WGS84")
-_TO_GRID = pyproj.Transformer.from_crs("EPSG:4326", "EPSG:3031", always_xy=True)
-
-
-@dataclasses.dataclass(frozen=True)
-class OriginCell:
-    """An origin placed on its grid cell.
-
-    Attributes
-    ----------
-    label : str
-        Name (AP, ...) or ``"LAT,LON"`` as given.
-    lat, lon : float
-        Requested position, degrees.
-    row, col, index : int
-        Grid cell (index = row * nx + col).
-    cell_lat, cell_lon : float
-        Centre of the cell, degrees.
-    distance : float
-        Geodesic distance from the requested position to the cell centre, m.
-    snapped : bool
-        True when the origin was moved out of the cell that contains it.
-    seeded : bool
-        True when no habitable cell lay within the snap radius and the origin's own
-        (uninhabitable) cell was seeded as a source population.
-    """
-
-    label: str
-    lat: float
-    lon: float
-    row: int
-    col: int
-    index: int
-    cell_lat: float
-    cell_lon: float
-    distance: float
-    snapped: bool
-    seeded: bool = False
-
-
-def _position(lat: float, lon: float) -> str:
-    return f"{abs(lat):.3f}°{'S' if lat < 0 else 'N'} {abs(lon):.3f}°{'W' if lon < 0 else 'E'}"
-
-
-def resolve_origins(env: xr.Dataset, origins, habitable: np.ndarray, *,
-                    snap_radius: float = 50.0, energy: np.ndarray | None = None,
-                    threshold: float | None = None) -> list[OriginCell]:
-    """Place origins on the grid: snap within *snap_radius*, else seed their own cell (SPEC §9).
-
-    Parameters
-    ----------
-    env : xarray.Dataset
-        Environment with ``x``, ``y`` (EPSG:3031, m), ``lon``, ``lat``, ``ocean``.
-    origins : iterable
-        Names of :data:`~featherstar.dispersal.scenario.NAMED_ORIGINS` or (lat, lon) pairs,
-        degrees (as normalised by :class:`~featherstar.dispersal.scenario.Scenario`).
-    habitable : numpy.ndarray of bool
-        (ny, nx) habitable cells.
-    snap_radius : float, optional
-        Largest snapping distance, km (50).
-    energy : numpy.ndarray, optional
-        (ny, nx) seabed energy, cal m-2 d-1, quoted in the warning of a seeded origin.
-    threshold : float, optional
-        Habitability threshold E_living/(π·l²), cal m-2 d-1, quoted likewise.
-
-    Returns
-    -------
-    list of OriginCell
-        The nearest habitable cell when one lies within *snap_radius* of the position (grid
-        distance); otherwise the ocean cell that contains the position, ``seeded=True``: it
-        spawns larvae every year and swims only where its own food allows.
-
-    Raises
-    ------
-    InputError
-        For a position outside the grid, or on land with no habitable cell within the snap
-        radius (the message names the nearest habitable position).
-
-    Warns
-    -----
-    UserWarning
-        For every origin that is moved out of its cell or seeded.
-    """
-    habitable = np.asarray(habitable, dtype=bool)
-    ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
-    x = np.asarray(env["x"].values, dtype=float)
-    y = np.asarray(env["y"].values, dtype=float)
-    lon = np.asarray(env["lon"].transpose("y", "x").values, dtype=float)
-    lat = np.asarray(env["lat"].transpose("y", "x").values, dtype=float)
-    res = abs(x[1] - x[0])
-    rows, cols = np.nonzero(habitable)
-    radius = float(snap_radius) * 1000.0
-    out = []
-    for origin in origins:
-        if isinstance(origin, str):
-            label, (olat, olon) = origin, NAMED_ORIGINS[origin]
-        else:
-            olat, olon = (float(v) for v in origin)
-            label = f"{olat:g},{olon:g}"
-        where = f"origin {label} ({_position(olat, olon)})"
-        px, py = _TO_GRID.transform(olon, olat)
-        c_in = int(np.rint((px - x[0]) / (x[1] - x[0])))
-        r_in = int(np.rint((py - y[0]) / (y[1] - y[0])))
-        inside_grid = olat < 0 and 0 <= r_in < y.size and 0 <= c_in < x.size and np.all(
-            np.isfinite((px, py)))
-        nearest = None
-        if rows.size:
-            d2 = (x[cols] - px) ** 2 + (y[rows] - py) ** 2
-            k = int(np.argmin(d2))
-            nearest = (int(rows[k]), int(cols[k]), float(np.sqrt(d2[k])))
-        hint = ""
-        if nearest is not None:
-            la, lo = float(lat[nearest[:2]]), float(lon[nearest[:2]])
-            hint = (f"; the nearest habitable cell is at {_position(la, lo)} "
-                    f"(origin {la:.3f},{lo:.3f})")
-        if not inside_grid:
-            raise InputError(f"{where} lies outside the model grid (EPSG:3031 square of "
-                             f"±{0.5 * res * x.size / 1000:.0f} km around the South Pole)",
-                             variable="origin", fix="give a southern position on the grid"
-                             + hint)
-        if nearest is not None and (habitable[r_in, c_in] or nearest[2] <= radius):
-            r, c = (r_in, c_in) if habitable[r_in, c_in] else nearest[:2]
-            seeded = False
-        elif ocean[r_in, c_in]:
-            r, c, seeded = r_in, c_in, True
-        else:
-            raise InputError(f"{where} is on land and no habitable cell lies within the snap "
-                             f"radius of {snap_radius:g} km", variable="origin",
-                             fix="move the origin into the ocean or raise snap_radius" + hint)
-        _, _, dist = _GEOD.inv(olon, olat, lon[r, c], lat[r, c])
-        moved = (r, c) != (r_in, c_in)
-        cell = OriginCell(label, olat, olon, r, c, r * x.size + c, float(lat[r, c]),
-                          float(lon[r, c]), float(dist), moved, seeded)
-        if seeded:
-            e = "" if energy is None else f"{float(np.nan_to_num(energy[r, c])):.1f}"
-            t = "" if threshold is None else f"{threshold:.2f}"
-            warnings.warn(
-                f"{where}: no habitable cell within {snap_radius:g} km; its own cell "
-                f"(row {r}, col {c}) is seeded as a source population (it spawns larvae "
-                f"every year but swims only where its own food allows"
-                + (f": seabed energy {e} against the threshold {t} cal m-2 d-1" if e and t
-                   else "") + ")", UserWarning, stacklevel=2)
-        elif moved:
-            warnings.warn(
-                f"{where} is not in a habitable cell; snapped to the nearest habitable cell "
-                f"(row {r}, col {c}, {cell.cell_lat:.3f}°, {cell.cell_lon:.3f}°), "
-                f"{dist / 1000.0:.1f} km away", UserWarning, stacklevel=2)
-        out.append(cell)
-    return out
 
 
 def _augmented(graph: csr_matrix) -> csr_matrix:
@@ -468,101 +326,6 @@ def _graphs(env: xr.Dataset, scenario: Scenario, geom: EdgeGeometry,
     elif scenario.pelagic_days > 0 and scenario.currents:
         drift = drift_graph(geom, currents=scenario.currents, tides=scenario.tides)
     return _Graphs(hab, swim, drift, map_years, np.asarray(maps[0], dtype=float).ravel())
-
-
-def drift_times(env: xr.Dataset, sources, scenario: Scenario | None = None, *,
-                geometry: EdgeGeometry | None = None) -> xr.DataArray:
-    """Passive drift time from a set of source cells, within the pelagic budget (SPEC §9).
-
-    One larval release of the grid engine, e.g. to compare its settlement footprint with a
-    Lagrangian (Parcels) run on the same currents.
-
-    Parameters
-    ----------
-    env : xarray.Dataset
-        Environment (ENV.nc contract).
-    sources : array_like of bool
-        (ny, nx) mask of the releasing cells.
-    scenario : Scenario, optional
-        Pelagic days, tides and currents (default preset).
-    geometry : EdgeGeometry, optional
-        Pre-built edges of *env*.
-
-    Returns
-    -------
-    xarray.DataArray
-        Earliest drift time from any source, d (0 at the sources, NaN beyond
-        ``pelagic_days``), on the (y, x) grid. Settlement needs habitable cells on top.
-    """
-    scenario = scenario or Scenario()
-    validate_environment(env, productivity=scenario.productivity)
-    geom = geometry or edge_geometry(env)
-    src = np.asarray(sources, dtype=bool)
-    if src.shape != geom.shape:
-        raise InputError(f"source mask has shape {src.shape}, grid is {geom.shape}",
-                         variable="sources")
-    tau = np.full(geom.n_nodes, np.inf)
-    tau[src.ravel()] = 0.0
-    if scenario.pelagic_days > 0 and scenario.currents and src.any():
-        graph = drift_graph(geom, currents=scenario.currents, tides=scenario.tides)
-        if graph.nnz:
-            tau = dijkstra(graph, indices=np.flatnonzero(src), min_only=True,
-                           limit=scenario.pelagic_days)
-    tau = np.where(np.isfinite(tau), tau, np.nan).reshape(geom.shape)
-    out = _empty_like_grid(env)
-    out["drift_time"] = (("y", "x"), tau, {
-        "long_name": "earliest passive drift time from the sources", "units": "d",
-        "grid_mapping": "spatial_ref"})
-    return out["drift_time"]
-
-
-def drift_reachable(env: xr.Dataset, scenario: Scenario | None = None, *,
-                    geometry: EdgeGeometry | None = None) -> xr.Dataset:
-    """Habitable cells and the ocean reachable from them by one larval drift (Fig 5.35).
-
-    Parameters
-    ----------
-    env : xarray.Dataset
-        Environment (ENV.nc contract).
-    scenario : Scenario, optional
-        Species, pelagic days, tides, currents and productivity mode (default preset).
-    geometry : EdgeGeometry, optional
-        Pre-built edges of *env* (:func:`~featherstar.dispersal.graph.edge_geometry`).
-
-    Returns
-    -------
-    xarray.Dataset
-        ``habitable`` (bool; any year in the cycling mode) and ``drift_reachable`` (bool:
-        ocean cells reached within ``pelagic_days`` of drift from any habitable cell,
-        including the habitable cells themselves), on the (y, x) grid of *env*.
-    """
-    scenario = scenario or Scenario()
-    validate_environment(env, productivity=scenario.productivity)
-    geom = geometry or edge_geometry(env)
-    maps, _ = energy_maps(env, scenario.productivity)
-    ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
-    hab = habitable_cells(maps, ocean[None], arm_length=scenario.arm_length,
-                          cost_of_living=scenario.cost_of_living).any(axis=0)
-    reach = np.isfinite(drift_times(env, hab, scenario, geometry=geom).values) | hab
-    shape = geom.shape
-    out = _empty_like_grid(env)
-    out["habitable"] = (("y", "x"), hab, {
-        "long_name": "habitable: food covers the cost of living", "grid_mapping": "spatial_ref"})
-    out["drift_reachable"] = (("y", "x"), reach.reshape(shape), {
-        "long_name": f"reached by {scenario.pelagic_days:g} d of larval drift from a "
-                     "habitable cell", "grid_mapping": "spatial_ref"})
-    return out
-
-
-def _empty_like_grid(env: xr.Dataset) -> xr.Dataset:
-    coords = {name: env[name] for name in ("x", "y", "lon", "lat") if name in env.variables}
-    out = xr.Dataset(coords=coords)
-    if "spatial_ref" in env.variables:
-        out = out.assign_coords(spatial_ref=env["spatial_ref"])
-    for name in ("x", "y", "lon", "lat"):
-        if name in out.coords:
-            out[name].attrs = dict(env[name].attrs)
-    return out
 
 
 def _lagrangian_footprints(env: xr.Dataset, scenario: Scenario, footprints, origins):

@@ -15,8 +15,9 @@ import xarray as xr
 from ...errors import InputError
 from ..environment import energy_maps, validate_environment
 from ..graph import edge_geometry, habitable_cells
+from ..origins import resolve_origins
+from ..reach import drift_times
 from ..scenario import Scenario
-from ..simulate import drift_times, resolve_origins
 from .engines import ENGINES, _import_parcels, parcels_version
 from .field import _SECONDS_PER_DAY
 from .footprints import lagrangian_footprints

@@ -188,7 +188,7 @@ def connectivity_dataset(fp: Footprints, env: xr.Dataset, names, masks, *,
         ``grid_mapping = spatial_ref``.
     """
     from ...environment.grid import provenance
-    from ..simulate import _empty_like_grid
+    from ..reach import _empty_like_grid
 
     ny, nx = fp.shape
     src, tgt, days, share = fp.rows(fp.sources)

@@ -1,0 +1,121 @@
+"""One larval release of the grid engine: drift times and the drift-reachable ocean (Fig 5.35).
+
+:func:`drift_times` is the earliest passive drift time from a set of source cells within the
+pelagic budget; :func:`drift_reachable` the habitable cells and the ocean one drift reaches
+from them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+from scipy.sparse.csgraph import dijkstra
+
+from ..environment.contract import validate_environment
+from ..errors import InputError
+from .environment import energy_maps
+from .graph import (
+    EdgeGeometry,
+    drift_graph,
+    edge_geometry,
+    habitable_cells,
+)
+from .scenario import Scenario
+
+__all__ = ["drift_reachable", "drift_times"]
+
+
+
+def drift_times(env: xr.Dataset, sources, scenario: Scenario | None = None, *,
+                geometry: EdgeGeometry | None = None) -> xr.DataArray:
+    """Passive drift time from a set of source cells, within the pelagic budget (SPEC §9).
+
+    One larval release of the grid engine, e.g. to compare its settlement footprint with a
+    Lagrangian (Parcels) run on the same currents.
+
+    Parameters
+    ----------
+    env : xarray.Dataset
+        Environment (ENV.nc contract).
+    sources : array_like of bool
+        (ny, nx) mask of the releasing cells.
+    scenario : Scenario, optional
+        Pelagic days, tides and currents (default preset).
+    geometry : EdgeGeometry, optional
+        Pre-built edges of *env*.
+
+    Returns
+    -------
+    xarray.DataArray
+        Earliest drift time from any source, d (0 at the sources, NaN beyond
+        ``pelagic_days``), on the (y, x) grid. Settlement needs habitable cells on top.
+    """
+    scenario = scenario or Scenario()
+    validate_environment(env, productivity=scenario.productivity)
+    geom = geometry or edge_geometry(env)
+    src = np.asarray(sources, dtype=bool)
+    if src.shape != geom.shape:
+        raise InputError(f"source mask has shape {src.shape}, grid is {geom.shape}",
+                         variable="sources")
+    tau = np.full(geom.n_nodes, np.inf)
+    tau[src.ravel()] = 0.0
+    if scenario.pelagic_days > 0 and scenario.currents and src.any():
+        graph = drift_graph(geom, currents=scenario.currents, tides=scenario.tides)
+        if graph.nnz:
+            tau = dijkstra(graph, indices=np.flatnonzero(src), min_only=True,
+                           limit=scenario.pelagic_days)
+    tau = np.where(np.isfinite(tau), tau, np.nan).reshape(geom.shape)
+    out = _empty_like_grid(env)
+    out["drift_time"] = (("y", "x"), tau, {
+        "long_name": "earliest passive drift time from the sources", "units": "d",
+        "grid_mapping": "spatial_ref"})
+    return out["drift_time"]
+
+
+def drift_reachable(env: xr.Dataset, scenario: Scenario | None = None, *,
+                    geometry: EdgeGeometry | None = None) -> xr.Dataset:
+    """Habitable cells and the ocean reachable from them by one larval drift (Fig 5.35).
+
+    Parameters
+    ----------
+    env : xarray.Dataset
+        Environment (ENV.nc contract).
+    scenario : Scenario, optional
+        Species, pelagic days, tides, currents and productivity mode (default preset).
+    geometry : EdgeGeometry, optional
+        Pre-built edges of *env* (:func:`~featherstar.dispersal.graph.edge_geometry`).
+
+    Returns
+    -------
+    xarray.Dataset
+        ``habitable`` (bool; any year in the cycling mode) and ``drift_reachable`` (bool:
+        ocean cells reached within ``pelagic_days`` of drift from any habitable cell,
+        including the habitable cells themselves), on the (y, x) grid of *env*.
+    """
+    scenario = scenario or Scenario()
+    validate_environment(env, productivity=scenario.productivity)
+    geom = geometry or edge_geometry(env)
+    maps, _ = energy_maps(env, scenario.productivity)
+    ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
+    hab = habitable_cells(maps, ocean[None], arm_length=scenario.arm_length,
+                          cost_of_living=scenario.cost_of_living).any(axis=0)
+    reach = np.isfinite(drift_times(env, hab, scenario, geometry=geom).values) | hab
+    shape = geom.shape
+    out = _empty_like_grid(env)
+    out["habitable"] = (("y", "x"), hab, {
+        "long_name": "habitable: food covers the cost of living", "grid_mapping": "spatial_ref"})
+    out["drift_reachable"] = (("y", "x"), reach.reshape(shape), {
+        "long_name": f"reached by {scenario.pelagic_days:g} d of larval drift from a "
+                     "habitable cell", "grid_mapping": "spatial_ref"})
+    return out
+
+
+def _empty_like_grid(env: xr.Dataset) -> xr.Dataset:
+    coords = {name: env[name] for name in ("x", "y", "lon", "lat") if name in env.variables}
+    out = xr.Dataset(coords=coords)
+    if "spatial_ref" in env.variables:
+        out = out.assign_coords(spatial_ref=env["spatial_ref"])
+    for name in ("x", "y", "lon", "lat"):
+        if name in out.coords:
+            out[name].attrs = dict(env[name].attrs)
+    return out
