@@ -17,6 +17,18 @@ def world(current=(0.0, 0.0), tidal_speed=0.0, **kw):
                                  tidal_speed=tidal_speed, **kw)
 
 
+def random_world(rng, current=0.1, tide=0.3):
+    """A 41 x 41 world with random currents (scale *current*, m s-1) and random tides
+    (|amplitude| of scale *tide*, m s-1; axes uniform in [0, π))."""
+    env = world()
+    shape = env["current_x"].shape
+    for name, scale in (("current_x", current), ("current_y", current), ("tidal_speed", tide)):
+        env[name] = env[name].copy(data=scale * rng.standard_normal(shape))
+    env["tidal_speed"] = np.abs(env["tidal_speed"])
+    env["tidal_axis"] = env["tidal_axis"].copy(data=rng.uniform(0, np.pi, shape))
+    return env
+
+
 def set_energy(env, energy):
     """Replace every seabed-energy map of *env* by *energy* (cal m-2 d-1, (y, x))."""
     env = env.copy()

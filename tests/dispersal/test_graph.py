@@ -17,7 +17,7 @@ from featherstar.dispersal.graph import (
     tidal_excursion,
 )
 
-from .conftest import CENTRE, world
+from .conftest import CENTRE, random_world, world
 
 
 def test_ground_speed_boat_crossing_a_river():
@@ -159,13 +159,7 @@ def test_slack_tides_ride_the_along_edge_tide():
 @given(seed=st.integers(0, 2**31 - 1))
 def test_tides_never_close_an_edge(seed):
     rng = np.random.default_rng(seed)
-    env = world()
-    shape = env["current_x"].shape
-    for name, scale in (("current_x", 0.1), ("current_y", 0.1), ("tidal_speed", 0.3)):
-        env[name] = env[name].copy(data=scale * rng.standard_normal(shape))
-    env["tidal_speed"] = np.abs(env["tidal_speed"])
-    env["tidal_axis"] = env["tidal_axis"].copy(data=rng.uniform(0, np.pi, shape))
-    geom = edge_geometry(env)
+    geom = edge_geometry(random_world(rng, current=0.1, tide=0.3))
     us = float(rng.uniform(0.0, 0.05))
     off = swim_ground_speed(geom, us, tides="off")
     d_off = drift_graph(geom, tides="off")

@@ -20,7 +20,7 @@ from featherstar.dispersal.simulate import (
 )
 from featherstar.errors import InputError
 
-from .conftest import CENTRE, set_energy, world
+from .conftest import CENTRE, random_world, set_energy, world
 
 GEOD = pyproj.Geod(ellps="WGS84")
 #: Largest excess of an 8-neighbour shortest path over the straight line: sec(π/8) ≈ 1.0824.
@@ -340,13 +340,8 @@ def test_tides_never_delay_an_arrival(seed):
     """SPEC §9: tides only widen what is reachable, on random worlds, every scenario kind
     and both drift engines."""
     rng = np.random.default_rng(seed)
-    env = world()
-    shape = env["current_x"].shape
-    for name, scale in (("current_x", 0.06), ("current_y", 0.06), ("tidal_speed", 0.2)):
-        env[name] = env[name].copy(data=scale * rng.standard_normal(shape))
-    env["tidal_speed"] = np.abs(env["tidal_speed"])
-    env["tidal_axis"] = env["tidal_axis"].copy(data=rng.uniform(0, np.pi, shape))
-    env = set_energy(env, rng.uniform(0.0, 300.0, shape))
+    env = random_world(rng, current=0.06, tide=0.2)
+    env = set_energy(env, rng.uniform(0.0, 300.0, env["current_x"].shape))
     origin = (float(env.lat.values[20, 20]), float(env.lon.values[20, 20]))
     from featherstar.dispersal.lagrangian import cached_footprints
 
