@@ -179,11 +179,20 @@ def _explain(key: str, f: dict) -> str:
             "larval drift only slows the spread; KP and RS colonise the same with 10 and 75 d "
             "because neither leaves its own patch")
     if key == "e":
-        parts.append(
-            "drift-only spread needs every stretch of the coastal current to settle larvae in "
-            "habitable cells within 75 d; the parametric coastal current carries AS larvae "
-            "westward into the Ross Sea and stops where the habitable strip breaks, and the RS "
-            "and KP larvae (seeded or plateau origins) reach no continental habitat")
+        as_, ap = f["AS", "drift75"], f["AP", "drift75"]
+        if len(as_["sectors"]) < 4:
+            parts.append(
+                "drift-only spread needs every stretch of the coastal current to settle larvae "
+                "in habitable cells within 75 d; the AS larvae reach "
+                f"{len(as_['sectors'])} sector(s) and stop where the habitable strip breaks")
+        if any("Weddell Sea" not in f[o, "drift75"]["sectors"] for o in ("RS", "KP")):
+            parts.append("the RS larvae come from a seeded cell that reaches no habitat and the "
+                         "KP larvae do not cross to the continent in 75 d (see (a), (b))")
+        if ap["median_lat"] is not None and not (ap["median_lat"] > ap["origin_lat"]
+                                                 and ap["median_dlon"] > 0):
+            parts.append("the AP larvae mostly follow the westward coastal current from the "
+                         "Peninsula's tip into the Bellingshausen Sea instead of being picked "
+                         "up by the ACC to the north-east")
     if key == "c":
         parts.append("the westward coastal current speeds the spread less than it slows it "
                      "upstream here")
