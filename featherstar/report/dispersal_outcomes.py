@@ -47,7 +47,10 @@ __all__ = [
     "STATEMENTS",
     "dispersal_section",
     "existing_block",
+    "our_performances",
     "outcomes_from_runs",
+    "performance_markdown",
+    "performance_rows",
     "outcome_rows",
     "outcomes_markdown",
     "splice",
@@ -400,10 +403,10 @@ def outcomes_markdown(result: dict, *, title: str, env_note: str) -> str:
         for r in result[m]["rows"]:
             if not r["ok"]:
                 text = r["why"] + (f" — because {r['explanation']}" if r["explanation"] else "")
-                why.setdefault((r["key"], text), []).append(m)
+                why.setdefault((r["key"], text), []).append(f"[{m}]")
     if why:
         lines += ["Why each ✗:", ""]
-        lines += [f"- ({key}, tides={', '.join(ms)}): {text}." for (key, text), ms in why.items()]
+        lines += [f"- ({key}) in {' '.join(ms)}: {text}." for (key, text), ms in why.items()]
         lines.append("")
     head = (["scenario"] + [f"share, tides={m}" for m in modes]
             + [f"all reached after, tides={m}" for m in modes]
@@ -496,6 +499,13 @@ def dispersal_section(env: xr.Dataset, *, env_note: str, compare: dict | None = 
              "the yearly larval drift by particle-tracking footprints (K = 4 particles per "
              "habitable cell, hourly RK4, the tide as the excursion band A/c), the library's "
              "default engine (`docs/decisions.md`).\n")
+    perf = our_performances()
+    shares = performance_rows(env, perf, progress=progress)
+    text += ("\n### With our own MRV instead of Tab 5.9's\n\nThe 15 thesis scenarios "
+             "(tides=zigzag, grid drift) rerun with the horizontal speed u and the energy at "
+             "the MRV of our strokes (`featherstar mrv --stroke ...`; the drift-only set does "
+             "not depend on them). The locomotion uncertainty of Tab 5.4–5.7 moves the "
+             "dispersal by this much:\n\n" + performance_markdown(shares, perf))
     if compare is not None:
         text += ("\n### Grid drift vs Lagrangian drift (`featherstar compare-drift`)\n\n"
                  f"One larval release of {compare['pelagic_days']:g} d per origin, tides off "
@@ -565,6 +575,17 @@ def performance_rows(env: xr.Dataset, performances: dict, *, tides: str = "zigza
                 drift[origin, kind] = share
             if progress is not None:
                 progress(f"{s.name} ({label})")
+    return out
+
+
+def our_performances() -> dict:
+    """{label: (u_MRV m s-1, E_MRV cal h-1)}: Tab 5.9's and the MRV of the shipped strokes."""
+    from ..locomotion import build_model, frequency_sweep, load_stroke
+
+    out = {"Tab 5.9": (0.029, 12.3)}
+    for name in ("default", "speed-calibrated"):
+        mrv = frequency_sweep(build_model(load_stroke(name))).as_dict()
+        out[f"{name} stroke"] = (mrv["u_mrv_mm_s"] / 1000.0, mrv["energy_mrv_cal_h"])
     return out
 
 

@@ -95,3 +95,15 @@ def test_thesis_outcomes_runs_the_15_scenarios():
     for k, f in res["off"]["facts"].items():
         assert res["zigzag"]["facts"][k]["share"] >= f["share"] - 1e-12
     assert np.isfinite([f["share"] for f in res["zigzag"]["facts"].values()]).all()
+
+
+def test_performance_table_has_one_row_per_set_and_origin():
+    from featherstar.report.dispersal_outcomes import SETS, performance_markdown
+
+    perf = {"Tab 5.9": (0.029, 12.3), "ours": (0.018, 2.35)}
+    shares = {lab: {(o, k): 0.5 if lab == "ours" else 0.25 for o in NAMED_ORIGINS for k in SETS}
+              for lab in perf}
+    md = performance_markdown(shares, perf)
+    rows = [r for r in md.splitlines() if r.startswith("| swim") or r.startswith("| drift")]
+    assert len(rows) == 15 and "29.0 mm s⁻¹, 12.30 cal h⁻¹" in md and "18.0 mm s⁻¹" in md
+    assert all(r.endswith("| 25.0 % | 50.0 % |") for r in rows)
