@@ -152,22 +152,14 @@ def test_chain_object_runs_the_same_steps(arm, base):
         assert ours[k] == pytest.approx(ref[k], rel=1e-12)
 
 
-def test_old_import_names_still_resolve():
-    from featherstar import performance
-    from featherstar.performance.analysis import analyse as old
-
-    assert performance.analyse is analyse is old
-    assert performance.AnalysisOptions is AnalysisOptions
-
-
 # ------------------------------------------------------------------ layering (issue 10 item 3)
 
 PACKAGE = Path(featherstar.__file__).parent
 #: Step packages: they must not import the chain, the report or the CLI.
 STEP_PACKAGES = ("seawater", "morphology", "kinematics", "hydrodynamics", "performance",
                  "dynamics", "energetics", "tracking")
-#: Backwards-compatible shims that forward old names to the chain.
-SHIMS = {"performance/__init__.py", "performance/analysis.py"}
+#: Backwards-compatible shims that forward old names to the chain (none: the graph is one way).
+SHIMS: set = set()
 
 
 def _imports(path):
