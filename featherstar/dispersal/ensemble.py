@@ -175,7 +175,7 @@ def _footprints(env, env_path, groups, fingerprint, client):
             for g in groups}
 
 
-def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir=None,  # noqa: C901
+def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir=None,
                  workers: int | None = None, scheduler=None, progress: bool = True,
                  serial: bool = False, checkpoint_every_years: float | None = None,
                  write_outputs: bool = True, footprint_cache=None) -> xr.Dataset:
@@ -229,28 +229,12 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir=None,
     UserWarning
         The runs' warnings (origin snapping, ignored checkpoints), each message once.
     """
-    from ..environment.contract import load_environment, validate_environment
     from .graph import edge_geometry
 
     scenarios = list(scenarios)
-    if not scenarios:
-        raise InputError("no scenario to run", variable="scenarios")
-    for s in scenarios:
-        if not isinstance(s, Scenario):
-            raise InputError(f"expected Scenario objects, got {type(s).__name__}",
-                             variable="scenarios")
-    _check_names(scenarios)
-    modes = sorted({s.productivity for s in scenarios})
-    if isinstance(env_path_or_ds, xr.Dataset):
-        env = env_path_or_ds
-        for mode in modes:
-            validate_environment(env, productivity=mode)
-    else:
-        env = load_environment(env_path_or_ds, productivity=modes[0])
-        for mode in modes[1:]:
-            validate_environment(env, source=env_path_or_ds, productivity=mode)
-        if footprint_cache is None:
-            footprint_cache = env_path_or_ds
+    env = _checked_inputs(env_path_or_ds, scenarios)
+    if footprint_cache is None and not isinstance(env_path_or_ds, xr.Dataset):
+        footprint_cache = env_path_or_ds
     fingerprint = environment_fingerprint(env)
     keys = [run_key(s, fingerprint) for s in scenarios]
     if out_dir is None:
@@ -298,43 +282,74 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir=None,
             for i in todo:
                 done(i, *_simulate_task(env, geometry, scenarios[i], *ckpt(i),
                                         fps.get(_footprint_group(scenarios[i]))))
-        elif todo:
-            from distributed import as_completed
-
-            if client is not None:
-                fps = _footprints(env, footprint_cache, groups, fingerprint, client)
-                fp_f = {g: client.scatter(fp, broadcast=True) for g, fp in fps.items()}
-                env_f = client.scatter(env, broadcast=True)
-                geom_f = client.scatter(geometry, broadcast=True)
-                futures = {}
-                for i in todo:
-                    fut = client.submit(_simulate_task, env_f, geom_f, scenarios[i], *ckpt(i),
-                                        fp_f.get(_footprint_group(scenarios[i])),
-                                        key=f"featherstar-scenario-{keys[i][:16]}-{i}",
-                                        pure=False)
-                    futures[fut] = i
-                try:
-                    for fut in as_completed(futures):
-                        done(futures[fut], *fut.result())
-                        fut.release()
-                finally:
-                    for fut in futures:
-                        fut.cancel()
-                    geom_f.cancel()
-                    env_f.cancel()
-                    for f in fp_f.values():
-                        f.cancel()
+        elif todo and client is not None:
+            fps = _footprints(env, footprint_cache, groups, fingerprint, client)
+            _run_on_cluster(client, env, geometry, fps, [
+                (i, scenarios[i], ckpt(i), f"featherstar-scenario-{keys[i][:16]}-{i}")
+                for i in todo], done)
     for message in messages:
         warnings.warn(message, UserWarning, stacklevel=2)
     ensemble = ensemble_dataset(results, scenarios)
     ensemble.attrs["environment_fingerprint"] = fingerprint
     if write_outputs and out_dir is not None:
-        write_ensemble(ensemble, out_dir / "ensemble.nc")
-        table = comparison_table(ensemble)
-        with atomic_path(out_dir / "comparison.csv", suffix=".csv") as tmp:
-            table.to_csv(tmp, index=False)
-        write_text_atomic(out_dir / "comparison.md", comparison_markdown(table))
+        _write_outputs(ensemble, out_dir)
     return ensemble
+
+
+def _checked_inputs(env_path_or_ds, scenarios: list) -> xr.Dataset:
+    """The validated environment of a scenario list (every productivity mode it uses)."""
+    from ..environment.contract import load_environment, validate_environment
+
+    if not scenarios:
+        raise InputError("no scenario to run", variable="scenarios")
+    for s in scenarios:
+        if not isinstance(s, Scenario):
+            raise InputError(f"expected Scenario objects, got {type(s).__name__}",
+                             variable="scenarios")
+    _check_names(scenarios)
+    modes = sorted({s.productivity for s in scenarios})
+    if isinstance(env_path_or_ds, xr.Dataset):
+        for mode in modes:
+            validate_environment(env_path_or_ds, productivity=mode)
+        return env_path_or_ds
+    env = load_environment(env_path_or_ds, productivity=modes[0])
+    for mode in modes[1:]:
+        validate_environment(env, source=env_path_or_ds, productivity=mode)
+    return env
+
+
+def _run_on_cluster(client, env, geometry, footprints: dict, tasks: list, done) -> None:
+    """Scatter the shared inputs once, submit one task per scenario, hand results to *done*.
+
+    *tasks* holds (index, scenario, (checkpoint, every years), dask key); every future and
+    scattered input is cancelled at the end, also on an error.
+    """
+    from distributed import as_completed
+
+    fp_f = {g: client.scatter(fp, broadcast=True) for g, fp in footprints.items()}
+    env_f = client.scatter(env, broadcast=True)
+    geom_f = client.scatter(geometry, broadcast=True)
+    futures = {}
+    try:
+        for i, scenario, ckpt, key in tasks:
+            fut = client.submit(_simulate_task, env_f, geom_f, scenario, *ckpt,
+                                fp_f.get(_footprint_group(scenario)), key=key, pure=False)
+            futures[fut] = i
+        for fut in as_completed(futures):
+            done(futures[fut], *fut.result())
+            fut.release()
+    finally:
+        for fut in (*futures, geom_f, env_f, *fp_f.values()):
+            fut.cancel()
+
+
+def _write_outputs(ensemble: xr.Dataset, out_dir: Path) -> None:
+    """ensemble.nc, comparison.csv and comparison.md in *out_dir*, each atomically."""
+    write_ensemble(ensemble, out_dir / "ensemble.nc")
+    table = comparison_table(ensemble)
+    with atomic_path(out_dir / "comparison.csv", suffix=".csv") as tmp:
+        table.to_csv(tmp, index=False)
+    write_text_atomic(out_dir / "comparison.md", comparison_markdown(table))
 
 
 def _nan(value) -> float:
