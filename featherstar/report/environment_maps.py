@@ -76,7 +76,7 @@ def _locator(values):
     return mticker.FixedLocator(values)
 
 
-def plot_environment(ds, out_dir: Path, *, dpi: int = 110) -> list[Path]:  # noqa: C901
+def plot_environment(ds, out_dir: Path, *, dpi: int = 110) -> list[Path]:
     """Write the Fig 5.20-5.35 family of maps of an ENV.nc dataset (PNG, offline).
 
     Land (and ice shelves, when an ``ice_shelf`` variable exists) are drawn from the
@@ -99,160 +99,219 @@ def plot_environment(ds, out_dir: Path, *, dpi: int = 110) -> list[Path]:  # noq
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.colors as mcolors
-    import matplotlib.pyplot as plt
-    import numpy as np
 
     from ..environment.food import habitability_threshold
-    from ..environment.grid import rotate_from_grid
     from ..validation import check_memory, check_number
 
-    cmocean = cmocean_module()
     dpi = check_number(dpi, "dpi", low=10, high=2400, integer=True,
                        fix="give --dpi between 10 and 2400, e.g. 110")
     widest = 5.2 * 4 * 4.6 * dpi**2  # pixels of the widest figure (four panels)
     check_memory(widest * 4 * 3, f"figures at {dpi} dpi", variable="dpi")
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    written: list[Path] = []
+    w = _MapWriter(ds, out_dir, dpi)
     threshold = float(ds.attrs.get("habitability_threshold", habitability_threshold()))
+    for section in (_ice_light_and_production_maps, _food_maps):
+        section(w)
+    _habitability_maps(w, threshold)
+    _current_maps(w)
+    _tide_maps(w)
+    _habitable_scenario_maps(w, threshold)
+    return w.written
 
-    def has(*names):
-        return all(n in ds for n in names)
 
-    def val(name):
-        return np.asarray(ds[name].values, dtype=float)
+class _MapWriter:
+    """The figures of one :func:`plot_environment` call: field access, norms, saving."""
 
+    def __init__(self, ds, out_dir: Path, dpi: int):
+        self.ds, self.out_dir, self.dpi = ds, out_dir, dpi
+        self.cm = cmocean_module().cm
+        self.written: list[Path] = []
+
+    def has(self, *names) -> bool:
+        return all(n in self.ds for n in names)
+
+    def val(self, name):
+        import numpy as np
+
+        return np.asarray(self.ds[name].values, dtype=float)
+
+    @staticmethod
     def lognorm(a, floor):
+        import matplotlib.colors as mcolors
+        import numpy as np
+
         a = a[np.isfinite(a) & (a > 0)]
         lo = max(float(np.percentile(a, 1)) if a.size else floor, floor)
         hi = max(float(a.max()) if a.size else 1.0, lo * 10)
         return mcolors.LogNorm(lo, hi)
 
-    def save(fig, name):
-        written.append(save_figure(fig, out_dir / name, dpi=dpi))
+    def save(self, fig, name) -> None:
+        import matplotlib.pyplot as plt
+
+        self.written.append(save_figure(fig, self.out_dir / name, dpi=self.dpi))
         plt.close(fig)
 
-    def maps(name, panels, suptitle):
+    def maps(self, name, panels, suptitle) -> None:
+        import matplotlib.pyplot as plt
+
         fig = plt.figure(figsize=(5.2 * len(panels), 4.6))
         for i, p in enumerate(panels, start=1):
-            _panel(fig, len(panels), i, ds, **p)
+            _panel(fig, len(panels), i, self.ds, **p)
         fig.suptitle(suptitle, fontsize=11)
-        save(fig, name)
+        self.save(fig, name)
 
-    maps("bathymetry.png", [dict(values=val("depth"), title="depth", cmap=cmocean.cm.deep,
-                                 label="m", vmin=0)], "Bathymetry (land from the ocean mask)")
-    if has("ice_thickness_mean"):
-        panels = [dict(values=val("ice_thickness_mean"), title="a mean", cmap=cmocean.cm.ice,
-                       label="m", vmin=0)]
-        if has("ice_thickness_std"):
-            panels.append(dict(values=val("ice_thickness_std"), title="b standard deviation",
-                               cmap=cmocean.cm.ice, label="m", vmin=0))
-        maps("fig5_20_sea_ice_thickness.png", panels, "Fig 5.20 Sea-ice thickness")
-    if has("chl_tot_mean"):
-        a = val("chl_tot_mean") / 1e3
-        maps("fig5_21_chlorophyll_ocean.png", [dict(values=a, title="mean", label="g m-2",
-                                                    cmap=cmocean.cm.algae,
-                                                    norm=lognorm(a, 1e-3))],
-             "Fig 5.21 Oceanic chlorophyll (column)")
-    if has("chl_ice_mean"):
-        maps("fig5_22_chlorophyll_ice.png", [dict(values=val("chl_ice_mean") / 1e3,
-                                                  title="mean", label="g m-2",
-                                                  cmap=cmocean.cm.algae, vmin=0)],
-             "Fig 5.22 Ice chlorophyll")
-    if has("cloud_fraction_mean"):
-        maps("fig5_23_cloud_fraction.png", [dict(values=100 * val("cloud_fraction_mean"),
-                                                 title="mean", label="%", cmap=cmocean.cm.gray,
-                                                 vmin=0, vmax=100)], "Fig 5.23 Cloud fraction")
-    if has("par_mean"):
-        maps("fig5_24_par.png", [dict(values=val("par_mean"), title="mean", cmap=cmocean.cm.solar,
-                                      label="J m-2 d-1", vmin=0)], "Fig 5.24 Light (PAR)")
-    if has("npp_ocean"):
-        maps("fig5_25_npp_ocean.png", [dict(values=val("npp_ocean"), title="mean",
-                                            label="g_C m-2 d-1", cmap=cmocean.cm.algae,
-                                            norm=lognorm(val("npp_ocean"), 1e-4))],
-             "Fig 5.25 Oceanic NPP")
-    if has("npp_ice"):
-        maps("fig5_26_npp_ice.png", [dict(values=val("npp_ice"), title="mean",
-                                          label="g_C m-2 d-1", cmap=cmocean.cm.algae, vmin=0)],
-             "Fig 5.26 Sea-ice NPP")
-    panels = [dict(values=val("npp"), title="a mean", label="g_C m-2 d-1",
-                   cmap=cmocean.cm.algae, norm=lognorm(val("npp"), 1e-4))]
-    if has("npp_std"):
-        panels.append(dict(values=val("npp_std"), title="b standard deviation",
-                           label="g_C m-2 d-1", cmap=cmocean.cm.algae, vmin=0))
-    maps("fig5_27_npp.png", panels, "Fig 5.27 Net primary production (combined)")
-    e = val("seabed_energy") / 1e3
-    panels = [dict(values=e, title="a mean", label="kcal m-2 d-1", cmap=cmocean.cm.matter,
-                   norm=lognorm(e, 1e-4))]
-    if has("seabed_energy_std"):
-        panels.append(dict(values=val("seabed_energy_std") / 1e3, title="b standard deviation",
-                           label="kcal m-2 d-1", cmap=cmocean.cm.matter,
-                           norm=lognorm(val("seabed_energy_std") / 1e3, 1e-4)))
-    maps("fig5_28_seabed_energy.png", panels, "Fig 5.28 Available energy at the seabed")
 
-    if has("habitable_share", "habitable_share_south_of_60") and "year" in ds.dims:
+def _mean_and_std(w: _MapWriter, mean: str, std: str, **kw) -> list[dict]:
+    """Panels "a mean" (and "b standard deviation" when *std* is in the dataset)."""
+    panels = [dict(values=w.val(mean), title="a mean", **kw)]
+    if w.has(std):
+        panels.append(dict(values=w.val(std), title="b standard deviation", **kw))
+    return panels
+
+
+def _ice_light_and_production_maps(w: _MapWriter) -> None:
+    """Bathymetry and Figs 5.20-5.27: ice, chlorophyll, clouds, PAR and NPP."""
+    cm = w.cm
+    w.maps("bathymetry.png", [dict(values=w.val("depth"), title="depth", cmap=cm.deep,
+                                   label="m", vmin=0)], "Bathymetry (land from the ocean mask)")
+    if w.has("ice_thickness_mean"):
+        w.maps("fig5_20_sea_ice_thickness.png",
+               _mean_and_std(w, "ice_thickness_mean", "ice_thickness_std", cmap=cm.ice,
+                             label="m", vmin=0), "Fig 5.20 Sea-ice thickness")
+    if w.has("chl_tot_mean"):
+        a = w.val("chl_tot_mean") / 1e3
+        w.maps("fig5_21_chlorophyll_ocean.png", [dict(values=a, title="mean", label="g m-2",
+                                                      cmap=cm.algae,
+                                                      norm=w.lognorm(a, 1e-3))],
+               "Fig 5.21 Oceanic chlorophyll (column)")
+    singles = (
+        ("chl_ice_mean", "fig5_22_chlorophyll_ice.png", "Fig 5.22 Ice chlorophyll",
+         1e-3, dict(label="g m-2", cmap=cm.algae, vmin=0)),
+        ("cloud_fraction_mean", "fig5_23_cloud_fraction.png", "Fig 5.23 Cloud fraction",
+         100.0, dict(label="%", cmap=cm.gray, vmin=0, vmax=100)),
+        ("par_mean", "fig5_24_par.png", "Fig 5.24 Light (PAR)", 1.0,
+         dict(cmap=cm.solar, label="J m-2 d-1", vmin=0)),
+    )
+    for name, file, title, factor, kw in singles:
+        if w.has(name):
+            w.maps(file, [dict(values=factor * w.val(name), title="mean", **kw)], title)
+    if w.has("npp_ocean"):
+        w.maps("fig5_25_npp_ocean.png", [dict(values=w.val("npp_ocean"), title="mean",
+                                              label="g_C m-2 d-1", cmap=cm.algae,
+                                              norm=w.lognorm(w.val("npp_ocean"), 1e-4))],
+               "Fig 5.25 Oceanic NPP")
+    if w.has("npp_ice"):
+        w.maps("fig5_26_npp_ice.png", [dict(values=w.val("npp_ice"), title="mean",
+                                            label="g_C m-2 d-1", cmap=cm.algae, vmin=0)],
+               "Fig 5.26 Sea-ice NPP")
+    panels = [dict(values=w.val("npp"), title="a mean", label="g_C m-2 d-1",
+                   cmap=cm.algae, norm=w.lognorm(w.val("npp"), 1e-4))]
+    if w.has("npp_std"):
+        panels.append(dict(values=w.val("npp_std"), title="b standard deviation",
+                           label="g_C m-2 d-1", cmap=cm.algae, vmin=0))
+    w.maps("fig5_27_npp.png", panels, "Fig 5.27 Net primary production (combined)")
+
+
+def _food_maps(w: _MapWriter) -> None:
+    """Fig 5.28: energy at the seabed and its standard deviation."""
+    cm = w.cm
+    e = w.val("seabed_energy") / 1e3
+    panels = [dict(values=e, title="a mean", label="kcal m-2 d-1", cmap=cm.matter,
+                   norm=w.lognorm(e, 1e-4))]
+    if w.has("seabed_energy_std"):
+        sd = w.val("seabed_energy_std") / 1e3
+        panels.append(dict(values=sd, title="b standard deviation", label="kcal m-2 d-1",
+                           cmap=cm.matter, norm=w.lognorm(sd, 1e-4)))
+    w.maps("fig5_28_seabed_energy.png", panels, "Fig 5.28 Available energy at the seabed")
+
+
+def _habitability_maps(w: _MapWriter, threshold: float) -> None:
+    """Fig 5.30 (habitable share per year) and Fig 5.31 (years habitable)."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    ds = w.ds
+    if w.has("habitable_share", "habitable_share_south_of_60") and "year" in ds.dims:
         years = ds["year"].values
         fig, ax = plt.subplots(figsize=(7, 3.6))
-        w = 0.4
-        ax.bar(years - w / 2, 100 * val("habitable_share"), w, label="all ocean of the grid",
-               color="#3b7ea1")
-        ax.bar(years + w / 2, 100 * val("habitable_share_south_of_60"), w,
+        width = 0.4
+        ax.bar(years - width / 2, 100 * w.val("habitable_share"), width,
+               label="all ocean of the grid", color="#3b7ea1")
+        ax.bar(years + width / 2, 100 * w.val("habitable_share_south_of_60"), width,
                label="ocean south of 60 S", color="#c9a227")
         ax.set_xlabel("year")
         ax.set_ylabel("habitable share, %")
         ax.set_title(f"Fig 5.30 Share of ocean with seabed energy >= {threshold:.2f} "
                      "cal m-2 d-1", fontsize=9)
         ax.legend(fontsize=8)
-        save(fig, "fig5_30_habitable_share.png")
-    if has("years_habitable"):
-        yh = val("years_habitable")
+        w.save(fig, "fig5_30_habitable_share.png")
+    if w.has("years_habitable"):
+        yh = w.val("years_habitable")
         n = int(ds.sizes.get("year", np.nanmax(yh) if np.isfinite(yh).any() else 1))
-        maps("fig5_31_years_habitable.png", [dict(values=np.where(yh > 0, yh, np.nan),
-                                                  title=f"years habitable (of {n})",
-                                                  label="years", cmap=cmocean.cm.thermal_r,
-                                                  vmin=1, vmax=max(n, 1))],
-             "Fig 5.31 Frequency of available energy above the cost of living")
+        w.maps("fig5_31_years_habitable.png", [dict(values=np.where(yh > 0, yh, np.nan),
+                                                    title=f"years habitable (of {n})",
+                                                    label="years", cmap=w.cm.thermal_r,
+                                                    vmin=1, vmax=max(n, 1))],
+               "Fig 5.31 Frequency of available energy above the cost of living")
 
-    ue, vn = rotate_from_grid(val("current_x"), val("current_y"), val("grid_convergence")
-                              if "grid_convergence" in ds else 0.0)
+
+def _current_maps(w: _MapWriter) -> None:
+    """Fig 5.32: direction, speed (with arrows) and the eastward component."""
+    import numpy as np
+
+    from ..environment.grid import rotate_from_grid
+
+    cm = w.cm
+    ue, vn = rotate_from_grid(w.val("current_x"), w.val("current_y"),
+                              w.val("grid_convergence") if w.has("grid_convergence") else 0.0)
     speed = np.hypot(ue, vn)
     bearing = np.degrees(np.arctan2(ue, vn)) % 360.0
     east_max = float(np.nanpercentile(np.abs(ue[np.isfinite(ue)]), 99)) if np.isfinite(
         ue).any() else 1.0
-    maps("fig5_32_currents.png", [
+    w.maps("fig5_32_currents.png", [
         dict(values=np.where(speed > 0, bearing, np.nan), title="a direction (from north)",
-             label="degree", cmap=cmocean.cm.phase, vmin=0, vmax=360),
+             label="degree", cmap=cm.phase, vmin=0, vmax=360),
         dict(values=speed, title="b speed and direction", label="m s-1",
-             cmap=cmocean.cm.speed, vmin=0, arrows=(val("current_x"), val("current_y"))),
+             cmap=cm.speed, vmin=0, arrows=(w.val("current_x"), w.val("current_y"))),
         dict(values=ue, title="c eastward component (westward < 0)", label="m s-1",
-             cmap=cmocean.cm.balance, vmin=-east_max, vmax=east_max)],
+             cmap=cm.balance, vmin=-east_max, vmax=east_max)],
         "Fig 5.32 Surface currents")
 
-    ts = val("tidal_speed")
-    panels = [dict(values=ts, title="a speed", label="m s-1", cmap=cmocean.cm.amp,
-                   norm=lognorm(ts, 1e-4))]
-    if has("tidal_speed_std"):
-        panels.append(dict(values=val("tidal_speed_std"), title="b standard deviation",
-                           label="m s-1", cmap=cmocean.cm.amp,
-                           norm=lognorm(val("tidal_speed_std"), 1e-5)))
-    if has("tidal_axis_bearing"):
-        panels.append(dict(values=val("tidal_axis_bearing") % 180.0,
+
+def _tide_maps(w: _MapWriter) -> None:
+    """Fig 5.33: tidal speed, its standard deviation and the principal axis."""
+    import numpy as np
+
+    cm = w.cm
+    ts = w.val("tidal_speed")
+    panels = [dict(values=ts, title="a speed", label="m s-1", cmap=cm.amp,
+                   norm=w.lognorm(ts, 1e-4))]
+    if w.has("tidal_speed_std"):
+        panels.append(dict(values=w.val("tidal_speed_std"), title="b standard deviation",
+                           label="m s-1", cmap=cm.amp,
+                           norm=w.lognorm(w.val("tidal_speed_std"), 1e-5)))
+    if w.has("tidal_axis_bearing"):
+        panels.append(dict(values=w.val("tidal_axis_bearing") % 180.0,
                            title="c principal axis (bearing mod 180)", label="degree",
-                           cmap=cmocean.cm.phase, vmin=0, vmax=180))
+                           cmap=cm.phase, vmin=0, vmax=180))
     else:
-        panels.append(dict(values=np.degrees(val("tidal_axis")), title="c principal axis",
-                           label="degree from grid x", cmap=cmocean.cm.phase, vmin=-90,
-                           vmax=90))
-    maps("fig5_33_tides.png", panels, "Fig 5.33 Tidal currents")
+        panels.append(dict(values=np.degrees(w.val("tidal_axis")), title="c principal axis",
+                           label="degree from grid x", cmap=cm.phase, vmin=-90, vmax=90))
+    w.maps("fig5_33_tides.png", panels, "Fig 5.33 Tidal currents")
+
+
+def _habitable_scenario_maps(w: _MapWriter, threshold: float) -> None:
+    """Fig 5.35: the habitable seabed of the max / mean / min year maps."""
+    import matplotlib.colors as mcolors
+    import numpy as np
 
     scen = []
     for stat, title in (("max", "a most productive"), ("mean", "b mean"),
                         ("min", "c least productive")):
-        hab = val(f"seabed_energy_{stat}") >= threshold
+        hab = w.val(f"seabed_energy_{stat}") >= threshold
         scen.append(dict(values=np.where(hab, 1.0, np.nan), title=f"{title} (habitable)",
                          label="habitable", cmap=mcolors.ListedColormap(["#e8c33a"]),
                          vmin=0, vmax=1))
-    maps("fig5_35_habitable_scenarios.png", scen,
-         "Fig 5.35 Habitable seabed of the max / mean / min year maps")
-    return written
+    w.maps("fig5_35_habitable_scenarios.png", scen,
+           "Fig 5.35 Habitable seabed of the max / mean / min year maps")
