@@ -100,7 +100,8 @@ def dispersal_report(table, panel: Path, habitat: Path, out: Path, outcomes: str
     return "\n".join(["## Dispersal (the 15 thesis scenarios on the default environment, "
                       "Sec 5.8)", "",
                       "Times in years; in brackets × 16 for the one-in-sixteen rich year "
-                      "(thesis convention).", "", comparison_markdown(table), "", outcomes,
+                      "(thesis convention).", "",
+                      comparison_markdown(table).replace("# ", "### ", 1), "", outcomes,
                       f"![scenario panel]({panel.relative_to(out).as_posix()})",
                       f"![habitable and drift-reachable]({habitat.relative_to(out).as_posix()})",
                       ""])

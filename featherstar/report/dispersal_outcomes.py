@@ -556,25 +556,24 @@ def performance_rows(env: xr.Dataset, performances: dict, *, tides: str = "zigza
     geom = geometry or edge_geometry(env)
     base = load_scenarios(thesis_scenarios_path())
     out = {label: {} for label in performances}
-    drift = {}
+    def share(s, speed, cost):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            run = simulate(env, s.replace(tides=tides, years=years, swim_speed=speed,
+                                          swim_cost=cost), geometry=geom)
+        if progress is not None:
+            progress(s.name)
+        return summarize(run)["colonised_share"] or 0.0
+
     for s in base:
-        origin, kind = s.name.split("-")
-        if not s.swim and kind in drift:
+        key = tuple(s.name.split("-"))
+        if not s.swim:   # drift only: the swimming performance does not enter, run once
+            value = share(s, s.swim_speed, s.swim_cost)
+            for label in performances:
+                out[label][key] = value
             continue
         for label, (speed, cost) in performances.items():
-            if not s.swim and (origin, kind) in drift:
-                out[label][origin, kind] = drift[origin, kind]
-                continue
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", UserWarning)
-                run = simulate(env, s.replace(tides=tides, years=years, swim_speed=speed,
-                                              swim_cost=cost), geometry=geom)
-            share = summarize(run)["colonised_share"] or 0.0
-            out[label][origin, kind] = share
-            if not s.swim:
-                drift[origin, kind] = share
-            if progress is not None:
-                progress(f"{s.name} ({label})")
+            out[label][key] = share(s, speed, cost)
     return out
 
 

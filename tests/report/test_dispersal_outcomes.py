@@ -107,3 +107,19 @@ def test_performance_table_has_one_row_per_set_and_origin():
     rows = [r for r in md.splitlines() if r.startswith("| swim") or r.startswith("| drift")]
     assert len(rows) == 15 and "29.0 mm s⁻¹, 12.30 cal h⁻¹" in md and "18.0 mm s⁻¹" in md
     assert all(r.endswith("| 25.0 % | 50.0 % |") for r in rows)
+
+
+@pytest.mark.slow
+def test_performance_rows_share_the_drift_runs_and_swim_faster_reaches_no_less():
+    from featherstar.report.dispersal_outcomes import SETS, performance_rows
+
+    half = 3_333_076.28
+    env = synthetic_environment(resolution=half / 15, half_width=half, current=(0.02, 0.0))
+    perf = {"slow": (0.005, 12.3), "fast": (0.05, 12.3)}
+    names = []
+    shares = performance_rows(env, perf, years=20, progress=names.append)
+    assert len(names) == 10 * 2 + 5           # drift-only runs once for every performance
+    for o in NAMED_ORIGINS:
+        assert shares["slow"][o, "drift75"] == shares["fast"][o, "drift75"]
+        for kind in SETS[:2]:
+            assert shares["fast"][o, kind] >= shares["slow"][o, kind]
