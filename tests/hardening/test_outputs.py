@@ -284,6 +284,7 @@ def test_lock_holder_pid_is_reported(tmp_path):
     finally:
         os.kill(p.pid, signal.SIGKILL)
         p.wait()
+        p.stdout.close()
     with output_lock(target):                   # stale: the holder is dead
         pass
 
