@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._typing import ArrayLike, BoolArray, FloatArray
 from ..kinematics import ArmKinematics
 from ..morphology import VirtualCrinoid
 from ..units import GRAVITY
@@ -21,14 +22,16 @@ from ..units import GRAVITY
 MOMENT_MODELS = ("cross", "thesis")
 
 
-def cross2(a, b):
+def cross2(a: FloatArray, b: FloatArray) -> FloatArray:
     """z-component of the 2-D cross product a x b (arrays with last axis 2)."""
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
 
-def thesis_moment(r, force):
-    """The moment term of Eq 4.71 as printed, ``R_x y + R_y x`` [N m] (r = (x, y) [m] from the
-    centre of mass to the joint, force R [N]; arrays with last axis 2).
+def thesis_moment(r: FloatArray, force: FloatArray) -> FloatArray:
+    """The moment term of Eq 4.71 as printed, ``R_x y + R_y x`` [N m].
+
+    r = (x, y) [m] is the vector from the centre of mass to the joint and R the force [N];
+    arrays with last axis 2.
 
     Not a moment: unlike the cross product ``x R_y - y R_x`` it changes when the axes are
     rotated, and joint work computed with it does not balance the work of the external forces.
@@ -49,7 +52,8 @@ def added_mass(crinoid: VirtualCrinoid, kin: ArmKinematics) -> np.ndarray:
     return crinoid.water_density * crinoid.segment_volume[None, :] * sin_phi
 
 
-def moment_of_inertia(crinoid: VirtualCrinoid, pose, mass_factor=1.0) -> np.ndarray:
+def moment_of_inertia(crinoid: VirtualCrinoid, pose: BoolArray,
+                      mass_factor: ArrayLike = 1.0) -> np.ndarray:
     """Moment of inertia of each segment about its centre [kg m2] (Eq 4.77-4.80).
 
     Unfolded: brachial cylinder about a transverse axis plus the pinnulars about their own
@@ -98,8 +102,9 @@ class JointLoads:
     inertia: np.ndarray
 
 
-def inverse_dynamics(kin: ArmKinematics, crinoid: VirtualCrinoid, fluid_force, pose, *,
-                     added_mass_on: bool = True, moment: str = "cross") -> JointLoads:
+def inverse_dynamics(kin: ArmKinematics, crinoid: VirtualCrinoid, fluid_force: ArrayLike,
+                     pose: BoolArray, *, added_mass_on: bool = True,
+                     moment: str = "cross") -> JointLoads:
     """Joint forces and moments from tip to base (Eq 4.69-4.72, SPEC §5).
 
     Per segment: ``R_p + R_d + D + F_g = m a`` and
