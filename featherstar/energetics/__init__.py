@@ -1,6 +1,9 @@
-"""Energetics: joint power, energy per hour, cost of transport, MRV, costs of living
-(thesis Sec 4.5-4.6, 4.8; SPEC §5-§7).
+"""Energetics: joint power, energy per hour, cost of transport, MRV, costs of living.
+
+Thesis Sec 4.5-4.6, 4.8; SPEC §5-§7.
 """
+
+from __future__ import annotations
 
 from .living import oxygen_consumption_to_cal_per_day
 from .mrv import MRVResult, maximum_range_velocity

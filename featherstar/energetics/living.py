@@ -9,11 +9,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._typing import ArrayLike, FloatArray
+
 #: Oxycalorific equivalent [cal mg-1 O2] (SPEC §7).
 CAL_PER_MG_O2 = 3.3
 
 
-def oxygen_consumption_to_cal_per_day(rate_mg_o2_per_g_h, mass_g):
+def oxygen_consumption_to_cal_per_day(rate_mg_o2_per_g_h: ArrayLike,
+                                      mass_g: ArrayLike) -> FloatArray:
     """Metabolic cost [cal d-1] from a mass-specific oxygen consumption.
 
     Parameters

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._typing import ArrayLike
 from ..errors import InputError
 from ..units import cot_cal_per_g_km
 
@@ -26,6 +27,10 @@ class MRVResult:
     discrete_min_index: int
 
     def as_dict(self) -> dict:
+        """The MRV in reporting units (speeds [mm s-1], energy [cal h-1], COT [cal g-1 km-1]).
+
+        With the fit coefficients (``fit``) and the index of the sweep row of least COT.
+        """
         return {"v_mrv_mm_s": self.v_mrv * 1e3, "u_mrv_mm_s": self.u_mrv * 1e3,
                 "energy_mrv_cal_h": self.energy_mrv,
                 "cot_vertical_cal_g_km": self.cot_vertical,
@@ -36,7 +41,8 @@ class MRVResult:
                 "discrete_min_index": self.discrete_min_index}
 
 
-def maximum_range_velocity(v, u, energy, mass_g: float) -> MRVResult:
+def maximum_range_velocity(v: ArrayLike, u: ArrayLike, energy: ArrayLike,
+                           mass_g: float) -> MRVResult:
     """MRV by the exponential energy fit of SPEC §6.
 
     Fit ``ln E = a + b v`` by least squares; the cost per distance ``E / v`` is smallest at

@@ -1,11 +1,13 @@
-"""Joint power, energy per hour and the work balance of the arm (thesis Sec 4.5,
-Eq 4.81-4.84; SPEC §5).
+"""Joint power, energy per hour and the work balance of the arm.
+
+Thesis Sec 4.5, Eq 4.81-4.84; SPEC §5.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from .._typing import ArrayLike
 from ..dynamics import JointLoads, joint_angular_velocity
 from ..kinematics import ArmKinematics
 from ..units import joule_per_s_to_cal_per_h
@@ -25,7 +27,7 @@ def joint_power(loads: JointLoads, kin: ArmKinematics, omega: str = "joint") -> 
     return np.abs(loads.moment * joint_angular_velocity(kin, omega))
 
 
-def energy_per_hour(power, arms: int, muscle_efficiency: float = 0.25) -> float:
+def energy_per_hour(power: ArrayLike, arms: int, muscle_efficiency: float = 0.25) -> float:
     """Metabolic energy of swimming [cal h-1] (Eq 4.84 in cal, SPEC §5).
 
     ``E = arms * mean_over_cycle(sum_joints P) * 3600 / 4.1868 / eta``.
@@ -43,7 +45,8 @@ def energy_per_hour(power, arms: int, muscle_efficiency: float = 0.25) -> float:
     return joule_per_s_to_cal_per_h(arms * mean_w / muscle_efficiency)
 
 
-def work_balance(loads: JointLoads, kin: ArmKinematics, fluid_force, gravity_force) -> dict:
+def work_balance(loads: JointLoads, kin: ArmKinematics, fluid_force: ArrayLike,
+                 gravity_force: ArrayLike) -> dict:
     """Work over one cycle in the body frame (SPEC §5 check).
 
     Returns the signed joint work with the joint omega, ``sum M_p (omega_i - omega_(i-1)) dt``,
