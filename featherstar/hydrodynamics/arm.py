@@ -1,5 +1,6 @@
-"""Blade-element forces on the brachials and pinnules of one arm (thesis Sec 4.3.5-4.3.6,
-Eq 4.49-4.55; SPEC §4), and the automatic pinnule pose (Sec 4.2.3).
+"""Blade-element forces on the brachials and pinnules of one arm, and the automatic pinnule pose.
+
+The forces follow thesis Sec 4.3.5-4.3.6, Eq 4.49-4.55 and SPEC §4; the pose Sec 4.2.3.
 
 Arrays are shaped (n_frames, n_seg) or (n_frames, n_seg, 2); pinnulars add an axis
 (n_frames, n_seg, n_pinnulars). Nothing loops over frames, segments or pinnulars.
@@ -11,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._typing import ArrayLike, BoolArray, FloatArray
 from ..errors import InputError
 from ..kinematics import ArmKinematics
 from ..morphology import VirtualCrinoid
@@ -42,7 +44,7 @@ class HydroOptions:
     pinnule_normal: str = "separate"
     unfold_ratio: float = 0.6
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.pinnule_z not in PINNULE_Z:
             raise InputError(f"unknown value {self.pinnule_z!r}", variable="pinnule_z",
                              fix=f"use one of {', '.join(PINNULE_Z)}")
@@ -54,8 +56,9 @@ class HydroOptions:
 
 
 def relative_velocity(kin: ArmKinematics, swim_speed: float) -> np.ndarray:
-    """Segment velocity relative to still water [m s-1]: body-frame velocity plus the
-    swimming velocity (0, v) (SPEC §4). Shape (n_frames, n_seg, 2).
+    """Segment velocity relative to still water [m s-1], shape (n_frames, n_seg, 2).
+
+    The body-frame velocity plus the swimming velocity (0, v) (SPEC §4).
     """
     w = kin.velocity.copy()
     w[..., 1] += swim_speed
@@ -198,7 +201,7 @@ def arm_forces(kin: ArmKinematics, crinoid: VirtualCrinoid, swim_speed: float,
     return ArmForces(brachial=brachial, pinnule=pinnule, pose=pose, reynolds=reynolds)
 
 
-def reynolds_statistics(reynolds) -> dict:
+def reynolds_statistics(reynolds: ArrayLike) -> dict:
     """Summary of cross-flow Reynolds numbers (Sec 5.3, Fig 5.10).
 
     Returns mean, max, share below 1, share below 20 and share above 2000 (where the laminar
@@ -232,8 +235,9 @@ def soft_pinnule_pose(kin: ArmKinematics, swim_speed: float, unfold_ratio: float
 
 
 class PinnularCrossFlowSum:
-    """Sum over the pinnulars of a segment of their cross-flow drag (Eq 4.45-4.46, 4.48), for
-    one normal velocity per segment-frame: all pinnulars of a segment move with the
+    """Sum over the pinnulars of a segment of their cross-flow drag (Eq 4.45-4.46, 4.48).
+
+    For one normal velocity per segment-frame: all pinnulars of a segment move with the
     brachial's centre, so only their diameters and lengths differ.
 
     With each segment's pinnulars sorted by diameter, those at Re >= 1 (Kuemmel) are a prefix
@@ -251,7 +255,8 @@ class PinnularCrossFlowSum:
         Water density [kg m-3] and kinematic viscosity [m2 s-1].
     """
 
-    def __init__(self, diameter, length, rho: float, nu: float, *, _rows=None):
+    def __init__(self, diameter: ArrayLike | None, length: ArrayLike | None, rho: float,
+                 nu: float, *, _rows: tuple[np.ndarray | None, ...] | None = None) -> None:
         if _rows is not None:  # a gathered copy for given segment-frames (see :meth:`rows`)
             self.d, self.length, self.p1, self.p2, self.scale, self.shape = _rows
         else:
@@ -276,7 +281,7 @@ class PinnularCrossFlowSum:
         self.index = np.arange(self.d.shape[0])
         self.columns = np.arange(self.d.shape[1])
 
-    def rows(self, segments) -> PinnularCrossFlowSum:
+    def rows(self, segments: ArrayLike) -> PinnularCrossFlowSum:
         """The sums for one segment-frame per entry of *segments* (segment indices)."""
         s = np.asarray(segments)
         scale = None if self.scale is None else self.scale[s]
@@ -284,7 +289,7 @@ class PinnularCrossFlowSum:
                                     _rows=(self.d[s], self.length[s], self.p1[s], self.p2[s],
                                            scale, self.shape))
 
-    def __call__(self, u) -> np.ndarray:
+    def __call__(self, u: FloatArray) -> np.ndarray:
         """Summed signed force [N] for the normal velocities *u* [m s-1], one per row."""
         a = np.abs(u)
         x = a / self.nu
@@ -336,9 +341,9 @@ class ArmThrust:
         The crinoid's sorted pinnular geometry, to share between poses.
     """
 
-    def __init__(self, kin: ArmKinematics, crinoid: VirtualCrinoid, pose,
+    def __init__(self, kin: ArmKinematics, crinoid: VirtualCrinoid, pose: BoolArray,
                  options: HydroOptions | None = None,
-                 pinnule_sums: PinnularCrossFlowSum | None = None):
+                 pinnule_sums: PinnularCrossFlowSum | None = None) -> None:
         opt = options or HydroOptions()
         pose = np.asarray(pose, dtype=bool)
         if crinoid.pinnules_per_brachial == 0:

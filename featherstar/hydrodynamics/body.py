@@ -1,21 +1,23 @@
-"""Drag of the passive body parts: calyx, cirri and primibrachials (thesis Sec 4.3.7-4.3.8,
-Eq 4.56-4.57, 4.60; SPEC §2, §4).
+"""Drag of the passive body parts: calyx, cirri and primibrachials.
+
+Thesis Sec 4.3.7-4.3.8, Eq 4.56-4.57, 4.60; SPEC §2, §4.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from .._typing import ArrayLike, FloatArray
 from ..morphology import VirtualCrinoid
 from .drag import cylinder_axial_force, cylinder_cross_flow_force, stokes_sphere_drag
 
 
-def calyx_drag(crinoid: VirtualCrinoid, speed):
+def calyx_drag(crinoid: VirtualCrinoid, speed: ArrayLike) -> FloatArray:
     """Stokes drag of the calyx sphere [N], positive magnitude against motion (Eq 4.56)."""
     return -stokes_sphere_drag(speed, crinoid.calyx_diameter, crinoid.dynamic_viscosity)
 
 
-def cirri_drag(crinoid: VirtualCrinoid, speed):
+def cirri_drag(crinoid: VirtualCrinoid, speed: ArrayLike) -> FloatArray:
     """Drag of all cirri [N] along the swimming axis (Eq 4.60).
 
     Each cirral is a cylinder at ``cirri_angle`` to the oral-aboral axis: the flow splits into
@@ -31,7 +33,7 @@ def cirri_drag(crinoid: VirtualCrinoid, speed):
     return crinoid.cirri * (axial + normal).sum(axis=-1)
 
 
-def primibrachial_drag(crinoid: VirtualCrinoid, speed):
+def primibrachial_drag(crinoid: VirtualCrinoid, speed: ArrayLike) -> FloatArray:
     """Drag of the primibrachials [N]: cylinders lying across the flow (Eq 4.57, 6 F_pri)."""
     f = cylinder_cross_flow_force(speed, crinoid.primibrachial_diameter,
                                   crinoid.primibrachial_length, crinoid.water_density,
@@ -39,7 +41,7 @@ def primibrachial_drag(crinoid: VirtualCrinoid, speed):
     return -crinoid.primibrachials * f
 
 
-def body_drag(crinoid: VirtualCrinoid, speed):
+def body_drag(crinoid: VirtualCrinoid, speed: ArrayLike) -> FloatArray:
     """Total passive-body drag [N] (calyx + cirri + primibrachials) at swimming speed [m s-1].
 
     Positive for positive speed (it opposes the motion).

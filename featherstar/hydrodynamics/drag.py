@@ -1,5 +1,6 @@
-"""Drag coefficients and drag forces of cylinders and spheres at low Reynolds number
-(thesis Sec 4.3.3-4.3.4, 4.3.7; SPEC §4).
+"""Drag coefficients and drag forces of cylinders and spheres at low Reynolds number.
+
+Thesis Sec 4.3.3-4.3.4, 4.3.7; SPEC §4.
 
 Force functions return the *signed* force component opposing a signed velocity component,
 ``F = -1/2 rho c_d A |u| u`` (Eq 4.48 read as SPEC §4 prescribes), and are safe at u = 0.
@@ -9,11 +10,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._typing import ArrayLike, FloatArray
+
 #: Upper Reynolds number of the analytic laminar formulas (Kuemmel 2007).
 RE_LAMINAR_MAX = 2000.0
 
 
-def reynolds_number(speed, length, kinematic_viscosity):
+def reynolds_number(speed: ArrayLike, length: ArrayLike,
+                    kinematic_viscosity: float) -> FloatArray:
     """Reynolds number Re = |u| L / nu (Eq 3.1).
 
     Parameters
@@ -28,7 +32,7 @@ def reynolds_number(speed, length, kinematic_viscosity):
     return np.abs(speed) * length / kinematic_viscosity
 
 
-def lamb_drag_coefficient(re):
+def lamb_drag_coefficient(re: ArrayLike) -> FloatArray:
     """Lamb (1932) drag coefficient of a cylinder in cross flow, Re < 1 (Eq 4.45).
 
     ``c_d = 8 pi / (Re (2 - ln Re))`` with the natural logarithm (SPEC §4).
@@ -42,9 +46,10 @@ def lamb_drag_coefficient(re):
     return 8.0 * np.pi / (re * (2.0 - np.log(re)))
 
 
-def kummel_drag_coefficient(re):
-    """Kuemmel (2007, p. 233) drag coefficient of a cylinder in cross flow, 1 <= Re <= 2000
-    (Eq 4.46): ``c_d = 0.94 + 10 Re^(-2/3)``.
+def kummel_drag_coefficient(re: ArrayLike) -> FloatArray:
+    """Kuemmel (2007, p. 233) drag coefficient of a cylinder in cross flow, 1 <= Re <= 2000.
+
+    ``c_d = 0.94 + 10 Re^(-2/3)`` (Eq 4.46).
 
     Parameters
     ----------
@@ -55,7 +60,7 @@ def kummel_drag_coefficient(re):
     return 0.94 + 10.0 * re ** (-2.0 / 3.0)
 
 
-def cylinder_cross_flow_drag_coefficient(re):
+def cylinder_cross_flow_drag_coefficient(re: ArrayLike) -> FloatArray:
     """Cross-flow drag coefficient: Lamb below Re = 1, Kuemmel above (Eq 4.45-4.46)."""
     re = np.asarray(re, dtype=float)
     safe = np.where(re > 0, re, 1.0)
@@ -63,14 +68,16 @@ def cylinder_cross_flow_drag_coefficient(re):
                     kummel_drag_coefficient(safe))
 
 
-def flat_plate_drag_coefficient(re):
-    """Laminar flat-plate skin-friction coefficient ``c_d = 1.328 / sqrt(Re)`` (Eq 4.47;
-    Schlichting et al. 2006, Eq 6.59), Re based on the length along the flow.
+def flat_plate_drag_coefficient(re: ArrayLike) -> FloatArray:
+    """Laminar flat-plate skin-friction coefficient ``c_d = 1.328 / sqrt(Re)``.
+
+    Eq 4.47 (Schlichting et al. 2006, Eq 6.59), with Re based on the length along the flow.
     """
     return 1.328 / np.sqrt(np.asarray(re, dtype=float))
 
 
-def cylinder_cross_flow_force(u_normal, diameter, length, density, kinematic_viscosity):
+def cylinder_cross_flow_force(u_normal: ArrayLike, diameter: ArrayLike, length: ArrayLike,
+                              density: float, kinematic_viscosity: float) -> FloatArray:
     """Signed drag [N] on a cylinder from the velocity component normal to its axis.
 
     ``F = -1/2 rho c_d (l d) |u| u`` with Re = |u| d / nu and c_d from Lamb (Re < 1) or
@@ -98,7 +105,8 @@ def cylinder_cross_flow_force(u_normal, diameter, length, density, kinematic_vis
     return -0.5 * density * length * kinematic_viscosity * cd_re * u
 
 
-def cylinder_axial_force(u_axial, diameter, length, density, kinematic_viscosity):
+def cylinder_axial_force(u_axial: ArrayLike, diameter: ArrayLike, length: ArrayLike,
+                         density: float, kinematic_viscosity: float) -> FloatArray:
     """Signed skin-friction drag [N] on a cylinder from the velocity along its axis.
 
     Flat-plate law (Eq 4.47) on the wetted area pi d l with Re = |u| l / nu:
@@ -120,7 +128,8 @@ def cylinder_axial_force(u_axial, diameter, length, density, kinematic_viscosity
         np.abs(u)) * u
 
 
-def stokes_sphere_drag(speed, diameter, dynamic_viscosity):
+def stokes_sphere_drag(speed: ArrayLike, diameter: float,
+                       dynamic_viscosity: float) -> FloatArray:
     """Stokes (1851) drag of a sphere, ``F = 3 pi mu u d`` [N] (Eq 4.56), signed against u.
 
     Parameters
