@@ -1,5 +1,6 @@
-"""Swimming performance: thrust, vertical and horizontal speed, maximum payload
-(thesis Sec 4.3.8-4.3.9, Eq 4.57-4.66; SPEC §4).
+"""Swimming performance: thrust, vertical and horizontal speed, maximum payload.
+
+Thesis Sec 4.3.8-4.3.9, Eq 4.57-4.66; SPEC §4.
 
 Forces are cycle means (Eq 4.62) of ``arms`` identical arms (Eq 4.57), y-components only.
 The pinnule pose depends on the swimming speed; pose and speed are solved together by a
@@ -8,11 +9,13 @@ fixed-point iteration whose inner step is a bracketing root finder (``scipy.opti
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import brentq
 
+from .._typing import BoolArray
 from ..errors import ConvergenceError
 from ..hydrodynamics import ArmForces, HydroOptions, arm_forces, body_drag, pinnule_pose
 from ..hydrodynamics.arm import ArmThrust, PinnularCrossFlowSum
@@ -26,7 +29,8 @@ SPEED_MAX = 2.0
 POSE_CACHE = 8
 
 
-def _bracket(f, start: float, factor: float = 1.3):
+def _bracket(f: Callable[[float], float], start: float,
+             factor: float = 1.3) -> tuple[float, float] | None:
     """Bracket [lo, hi] with f(lo) > 0 >= f(hi), grown around *start* [m s-1].
 
     The step factor squares at every step (1.02, 1.04, 1.08, ...), so a close *start* gives
@@ -66,11 +70,11 @@ class SwimmingModel:
         """Pinnule pose at swimming speed [m s-1] (Sec 4.2.3)."""
         return pinnule_pose(self.kinematics, speed, self.options.unfold_ratio)
 
-    def forces(self, speed: float, pose=None) -> ArmForces:
+    def forces(self, speed: float, pose: BoolArray | None = None) -> ArmForces:
         """Forces on one arm at swimming speed [m s-1] (pose from the speed by default)."""
         return arm_forces(self.kinematics, self.crinoid, speed, pose, self.options)
 
-    def arm_force(self, speed: float, pose=None) -> float:
+    def arm_force(self, speed: float, pose: BoolArray | None = None) -> float:
         """Net cycle-mean y-force of all arms [N] (Eq 4.57-4.59, 4.62).
 
         Evaluated by an :class:`~featherstar.hydrodynamics.arm.ArmThrust` kept per pose (the
@@ -106,7 +110,8 @@ class SwimmingModel:
         """T0: net arm force at zero swimming speed [N] (SPEC §4; Tab 5.5)."""
         return self.arm_force(0.0)
 
-    def solve_speed(self, residual, *, guess: float | None = None, tol: float = 1e-5,
+    def solve_speed(self, residual: Callable[[float, BoolArray], float], *,
+                    guess: float | None = None, tol: float = 1e-5,
                     max_iter: int = 60) -> float:
         """Solve ``residual(v, pose) = 0`` for v with the pose solved together (SPEC §4).
 
