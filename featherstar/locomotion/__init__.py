@@ -1,5 +1,6 @@
-"""The locomotion chain (thesis ch. 4.1-4.6): from tracked points to speed, payload, energy,
-COT and the MRV, and the fit of the reference stroke.
+"""The locomotion chain (thesis ch. 4.1-4.6) and the fit of the reference stroke.
+
+The chain goes from tracked points to speed, payload, energy, COT and the MRV.
 
 The public face: :class:`LocomotionChain`, :class:`AnalysisOptions`, :func:`build_model`,
 :func:`analyse`, :func:`frequency_sweep`, :func:`pinnule_angle_study`; the sweep-table MRV
@@ -8,6 +9,8 @@ The public face: :class:`LocomotionChain`, :class:`AnalysisOptions`, :func:`buil
 (:func:`ensemble_swim`, :func:`ensemble_mrv`) and the species feed
 (:func:`swim_performance_from_mrv`, :func:`write_performance`).
 """
+
+from __future__ import annotations
 
 from .chain import (
     STEPS,

@@ -1,5 +1,7 @@
-"""The locomotion chain: tracked points -> crinoid -> kinematics -> forces and speeds -> loads
--> energy -> COT, and the stroke-frequency sweep -> MRV (thesis Sec 4.1-4.6, results 5.2-5.6).
+"""The locomotion chain from tracked points to the MRV (thesis Sec 4.1-4.6, results 5.2-5.6).
+
+Tracked points -> crinoid -> kinematics -> forces and speeds -> loads -> energy -> COT, and the
+stroke-frequency sweep -> MRV.
 
 This module is the one place that knows the order of the steps; the step packages below it
 (:mod:`~featherstar.seawater`, :mod:`~featherstar.morphology`, :mod:`~featherstar.kinematics`,
@@ -29,6 +31,7 @@ on the model so that :func:`analyse` and :func:`frequency_sweep` honour them.
 from __future__ import annotations
 
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -99,7 +102,7 @@ class AnalysisOptions:
     seawater_method: str | None = None
     hydro: HydroOptions = field(default_factory=HydroOptions)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.omega not in OMEGA_MODELS:
             raise InputError(f"unknown value {self.omega!r}", variable="omega",
                              fix="use joint or segment")
@@ -114,8 +117,9 @@ class AnalysisOptions:
 
 @dataclass(frozen=True)
 class LocomotionModel(SwimmingModel):
-    """A :class:`~featherstar.performance.SwimmingModel` that remembers the chain's options,
-    so that the later steps (loads, energy, sweep) honour them.
+    """A :class:`~featherstar.performance.SwimmingModel` that remembers the chain's options.
+
+    The later steps (loads, energy, sweep) honour them.
     """
 
     analysis_options: AnalysisOptions = field(default_factory=AnalysisOptions)
@@ -173,6 +177,7 @@ class SwimAnalysis:
 
     @property
     def crinoid(self) -> VirtualCrinoid:
+        """The virtual crinoid of the model."""
         return self.model.crinoid
 
     @property
@@ -202,6 +207,12 @@ class SwimAnalysis:
         return float(np.abs(self.loads.moment[:, 0]).max())
 
     def as_dict(self) -> dict:
+        """The results in reporting units (mN, mm s-1, g, cal h-1, cal g-1 km-1, Hz).
+
+        Forces, speeds, payload, energy with both omega definitions, COT, the Reynolds
+        statistics, the replay's frames and frequency, the mass, the work-balance residual
+        and the fluid-work energy floor.
+        """
         p = self.performance
         kin = self.model.kinematics
         return {
@@ -227,9 +238,10 @@ class SwimAnalysis:
         }
 
 
-def model_options(model: SwimmingModel, **overrides) -> AnalysisOptions:
-    """The chain options of *model* (defaults for a plain SwimmingModel), with *overrides*
-    that are not None applied.
+def model_options(model: SwimmingModel, **overrides: object) -> AnalysisOptions:
+    """The chain options of *model*, with the *overrides* that are not None applied.
+
+    A plain SwimmingModel (no stored options) gives the defaults with its hydrodynamic options.
     """
     base = getattr(model, "analysis_options", None) or AnalysisOptions(hydro=model.options)
     changes = {k: v for k, v in overrides.items() if v is not None}
@@ -285,6 +297,11 @@ class SweepResult:
     mrv: MRVResult | None
 
     def table(self) -> list[dict]:
+        """The sweep as rows, one per analysis (frame rate).
+
+        Columns: fps, frequency [Hz], v and u [mm s-1], E [cal h-1], COT [cal g-1 km-1],
+        T0 [mN] and payload [g].
+        """
         rows = []
         for a in self.analyses:
             kin = a.model.kinematics
@@ -297,15 +314,19 @@ class SweepResult:
         return rows
 
     def as_dict(self) -> dict:
+        """The MRV (:meth:`MRVResult.as_dict`, empty without an MRV) with the table as ``sweep``."""
         out = self.mrv.as_dict() if self.mrv is not None else {}
         out["sweep"] = self.table()
         return out
 
 
-def frequency_sweep(model: SwimmingModel, fps_values=SWEEP_FPS, *, omega: str | None = None,
-                    added_mass: bool | None = None, moment: str | None = None) -> SweepResult:
-    """Step *sweep*: replay the cycle at each frame rate (Sec 4.6, Tab 4.4) and fit the MRV
-    (SPEC §6). The model's chain options are honoured (keywords override them).
+def frequency_sweep(model: SwimmingModel, fps_values: Sequence[float] = SWEEP_FPS, *,
+                    omega: str | None = None, added_mass: bool | None = None,
+                    moment: str | None = None) -> SweepResult:
+    """Step *sweep*: replay the cycle at each frame rate and fit the MRV (Sec 4.6, Tab 4.4).
+
+    The MRV fit is that of SPEC §6. The model's chain options are honoured (keywords override
+    them).
     """
     opt = model_options(model, omega=omega, added_mass=added_mass, moment=moment)
     analyses = []
@@ -334,7 +355,7 @@ PINNULE_STUDY_ANGLES = (None, 20.0, 45.0, 67.0, 90.0)
 
 
 def pinnule_angle_study(arm: TrackedArm, species: Species | str | None = None,
-                        angles=PINNULE_STUDY_ANGLES,
+                        angles: Sequence[float | None] = PINNULE_STUDY_ANGLES,
                         options: AnalysisOptions | None = None) -> list[dict]:
     """Thrust, payload and vertical speed for several pinnule angles (Tab 5.5).
 
@@ -361,8 +382,10 @@ def pinnule_angle_study(arm: TrackedArm, species: Species | str | None = None,
 
 @dataclass(frozen=True)
 class LocomotionChain:
-    """The locomotion chain as one object (pvlib's ``ModelChain`` pattern): a species and the
-    options of every step; :meth:`run` analyses one stroke, :meth:`sweep` adds the MRV.
+    """The locomotion chain as one object (pvlib's ``ModelChain`` pattern).
+
+    A species and the options of every step; :meth:`run` analyses one stroke, :meth:`sweep`
+    adds the MRV.
 
     Examples
     --------
@@ -384,6 +407,6 @@ class LocomotionChain:
         """Steps *water* to *energy* for one stroke."""
         return analyse(self.model(arm))
 
-    def sweep(self, arm: TrackedArm, fps_values=SWEEP_FPS) -> SweepResult:
+    def sweep(self, arm: TrackedArm, fps_values: Sequence[float] = SWEEP_FPS) -> SweepResult:
         """All steps: the frequency sweep and its MRV."""
         return frequency_sweep(self.model(arm), fps_values)

@@ -1,21 +1,30 @@
-"""Locomotion analysis of every tracked cycle and of their average (thesis Sec 4.2.2,
-Fig 5.11: the averaged model, filled, against the single cycles, open).
+"""Locomotion analysis of every tracked cycle and of their average (thesis Sec 4.2.2).
+
+As Fig 5.11: the averaged model, filled, against the single cycles, open.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ..kinematics import TrackedArm, fit_arm_splines
-from .chain import AnalysisOptions, analyse, build_model
+from ..morphology import Species
+from .chain import AnalysisOptions, SwimAnalysis, analyse, build_model
+
+if TYPE_CHECKING:
+    from ..tracking.cycles import Cycle, CycleAverage
 
 
-def _scalar_outputs(analysis) -> dict:
+def _scalar_outputs(analysis: SwimAnalysis) -> dict:
     d = analysis.as_dict()
     return {k: float(v) for k, v in d.items() if isinstance(v, int | float)}
 
 
-def cycle_performance(average, cycles, species=None,
+def cycle_performance(average: CycleAverage, cycles: Sequence[Cycle],
+                      species: Species | str | None = None,
                       options: AnalysisOptions | None = None) -> dict:
     """Run the locomotion chain on the averaged model and on each cycle (Fig 5.11).
 
@@ -37,7 +46,7 @@ def cycle_performance(average, cycles, species=None,
         ``average`` (scalar outputs of the averaged model), ``cycles`` (mean and s.d. of each
         output over the cycles) and ``per_cycle`` (the outputs of every cycle).
     """
-    def run(arm):
+    def run(arm: TrackedArm) -> dict:
         return _scalar_outputs(analyse(build_model(arm, species, options)))
 
     mean = run(average.to_tracked_arm())

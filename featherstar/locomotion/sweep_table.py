@@ -8,11 +8,13 @@ from __future__ import annotations
 
 import csv
 import io
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from .._typing import PathLike
 from ..energetics import MRVResult, maximum_range_velocity
 from ..errors import InputError
 from ..units import cot_cal_per_g_km
@@ -21,7 +23,7 @@ from ..units import cot_cal_per_g_km
 SWEEP_COLUMNS = ("frequency_hz", "v_mm_s", "u_mm_s", "energy_cal_h")
 
 
-def read_sweep_table(path) -> list[dict]:
+def read_sweep_table(path: PathLike) -> list[dict]:
     """Read a sweep table: CSV with columns ``frequency_hz,v_mm_s,u_mm_s,energy_cal_h``.
 
     Lines starting with ``#`` are comments. Every value must be a finite number and the table
@@ -83,7 +85,7 @@ class TableSweep:
         return out
 
 
-def mrv_from_sweep_table(rows, mass_g: float) -> TableSweep:
+def mrv_from_sweep_table(rows: Sequence[dict] | str | Path, mass_g: float) -> TableSweep:
     """MRV of a sweep table by the fit of SPEC §6 (``ln E = a + b v``, v_MRV = 1/b).
 
     Parameters

@@ -1,5 +1,6 @@
-"""Against other swimmers (thesis Sec 6.3, Tab 6.1, Fig 6.3): our MRV next to a fish of the
-same mass from published allometries.
+"""Against other swimmers (thesis Sec 6.3, Tab 6.1, Fig 6.3).
+
+Our MRV next to a fish of the same mass from published allometries.
 
 Allometries as the thesis uses them:
 
@@ -20,7 +21,10 @@ from dataclasses import replace
 
 import numpy as np
 
+from .._typing import ArrayLike, FloatArray
+from ..performance.swimming import SwimmingModel
 from ..units import CALORIE
+from .chain import SweepResult
 
 #: 1 J kg-1 m-1 in cal g-1 km-1.
 J_PER_KG_M_IN_CAL_PER_G_KM = 1.0 / CALORIE
@@ -30,23 +34,27 @@ UNDULATION_FACTOR = 3.0
 FISH_VOLUME_PER_MASS = 1e-3
 
 
-def videler_mrv_speed(mass_kg):
-    """Most efficient (maximum range) swimming speed of a fish, ``0.47 m^0.17`` [m s-1]
-    (Videler 1993; thesis Sec 6.3). *mass_kg* [kg].
+def videler_mrv_speed(mass_kg: ArrayLike) -> FloatArray:
+    """Most efficient (maximum range) swimming speed of a fish, ``0.47 m^0.17`` [m s-1].
+
+    Videler (1993); thesis Sec 6.3. *mass_kg* [kg].
     """
     return 0.47 * np.asarray(mass_kg, dtype=float) ** 0.17
 
 
-def videler_cot(mass_kg):
-    """Cost of transport of a fish at its MRV, ``1.1 m^-0.38`` J kg-1 m-1 (Videler 1993), in
-    cal g-1 km-1 [= 1/4.1868 of the J kg-1 m-1 value]. *mass_kg* [kg].
+def videler_cot(mass_kg: ArrayLike) -> FloatArray:
+    """Cost of transport of a fish at its MRV [cal g-1 km-1] (Videler 1993).
+
+    Videler's ``1.1 m^-0.38`` is in J kg-1 m-1; returned in cal g-1 km-1 [= 1/4.1868 of the
+    J kg-1 m-1 value]. *mass_kg* [kg].
     """
     return 1.1 * np.asarray(mass_kg, dtype=float) ** -0.38 * J_PER_KG_M_IN_CAL_PER_G_KM
 
 
-def brett_glass_cot(mass_g):
-    """Cost of transport of sockeye salmon, ``1.416 m^-0.25`` [cal g-1 km-1], *mass_g* [g]
-    (Brett & Glass 1973; thesis Sec 6.3).
+def brett_glass_cot(mass_g: ArrayLike) -> FloatArray:
+    """Cost of transport of sockeye salmon, ``1.416 m^-0.25`` [cal g-1 km-1].
+
+    *mass_g* [g] (Brett & Glass 1973; thesis Sec 6.3).
     """
     return 1.416 * np.asarray(mass_g, dtype=float) ** -0.25
 
@@ -75,9 +83,10 @@ def fish_drag(mass_kg: float, speed: float, kinematic_viscosity: float, density:
     return float(undulation * c * mass_kg * speed**2)
 
 
-def mrv_frame_rate(sweep) -> float:
-    """Frame rate [s-1] at which the sweep's vertical speed equals v_MRV (linear
-    interpolation of v over fps).
+def mrv_frame_rate(sweep: SweepResult) -> float:
+    """Frame rate [s-1] at which the sweep's vertical speed equals v_MRV.
+
+    By linear interpolation of v over fps.
     """
     rows = sweep.table()
     fps = np.array([r["fps"] for r in rows])
@@ -86,7 +95,7 @@ def mrv_frame_rate(sweep) -> float:
     return float(np.interp(sweep.mrv.v_mrv, v[ok], fps[ok]))
 
 
-def swimmer_comparison(model, sweep) -> dict:
+def swimmer_comparison(model: SwimmingModel, sweep: SweepResult) -> dict:
     """Our MRV next to a fish of the same mass (Tab 6.1).
 
     Parameters
