@@ -1,5 +1,7 @@
-"""Uncertainty where the published data do not decide: the locomotion chain over a stroke
-ensemble (issue 11).
+"""Uncertainty where the published data do not decide: the chain over a stroke ensemble.
+
+The locomotion chain runs over every member of the stroke ensemble (docs/decisions.md,
+"Stroke ensemble").
 
 Every member of a :class:`~featherstar.locomotion.strokes.StrokeEnsemble` meets the
 descriptors, T0 and v(15 fps) equally well; what the members disagree on (energy, joint
@@ -9,8 +11,12 @@ and the range (min, max) of every scalar output.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
+from ..kinematics import TrackedArm
+from ..morphology import Species
 from .chain import SWEEP_FPS, AnalysisOptions, analyse, build_model, frequency_sweep
 from .strokes import StrokeEnsemble, load_stroke_ensemble
 
@@ -58,17 +64,20 @@ def summarise(rows: list[dict]) -> dict:
     return _nest(out)
 
 
-def ensemble_analyses(ensemble: StrokeEnsemble | None = None, species=None,
+def ensemble_analyses(ensemble: StrokeEnsemble | None = None,
+                      species: Species | str | None = None,
                       options: AnalysisOptions | None = None) -> list:
     """:func:`~featherstar.locomotion.analyse` of every member (default: shipped ensemble)."""
     ens = ensemble or load_stroke_ensemble()
     return [analyse(build_model(a, species, options)) for a in ens.arms()]
 
 
-def ensemble_swim(ensemble: StrokeEnsemble | None = None, species=None,
+def ensemble_swim(ensemble: StrokeEnsemble | None = None,
+                  species: Species | str | None = None,
                   options: AnalysisOptions | None = None) -> dict:
-    """Median and range of every ``featherstar swim`` output over the ensemble, plus the peak
-    base-joint moment [mN m] (Sec 5.4).
+    """Median and range of every ``featherstar swim`` output over the ensemble.
+
+    Plus the peak base-joint moment [mN m] (Sec 5.4).
     """
     rows = []
     for a in ensemble_analyses(ensemble, species, options):
@@ -76,14 +85,17 @@ def ensemble_swim(ensemble: StrokeEnsemble | None = None, species=None,
     return summarise(rows) | {"members": len(rows)}
 
 
-def ensemble_sweeps(ensemble: StrokeEnsemble | None = None, species=None,
-                    options: AnalysisOptions | None = None, fps_values=SWEEP_FPS) -> list:
+def ensemble_sweeps(ensemble: StrokeEnsemble | None = None,
+                    species: Species | str | None = None,
+                    options: AnalysisOptions | None = None,
+                    fps_values: Sequence[float] = SWEEP_FPS) -> list:
     """:func:`~featherstar.locomotion.frequency_sweep` of every member."""
     ens = ensemble or load_stroke_ensemble()
     return [frequency_sweep(build_model(a, species, options), fps_values) for a in ens.arms()]
 
 
-def _member_mrv(job) -> dict:
+def _member_mrv(job: tuple[TrackedArm, Species | str | None, AnalysisOptions | None,
+                           tuple[float, ...]]) -> dict:
     arm, species, options, fps_values = job
     d = frequency_sweep(build_model(arm, species, options), fps_values).as_dict()
     table = d.pop("sweep")
@@ -91,11 +103,13 @@ def _member_mrv(job) -> dict:
     return d
 
 
-def ensemble_mrv(ensemble: StrokeEnsemble | None = None, species=None,
-                 options: AnalysisOptions | None = None, fps_values=SWEEP_FPS, *,
-                 workers: int = 1) -> dict:
-    """Median and range of every ``featherstar mrv`` output over the ensemble (the MRV and
-    each sweep row, row by row).
+def ensemble_mrv(ensemble: StrokeEnsemble | None = None,
+                 species: Species | str | None = None,
+                 options: AnalysisOptions | None = None,
+                 fps_values: Sequence[float] = SWEEP_FPS, *, workers: int = 1) -> dict:
+    """Median and range of every ``featherstar mrv`` output over the ensemble.
+
+    The MRV and each sweep row, row by row.
 
     Parameters
     ----------

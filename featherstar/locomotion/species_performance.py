@@ -1,12 +1,15 @@
-"""The feed into dispersal: a stroke's MRV as a species file's ``[performance]`` table
-(issue 11 item 5; thesis Sec 4.6, Tab 5.7, 5.9).
+"""The feed into dispersal: a stroke's MRV as a species file's ``[performance]`` table.
+
+Thesis Sec 4.6, Tab 5.7, 5.9; docs/decisions.md, "Species ``[performance]``".
 """
 
 from __future__ import annotations
 
 import datetime as _dt
+from pathlib import Path
 
 from .. import __version__
+from .._typing import PathLike
 from ..energetics import MRVResult
 from ..errors import InputError
 from ..morphology import SwimPerformance, write_species_with_performance
@@ -44,8 +47,9 @@ def swim_performance_from_mrv(mrv: MRVResult, stroke: str, *,
         date=date or _dt.datetime.now(_dt.UTC).date().isoformat(), **kw)
 
 
-def write_performance(species, performance: SwimPerformance, out):
-    """Write a copy of *species* (preset name or TOML file) with *performance* as its
-    ``[performance]`` table; returns the path.
+def write_performance(species: PathLike, performance: SwimPerformance, out: PathLike) -> Path:
+    """Write a copy of *species* with *performance* as its ``[performance]`` table.
+
+    *species* is a preset name or a TOML file; returns the path written (*out*).
     """
     return write_species_with_performance(species, performance, out)
