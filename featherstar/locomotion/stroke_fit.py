@@ -1,5 +1,7 @@
-"""Fit of the reference stroke to the published descriptors and targets (SPEC §3; thesis
-Sec 5.2-5.3, Fig 5.7-5.9, Tab 5.3, 5.5; issue 11).
+"""Fit of the reference stroke to the published descriptors and targets (SPEC §3).
+
+Thesis Sec 5.2-5.3, Fig 5.7-5.9, Tab 5.3, 5.5; the choices are in docs/decisions.md ("Robust
+stroke fit", "Speed calibration target").
 
 The parametric stroke and its kinematic descriptors are in
 :mod:`featherstar.kinematics.reference`; the fit lives here, next to the locomotion chain,
@@ -24,15 +26,17 @@ grouped into basins by the distance of the fitted parameters.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import least_squares
 
+from .._typing import ArrayLike, FloatArray, PathLike
 from ..errors import InputError
 from ..hydrodynamics import arm_forces, body_drag
 from ..hydrodynamics.arm import soft_pinnule_pose
-from ..kinematics import arm_kinematics
+from ..kinematics import ArmKinematics, arm_kinematics
 from ..kinematics.reference import (
     DESCRIPTOR_SCALES,
     DESCRIPTORS,
@@ -46,6 +50,7 @@ from ..kinematics.reference import (
     stroke_arm,
     stroke_descriptors,
 )
+from ..morphology import VirtualCrinoid
 
 #: Published vertical speed at 15 fps (Tab 5.3, 5.7) [m s-1], the ``calibrate_speed`` target.
 SPEED_TARGET = REFERENCE_SPEED
@@ -64,19 +69,21 @@ TIP_SCALE = 0.1
 BASIN_DISTANCE = 0.05
 
 
-def stroke_kinematics(params: StrokeParameters, brachial_lengths):
-    """Kinematics of the parametric stroke through the full pipeline (spline, slicing,
-    smoothing, derivatives; SPEC §3).
+def stroke_kinematics(params: StrokeParameters, brachial_lengths: ArrayLike) -> ArmKinematics:
+    """Kinematics of the parametric stroke through the full pipeline (SPEC §3).
+
+    Spline, slicing, smoothing, derivatives; *brachial_lengths* [m].
     """
     return arm_kinematics(stroke_arm(params), brachial_lengths)
 
 
-def zero_speed_thrust(kin, crinoid) -> float:
+def zero_speed_thrust(kin: ArmKinematics, crinoid: VirtualCrinoid) -> float:
     """Net arm force of all arms at zero swimming speed, T0 [N] (SPEC §4, Tab 5.5)."""
     return crinoid.arms * arm_forces(kin, crinoid, 0.0).cycle_mean_y
 
 
-def smoothed_arm_force(kin, crinoid, speed: float, width: float = POSE_WIDTH) -> float:
+def smoothed_arm_force(kin: ArmKinematics, crinoid: VirtualCrinoid, speed: float,
+                       width: float = POSE_WIDTH) -> float:
     """Cycle-mean y-force of all arms [N] with the tanh-smoothed pinnule pose (fit only).
 
     Each segment-frame's force is the blend ``w F_unfolded + (1 - w) F_folded`` with
@@ -89,17 +96,20 @@ def smoothed_arm_force(kin, crinoid, speed: float, width: float = POSE_WIDTH) ->
     return crinoid.arms * float((w * unfolded + (1.0 - w) * folded).sum(axis=1).mean())
 
 
-def speed_balance(kin, crinoid, speed: float = SPEED_TARGET, *, soft: bool = False) -> float:
-    """Vertical force balance ``F_arm(v) - W - D_body(v)`` [N] at swimming speed v (Eq 4.64):
-    zero when the stroke swims at exactly v, positive when it would swim faster.
+def speed_balance(kin: ArmKinematics, crinoid: VirtualCrinoid, speed: float = SPEED_TARGET, *,
+                  soft: bool = False) -> float:
+    """Vertical force balance ``F_arm(v) - W - D_body(v)`` [N] at swimming speed v (Eq 4.64).
+
+    Zero when the stroke swims at exactly v, positive when it would swim faster.
     """
     f = (smoothed_arm_force(kin, crinoid, speed) if soft
          else crinoid.arms * arm_forces(kin, crinoid, speed).cycle_mean_y)
     return f - crinoid.weight_in_water - float(body_drag(crinoid, speed))
 
 
-def fit_residuals(params: StrokeParameters, crinoid, *, calibrate_thrust: bool = True,
-                  calibrate_speed: bool = False, soft: bool = False) -> np.ndarray:
+def fit_residuals(params: StrokeParameters, crinoid: VirtualCrinoid, *,
+                  calibrate_thrust: bool = True, calibrate_speed: bool = False,
+                  soft: bool = False) -> np.ndarray:
     """Scaled residual vector of the stroke fit: descriptors, tip condition, T0, v(15 fps).
 
     Parameters
@@ -127,10 +137,13 @@ def fit_residuals(params: StrokeParameters, crinoid, *, calibrate_thrust: bool =
     return np.array(r)
 
 
-def descriptor_misfit(params_or_kin, crinoid=None) -> float:
-    """RMS of the scaled descriptor residuals with the real (hard) descriptors, including the
-    tip condition: the yardstick for "honours the published kinematics" (dimensionless; 1 means
-    every descriptor off by its scale in :data:`DESCRIPTOR_SCALES`).
+def descriptor_misfit(params_or_kin: StrokeParameters | ArmKinematics,
+                      crinoid: VirtualCrinoid | None = None) -> float:
+    """RMS of the scaled descriptor residuals with the real (hard) descriptors and tip condition.
+
+    The yardstick for "honours the published kinematics" (dimensionless; 1 means every
+    descriptor off by its scale in :data:`DESCRIPTOR_SCALES`). *crinoid* (its brachial
+    lengths) is needed when *params_or_kin* are stroke parameters.
     """
     if isinstance(params_or_kin, StrokeParameters):
         kin = stroke_kinematics(params_or_kin, crinoid.brachial_length)
@@ -158,6 +171,7 @@ class StartResult:
     basin: int = -1
 
     def as_dict(self) -> dict:
+        """The start in reporting units (T0 and balance [mN], v [mm s-1]) with its parameters."""
         return {"start": self.index, "basin": self.basin, "cost": self.cost,
                 "descriptor_misfit": self.misfit, "thrust_mN": self.total_thrust * 1e3,
                 "v_15fps_mm_s": self.vertical_speed * 1e3,
@@ -177,13 +191,16 @@ class StrokeFit:
 
     @property
     def best(self) -> StartResult:
+        """The start of least cost."""
         return min(self.starts, key=lambda s: s.cost)
 
     @property
     def misfit(self) -> float:
+        """Descriptor misfit of the best start (dimensionless)."""
         return self.best.misfit
 
     def as_dict(self) -> dict:
+        """The fit: targets used, best parameters, misfit, residual table and every start."""
         return {"calibrate_thrust": self.calibrate_thrust,
                 "calibrate_speed": self.calibrate_speed,
                 "parameters": self.params.as_dict(), "descriptor_misfit": self.misfit,
@@ -191,17 +208,18 @@ class StrokeFit:
                 "starts": [s.as_dict() for s in self.starts]}
 
 
-def assign_basins(starts, distance: float = BASIN_DISTANCE) -> list[int]:
-    """Basin label of each fitted start: starts whose fitted parameters differ by at most
-    *distance* of the bound range in every parameter share a basin (single linkage); basin 0
-    holds the lowest cost.
+def assign_basins(starts: Sequence[StartResult], distance: float = BASIN_DISTANCE) -> list[int]:
+    """Basin label of each fitted start (single linkage); basin 0 holds the lowest cost.
+
+    Starts whose fitted parameters differ by at most *distance* of the bound range in every
+    parameter share a basin.
     """
     span = UPPER.as_array() - LOWER.as_array()
     x = np.array([(s.params.as_array() - LOWER.as_array()) / span for s in starts])
     n = len(starts)
     label = list(range(n))
 
-    def root(i):
+    def root(i: int) -> int:
         while label[i] != i:
             i = label[i]
         return i
@@ -218,7 +236,7 @@ def assign_basins(starts, distance: float = BASIN_DISTANCE) -> list[int]:
     return [order[r] for r in roots]
 
 
-def start_points(initial, n: int, seed: int = 0,
+def start_points(initial: StrokeParameters | Sequence[StrokeParameters], n: int, seed: int = 0,
                  spread: float = 0.15) -> list[StrokeParameters]:
     """The given start(s) and seeded perturbations of them, n in all.
 
@@ -245,11 +263,12 @@ def start_points(initial, n: int, seed: int = 0,
     return out
 
 
-def _fit_one(x0, crinoid, flags, max_nfev, refine_nfev):
+def _fit_one(x0: FloatArray, crinoid: VirtualCrinoid, flags: Mapping[str, bool], max_nfev: int,
+             refine_nfev: int) -> tuple[FloatArray, float, int]:
     lo, hi = LOWER.as_array(), UPPER.as_array()
     n_res = len(DESCRIPTORS) + 3
 
-    def resid(x, soft):
+    def resid(x: FloatArray, soft: bool) -> FloatArray:
         try:
             return fit_residuals(StrokeParameters.from_array(x), crinoid, soft=soft, **flags)
         except InputError:
@@ -274,7 +293,8 @@ def _fit_one(x0, crinoid, flags, max_nfev, refine_nfev):
     return candidates[k], costs[k], nfev
 
 
-def _run_start(job) -> StartResult:
+def _run_start(job: tuple[int, StrokeParameters, VirtualCrinoid, Mapping[str, bool], int, int]
+               ) -> StartResult:
     i, p0, crinoid, flags, max_nfev, refine_nfev = job
     x, cost, nfev = _fit_one(p0.as_array(), crinoid, flags, max_nfev, refine_nfev)
     params = StrokeParameters.from_array(x)
@@ -286,7 +306,8 @@ def _run_start(job) -> StartResult:
                        vertical_speed=_solved_speed(kin, crinoid), nfev=nfev)
 
 
-def fit_reference_stroke(crinoid, initial: StrokeParameters | None = None, *,
+def fit_reference_stroke(crinoid: VirtualCrinoid,
+                         initial: StrokeParameters | Sequence[StrokeParameters] | None = None, *,
                          calibrate_thrust: bool = True, calibrate_speed: bool = False,
                          starts: int = 4, seed: int = 0, spread: float = 0.15,
                          max_nfev: int = 200, refine_nfev: int = 40,
@@ -307,7 +328,8 @@ def fit_reference_stroke(crinoid, initial: StrokeParameters | None = None, *,
         within about +-30 %.
     calibrate_speed : bool
         Also fit v(15 fps) = 36.3 mm s-1 by the force balance there (Tab 5.3). With the
-        thrust target this cannot be met together with every descriptor (issue 11).
+        thrust target this cannot be met together with every descriptor (docs/decisions.md,
+        "Speed calibration target").
     starts : int
         Number of starts (>= 1).
     seed : int
@@ -346,7 +368,7 @@ def fit_reference_stroke(crinoid, initial: StrokeParameters | None = None, *,
                      calibrate_speed=calibrate_speed)
 
 
-def _solved_speed(kin, crinoid) -> float:
+def _solved_speed(kin: ArmKinematics, crinoid: VirtualCrinoid) -> float:
     from ..performance.swimming import SwimmingModel
 
     return SwimmingModel(crinoid, kin).vertical_speed()
@@ -366,11 +388,13 @@ def ensemble_criterion(misfit_factor: float = ENSEMBLE_MISFIT_FACTOR,
             f"{tolerance:.0%} of 36.3 mm/s")
 
 
-def select_ensemble(starts, *, misfit_factor: float = ENSEMBLE_MISFIT_FACTOR,
+def select_ensemble(starts: Sequence[StartResult], *,
+                    misfit_factor: float = ENSEMBLE_MISFIT_FACTOR,
                     tolerance: float = ENSEMBLE_TARGET_TOLERANCE,
                     distinct: float = 0.01) -> list[StartResult]:
-    """The equally good fits among *starts* (see :func:`ensemble_criterion`), best first;
-    near-duplicates (every parameter within *distinct* of its bound range) are dropped.
+    """The equally good fits among *starts* (see :func:`ensemble_criterion`), best first.
+
+    Near-duplicates (every parameter within *distinct* of its bound range) are dropped.
     """
     ok = [s for s in starts
           if abs(s.total_thrust / THRUST_TARGET - 1) <= tolerance
@@ -389,7 +413,7 @@ def select_ensemble(starts, *, misfit_factor: float = ENSEMBLE_MISFIT_FACTOR,
     return kept
 
 
-def target_residuals(kin, crinoid, *, calibrate_thrust: bool = True,
+def target_residuals(kin: ArmKinematics, crinoid: VirtualCrinoid, *, calibrate_thrust: bool = True,
                      calibrate_speed: bool = False) -> dict:
     """The residual table: every descriptor, T0 and v(15 fps) next to its target.
 
@@ -405,14 +429,18 @@ def target_residuals(kin, crinoid, *, calibrate_thrust: bool = True,
     return out
 
 
-def build_stroke_ensemble(crinoid, initial=None, *, starts: int = 40, seed: int = 1,
+def build_stroke_ensemble(crinoid: VirtualCrinoid,
+                          initial: StrokeParameters | Sequence[StrokeParameters] | None = None,
+                          *, starts: int = 40, seed: int = 1,
                           spread: float = 0.15, max_nfev: int = 120, refine_nfev: int = 20,
-                          out=None, misfit_factor: float = ENSEMBLE_MISFIT_FACTOR,
+                          out: PathLike | None = None,
+                          misfit_factor: float = ENSEMBLE_MISFIT_FACTOR,
                           tolerance: float = ENSEMBLE_TARGET_TOLERANCE, workers: int = 1,
                           fit: StrokeFit | None = None) -> dict:
-    """Fit *starts* speed-calibrated strokes (or take the starts of *fit*) and keep the
-    equally good ones (:func:`select_ensemble`); write them as an ensemble TOML when *out* is
-    given.
+    """Fit *starts* speed-calibrated strokes (or take those of *fit*) and keep the equally good.
+
+    The equally good ones are chosen by :func:`select_ensemble`; they are written as an
+    ensemble TOML when *out* is given.
 
     Returns a summary: ``members``, ``criterion``, ``file`` and the per-member table.
     """

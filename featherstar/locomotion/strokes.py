@@ -1,4 +1,7 @@
-"""The shipped reference strokes and how a command picks one (issue 11).
+"""The shipped reference strokes and how a command picks one.
+
+The choices behind them are in docs/decisions.md ("Reference stroke calibration", "Speed
+calibration target", "Stroke ensemble").
 
 ``default``
     fitted to the published kinematic descriptors and T0 = 13.72 mN (``reference_stroke``):
@@ -16,9 +19,11 @@ parameters TOML as written by ``featherstar reference-stroke fit``.
 from __future__ import annotations
 
 import tomllib
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from .._typing import PathLike
 from ..errors import InputError
 from ..kinematics import TrackedArm, read_tracks
 from ..kinematics.reference import StrokeParameters, stroke_arm
@@ -103,7 +108,7 @@ class StrokeEnsemble:
         return [stroke_arm(p) for p in self.members]
 
 
-def load_stroke_ensemble(path=None) -> StrokeEnsemble:
+def load_stroke_ensemble(path: PathLike | None = None) -> StrokeEnsemble:
     """Read a stroke ensemble TOML (default: the shipped one).
 
     The file has ``criterion`` and one ``[[member]]`` table per stroke with a ``parameters``
@@ -133,11 +138,12 @@ def load_stroke_ensemble(path=None) -> StrokeEnsemble:
                           criterion=str(data.get("criterion", "")))
 
 
-def write_stroke_ensemble(path, members, info, criterion: str) -> Path:
+def write_stroke_ensemble(path: PathLike, members: Sequence[StrokeParameters],
+                          info: Sequence[Mapping[str, object]], criterion: str) -> Path:
     """Write a stroke ensemble TOML (see :func:`load_stroke_ensemble`)."""
     from ..io import write_text_atomic
 
-    lines = ["# Stroke ensemble of the parametric arm model (issue 11), written by",
+    lines = ["# Stroke ensemble of the parametric arm model (SPEC §3), written by",
              "# `featherstar reference-stroke ensemble`: fits that the published data do not",
              "# tell apart. Angles in rad.", f"criterion = {_q(criterion)}", ""]
     for p, row in zip(members, info, strict=True):
@@ -153,7 +159,7 @@ def _q(s: str) -> str:
     return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
-def _v(v):
+def _v(v: object) -> str:
     if isinstance(v, str):
         return _q(v)
     if isinstance(v, bool):
