@@ -47,9 +47,11 @@ def swim_performance_from_mrv(mrv: MRVResult, stroke: str, *,
         date=date or _dt.datetime.now(_dt.UTC).date().isoformat(), **kw)
 
 
-def write_performance(species: PathLike, performance: SwimPerformance, out: PathLike) -> Path:
+def write_performance(species: PathLike | None, performance: SwimPerformance,
+                      out: PathLike) -> Path:
     """Write a copy of *species* with *performance* as its ``[performance]`` table.
 
-    *species* is a preset name or a TOML file; returns the path written (*out*).
+    *species* is a preset name or a TOML file (None: the default preset); returns the path
+    written (*out*).
     """
     return write_species_with_performance(species, performance, out)
