@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._typing import ArrayLike, FloatArray
 from ..errors import InputError
 
 #: Offset between degrees Celsius and kelvin [K].
@@ -57,7 +58,7 @@ _IAPWS_N0 = np.array([1.0, 0.978197, 0.579829, -0.202354])
 _LALIBERTE_NACL = (16.222, 1.3229, 1.4849, 0.0074691, 30.78, 2.0583)
 
 
-def _rowe_chou_terms(temperature_k):
+def _rowe_chou_terms(temperature_k: FloatArray) -> tuple[FloatArray, ...]:
     """Tab B.1 expressions A-H of the absolute temperature [K] (C with SPEC's fixed exponent)."""
     t = temperature_k
     t2 = t * t
@@ -73,7 +74,7 @@ def _rowe_chou_terms(temperature_k):
     return a, b, c, d, e, f, g, h
 
 
-def mpa_to_kp_per_cm2(pressure):
+def mpa_to_kp_per_cm2(pressure: ArrayLike) -> FloatArray:
     """Convert a pressure from MPa to kp cm-2 (Eq 4.37).
 
     Parameters
@@ -89,7 +90,8 @@ def mpa_to_kp_per_cm2(pressure):
     return np.asarray(pressure, dtype=float) * 100.0 / STANDARD_GRAVITY
 
 
-def kuder2011_specific_volume(temperature, pressure, salinity):
+def kuder2011_specific_volume(temperature: ArrayLike, pressure: ArrayLike,
+                              salinity: ArrayLike) -> FloatArray:
     """Specific volume of an NaCl solution (thesis Eq 4.36-4.37, Tab B.1).
 
     V = A - pB - p^2 C + xD + x^2 E - xpF - x^2 pG - x p^2 H / 2 (Rowe & Chou 1970, as
@@ -122,7 +124,8 @@ def kuder2011_specific_volume(temperature, pressure, salinity):
             - 0.5 * x * p * p * h)
 
 
-def kuder2011_density(temperature, pressure, salinity):
+def kuder2011_density(temperature: ArrayLike, pressure: ArrayLike,
+                      salinity: ArrayLike) -> FloatArray:
     """Density of an NaCl solution (thesis Eq 4.38 applied to Eq 4.36).
 
     Parameters
@@ -147,7 +150,7 @@ def kuder2011_density(temperature, pressure, salinity):
     return 1000.0 / kuder2011_specific_volume(temperature, pressure, salinity)
 
 
-def laliberte_nacl_viscosity(temperature, salinity):
+def laliberte_nacl_viscosity(temperature: ArrayLike, salinity: ArrayLike) -> FloatArray:
     """Viscosity of the NaCl solute in Laliberte's mixture model (thesis Eq 4.40, Tab B.2).
 
     mu_NaCl = exp((v1 w^v2 + v3) / (v4 t + 1)) / (v5 w^v6 + 1) with w = 1 - w_H2O the
@@ -176,7 +179,7 @@ def laliberte_nacl_viscosity(temperature, salinity):
     return mu_mpa_s * 1e-3
 
 
-def iapws85_water_viscosity(temperature, density):
+def iapws85_water_viscosity(temperature: ArrayLike, density: ArrayLike) -> FloatArray:
     """Viscosity of pure water, IAPWS 1985 formulation (thesis Eq 4.41-4.42, Tab B.3-B.4).
 
     mu = mu* sqrt(T/T*) / sum_i n0_i (T*/T)^i * exp(rho/rho* * Gamma), with
@@ -195,7 +198,8 @@ def iapws85_water_viscosity(temperature, density):
     Returns
     -------
     ndarray or float
-        Dynamic viscosity [Pa s].
+        Dynamic viscosity of water at this temperature and density [Pa s], without the
+        critical enhancement.
 
     References
     ----------
@@ -213,7 +217,8 @@ def iapws85_water_viscosity(temperature, density):
     return IAPWS_MU_STAR / (np.sqrt(tau) * dilute) * np.exp(delta * gamma)
 
 
-def kuder2011_viscosity(temperature, pressure, salinity, *, water_density="seawater"):
+def kuder2011_viscosity(temperature: ArrayLike, pressure: ArrayLike, salinity: ArrayLike, *,
+                        water_density: str = "seawater") -> FloatArray:
     """Dynamic viscosity of seawater as an NaCl solution (thesis Eq 4.43).
 
     ln mu = w_H2O ln mu_H2O + w_NaCl ln mu_NaCl, with mu_H2O from
@@ -239,11 +244,13 @@ def kuder2011_viscosity(temperature, pressure, salinity, *, water_density="seawa
     Returns
     -------
     ndarray or float
-        Dynamic viscosity [Pa s].
+        Dynamic viscosity of the NaCl solution [Pa s], the mass-fraction weighted
+        log-mean of the water and solute viscosities.
 
     References
     ----------
-    Kuder (2011), LIAG report, Eq 16; Laliberte (2007); IAPWS-85.
+    Kuder (2011), LIAG report, Eq 16 (the log mixing rule); Laliberte (2007) for the solute
+    term; IAPWS-85 for the water term.
     """
     if water_density == "seawater":
         rho = kuder2011_density(temperature, pressure, salinity)

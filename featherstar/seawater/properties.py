@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from .._typing import ArrayLike, FloatArray
 from ..errors import InputError
 from .kuder2011 import kuder2011_density, kuder2011_viscosity
 from .teos10 import absolute_salinity, sharqawy2010_viscosity, teos10_density
@@ -62,7 +63,7 @@ class SeawaterProperties:
         }
 
 
-def _as_float_array(value, variable: str) -> np.ndarray:
+def _as_float_array(value: ArrayLike, variable: str) -> FloatArray:
     try:
         array = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -74,21 +75,22 @@ def _as_float_array(value, variable: str) -> np.ndarray:
     return array
 
 
-def _check_range(array: np.ndarray, variable: str, low: float, high: float, unit: str):
+def _check_range(array: FloatArray, variable: str, low: float, high: float, unit: str) -> None:
     if np.any(array < low) or np.any(array > high):
         bad = array[(array < low) | (array > high)].flat[0]
         raise InputError(f"{bad:.10g} {unit} is outside the valid range {low:g}...{high:g} {unit}",
                          variable=variable, fix=f"give values between {low:g} and {high:g}")
 
 
-def _check_method(method) -> str:
+def _check_method(method: object) -> str:
     if method not in METHODS:
         raise InputError(f"unknown method {method!r}", variable="method",
                          fix="valid methods: " + ", ".join(repr(m) for m in METHODS))
     return method
 
 
-def _validated(temperature, pressure, salinity, method):
+def _validated(temperature: ArrayLike, pressure: ArrayLike, salinity: ArrayLike,
+               method: object) -> tuple[FloatArray, FloatArray, FloatArray, str]:
     method = _check_method(method)
     t = _as_float_array(temperature, "temperature")
     p = _as_float_array(pressure, "pressure")
@@ -114,18 +116,18 @@ def _validated(temperature, pressure, salinity, method):
     return t, p, x, method
 
 
-def _kuder2011(t, p, x):
+def _kuder2011(t: FloatArray, p: FloatArray, x: FloatArray) -> tuple[FloatArray, FloatArray]:
     return kuder2011_density(t, p, x), kuder2011_viscosity(t, p, x)
 
 
-def _teos10(t, p, x):
+def _teos10(t: FloatArray, p: FloatArray, x: FloatArray) -> tuple[FloatArray, FloatArray]:
     return teos10_density(t, p, x), sharqawy2010_viscosity(t, absolute_salinity(x) / 1000.0)
 
 
 _DISPATCH = {"kuder2011": _kuder2011, "teos10": _teos10}
 
 
-def _finish(value, shape, scalar: bool):
+def _finish(value: FloatArray, shape: tuple[int, ...], scalar: bool) -> FloatArray | float:
     if scalar:
         return float(value)
     array = np.array(np.broadcast_to(value, shape), dtype=float)
@@ -133,7 +135,8 @@ def _finish(value, shape, scalar: bool):
     return array
 
 
-def seawater_properties(temperature, pressure, salinity, method="kuder2011"):
+def seawater_properties(temperature: ArrayLike, pressure: ArrayLike, salinity: ArrayLike,
+                        method: str = "kuder2011") -> SeawaterProperties:
     """Density, dynamic and kinematic viscosity of seawater (Sec 4.3.1, Tab 5.6).
 
     Parameters

@@ -34,11 +34,13 @@ from __future__ import annotations
 import gsw
 import numpy as np
 
+from .._typing import ArrayLike, FloatArray
+
 #: dbar per MPa.
 DBAR_PER_MPA = 100.0
 
 
-def absolute_salinity(salinity):
+def absolute_salinity(salinity: ArrayLike) -> FloatArray:
     """Absolute Salinity used for TEOS-10 from the package's salinity mass fraction.
 
     Parameters
@@ -54,7 +56,7 @@ def absolute_salinity(salinity):
     return gsw.SR_from_SP(1000.0 * np.asarray(salinity, dtype=float))
 
 
-def sea_pressure_dbar(pressure):
+def sea_pressure_dbar(pressure: ArrayLike) -> FloatArray:
     """Sea pressure for gsw from a gauge pressure in MPa.
 
     Parameters
@@ -70,7 +72,8 @@ def sea_pressure_dbar(pressure):
     return DBAR_PER_MPA * np.asarray(pressure, dtype=float)
 
 
-def teos10_density(temperature, pressure, salinity):
+def teos10_density(temperature: ArrayLike, pressure: ArrayLike,
+                   salinity: ArrayLike) -> FloatArray:
     """In-situ density of seawater from TEOS-10 (``gsw.rho_t_exact``).
 
     Not a thesis equation: the oceanographic alternative to Eq 4.36-4.38 (SPEC §1). For the
@@ -98,7 +101,7 @@ def teos10_density(temperature, pressure, salinity):
                            sea_pressure_dbar(pressure))
 
 
-def sharqawy2010_water_viscosity(temperature):
+def sharqawy2010_water_viscosity(temperature: ArrayLike) -> FloatArray:
     """Viscosity of pure water in the correlation of Sharqawy et al. (2010).
 
     mu_w = 4.2844e-5 + 1 / (0.157 (t + 64.993)^2 - 91.296), at atmospheric pressure.
@@ -111,17 +114,18 @@ def sharqawy2010_water_viscosity(temperature):
     Returns
     -------
     ndarray or float
-        Dynamic viscosity [Pa s].
+        Dynamic viscosity of pure water at atmospheric pressure [Pa s].
 
     References
     ----------
-    Sharqawy, Lienhard & Zubair (2010), Desalination and Water Treatment 16, 354-380.
+    Sharqawy, Lienhard & Zubair (2010), Desalination and Water Treatment 16, 354-380: their
+    correlation for pure water, 0-180 degC.
     """
     t = np.asarray(temperature, dtype=float)
     return 4.2844e-5 + 1.0 / (0.157 * (t + 64.993) ** 2 - 91.296)
 
 
-def sharqawy2010_viscosity(temperature, salinity):
+def sharqawy2010_viscosity(temperature: ArrayLike, salinity: ArrayLike) -> FloatArray:
     """Dynamic viscosity of seawater after Sharqawy et al. (2010).
 
     mu_sw = mu_w (1 + A S + B S^2), A = 1.541 + 1.998e-2 t - 9.52e-5 t^2,
@@ -141,11 +145,12 @@ def sharqawy2010_viscosity(temperature, salinity):
     Returns
     -------
     ndarray or float
-        Dynamic viscosity [Pa s].
+        Dynamic viscosity of seawater at atmospheric pressure [Pa s].
 
     References
     ----------
-    Sharqawy, Lienhard & Zubair (2010), Desalination and Water Treatment 16, 354-380.
+    Sharqawy, Lienhard & Zubair (2010), Desalination and Water Treatment 16, 354-380: their
+    seawater correlation (0-180 degC, 0-0.15 kg kg-1) on top of the pure-water one.
     """
     t = np.asarray(temperature, dtype=float)
     s = np.asarray(salinity, dtype=float)
