@@ -6,15 +6,20 @@ All arrays are in SI units (metres, m3, kg, N).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .._typing import ArrayLike, FloatArray
 from ..errors import InputError
 from ..units import GRAVITY
 from .species import Species, load_species
 
+if TYPE_CHECKING:  # virtual_crinoid imports the seawater package only when it runs
+    from ..seawater import SeawaterProperties
 
-def brachial_dimensions(species: Species, arm_length: float):
+
+def brachial_dimensions(species: Species, arm_length: float) -> tuple[FloatArray, FloatArray]:
     """Lengths and diameters of the brachials of one arm (Eq 5.1; SPEC §2).
 
     The number of brachials is the number of whole Eq 5.1 brachials that fit into the arm
@@ -59,7 +64,7 @@ def brachial_dimensions(species: Species, arm_length: float):
     return length[:count], diameter
 
 
-def cylinder_volume(length, diameter):
+def cylinder_volume(length: ArrayLike, diameter: ArrayLike) -> FloatArray:
     """Volume of a cylinder [m3] from length and diameter [m]."""
     return np.pi / 4.0 * np.asarray(diameter) ** 2 * np.asarray(length)
 
@@ -117,6 +122,7 @@ class VirtualCrinoid:
     # -- volumes [m3] ------------------------------------------------------------------------
     @property
     def n_brachials(self) -> int:
+        """Number of brachials of one arm (79 for the mean model, Tab 5.1)."""
         return int(self.brachial_length.size)
 
     @property
@@ -141,18 +147,22 @@ class VirtualCrinoid:
 
     @property
     def arm_volume(self) -> float:
+        """Volume of one arm, brachials plus pinnules [m3]."""
         return float(self.segment_volume.sum())
 
     @property
     def cirri_volume(self) -> float:
+        """Volume of all cirri [m3]."""
         return float(self.cirri * cylinder_volume(self.cirral_length, self.cirral_diameter).sum())
 
     @property
     def calyx_volume(self) -> float:
+        """Volume of the calyx, a sphere of ``calyx_diameter`` [m3]."""
         return float(np.pi / 6.0 * self.calyx_diameter**3)
 
     @property
     def primibrachial_volume(self) -> float:
+        """Volume of all primibrachials [m3]."""
         return float(self.primibrachials * cylinder_volume(self.primibrachial_length,
                                                            self.primibrachial_diameter))
 
@@ -165,6 +175,7 @@ class VirtualCrinoid:
     # -- masses -------------------------------------------------------------------------------
     @property
     def organism_density(self) -> float:
+        """Tissue density [kg m-3] = water density + density excess."""
         return self.water_density + self.density_excess
 
     @property
@@ -215,7 +226,7 @@ def virtual_crinoid(
     pinnules: bool = True,
     density_excess: float | None = None,
     cirri_angle: float | None = None,
-    water=None,
+    water: SeawaterProperties | None = None,
 ) -> VirtualCrinoid:
     """Build the virtual crinoid from a species' regressions (thesis Sec 4.1; SPEC §2).
 

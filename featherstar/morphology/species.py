@@ -15,10 +15,15 @@ import functools
 import math
 import re
 import tomllib
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
+from typing import Any, TypeVar
 
+import numpy as np
+
+from .._typing import FloatArray, PathLike
 from ..errors import InputError
 from ..validation import read_text
 
@@ -35,7 +40,8 @@ class ExponentialRegression:
     c: float = 0.0
     d0: float = 0.0
 
-    def __call__(self, n):
+    def __call__(self, n: float | np.ndarray) -> FloatArray | float:
+        """Value [mm] at the position(s) *n* (a float for a scalar *n*)."""
         return self.a * math.e ** (self.b * n + self.c) + self.d0
 
 
@@ -46,7 +52,8 @@ class LinearRegression:
     slope: float
     intercept: float
 
-    def __call__(self, n):
+    def __call__(self, n: float | np.ndarray) -> FloatArray | float:
+        """Value [mm] at the position(s) *n* (a float for a scalar *n*)."""
         return self.slope * n + self.intercept
 
 
@@ -90,6 +97,7 @@ class SwimPerformance:
     swim_cost_range: tuple[float, float] | None = None
 
     def as_dict(self) -> dict:
+        """The ``[performance]`` table: the ranges as lists, and only when they are set."""
         out = {"swim_speed": self.swim_speed, "swim_cost": self.swim_cost,
                "stroke": self.stroke, "source": self.source, "date": self.date}
         if self.swim_speed_range is not None:
@@ -104,7 +112,7 @@ PERFORMANCE_KEYS = ("swim_speed", "swim_cost", "stroke", "source", "date", "swim
                     "swim_cost_range")
 
 
-def performance_from_dict(table: dict, source=None) -> SwimPerformance:
+def performance_from_dict(table: dict, source: PathLike | None = None) -> SwimPerformance:
     """Build and validate :class:`SwimPerformance` from a ``[performance]`` table."""
     if not isinstance(table, dict):
         raise InputError("[performance] must be a table", source=source, variable="performance")
@@ -199,14 +207,14 @@ class Species:
         """Metabolic cost of swimming at the MRV [cal h-1] (``[performance] swim_cost``)."""
         return self.performance.swim_cost
 
-    def with_(self, **changes) -> Species:
+    def with_(self, **changes: object) -> Species:
         """Return a copy with some fields replaced (validated)."""
         out = replace(self, **changes)
         _validate(out, self.source)
         return out
 
 
-def _get(table: dict, key: str, src, section: str):
+def _get(table: dict, key: str, src: PathLike | None, section: str) -> Any:
     try:
         return table[key]
     except (KeyError, TypeError):
@@ -215,14 +223,18 @@ def _get(table: dict, key: str, src, section: str):
                          fix="see the shipped preset for the layout") from None
 
 
-def _regression(cls, table, src, name):
+_Regression = TypeVar("_Regression", ExponentialRegression, LinearRegression)
+
+
+def _regression(cls: type[_Regression], table: dict, src: PathLike | None,
+                name: str) -> _Regression:
     try:
         return cls(**{k: float(v) for k, v in table.items()})
     except (TypeError, ValueError) as exc:
         raise InputError(f"bad regression ({exc})", source=src, variable=name) from None
 
 
-def species_from_dict(data: dict, source=None) -> Species:
+def species_from_dict(data: dict, source: PathLike | None = None) -> Species:
     """Build and validate a :class:`Species` from a parsed TOML mapping."""
     s = source
     sec = {k: data.get(k) for k in ("species", "water", "body", "brachial", "pinnule", "calyx",
@@ -290,7 +302,7 @@ def species_from_dict(data: dict, source=None) -> Species:
     return sp
 
 
-def _validate(sp: Species, src) -> None:
+def _validate(sp: Species, src: PathLike | None) -> None:
     positive = ["arm_length", "calyx_diameter", "primibrachial_length", "primibrachial_diameter",
                 "cirrus_length", "muscle_efficiency", "feeding_radius"]
     for name in positive:
@@ -335,7 +347,7 @@ def species_text(path_or_name: str | Path | None = None) -> tuple[str, str]:
     return read_text(path, what="species file"), str(path)
 
 
-def _toml_scalar(v) -> str:
+def _toml_scalar(v: str | float | Sequence[float]) -> str:
     if isinstance(v, str):
         return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
     if isinstance(v, tuple | list):
@@ -369,9 +381,12 @@ def species_toml_with_performance(text: str, performance: SwimPerformance) -> st
     return "\n".join(out) + "\n"
 
 
-def write_species_with_performance(path_or_name, performance: SwimPerformance, out) -> Path:
-    """Write a copy of a species preset or file with *performance* as its ``[performance]``
-    table to *out*, and check that the result loads.
+def write_species_with_performance(path_or_name: PathLike | None, performance: SwimPerformance,
+                                   out: PathLike) -> Path:
+    """Write a species preset or file, with a new ``[performance]`` table, to *out*.
+
+    The copy of *path_or_name*, with *performance* as its ``[performance]`` table, is
+    checked to load and then written to *out*.
 
     Parameters
     ----------
@@ -423,7 +438,7 @@ def default_habitability() -> tuple[float, float]:
     return sp.feeding_radius, sp.cost_of_living
 
 
-def check_species_keys(data: dict, source=None) -> None:
+def check_species_keys(data: dict, source: PathLike | None = None) -> None:
     """Refuse unknown keys and wrong types in a species TOML (a typo never passes silently).
 
     The accepted layout is that of the default preset (every table and key it has, with the
