@@ -6,6 +6,11 @@ one), the variable and what to do about it, so that the CLI can print it as one 
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # every module imports this one: it stays free of NumPy at run time
+    from ._typing import PathLike
+
 
 class FeatherStarError(Exception):
     """Base class of all FeatherStar errors."""
@@ -26,7 +31,8 @@ class InputError(FeatherStarError, ValueError):
         What the user can do about it.
     """
 
-    def __init__(self, message: str, *, source=None, variable=None, fix=None):
+    def __init__(self, message: str, *, source: PathLike | None = None,
+                 variable: str | None = None, fix: str | None = None) -> None:
         self.source = None if source is None else str(source)
         self.variable = variable
         self.fix = fix

@@ -29,8 +29,11 @@ import os
 import re
 import tempfile
 import threading
+from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
+from types import TracebackType
 
+from ._typing import PathLike
 from .errors import InputError
 
 #: Locks held by this process: resolved target -> [file descriptor, depth].
@@ -40,18 +43,18 @@ _HELD_GUARD = threading.Lock()
 _CURRENT: contextvars.ContextVar = contextvars.ContextVar("featherstar_outputs", default=None)
 
 
-def _key(path) -> Path:
+def _key(path: PathLike) -> Path:
     return Path(os.path.abspath(Path(path).expanduser()))
 
 
-def lock_path(path) -> Path:
+def lock_path(path: PathLike) -> Path:
     """The lock file of *path*: ``.<name>.lock`` in the same folder."""
     path = _key(path)
     return path.with_name(f".{path.name}.lock")
 
 
 @contextlib.contextmanager
-def output_lock(path, *, option: str | None = None):
+def output_lock(path: PathLike, *, option: str | None = None) -> Iterator[Path]:
     """Hold the exclusive lock of the output *path* (re-entrant within one process).
 
     Parameters
@@ -136,7 +139,7 @@ def output_lock(path, *, option: str | None = None):
                     break
 
 
-def remove_stale_temporaries(path) -> list[Path]:
+def remove_stale_temporaries(path: PathLike) -> list[Path]:
     """Remove the temporaries of *path* that a killed run left (call with its lock held).
 
     Only names of the form ``.<name>.part-<8 characters of mkstemp><suffix>`` are removed:
@@ -156,7 +159,7 @@ def remove_stale_temporaries(path) -> list[Path]:
 
 
 @contextlib.contextmanager
-def atomic_path(path, suffix=None):
+def atomic_path(path: PathLike, suffix: str | None = None) -> Iterator[Path]:
     """Yield a temporary path next to *path*; rename it onto *path* on success.
 
     Nothing is left behind when the block raises: the temporary file is removed. The target's
@@ -210,7 +213,7 @@ def _disk_full(folder: Path, tmp: Path) -> bool:
     return free < max(1 << 20, written // 10)
 
 
-def _check_writable_target(path: Path, option, kind: str):
+def _check_writable_target(path: Path, option: str | None, kind: str) -> None:
     if path.exists():
         if kind == "file" and path.is_dir():
             raise InputError(f"{path} is a folder", source=option,
@@ -255,7 +258,7 @@ class Outputs:
     ...     write_run(run, out)                          # renamed onto out at the end
     """
 
-    def __init__(self, inputs: dict | None = None):
+    def __init__(self, inputs: Mapping[str, PathLike | None] | None = None) -> None:
         self._inputs = {opt: _key(p) for opt, p in (inputs or {}).items() if p is not None}
         self._files: dict[Path, str] = {}
         self._locks: dict[Path, str] = {}
@@ -264,7 +267,7 @@ class Outputs:
         self._token = None
 
     # -- declaring -------------------------------------------------------------------------
-    def _not_an_input(self, path: Path, option):
+    def _not_an_input(self, path: Path, option: str) -> None:
         for opt, inp in self._inputs.items():
             same = inp == path
             if not same and inp.exists() and path.exists():
@@ -279,7 +282,8 @@ class Outputs:
                 raise InputError(f"{path} is also given as {opt}", source=option,
                                  fix="give each output its own path")
 
-    def file(self, path, option: str, *, suffixes=None, defer: bool = True) -> Path:
+    def file(self, path: PathLike, option: str, *, suffixes: Sequence[str] | None = None,
+             defer: bool = True) -> Path:
         """Check the output file *path* (and lock it inside the block); returns it.
 
         Parameters
@@ -306,7 +310,7 @@ class Outputs:
             self._stack.enter_context(output_lock(key, option=option))
         return path
 
-    def folder(self, path, option: str) -> Path:
+    def folder(self, path: PathLike, option: str) -> Path:
         """Check the output folder *path* and lock it inside the block; returns it."""
         path = Path(path)
         key = _key(path)
@@ -320,10 +324,11 @@ class Outputs:
             self._stack.enter_context(output_lock(key, option=option))
         return path
 
-    def defers(self, path) -> bool:
+    def defers(self, path: PathLike) -> bool:
+        """Whether the rename of *path* waits for the end of the block (``file(defer=True)``)."""
         return _key(path) in self._files
 
-    def _stage(self, tmp: Path, path: Path):
+    def _stage(self, tmp: Path, path: Path) -> None:
         key = _key(path)
         for i, (old, target) in enumerate(self._staged):
             if target == key:  # written twice: keep the newer file
@@ -334,7 +339,7 @@ class Outputs:
         self._staged.append((tmp, key))
 
     # -- the block -------------------------------------------------------------------------
-    def __enter__(self):
+    def __enter__(self) -> Outputs:
         self._stack = contextlib.ExitStack().__enter__()
         try:
             for key, opt in {**self._files, **self._locks}.items():
@@ -351,7 +356,8 @@ class Outputs:
             tmp, target = self._staged.pop(0)
             os.replace(tmp, target)
 
-    def __exit__(self, exc_type, exc, tb):
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> bool:
         try:
             _CURRENT.reset(self._token)
             if exc_type is None:
@@ -365,14 +371,14 @@ class Outputs:
         return False
 
 
-def write_text_atomic(path, text: str) -> Path:
+def write_text_atomic(path: PathLike, text: str) -> Path:
     """Write *text* to *path* atomically and return the path."""
     with atomic_path(path) as tmp:
         tmp.write_text(text, encoding="utf-8")
     return Path(path)
 
 
-def jsonable(obj):
+def jsonable(obj: object) -> object:
     """Make *obj* JSON-serialisable: NumPy scalars and arrays to Python, NaN/inf to None."""
     import numpy as np
 
@@ -391,6 +397,6 @@ def jsonable(obj):
     return obj
 
 
-def write_json_atomic(path, obj) -> Path:
+def write_json_atomic(path: PathLike, obj: object) -> Path:
     """Write *obj* as pretty JSON to *path* atomically (NaN written as null)."""
     return write_text_atomic(path, json.dumps(jsonable(obj), indent=2) + "\n")

@@ -24,6 +24,7 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ._typing import PathLike
 from .errors import InputError
 
 __all__ = [
@@ -44,7 +45,7 @@ __all__ = [
 
 # ---- files --------------------------------------------------------------------------------
 
-def read_text(path, *, what: str = "file", fix: str | None = None) -> str:
+def read_text(path: PathLike, *, what: str = "file", fix: str | None = None) -> str:
     """The content of *path* as UTF-8 text (a byte-order mark is dropped).
 
     Raises
@@ -65,7 +66,7 @@ def read_text(path, *, what: str = "file", fix: str | None = None) -> str:
                          fix="save the file as UTF-8") from None
 
 
-def read_toml(path, *, what: str = "TOML file", fix: str | None = None) -> dict:
+def read_toml(path: PathLike, *, what: str = "TOML file", fix: str | None = None) -> dict:
     """Parse *path* as TOML (UTF-8), or raise one :class:`InputError` naming it."""
     text = read_text(path, what=what, fix=fix)
     try:
@@ -77,7 +78,8 @@ def read_toml(path, *, what: str = "TOML file", fix: str | None = None) -> dict:
 
 # ---- numbers ------------------------------------------------------------------------------
 
-def _range_text(low, high, low_open, high_open, unit) -> str:
+def _range_text(low: float | None, high: float | None, low_open: bool, high_open: bool,
+                unit: str) -> str:
     if low is not None and high is not None:
         text = f"{'(' if low_open else '['}{low:g}, {high:g}{')' if high_open else ']'}"
         return f"in {text}{' ' + unit if unit else ''}"
@@ -88,8 +90,10 @@ def _range_text(low, high, low_open, high_open, unit) -> str:
     return ""
 
 
-def check_number(value, name: str, *, source=None, low=None, high=None, low_open=False,
-                 high_open=False, integer=False, unit: str = "", fix: str | None = None):
+def check_number(value: object, name: str, *, source: PathLike | None = None,
+                 low: float | None = None, high: float | None = None, low_open: bool = False,
+                 high_open: bool = False, integer: bool = False, unit: str = "",
+                 fix: str | None = None) -> int | float:
     """Check that *value* is a finite number within the given bounds; return it.
 
     Parameters
@@ -152,7 +156,8 @@ class Number:
     integer: bool = False
     unit: str = ""
 
-    def check(self, value, name, source):
+    def check(self, value: object, name: str, source: PathLike | None) -> int | float:
+        """The number *value* within the bounds, an int when ``integer`` (:func:`check_number`)."""
         return check_number(value, name, source=source, low=self.low, high=self.high,
                             low_open=self.low_open, high_open=self.high_open,
                             integer=self.integer, unit=self.unit)
@@ -164,7 +169,8 @@ class Text:
 
     choices: tuple = ()
 
-    def check(self, value, name, source):
+    def check(self, value: object, name: str, source: PathLike | None) -> str:
+        """The string *value*, one of ``choices`` when they are given."""
         if not isinstance(value, str):
             raise InputError(f"must be a string, got {value!r}", source=source, variable=name,
                              fix=f'write {name.rsplit(".", 1)[-1]} = "..."')
@@ -178,7 +184,8 @@ class Text:
 class Flag:
     """A TOML boolean."""
 
-    def check(self, value, name, source):
+    def check(self, value: object, name: str, source: PathLike | None) -> bool:
+        """The boolean *value* (``true``/``false``, never a number or a string)."""
         if not isinstance(value, bool):
             raise InputError(f"must be true or false, got {value!r}", source=source,
                              variable=name, fix="write true or false (no quotes)")
@@ -193,7 +200,8 @@ class Items:
     length: int | None = None
     min_length: int = 0
 
-    def check(self, value, name, source):
+    def check(self, value: object, name: str, source: PathLike | None) -> list:
+        """The array *value* with each item checked against ``of``."""
         if not isinstance(value, list):
             raise InputError(f"must be an array, got {value!r}", source=source, variable=name,
                              fix=f"write {name.rsplit('.', 1)[-1]} = [...]")
@@ -212,7 +220,8 @@ class Table:
 
     fields: dict = field(default_factory=dict)
 
-    def check(self, value, name, source):
+    def check(self, value: object, name: str, source: PathLike | None) -> dict:
+        """The table *value*, unchanged, after :func:`check_table` against ``fields``."""
         return check_table(value, self.fields, source=source, where=name)
 
 
@@ -222,14 +231,16 @@ class AnyKeys:
 
     of: object
 
-    def check(self, value, name, source):
+    def check(self, value: object, name: str, source: PathLike | None) -> dict:
+        """The table *value* with each entry checked against ``of``."""
         if not isinstance(value, dict):
             raise InputError(f"must be a table, got {value!r}", source=source, variable=name,
                              fix=f"write [{name}] with one entry per key")
         return {k: _check(self.of, v, f"{name}.{k}", source) for k, v in value.items()}
 
 
-def _check(spec, value, name, source):
+def _check(spec: Number | Text | Flag | Items | Table | AnyKeys | dict | None, value: object,
+           name: str, source: PathLike | None) -> object:
     if isinstance(spec, dict):
         return check_table(value, spec, source=source, where=name)
     if spec is None:  # anything
@@ -237,7 +248,8 @@ def _check(spec, value, name, source):
     return spec.check(value, name, source)
 
 
-def check_table(data, schema: dict, *, source=None, where: str = "") -> dict:
+def check_table(data: object, schema: dict, *, source: PathLike | None = None,
+                where: str = "") -> dict:
     """Check a parsed TOML table against *schema* (key -> spec, a nested dict is a table).
 
     Parameters
@@ -283,7 +295,7 @@ def schema_from_example(example: dict) -> dict:
     arrays (of the first item's type) and tables recursively. Used for files whose reference
     layout is a shipped example (the species presets).
     """
-    def spec(value):
+    def spec(value: object) -> Number | Text | Flag | Items | dict | None:
         if isinstance(value, bool):
             return Flag()
         if isinstance(value, int):
@@ -322,7 +334,7 @@ def _gib(n: float) -> str:
     return f"{n / 2**30:.3g} GiB"
 
 
-def check_memory(nbytes: float, what: str, *, variable: str, source=None,
+def check_memory(nbytes: float, what: str, *, variable: str, source: PathLike | None = None,
                  fix: str | None = None, share: float = 0.8) -> None:
     """Refuse a job that would need more than *share* of the available memory.
 
