@@ -1,5 +1,7 @@
-"""No flow into the coast: the onshore component of the mean current removed next to land
-(issue 12 item 4; SPEC §8 "No flow into the coast"), and the distance from the coast.
+"""No flow into the coast: the onshore component of the mean current removed next to land.
+
+Also the distance from the coast. The method is SPEC §8 "No flow into the coast"; the choice of
+the weight is recorded in docs/decisions.md (Default environment, "No flow into the coast").
 """
 
 from __future__ import annotations
@@ -19,10 +21,10 @@ def coastal_boundary_weight(coast_distance, full_distance: float, width: float =
     """Weight of the no-normal-flow condition: 1 next to the coast, decaying offshore.
 
     ``w(d) = 1`` for ``d <= full_distance`` and ``exp(-(d - full_distance)/width)`` beyond
-    (continuous at ``full_distance``). Issue 12 item 4: the onshore component is removed
-    completely in the first 1.5 cells from the coast, so no current carries water (or larvae)
-    onto land from a coastal cell; the exponential tail lets the condition relax over a few
-    tens of kilometres instead of switching off at one cell edge.
+    (continuous at ``full_distance``). The onshore component is removed completely in the
+    first 1.5 cells from the coast, so no current carries water (or larvae) onto land from a
+    coastal cell; the exponential tail lets the condition relax over a few tens of kilometres
+    instead of switching off at one cell edge (docs/decisions.md, "No flow into the coast").
 
     Parameters
     ----------
@@ -83,8 +85,8 @@ def coastal_no_normal_flow(u_x, u_y, coast_distance, x, y, *, width: float = COA
 
     References
     ----------
-    Issue 12 item 4; Pedlosky, J. (1987). Geophysical Fluid Dynamics, 2nd ed., Springer
-    (kinematic boundary condition at a wall).
+    docs/decisions.md ("No flow into the coast"); Pedlosky, J. (1987). Geophysical Fluid
+    Dynamics, 2nd ed., Springer (kinematic boundary condition at a wall).
     """
     d = np.asarray(coast_distance, dtype=float)
     finite = np.isfinite(d)

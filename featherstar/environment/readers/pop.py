@@ -13,10 +13,11 @@ it carries no global provenance attributes):
   (the nominal 1° gx1 grid of POP);
 * ``t`` — potential temperature at the same level (not read).
 
-Issue 12 item 4 uses it to hold the parametric Antarctic Slope / Coastal Current against a
-real (model) field, and as an optional source of the currents in the Antarctic shelf band
-(``DemoSettings.shelf_currents = "pop"``). Like every reader it returns the source's native
-grid, names and units; the builder converts units and regrids.
+The default environment uses it to hold the parametric Antarctic Slope / Coastal Current
+against a real (model) field, and as an optional source of the currents in the Antarctic shelf
+band (``DemoSettings.shelf_currents = "pop"``; docs/decisions.md, Default environment). Like
+every reader it returns the source's native grid, names and units; the builder converts units
+and regrids.
 
 Reference
 ---------

@@ -20,7 +20,7 @@ THESIS_CONSTITUENTS = ("m2", "s2", "n2", "k2", "k1", "o1", "p1", "q1", "mf", "mm
 #: The thesis's prediction window (1-28 January 2018, hourly).
 THESIS_START = "2018-01-01T00:00:00"
 THESIS_DAYS = 28.0
-#: Least water depth [m] that a tidal transport is divided by (issue 12 item 4; SPEC §8): a
+#: Least water depth [m] that a tidal transport is divided by (SPEC §8; docs/decisions.md): a
 #: cell whose grid depth is shallower gets the velocity of a 10 m water column.
 MIN_TIDAL_DEPTH = 10.0
 #: Cells per chunk of the prediction (about 90 MB per (time, cells) float64 array at 672 h).
