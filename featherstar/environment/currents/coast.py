@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from ..._typing import ArrayLike, FloatArray
 from .mean import convergence_on, speed_and_direction
 
 #: Distance from the coast, in cells, within which the onshore component is fully removed.
@@ -17,7 +18,8 @@ COASTAL_FULL_CELLS = 1.5
 COASTAL_WIDTH = 25e3
 
 
-def coastal_boundary_weight(coast_distance, full_distance: float, width: float = COASTAL_WIDTH):
+def coastal_boundary_weight(coast_distance: ArrayLike, full_distance: float,
+                            width: float = COASTAL_WIDTH) -> FloatArray:
     """Weight of the no-normal-flow condition: 1 next to the coast, decaying offshore.
 
     ``w(d) = 1`` for ``d <= full_distance`` and ``exp(-(d - full_distance)/width)`` beyond
@@ -48,8 +50,10 @@ def coastal_boundary_weight(coast_distance, full_distance: float, width: float =
     return np.exp(-excess / float(width))
 
 
-def coastal_no_normal_flow(u_x, u_y, coast_distance, x, y, *, width: float = COASTAL_WIDTH,
-                           full_cells: float = COASTAL_FULL_CELLS):
+def coastal_no_normal_flow(u_x: ArrayLike, u_y: ArrayLike, coast_distance: ArrayLike,
+                           x: ArrayLike, y: ArrayLike, *, width: float = COASTAL_WIDTH,
+                           full_cells: float = COASTAL_FULL_CELLS
+                           ) -> tuple[FloatArray, FloatArray]:
     """Remove the onshore component of a surface current next to the coast.
 
     The kinematic boundary condition of a coast: water cannot flow into land (SPEC §8, "no flow
@@ -104,7 +108,8 @@ def coastal_no_normal_flow(u_x, u_y, coast_distance, x, y, *, width: float = COA
     return ux - w * onshore * nx, uy - w * onshore * ny
 
 
-def with_coastal_boundary(currents: xr.Dataset, coast_distance, *, convergence=None,
+def with_coastal_boundary(currents: xr.Dataset, coast_distance: ArrayLike, *,
+                          convergence: xr.Dataset | xr.DataArray | None = None,
                           width: float = COASTAL_WIDTH,
                           full_cells: float = COASTAL_FULL_CELLS) -> xr.Dataset:
     """Currents on the grid with no flow into the coast (:func:`coastal_no_normal_flow`).
@@ -148,7 +153,7 @@ def with_coastal_boundary(currents: xr.Dataset, coast_distance, *, convergence=N
     return out
 
 
-def coast_distance_of(ocean, resolution: float) -> np.ndarray:
+def coast_distance_of(ocean: ArrayLike, resolution: float) -> np.ndarray:
     """Distance of every ocean cell from the nearest non-ocean cell [m] (0 on land).
 
     Euclidean distance transform of the ocean mask (``scipy.ndimage.distance_transform_edt``)

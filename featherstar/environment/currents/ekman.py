@@ -1,5 +1,6 @@
-"""Ekman drift of a wind: surface drift, Ekman depth and the 0–30 m layer mean (OSCAR's
-surface current is the 0–30 m mean; SPEC §8).
+"""Ekman drift of a wind: surface drift, Ekman depth and the 0–30 m layer mean (SPEC §8).
+
+OSCAR's surface current is the 0–30 m mean, hence the layer mean.
 
 References
 ----------
@@ -13,13 +14,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..._typing import ArrayLike, FloatArray
 from ...errors import InputError
 
 __all__ = ["ekman_depth", "ekman_layer_mean_drift", "ekman_surface_drift"]
 
 
-def ekman_surface_drift(u_wind, v_wind, lat, *, coefficient: float = 0.0127,
-                        angle: float = 45.0):
+def ekman_surface_drift(u_wind: ArrayLike, v_wind: ArrayLike, lat: ArrayLike, *,
+                        coefficient: float = 0.0127,
+                        angle: float = 45.0) -> tuple[FloatArray, FloatArray]:
     """Surface Ekman drift of a wind, 0.0127·W/√sin|φ| at 45° to the left in the south.
 
     Parameters
@@ -50,7 +53,8 @@ def ekman_surface_drift(u_wind, v_wind, lat, *, coefficient: float = 0.0127,
     return k * (u * c - v * s), k * (u * s + v * c)
 
 
-def ekman_depth(u_wind, v_wind, lat, *, depth_coefficient: float = 4.3):
+def ekman_depth(u_wind: ArrayLike, v_wind: ArrayLike, lat: ArrayLike, *,
+                depth_coefficient: float = 4.3) -> FloatArray:
     """Ekman depth D_E = 4.3·W/√sin|φ| of a wind (Pond & Pickard 1983, Eq 9.17).
 
     Parameters
@@ -71,9 +75,10 @@ def ekman_depth(u_wind, v_wind, lat, *, depth_coefficient: float = 4.3):
     return depth_coefficient * np.hypot(u_wind, v_wind) / np.sqrt(np.sin(phi))
 
 
-def ekman_layer_mean_drift(u_wind, v_wind, lat, *, layer_depth: float = 30.0,
-                           coefficient: float = 0.0127, depth_coefficient: float = 4.3,
-                           angle: float = 45.0):
+def ekman_layer_mean_drift(u_wind: ArrayLike, v_wind: ArrayLike, lat: ArrayLike, *,
+                           layer_depth: float = 30.0, coefficient: float = 0.0127,
+                           depth_coefficient: float = 4.3,
+                           angle: float = 45.0) -> tuple[FloatArray, FloatArray]:
     """Mean of the Ekman spiral over the top ``layer_depth`` metres (OSCAR's 0–30 m current).
 
     OSCAR's surface current is the average of the velocity over the top 30 m, not the velocity

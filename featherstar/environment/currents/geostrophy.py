@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from ..._typing import FloatArray, IntArray, PathLike
 from ...errors import InputError
 
 __all__ = ["EARTH_RADIUS", "OMEGA", "geostrophic_surface_current"]
@@ -26,7 +27,8 @@ EARTH_RADIUS = 6_371_000.0
 
 
 def geostrophic_surface_current(levitus: xr.Dataset, reference_pressure: float = 1000.0,
-                                source=None) -> tuple[np.ndarray, np.ndarray, dict]:
+                                source: PathLike | None = None
+                                ) -> tuple[np.ndarray, np.ndarray, dict]:
     """Surface geostrophic velocity from a T/S climatology (TEOS-10 dynamic height, gsw).
 
     Parameters
@@ -89,7 +91,7 @@ def geostrophic_surface_current(levitus: xr.Dataset, reference_pressure: float =
     psi = gsw.geo_strf_dyn_height(sa, ct, p, p_ref=0.0, axis=0)  # m2 s-2, 0 at the surface
     height = -psi  # surface relative to each level
 
-    def pair(d_a, d_b, n_a, n_b):
+    def pair(d_a: FloatArray, d_b: FloatArray, n_a: IntArray, n_b: IntArray) -> FloatArray:
         k = np.minimum(n_a, n_b) - 1
         ok = k >= 1
         kk = np.clip(k, 0, None)[None]

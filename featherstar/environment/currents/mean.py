@@ -1,14 +1,18 @@
-"""Mean surface currents on the grid: monthly fields, ice-drift gap filling, the long-term
-mean and its rotation to grid axes (thesis Sec 5.7, Fig 5.32; SPEC §8).
+"""Mean surface currents on the grid (thesis Sec 5.7, Fig 5.32; SPEC §8).
+
+Monthly fields, ice-drift gap filling, the long-term mean and its rotation to grid axes.
 
 See :mod:`featherstar.environment.currents` for the conventions (units, grid convergence,
 directions).
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 import xarray as xr
 
+from ..._typing import ArrayLike, FloatArray, PathLike
 from ...errors import InputError
 from ..grid import GRID_CRS, check_grid, convergence_angle, rotate_to_grid
 
@@ -30,7 +34,8 @@ _UNIT_FACTORS = {
 # --------------------------------------------------------------------------------------------
 # Grid geometry (rotation and numeric convergence come from featherstar.environment.grid)
 # --------------------------------------------------------------------------------------------
-def convergence_from_longitude(lon):
+def convergence_from_longitude(lon: xr.DataArray | FloatArray | float
+                               ) -> xr.DataArray | FloatArray | float:
     """Grid convergence of EPSG:3031 from longitude, in closed form.
 
     Meridians of a polar stereographic projection are straight lines through the pole, so on
@@ -53,7 +58,8 @@ def convergence_from_longitude(lon):
     return np.pi - np.mod(np.pi - g, 2.0 * np.pi)
 
 
-def convergence_on(like, convergence=None) -> xr.DataArray:
+def convergence_on(like: xr.Dataset | xr.DataArray,
+                   convergence: xr.Dataset | xr.DataArray | None = None) -> xr.DataArray:
     """Grid convergence [rad] as a (y, x) DataArray on the grid of ``like``.
 
     Parameters
@@ -117,7 +123,8 @@ def angle_in_radians(angle: xr.DataArray) -> xr.DataArray:
     return angle
 
 
-def grid_angle_to_bearing(angle, convergence):
+def grid_angle_to_bearing(angle: ArrayLike | xr.DataArray, convergence: ArrayLike | xr.DataArray
+                          ) -> FloatArray | xr.DataArray:
     """Compass bearing of a direction given as an angle from grid +x.
 
     Parameters
@@ -135,7 +142,10 @@ def grid_angle_to_bearing(angle, convergence):
     return np.mod(90.0 - np.rad2deg(angle) + np.rad2deg(convergence), 360.0)
 
 
-def speed_and_direction(u_x, u_y, convergence):
+def speed_and_direction(u_x: ArrayLike | xr.DataArray, u_y: ArrayLike | xr.DataArray,
+                        convergence: ArrayLike | xr.DataArray
+                        ) -> tuple[FloatArray | xr.DataArray, FloatArray | xr.DataArray,
+                                   FloatArray | xr.DataArray]:
     """Speed, direction from grid x and compass bearing of a grid-axis vector (Fig 5.32).
 
     Parameters
@@ -162,11 +172,11 @@ def speed_and_direction(u_x, u_y, convergence):
 # --------------------------------------------------------------------------------------------
 # Validation helpers
 # --------------------------------------------------------------------------------------------
-def _source_of(ds) -> str | None:
+def _source_of(ds: xr.Dataset | xr.DataArray) -> str | None:
     return ds.encoding.get("source") or ds.attrs.get("source_file") or None
 
 
-def _provenance_of(ds: xr.Dataset, names, default: str) -> str:
+def _provenance_of(ds: xr.Dataset, names: Sequence[str], default: str) -> str:
     for obj in (ds[n] for n in names):
         if "provenance" in obj.attrs:
             return str(obj.attrs["provenance"])
@@ -176,7 +186,7 @@ def _provenance_of(ds: xr.Dataset, names, default: str) -> str:
     return default
 
 
-def _require(ds: xr.Dataset, names, what: str) -> None:
+def _require(ds: xr.Dataset, names: Sequence[str], what: str) -> None:
     if not isinstance(ds, xr.Dataset):
         raise InputError(f"{what} must be an xarray.Dataset, got {type(ds).__name__}",
                          fix="open the file with xarray.open_dataset or a featherstar reader")
@@ -192,7 +202,7 @@ def _require(ds: xr.Dataset, names, what: str) -> None:
                              fix="regrid the months onto the EPSG:3031 grid first")
 
 
-def _to_m_per_s(da: xr.DataArray, source) -> xr.DataArray:
+def _to_m_per_s(da: xr.DataArray, source: PathLike | None) -> xr.DataArray:
     units = da.attrs.get("units")
     if units is None:
         factor = 1.0
@@ -205,12 +215,13 @@ def _to_m_per_s(da: xr.DataArray, source) -> xr.DataArray:
     return da.astype(float) * factor if factor != 1.0 else da.astype(float)
 
 
-def _check_same_grid(a, b, what_a: str, what_b: str, source=None) -> None:
+def _check_same_grid(a: xr.Dataset | xr.DataArray, b: xr.Dataset | xr.DataArray, what_a: str,
+                     what_b: str, source: PathLike | None = None) -> None:
     """``a`` (``what_a``) must have the x, y coordinates of ``b`` (``what_b``) to 1 mm."""
     check_grid(a, source=source or what_a, crs=None, like=b)
 
 
-def _month_labels(time: xr.DataArray):
+def _month_labels(time: xr.DataArray) -> np.ndarray:
     if np.issubdtype(time.dtype, np.datetime64) or time.dtype == object:
         try:
             return time.dt.strftime("%Y-%m").values
@@ -219,7 +230,7 @@ def _month_labels(time: xr.DataArray):
     return time.values
 
 
-def _empty_months(valid: xr.DataArray) -> list:
+def _empty_months(valid: xr.DataArray) -> list[str]:
     any_valid = valid.any(dim=("y", "x"))
     any_valid = np.asarray(any_valid.values if not hasattr(any_valid.data, "compute")
                            else any_valid.compute().values)
@@ -230,8 +241,8 @@ def _empty_months(valid: xr.DataArray) -> list:
 # Processing
 # --------------------------------------------------------------------------------------------
 def fill_with_ice_drift(currents: xr.Dataset, ice_drift: xr.Dataset | None = None, *,
-                        variables=("u_east", "v_north"),
-                        ice_variables=("u_east", "v_north")) -> xr.Dataset:
+                        variables: Sequence[str] = ("u_east", "v_north"),
+                        ice_variables: Sequence[str] = ("u_east", "v_north")) -> xr.Dataset:
     """Monthly surface currents with sea-ice drift in their gaps.
 
     Parameters
@@ -329,7 +340,7 @@ def fill_with_ice_drift(currents: xr.Dataset, ice_drift: xr.Dataset | None = Non
 
 
 def long_term_mean(monthly: xr.Dataset, *, min_months: int = MIN_MONTHS,
-                   variables=("u_east", "v_north")) -> xr.Dataset:
+                   variables: Sequence[str] = ("u_east", "v_north")) -> xr.Dataset:
     """Long-term mean of monthly current vectors (thesis: 192 months, 2003-2018).
 
     Parameters
@@ -383,8 +394,8 @@ def long_term_mean(monthly: xr.Dataset, *, min_months: int = MIN_MONTHS,
     return out
 
 
-def currents_on_grid(mean: xr.Dataset, convergence=None, *,
-                     variables=("u_east", "v_north")) -> xr.Dataset:
+def currents_on_grid(mean: xr.Dataset, convergence: xr.Dataset | xr.DataArray | None = None, *,
+                     variables: Sequence[str] = ("u_east", "v_north")) -> xr.Dataset:
     """Rotate mean east/north currents to grid axes; add speed and direction (Fig 5.32).
 
     Parameters
@@ -440,9 +451,10 @@ def currents_on_grid(mean: xr.Dataset, convergence=None, *,
 
 
 def mean_grid_currents(currents: xr.Dataset, ice_drift: xr.Dataset | None = None, *,
-                       convergence=None, min_months: int = MIN_MONTHS,
-                       variables=("u_east", "v_north"),
-                       ice_variables=("u_east", "v_north")) -> xr.Dataset:
+                       convergence: xr.Dataset | xr.DataArray | None = None,
+                       min_months: int = MIN_MONTHS,
+                       variables: Sequence[str] = ("u_east", "v_north"),
+                       ice_variables: Sequence[str] = ("u_east", "v_north")) -> xr.Dataset:
     """Fig 5.32 chain: monthly currents + ice drift in gaps -> mean -> grid axes.
 
     Parameters
