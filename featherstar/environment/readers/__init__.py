@@ -1,6 +1,7 @@
-"""Readers for the thesis's real datasets, each returning xarray objects on the native grid
-with CF attributes, a CRS and a ``provenance`` attribute, and :func:`regrid_to` to bring them
-onto the model grid (thesis Sec 4.7).
+"""Readers for the thesis's real datasets, and :func:`regrid_to` (thesis Sec 4.7).
+
+Each reader returns xarray objects on the native grid with CF attributes, a CRS and a
+``provenance`` attribute; :func:`regrid_to` brings them onto the model grid.
 
 One module per family: :mod:`.bathymetry` (IBCSO v1/v2, GEBCO), :mod:`.bedmachine`,
 :mod:`.neo` (NEO chlorophyll and cloud fraction), :mod:`.oceancolor` (L3m chlorophyll),
@@ -10,6 +11,8 @@ One module per family: :mod:`.bathymetry` (IBCSO v1/v2, GEBCO), :mod:`.bedmachin
 the offline default environment). Every problem with
 an input raises :class:`featherstar.errors.InputError` naming the file, variable and fix.
 """
+
+from __future__ import annotations
 
 from ._common import (
     RESAMPLING,

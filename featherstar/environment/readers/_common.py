@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -13,6 +14,7 @@ from rasterio.enums import Resampling
 from scipy import interpolate as _interp
 from scipy import spatial as _spatial
 
+from ..._typing import PathLike
 from ...errors import InputError
 from ..grid import GRID_CRS, check_grid, grid_template, provenance
 
@@ -38,7 +40,7 @@ RESAMPLING = {
 }
 
 
-def require_file(path, dataset: str | None = None) -> Path:
+def require_file(path: PathLike, dataset: str | None = None) -> Path:
     """Return *path* as a Path, or raise :class:`InputError` saying how to get the file.
 
     Parameters
@@ -60,7 +62,7 @@ def require_file(path, dataset: str | None = None) -> Path:
     raise InputError("file not found", source=path, fix=fix)
 
 
-def read_bytes(path, dataset: str) -> bytes:
+def read_bytes(path: PathLike, dataset: str) -> bytes:
     """Whole content of a binary model file, gunzipped when it ends in ``.gz``.
 
     Raises an :class:`InputError` naming the file when it is corrupt or truncated.
@@ -77,7 +79,7 @@ def read_bytes(path, dataset: str) -> bytes:
                          fix=f"corrupt or truncated: download {dataset} again") from None
 
 
-def open_netcdf(path, dataset: str | None = None, **kwargs) -> xr.Dataset:
+def open_netcdf(path: PathLike, dataset: str | None = None, **kwargs: object) -> xr.Dataset:
     """Open a NetCDF file with xarray, turning unreadable files into :class:`InputError`."""
     path = require_file(path, dataset)
     try:
@@ -90,7 +92,7 @@ def open_netcdf(path, dataset: str | None = None, **kwargs) -> xr.Dataset:
         ) from None
 
 
-def open_raster(path, dataset: str | None = None, **kwargs) -> xr.DataArray:
+def open_raster(path: PathLike, dataset: str | None = None, **kwargs: object) -> xr.DataArray:
     """Open a GeoTIFF (or any GDAL raster) with rioxarray as a DataArray ``(band, y, x)``."""
     path = require_file(path, dataset)
     try:
@@ -106,7 +108,8 @@ def open_raster(path, dataset: str | None = None, **kwargs) -> xr.DataArray:
     return da
 
 
-def require_variables(ds: xr.Dataset, names, source=None) -> None:
+def require_variables(ds: xr.Dataset, names: Sequence[str], source: PathLike | None = None
+                      ) -> None:
     """Raise :class:`InputError` naming the first of *names* missing from *ds*."""
     for name in names:
         if name not in ds.variables:
@@ -118,7 +121,8 @@ def require_variables(ds: xr.Dataset, names, source=None) -> None:
             )
 
 
-def first_variable(ds: xr.Dataset, candidates, source=None) -> str:
+def first_variable(ds: xr.Dataset, candidates: Sequence[str], source: PathLike | None = None
+                   ) -> str:
     """Name of the first of *candidates* present in *ds*, else :class:`InputError`."""
     for name in candidates:
         if name in ds.data_vars:
@@ -154,7 +158,7 @@ def finish(
     return da
 
 
-def date_from_name(path) -> np.datetime64 | None:
+def date_from_name(path: PathLike) -> np.datetime64 | None:
     """Date coded in a file name (``YYYY-MM-DD``, ``YYYY-MM``, ``YYYYMMDD``), else None."""
     name = Path(path).name
     m = re.search(r"(19|20)(\d\d)-(\d\d)(?:-(\d\d))?", name)
@@ -167,9 +171,12 @@ def date_from_name(path) -> np.datetime64 | None:
     return None
 
 
-def geographic(da, lat="lat", lon="lon") -> xr.DataArray | xr.Dataset:
-    """Put a regular lat/lon field into the layout GDAL expects: lon in [−180, 180) sorted,
-    lat decreasing, duplicates (OSCAR's 20–420°E overlap) dropped, CRS EPSG:4326.
+def geographic(da: xr.DataArray | xr.Dataset, lat: str = "lat", lon: str = "lon"
+               ) -> xr.DataArray | xr.Dataset:
+    """Put a regular lat/lon field into the layout GDAL expects, with CRS EPSG:4326.
+
+    Longitudes wrapped to [−180, 180) and sorted, latitudes decreasing, duplicate longitudes
+    (OSCAR's 20–420°E overlap) dropped.
     """
     lon_values = ((da[lon].values + 180.0) % 360.0) - 180.0
     da = da.assign_coords({lon: lon_values})
@@ -182,10 +189,11 @@ def geographic(da, lat="lat", lon="lon") -> xr.DataArray | xr.Dataset:
     return da.rio.write_crs("EPSG:4326")
 
 
-def pad_longitudes(da, pad: int = 2):
-    """Repeat ``pad`` columns of a global [−180, 180) lon/lat field beyond each side, so that
-    GDAL's warping has source pixels on both sides of the antimeridian (else the grid column
-    on 180° gets NaN or edge values).
+def pad_longitudes(da: xr.DataArray, pad: int = 2) -> xr.DataArray:
+    """Repeat ``pad`` columns of a global [−180, 180) lon/lat field beyond each side.
+
+    GDAL's warping then has source pixels on both sides of the antimeridian; without them the
+    grid column on 180° gets NaN or edge values.
     """
     attrs, name = dict(da.attrs), da.name
     lon_sorted = da["lon"].values
@@ -200,7 +208,7 @@ def pad_longitudes(da, pad: int = 2):
     return out
 
 
-def check_positive_depth(depth: xr.DataArray, source=None) -> None:
+def check_positive_depth(depth: xr.DataArray, source: PathLike | None = None) -> None:
     """Raise :class:`InputError` if a depth field (m, positive down) has negative values."""
     values = np.asarray(depth.values, float)
     bad = np.isfinite(values) & (values < 0)
@@ -215,7 +223,8 @@ def check_positive_depth(depth: xr.DataArray, source=None) -> None:
         )
 
 
-def check_no_empty_months(da: xr.DataArray, source=None, dim: str = "time") -> None:
+def check_no_empty_months(da: xr.DataArray, source: PathLike | None = None,
+                          dim: str = "time") -> None:
     """Raise :class:`InputError` listing the steps of *dim* where *da* is NaN everywhere."""
     if dim not in da.dims:
         if not np.isfinite(np.asarray(da.values, float)).any():
@@ -234,7 +243,7 @@ def check_no_empty_months(da: xr.DataArray, source=None, dim: str = "time") -> N
         )
 
 
-def _spatial_dims(field) -> tuple[str, str] | None:
+def _spatial_dims(field: xr.DataArray) -> tuple[str, str] | None:
     for y, x in (("y", "x"), ("lat", "lon"), ("latitude", "longitude")):
         if y in field.dims and x in field.dims:
             return y, x
@@ -242,8 +251,10 @@ def _spatial_dims(field) -> tuple[str, str] | None:
 
 
 def _regrid_curvilinear(field: xr.DataArray, grid: xr.Dataset, method: str) -> xr.DataArray:
-    """Scattered-point interpolation (scipy) of a field with 2-D ``lon``/``lat`` coordinates,
-    done in grid x/y so that the antimeridian and the pole need no special case.
+    """Scattered-point interpolation (scipy) of a field with 2-D ``lon``/``lat`` coordinates.
+
+    The interpolation is done in grid x/y so that the antimeridian and the pole need no
+    special case.
     """
     lon, lat = field["lon"].values, field["lat"].values
     ydim, xdim = field["lon"].dims
@@ -283,7 +294,8 @@ def _regrid_curvilinear(field: xr.DataArray, grid: xr.Dataset, method: str) -> x
     return xr.DataArray(out.reshape(shape), dims=(*other, "y", "x"), coords=coords)
 
 
-def regrid_to(field, grid: xr.Dataset, method: str = "bilinear"):
+def regrid_to(field: xr.DataArray | xr.Dataset, grid: xr.Dataset, method: str = "bilinear"
+              ) -> xr.DataArray | xr.Dataset:
     """Reproject and resample a field onto the model grid.
 
     Uses rasterio/GDAL warping (``rio.reproject_match``) for fields on a regular grid in

@@ -1,5 +1,7 @@
-"""Bathymetry readers: IBCSO v1 and v2 (GeoTIFF, NetCDF), GEBCO (NetCDF, GeoTIFF) and the
-SOmap-derived 16 km GEBCO grid shipped as ``.npz`` in ``../shared/data``.
+"""Bathymetry readers: IBCSO v1 and v2, GEBCO and the SOmap-derived 16 km GEBCO grid.
+
+IBCSO is read from GeoTIFF or NetCDF, GEBCO from NetCDF or GeoTIFF, and the SOmap-derived grid
+from the ``.npz`` shipped in ``../shared/data``.
 
 The thesis takes the seabed depth from IBCSO v1 (Arndt et al., 2013), resampled by cubic
 spline with GDAL (Sec 4.7); land is where the elevation is positive. All readers return the
@@ -24,6 +26,7 @@ import numpy as np
 import pyproj
 import xarray as xr
 
+from ..._typing import PathLike
 from ...errors import InputError
 from ..grid import provenance
 from ._common import finish, first_variable, geographic, open_netcdf, open_raster, require_file
@@ -45,7 +48,7 @@ IBCSO_V2_CRS = "EPSG:9354"
 _Z_NAMES = ("z", "elevation", "Band1", "bed", "height", "depth")
 
 
-def _elevation(da: xr.DataArray, source, product: str, version: str) -> xr.DataArray:
+def _elevation(da: xr.DataArray, source: PathLike, product: str, version: str) -> xr.DataArray:
     da = da.astype("float32")
     prov = provenance(f"{product} ({Path(source).name})", version, "read as elevation")
     return finish(
@@ -53,7 +56,8 @@ def _elevation(da: xr.DataArray, source, product: str, version: str) -> xr.DataA
     )
 
 
-def _raster_elevation(path, dataset, product, version, crs) -> xr.DataArray:
+def _raster_elevation(path: PathLike, dataset: str, product: str, version: str,
+                      crs: str | pyproj.CRS | None) -> xr.DataArray:
     da = open_raster(path, dataset, masked=True).squeeze("band", drop=True)
     if da.rio.crs is None:
         if crs is None:
@@ -65,7 +69,8 @@ def _raster_elevation(path, dataset, product, version, crs) -> xr.DataArray:
     return _elevation(da, path, product, version)
 
 
-def _netcdf_elevation(path, dataset, product, version, crs) -> xr.DataArray:
+def _netcdf_elevation(path: PathLike, dataset: str, product: str, version: str,
+                      crs: str | pyproj.CRS | None) -> xr.DataArray:
     ds = open_netcdf(path, dataset)
     name = first_variable(ds, _Z_NAMES, source=path)
     da = ds[name]
@@ -100,7 +105,8 @@ def _is_netcdf(path: Path) -> bool:
     return path.suffix.lower() in (".nc", ".nc4", ".grd", ".cdf")
 
 
-def read_ibcso(path, version: str | None = None, crs=None) -> xr.DataArray:
+def read_ibcso(path: PathLike, version: str | None = None, crs: str | pyproj.CRS | None = None
+               ) -> xr.DataArray:
     """Read an IBCSO v1 or v2 grid (GeoTIFF or NetCDF) as elevation (m, positive up).
 
     Parameters
@@ -133,9 +139,11 @@ def read_ibcso(path, version: str | None = None, crs=None) -> xr.DataArray:
     return reader(path, dataset, "IBCSO", f"v{version}", crs or default)
 
 
-def read_gebco(path) -> xr.DataArray:
-    """Read a GEBCO grid (global NetCDF ``lat``/``lon``/``elevation`` or GeoTIFF) as elevation
-    (m, positive up) on EPSG:4326; the SOmap ``.npz`` is read by :func:`read_bathymetry_npz`.
+def read_gebco(path: PathLike) -> xr.DataArray:
+    """Read a GEBCO grid as elevation (m, positive up) on EPSG:4326.
+
+    The grid is a global NetCDF (``lat``/``lon``/``elevation``) or a GeoTIFF; the SOmap
+    ``.npz`` is read by :func:`read_bathymetry_npz`.
     """
     path = Path(path)
     if path.suffix.lower() == ".npz":
@@ -144,7 +152,7 @@ def read_gebco(path) -> xr.DataArray:
     return reader(path, "gebco_2024", "GEBCO", "2024", "EPSG:4326")
 
 
-def read_bathymetry_npz(path) -> xr.DataArray:
+def read_bathymetry_npz(path: PathLike) -> xr.DataArray:
     """Read the 16 km polar-stereographic GEBCO 2024 grid of ``../shared/data/gebco2024_16km``.
 
     The ``.npz`` (converted without change from the R package SOmap's ``Bathy``) holds ``z``

@@ -15,11 +15,13 @@ doi:10.5067/FPSU0V1MWUB6
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
+from ..._typing import PathLike
 from ...errors import InputError
 from ..grid import provenance
 from ._common import open_netcdf, require_variables
@@ -42,7 +44,8 @@ _LONG = {
 }
 
 
-def read_bedmachine(path, variables=("thickness", "surface", "mask")) -> xr.Dataset:
+def read_bedmachine(path: PathLike, variables: Sequence[str] = ("thickness", "surface", "mask")
+                    ) -> xr.Dataset:
     """Read BedMachine Antarctica fields on their native 500 m EPSG:3031 grid.
 
     Parameters

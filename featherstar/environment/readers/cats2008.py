@@ -18,11 +18,16 @@ returns the :class:`pyTMD.io.model` that points at them. Two distributions are r
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..._typing import PathLike
 from ...errors import InputError
 from ._common import open_netcdf, read_bytes
+
+if TYPE_CHECKING:
+    import pyTMD.io
 
 __all__ = ["CATS2008_LAYOUTS", "cats2008_model", "find_cats2008"]
 
@@ -42,7 +47,7 @@ def _existing(path: Path) -> Path | None:
     return None
 
 
-def find_cats2008(directory, version: str | None = None) -> tuple[str, Path, bool]:
+def find_cats2008(directory: PathLike, version: str | None = None) -> tuple[str, Path, bool]:
     """Locate CATS2008 files.
 
     Parameters
@@ -122,7 +127,8 @@ def _check_tmd3(path: Path) -> None:
                              variable="constituents", fix="expected the TMD3 (2023) layout")
 
 
-def cats2008_model(directory, version: str | None = None, validate: bool = True):
+def cats2008_model(directory: PathLike, version: str | None = None, validate: bool = True
+                   ) -> pyTMD.io.model:
     """A :class:`pyTMD.io.model` for CATS2008 currents from files in *directory*.
 
     Parameters

@@ -28,12 +28,14 @@ ocean-atmosphere data set. Bull. Amer. Meteor. Soc. 68, 1239–1250.
 
 from __future__ import annotations
 
+from collections.abc import Collection, Mapping
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import xarray as xr
 
+from ..._typing import ArrayLike, FloatArray, IntArray, PathLike
 from ...errors import InputError
 from ..grid import provenance
 from ._common import geographic, pad_longitudes
@@ -75,7 +77,8 @@ READ_NORTH = -35.0
 ETOPO5_SPACING = 9_266.0
 
 
-def ferret_paths(folder=None, keys=None) -> dict[str, Path]:
+def ferret_paths(folder: PathLike | None = None, keys: Collection[str] | None = None
+                 ) -> dict[str, Path]:
     """Paths of the ferret-datasets files, or one :class:`InputError` naming every missing one.
 
     Parameters
@@ -105,6 +108,23 @@ def ferret_paths(folder=None, keys=None) -> dict[str, Path]:
 
 
 def open_ferret(path: Path) -> xr.Dataset:
+    """Open a ferret-datasets NetCDF file without decoding its times.
+
+    Parameters
+    ----------
+    path : Path
+        The ``.cdf`` file.
+
+    Returns
+    -------
+    xarray.Dataset
+        The file as opened by ``xarray.open_dataset(path, decode_times=False)``.
+
+    Raises
+    ------
+    InputError
+        When the file cannot be read (corrupt or truncated), with the reinstall command.
+    """
     try:
         return xr.open_dataset(path, decode_times=False)
     except Exception as exc:  # corrupt/truncated NetCDF
@@ -114,16 +134,20 @@ def open_ferret(path: Path) -> xr.Dataset:
                              "--no-install-recommends ferret-datasets`)") from None
 
 
-def _variable(ds: xr.Dataset, name: str, path) -> xr.DataArray:
+def _variable(ds: xr.Dataset, name: str, path: PathLike | None) -> xr.DataArray:
     if name not in ds.variables:
         raise InputError(f"variable {name!r} not in file (has {sorted(ds.data_vars)})",
                          source=path, variable=name, fix="reinstall ferret-datasets")
     return ds[name]
 
 
-def ferret_geographic(values, lat, lon, name, attrs, lead=None) -> xr.DataArray:
-    """A (…, lat, lon) array as a GDAL-ready EPSG:4326 DataArray, longitudes wrapped so that
-    the antimeridian is crossed without a seam (two columns repeated on each side).
+def ferret_geographic(values: ArrayLike, lat: ArrayLike, lon: ArrayLike, name: str,
+                      attrs: Mapping[str, object], lead: tuple[str, ArrayLike] | None = None
+                      ) -> xr.DataArray:
+    """A (…, lat, lon) array as a GDAL-ready EPSG:4326 DataArray.
+
+    Longitudes are wrapped so that the antimeridian is crossed without a seam (two columns
+    repeated on each side). ``lead`` is the (name, values) of the leading dimension, if any.
     """
     dims = ("lat", "lon") if lead is None else (lead[0], "lat", "lon")
     lat = np.asarray(lat, float)
@@ -139,7 +163,7 @@ def ferret_geographic(values, lat, lon, name, attrs, lead=None) -> xr.DataArray:
     return da
 
 
-def read_ferret(path, key: str) -> xr.Dataset:
+def read_ferret(path: PathLike, key: str) -> xr.Dataset:
     """One ferret-datasets file (key of :data:`FERRET_FILES`), rows south of 35°S."""
     return _south(open_ferret(Path(path)), FERRET_LATITUDE[key])
 
@@ -149,7 +173,7 @@ def _south(ds: xr.Dataset, ydim: str) -> xr.Dataset:
         {ydim: slice(READ_NORTH, -90.0)})
 
 
-def read_etopo5(path) -> xr.DataArray:
+def read_etopo5(path: PathLike) -> xr.DataArray:
     """ETOPO5 elevation (m, positive up) south of 35°S as an EPSG:4326 DataArray.
 
     Parameters
@@ -172,13 +196,14 @@ def read_etopo5(path) -> xr.DataArray:
                                      "provenance": prov})
 
 
-def _month_index(time_hours, origin_month: int = 0) -> np.ndarray:
+def _month_index(time_hours: ArrayLike, origin_month: int = 0) -> IntArray:
     """Calendar month (0–11) of ferret times in hours since a reference (mid-month values)."""
     days = np.asarray(time_hours, float) / 24.0
     return np.floor((days % 365.2425) / 30.436875).astype(int) % 12
 
 
-def monthly_winds(winds: xr.Dataset, source=None):
+def monthly_winds(winds: xr.Dataset, source: PathLike | None = None
+                  ) -> tuple[np.ndarray, np.ndarray, FloatArray, FloatArray]:
     """FNOC monthly winds (1982–1992) averaged to 12 calendar months.
 
     Returns
@@ -202,7 +227,8 @@ def monthly_winds(winds: xr.Dataset, source=None):
     return uu, vv, np.asarray(winds[ydim].values, float), np.asarray(winds[xdim].values, float)
 
 
-def cloud_climatology(esku: xr.Dataset, source=None):
+def cloud_climatology(esku: xr.Dataset, source: PathLike | None = None
+                      ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Monthly cloud fraction of Esbensen & Kushnir (1981), filled by latitude.
 
     Cells without data in a latitude row take the row's zonal mean; rows without any data
@@ -238,7 +264,8 @@ def cloud_climatology(esku: xr.Dataset, source=None):
 
 
 def coads_ice_cover(coads: xr.Dataset, *, ramp: float = 0.5, salinity: float = 34.3,
-                    source=None):
+                    source: PathLike | None = None
+                    ) -> tuple[FloatArray, FloatArray, FloatArray, float]:
     """Monthly sea-ice cover where COADS has SST: 1 at the freezing point, 0 at +``ramp`` K.
 
     Parameters

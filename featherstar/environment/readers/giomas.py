@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ..._typing import FloatArray, PathLike
 from ...errors import InputError
 from ..grid import provenance
 from ._common import open_netcdf, read_bytes, require_file
@@ -35,7 +36,8 @@ __all__ = ["GIOMAS_SHAPE", "read_giomas", "read_giomas_grid"]
 GIOMAS_SHAPE = (276, 360)
 
 
-def read_giomas_grid(path, shape=GIOMAS_SHAPE) -> tuple[np.ndarray, np.ndarray]:
+def read_giomas_grid(path: PathLike, shape: tuple[int, int] = GIOMAS_SHAPE
+                     ) -> tuple[FloatArray, FloatArray]:
     """2-D longitudes and latitudes (degrees) from a GIOMAS text grid file."""
     path = require_file(path, "giomas")
     text = read_bytes(path, "GIOMAS").decode("ascii", errors="replace")
@@ -55,7 +57,8 @@ def read_giomas_grid(path, shape=GIOMAS_SHAPE) -> tuple[np.ndarray, np.ndarray]:
     return lon, lat
 
 
-def _finish(heff: np.ndarray, lon, lat, times, path: Path, how: str) -> xr.DataArray:
+def _finish(heff: np.ndarray, lon: np.ndarray, lat: np.ndarray, times: np.ndarray, path: Path,
+            how: str) -> xr.DataArray:
     heff = np.where(np.isfinite(heff) & (heff >= 0) & (heff < 100), heff, np.nan)
     da = xr.DataArray(
         heff.astype("float32"), dims=("time", "j", "i"),
@@ -77,7 +80,8 @@ def _finish(heff: np.ndarray, lon, lat, times, path: Path, how: str) -> xr.DataA
     return da
 
 
-def read_giomas(path, grid_file=None, year: int | None = None, shape=GIOMAS_SHAPE):
+def read_giomas(path: PathLike, grid_file: PathLike | None = None, year: int | None = None,
+                shape: tuple[int, int] = GIOMAS_SHAPE) -> xr.DataArray:
     """Read a year of GIOMAS monthly ice thickness (binary ``heff.HYYYY[.gz]`` or NetCDF).
 
     Parameters

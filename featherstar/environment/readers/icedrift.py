@@ -21,6 +21,7 @@ import numpy as np
 import pyproj
 import xarray as xr
 
+from ..._typing import PathLike
 from ...errors import InputError
 from ..grid import convergence_angle, provenance, rotate_from_grid
 from ._common import open_netcdf, require_variables
@@ -32,7 +33,7 @@ __all__ = ["EASE_SOUTH_CRS", "read_nsidc_icemotion"]
 EASE_SOUTH_CRS = "EPSG:3409"
 
 
-def _crs(ds: xr.Dataset, name: str):
+def _crs(ds: xr.Dataset, name: str) -> pyproj.CRS:
     gm = ds[name].attrs.get("grid_mapping", "crs")
     if gm in ds.variables and ds[gm].attrs:
         attrs = ds[gm].attrs
@@ -51,7 +52,7 @@ def _crs(ds: xr.Dataset, name: str):
     return pyproj.CRS.from_user_input(EASE_SOUTH_CRS)
 
 
-def read_nsidc_icemotion(path) -> xr.Dataset:
+def read_nsidc_icemotion(path: PathLike) -> xr.Dataset:
     """Read NSIDC-0116 v4 daily sea-ice motion as east/north drift (m s⁻¹).
 
     Parameters

@@ -24,13 +24,16 @@ J. Geophys. Res. 117, C01011. doi:10.1029/2011JC007395
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Self
 
 import numpy as np
 import pandas as pd
 import xarray as xr
 
+from ..._typing import ArrayLike, PathLike
 from ...errors import InputError
 from ..grid import provenance
 from ._common import date_from_name, finish, geographic, open_raster, require_file
@@ -62,18 +65,18 @@ class PaletteScale:
     last: int = 254
 
     @classmethod
-    def logarithmic(cls, vmin: float, vmax: float, first: int = 1, last: int = 254):
+    def logarithmic(cls, vmin: float, vmax: float, first: int = 1, last: int = 254) -> Self:
         """Log scale with *vmin* at index *first* and *vmax* at *last*."""
         slope = (np.log10(vmax) - np.log10(vmin)) / (last - first)
         return cls(np.log10(vmin) - slope * first, slope, True, first, last)
 
     @classmethod
-    def linear(cls, vmin: float, vmax: float, first: int = 0, last: int = 254):
+    def linear(cls, vmin: float, vmax: float, first: int = 0, last: int = 254) -> Self:
         """Linear scale with *vmin* at index *first* and *vmax* at *last*."""
         slope = (vmax - vmin) / (last - first)
         return cls(vmin - slope * first, slope, False, first, last)
 
-    def decode(self, index) -> np.ndarray:
+    def decode(self, index: ArrayLike) -> np.ndarray:
         """Physical values (float32) of palette indices; NaN outside [first, last]."""
         b = np.asarray(index)
         value = self.offset + self.slope * b.astype("float64")
@@ -124,7 +127,8 @@ def _finish(da: xr.DataArray, path: Path, product: str, how: str) -> xr.DataArra
                   standard_name=meta["standard_name"], prov=prov)
 
 
-def read_neo_geotiff(path, product: str | None = None, palette: PaletteScale | None = None):
+def read_neo_geotiff(path: PathLike, product: str | None = None,
+                     palette: PaletteScale | None = None) -> xr.DataArray:
     """Read a NEO GeoTIFF (float or palette) as a DataArray ``(lat, lon)`` on EPSG:4326.
 
     Parameters
@@ -173,7 +177,7 @@ def read_neo_geotiff(path, product: str | None = None, palette: PaletteScale | N
     return _finish(da, path, product, how)
 
 
-def read_neo_csv(path, product: str | None = None) -> xr.DataArray:
+def read_neo_csv(path: PathLike, product: str | None = None) -> xr.DataArray:
     """Read a NEO CSV export (``lat/lon`` header row of longitudes, one row per latitude)."""
     path = require_file(Path(path), None)
     product = _product(product, path)
@@ -198,7 +202,7 @@ def read_neo_csv(path, product: str | None = None) -> xr.DataArray:
     return _finish(da, path, product, "NEO CSV, 99999 = no data")
 
 
-def read_neo_series(paths, product: str | None = None) -> xr.DataArray:
+def read_neo_series(paths: Iterable[PathLike], product: str | None = None) -> xr.DataArray:
     """Read several monthly NEO files (GeoTIFF or CSV) into one DataArray ``(time, lat, lon)``.
 
     Months whose field is all no data raise :class:`InputError` naming the file.

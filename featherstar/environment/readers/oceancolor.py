@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ..._typing import PathLike
 from ...errors import InputError
 from ..grid import provenance
 from ._common import date_from_name, finish, geographic, open_netcdf, require_variables
@@ -21,7 +22,7 @@ from ._common import date_from_name, finish, geographic, open_netcdf, require_va
 __all__ = ["read_oceancolor_l3m"]
 
 
-def read_oceancolor_l3m(path, variable: str = "chlor_a") -> xr.DataArray:
+def read_oceancolor_l3m(path: PathLike, variable: str = "chlor_a") -> xr.DataArray:
     """Read an OceanColor L3m file as a DataArray ``(lat, lon)`` on EPSG:4326.
 
     Parameters

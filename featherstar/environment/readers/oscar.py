@@ -24,6 +24,7 @@ from pathlib import Path
 
 import xarray as xr
 
+from ..._typing import PathLike
 from ...errors import InputError
 from ..grid import provenance
 from ._common import check_no_empty_months, geographic, open_netcdf, require_variables
@@ -38,7 +39,7 @@ def _units_factor(da: xr.DataArray) -> float:
     return 1.0
 
 
-def read_oscar(path) -> xr.Dataset:
+def read_oscar(path: PathLike) -> xr.Dataset:
     """Read an OSCAR v1 or 2.0 file as east/north surface currents on EPSG:4326.
 
     Parameters

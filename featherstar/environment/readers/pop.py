@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ..._typing import PathLike
 from ...errors import InputError
 from ..grid import provenance
 from ._common import require_variables
@@ -45,7 +46,7 @@ POP_FILE = Path("/usr/share/ncarg/data/cdf/pop.nc")
 POP_INSTALL = "apt-get install -y --no-install-recommends libncarg-data"
 
 
-def read_pop_velocity(path=None) -> xr.Dataset:
+def read_pop_velocity(path: PathLike | None = None) -> xr.Dataset:
     """Read the POP time-mean 5 m velocity of ``pop.nc`` on its native curvilinear grid.
 
     Parameters
