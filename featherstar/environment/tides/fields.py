@@ -1,5 +1,6 @@
-"""Tidal fields on the grid: harmonic prediction at every ocean cell, chunked over cells, and the
-flood / ebb statistics (Eq 4.96-4.97, Figs 5.33-5.34).
+"""Tidal fields on the grid (Eq 4.96-4.97, Figs 5.33-5.34).
+
+Harmonic prediction at every ocean cell, chunked over cells, and the flood / ebb statistics.
 
 See :mod:`featherstar.environment.tides` for the method and conventions.
 """
@@ -7,11 +8,14 @@ See :mod:`featherstar.environment.tides` for the method and conventions.
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import xarray as xr
+from numpy.typing import DTypeLike, NDArray
 
+from ..._typing import ArrayLike, FloatArray, IntArray
 from ...errors import InputError
 from ..currents.mean import _check_same_grid, convergence_on, grid_angle_to_bearing
 from ..grid import provenance, rotate_to_grid
@@ -53,7 +57,8 @@ def _constituent_names(ds: xr.Dataset, what: str) -> list[str]:
     return names
 
 
-def _transport_array(ds: xr.Dataset, names, what: str, template: xr.DataArray) -> np.ndarray:
+def _transport_array(ds: xr.Dataset, names: Sequence[str], what: str, template: xr.DataArray
+                     ) -> np.ndarray:
     """(y, x, K) complex transports [m^2 s-1] aligned with ``template``'s grid."""
     cols = []
     for n in names:
@@ -79,7 +84,7 @@ def _transport_array(ds: xr.Dataset, names, what: str, template: xr.DataArray) -
     return np.stack(cols, axis=-1).astype(complex)
 
 
-def _check_depth(depth) -> xr.DataArray:
+def _check_depth(depth: object) -> xr.DataArray:
     if not isinstance(depth, xr.DataArray) or set(depth.dims) != {"y", "x"}:
         raise InputError("depth must be an xarray.DataArray with dims (y, x)", variable="depth",
                          fix="pass the grid's depth [m, positive down, NaN on land]")
@@ -94,10 +99,15 @@ def _check_depth(depth) -> xr.DataArray:
 # --------------------------------------------------------------------------------------------
 # Prediction
 # --------------------------------------------------------------------------------------------
-def _grid_constants(transport_u, transport_v, depth, convergence,
-                    min_depth: float = MIN_TIDAL_DEPTH):
-    """Velocity constants in grid axes [m s-1] as (y, x, K) complex arrays, names, depth and
-    the grid convergence [rad]; transports divided by :func:`bounded_depth`.
+def _grid_constants(transport_u: xr.Dataset, transport_v: xr.Dataset, depth: xr.DataArray,
+                    convergence: xr.Dataset | xr.DataArray | None,
+                    min_depth: float = MIN_TIDAL_DEPTH
+                    ) -> tuple[NDArray[np.complex128], NDArray[np.complex128], list[str],
+                               xr.DataArray, FloatArray]:
+    """Velocity constants in grid axes [m s-1], constituent names, depth and grid convergence.
+
+    The constants are (y, x, K) complex arrays of the transports divided by
+    :func:`bounded_depth`; the grid convergence is in rad.
     """
     depth = _check_depth(depth)
     names_u = _constituent_names(transport_u, "transport_u")
@@ -124,7 +134,8 @@ def _real_coefficients(c: np.ndarray) -> np.ndarray:
     return out
 
 
-def _stats_chunk(basis, cx, cy, dtype=np.float32):
+def _stats_chunk(basis: FloatArray, cx: NDArray[np.complex128], cy: NDArray[np.complex128],
+                 dtype: DTypeLike = np.float32) -> dict[str, np.ndarray]:
     """Statistics for one chunk of cells: constants (n, K) complex -> dict of (n,).
 
     The principal axis comes from the window's second moments of the basis (exact, no time
@@ -149,7 +160,8 @@ def _stats_chunk(basis, cx, cy, dtype=np.float32):
 
 
 def tidal_fields(transport_u: xr.Dataset, transport_v: xr.Dataset, depth: xr.DataArray, *,
-                 times=None, convergence=None, corrections: str = "OTIS",
+                 times: ArrayLike | None = None,
+                 convergence: xr.Dataset | xr.DataArray | None = None, corrections: str = "OTIS",
                  infer_minor: bool = True, chunk_cells: int = CHUNK_CELLS,
                  workers: int | None = None,
                  min_depth: float = MIN_TIDAL_DEPTH) -> xr.Dataset:
@@ -210,7 +222,7 @@ def tidal_fields(transport_u: xr.Dataset, transport_v: xr.Dataset, depth: xr.Dat
     out = {k: np.full(cx.shape[0], np.nan) for k in keys}
     starts = range(0, cells.size, max(int(chunk_cells), 1))
 
-    def work(s):
+    def work(s: int) -> tuple[IntArray, dict[str, np.ndarray]]:
         idx = cells[s:s + chunk_cells]
         return idx, _stats_chunk(basis, cx[idx], cy[idx])
 
@@ -231,7 +243,7 @@ def tidal_fields(transport_u: xr.Dataset, transport_v: xr.Dataset, depth: xr.Dat
         f"half-cycle maxima and principal axis (featherstar.environment.tides)")
     dims, coords = ("y", "x"), {"y": depth["y"], "x": depth["x"]}
 
-    def var(a, **attrs):
+    def var(a: ArrayLike, **attrs: str) -> xr.DataArray:
         return xr.DataArray(a, dims=dims, coords=coords, attrs={**attrs, "provenance": prov})
 
     ds = xr.Dataset({
@@ -256,7 +268,8 @@ def tidal_fields(transport_u: xr.Dataset, transport_v: xr.Dataset, depth: xr.Dat
 
 
 def predict_tidal_currents(transport_u: xr.Dataset, transport_v: xr.Dataset,
-                           depth: xr.DataArray, *, times=None, convergence=None,
+                           depth: xr.DataArray, *, times: ArrayLike | None = None,
+                           convergence: xr.Dataset | xr.DataArray | None = None,
                            corrections: str = "OTIS", infer_minor: bool = True,
                            min_depth: float = MIN_TIDAL_DEPTH) -> xr.Dataset:
     """Tidal current time series in grid axes (for small regions and Fig 5.34).
@@ -278,7 +291,7 @@ def predict_tidal_currents(transport_u: xr.Dataset, transport_v: xr.Dataset,
     ny, nx, k = cx.shape
     basis = harmonic_basis(times, names, corrections=corrections, infer_minor=infer_minor)
 
-    def series(c):
+    def series(c: NDArray[np.complex128]) -> FloatArray:
         coef = np.empty((2 * k, ny * nx))
         flat = c.reshape(-1, k)
         coef[0::2], coef[1::2] = flat.real.T, flat.imag.T

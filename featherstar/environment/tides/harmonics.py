@@ -1,14 +1,20 @@
-"""Constants of the tidal prediction, the tidal excursion, prediction times, pyTMD's harmonic
-basis and the bounded depth transports are divided by (thesis Sec 4.7.3, 4.8.1; SPEC §8).
+"""Constants and small functions of the tidal prediction (thesis Sec 4.7.3, 4.8.1; SPEC §8).
+
+The constants of the prediction, the tidal excursion, prediction times, pyTMD's harmonic basis
+and the bounded depth that transports are divided by.
 
 See :mod:`featherstar.environment.tides` for the method and conventions.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 import xarray as xr
+from numpy.typing import NDArray
 
+from ..._typing import ArrayLike, FloatArray
 from ...errors import InputError
 
 #: Time factor of the semi-diurnal cycle c = 2 pi / 43 200 s [rad s-1] (Eq 4.98).
@@ -30,7 +36,8 @@ CHUNK_CELLS = 16384
 # --------------------------------------------------------------------------------------------
 # Small pure functions
 # --------------------------------------------------------------------------------------------
-def tidal_excursion(amplitude, c: float = C_SEMIDIURNAL):
+def tidal_excursion(amplitude: float | FloatArray | xr.DataArray, c: float = C_SEMIDIURNAL
+                    ) -> float | FloatArray | xr.DataArray:
     """Maximum one-way tidal excursion s = A / c (Eq 4.99-4.101).
 
     Integrates ``u = A sin(ct)`` from mean sea level (3 h) to high tide (6 h).
@@ -50,7 +57,8 @@ def tidal_excursion(amplitude, c: float = C_SEMIDIURNAL):
     return amplitude / c
 
 
-def prediction_times(start=THESIS_START, days: float = THESIS_DAYS, step_hours: float = 1.0):
+def prediction_times(start: str | np.datetime64 = THESIS_START, days: float = THESIS_DAYS,
+                     step_hours: float = 1.0) -> NDArray[np.datetime64]:
     """Times of the tidal prediction.
 
     Parameters
@@ -75,7 +83,7 @@ def prediction_times(start=THESIS_START, days: float = THESIS_DAYS, step_hours: 
     return np.datetime64(start, "ns") + step * np.arange(n)
 
 
-def tide_time(times):
+def tide_time(times: ArrayLike) -> FloatArray:
     """Days since 1992-01-01T00:00 UTC, pyTMD's tide time.
 
     Parameters
@@ -92,8 +100,8 @@ def tide_time(times):
     return (t - TIDE_EPOCH) / np.timedelta64(1, "D")
 
 
-def harmonic_basis(times, constituents, *, corrections: str = "OTIS", infer_minor: bool = True,
-                   deltat: float = 0.0) -> np.ndarray:
+def harmonic_basis(times: ArrayLike, constituents: Sequence[str], *, corrections: str = "OTIS",
+                   infer_minor: bool = True, deltat: float = 0.0) -> np.ndarray:
     """Prediction basis of unit harmonic constants, from pyTMD's own prediction functions.
 
     Parameters
@@ -141,7 +149,8 @@ def harmonic_basis(times, constituents, *, corrections: str = "OTIS", infer_mino
     return basis
 
 
-def bounded_depth(depth, min_depth: float = MIN_TIDAL_DEPTH):
+def bounded_depth(depth: ArrayLike | xr.DataArray, min_depth: float = MIN_TIDAL_DEPTH
+                  ) -> FloatArray | xr.DataArray:
     """The water depth a tidal transport is divided by: ``max(d, h_min)`` in the ocean.
 
     Parameters
@@ -166,7 +175,8 @@ def bounded_depth(depth, min_depth: float = MIN_TIDAL_DEPTH):
         return np.where(d > 0, np.maximum(d, float(min_depth)), np.nan)
 
 
-def transports_to_velocity(transport, depth, min_depth: float = MIN_TIDAL_DEPTH):
+def transports_to_velocity(transport: ArrayLike | xr.DataArray, depth: ArrayLike | xr.DataArray,
+                           min_depth: float = MIN_TIDAL_DEPTH) -> np.ndarray | xr.DataArray:
     """Depth-mean velocity from transport and the grid's own depth, bounded below (Eq 4.96-4.97).
 
     ``u = U / max(d, h_min)``. The thesis writes ``u_CATS d_CATS / (100 d_IBCSO)``: CATS2008

@@ -20,7 +20,7 @@ from .fields import (
 # --------------------------------------------------------------------------------------------
 # From a tide model
 # --------------------------------------------------------------------------------------------
-def _model_transports(model):
+def _model_transports(model: object) -> tuple[xr.Dataset, xr.Dataset]:
     """(U, V) pyTMD Datasets from a pyTMD model object, a DataTree, a mapping or a pair."""
     try:
         import pyTMD.io
@@ -67,9 +67,9 @@ def _interp_to_grid(ds: xr.Dataset, grid: xr.Dataset, extrapolate: bool,
         attrs=ds.attrs)
 
 
-def tidal_fields_from_model(model, grid: xr.Dataset, *, depth: xr.DataArray | None = None,
+def tidal_fields_from_model(model: object, grid: xr.Dataset, *, depth: xr.DataArray | None = None,
                             extrapolate: bool = True,
-                            cutoff: float = 10.0, **kwargs) -> xr.Dataset:
+                            cutoff: float = 10.0, **kwargs: object) -> xr.Dataset:
     """``tidal_speed`` and ``tidal_axis`` on the grid from a tide model (CATS2008).
 
     Parameters

@@ -7,8 +7,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..._typing import ArrayLike, BoolArray, FloatArray
 
-def principal_axis(u, v, axis: int = 0):
+
+def principal_axis(u: ArrayLike, v: ArrayLike, axis: int = 0) -> FloatArray:
     """Principal-axis angle of a velocity series.
 
     Parameters
@@ -72,12 +74,14 @@ def _half_cycles(w: np.ndarray, q: np.ndarray) -> dict:
             "maximum": np.maximum.reduceat(speed, start).astype(float), "shape": (n, nt)}
 
 
-def _along_across(u, v, theta):
+def _along_across(u: FloatArray, v: FloatArray, theta: FloatArray
+                  ) -> tuple[FloatArray, FloatArray]:
     c, s = np.cos(theta)[:, None], np.sin(theta)[:, None]
     return u * c + v * s, v * c - u * s
 
 
-def half_cycle_maxima(u, v, theta=None):
+def half_cycle_maxima(u: ArrayLike, v: ArrayLike, theta: ArrayLike | None = None
+                      ) -> tuple[FloatArray, BoolArray, FloatArray]:
     """Maxima of the current speed in each complete flood and ebb half cycle (Fig 5.34).
 
     Parameters
@@ -132,7 +136,7 @@ def _aggregate(hc: dict, still: np.ndarray, theta: np.ndarray) -> dict:
             "speed_std": std, "axis": theta, "n_flood": n_f, "n_ebb": n_e}
 
 
-def tidal_statistics(u, v):
+def tidal_statistics(u: ArrayLike, v: ArrayLike) -> dict[str, np.ndarray]:
     """Per-series flood/ebb maxima and principal axis (Sec 4.7.3, Figs 5.33-5.34).
 
     Parameters
