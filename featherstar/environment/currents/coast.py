@@ -1,5 +1,7 @@
-"""No flow into the coast: the onshore component of the mean current removed next to land
-(issue 12 item 4; SPEC §8 "No flow into the coast"), and the distance from the coast.
+"""No flow into the coast: the onshore component of the mean current removed next to land.
+
+Also the distance from the coast. The method is SPEC §8 "No flow into the coast"; the choice of
+the weight is recorded in docs/decisions.md (Default environment, "No flow into the coast").
 """
 
 from __future__ import annotations
@@ -7,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from ..._typing import ArrayLike, FloatArray
 from .mean import convergence_on, speed_and_direction
 
 #: Distance from the coast, in cells, within which the onshore component is fully removed.
@@ -15,14 +18,15 @@ COASTAL_FULL_CELLS = 1.5
 COASTAL_WIDTH = 25e3
 
 
-def coastal_boundary_weight(coast_distance, full_distance: float, width: float = COASTAL_WIDTH):
+def coastal_boundary_weight(coast_distance: ArrayLike, full_distance: float,
+                            width: float = COASTAL_WIDTH) -> FloatArray:
     """Weight of the no-normal-flow condition: 1 next to the coast, decaying offshore.
 
     ``w(d) = 1`` for ``d <= full_distance`` and ``exp(-(d - full_distance)/width)`` beyond
-    (continuous at ``full_distance``). Issue 12 item 4: the onshore component is removed
-    completely in the first 1.5 cells from the coast, so no current carries water (or larvae)
-    onto land from a coastal cell; the exponential tail lets the condition relax over a few
-    tens of kilometres instead of switching off at one cell edge.
+    (continuous at ``full_distance``). The onshore component is removed completely in the
+    first 1.5 cells from the coast, so no current carries water (or larvae) onto land from a
+    coastal cell; the exponential tail lets the condition relax over a few tens of kilometres
+    instead of switching off at one cell edge (docs/decisions.md, "No flow into the coast").
 
     Parameters
     ----------
@@ -46,8 +50,10 @@ def coastal_boundary_weight(coast_distance, full_distance: float, width: float =
     return np.exp(-excess / float(width))
 
 
-def coastal_no_normal_flow(u_x, u_y, coast_distance, x, y, *, width: float = COASTAL_WIDTH,
-                           full_cells: float = COASTAL_FULL_CELLS):
+def coastal_no_normal_flow(u_x: ArrayLike, u_y: ArrayLike, coast_distance: ArrayLike,
+                           x: ArrayLike, y: ArrayLike, *, width: float = COASTAL_WIDTH,
+                           full_cells: float = COASTAL_FULL_CELLS
+                           ) -> tuple[FloatArray, FloatArray]:
     """Remove the onshore component of a surface current next to the coast.
 
     The kinematic boundary condition of a coast: water cannot flow into land (SPEC §8, "no flow
@@ -83,8 +89,8 @@ def coastal_no_normal_flow(u_x, u_y, coast_distance, x, y, *, width: float = COA
 
     References
     ----------
-    Issue 12 item 4; Pedlosky, J. (1987). Geophysical Fluid Dynamics, 2nd ed., Springer
-    (kinematic boundary condition at a wall).
+    docs/decisions.md ("No flow into the coast"); Pedlosky, J. (1987). Geophysical Fluid
+    Dynamics, 2nd ed., Springer (kinematic boundary condition at a wall).
     """
     d = np.asarray(coast_distance, dtype=float)
     finite = np.isfinite(d)
@@ -102,7 +108,8 @@ def coastal_no_normal_flow(u_x, u_y, coast_distance, x, y, *, width: float = COA
     return ux - w * onshore * nx, uy - w * onshore * ny
 
 
-def with_coastal_boundary(currents: xr.Dataset, coast_distance, *, convergence=None,
+def with_coastal_boundary(currents: xr.Dataset, coast_distance: ArrayLike, *,
+                          convergence: xr.Dataset | xr.DataArray | None = None,
                           width: float = COASTAL_WIDTH,
                           full_cells: float = COASTAL_FULL_CELLS) -> xr.Dataset:
     """Currents on the grid with no flow into the coast (:func:`coastal_no_normal_flow`).
@@ -146,7 +153,7 @@ def with_coastal_boundary(currents: xr.Dataset, coast_distance, *, convergence=N
     return out
 
 
-def coast_distance_of(ocean, resolution: float) -> np.ndarray:
+def coast_distance_of(ocean: ArrayLike, resolution: float) -> np.ndarray:
     """Distance of every ocean cell from the nearest non-ocean cell [m] (0 on land).
 
     Euclidean distance transform of the ocean mask (``scipy.ndimage.distance_transform_edt``)

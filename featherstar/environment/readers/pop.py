@@ -13,10 +13,11 @@ it carries no global provenance attributes):
   (the nominal 1° gx1 grid of POP);
 * ``t`` — potential temperature at the same level (not read).
 
-Issue 12 item 4 uses it to hold the parametric Antarctic Slope / Coastal Current against a
-real (model) field, and as an optional source of the currents in the Antarctic shelf band
-(``DemoSettings.shelf_currents = "pop"``). Like every reader it returns the source's native
-grid, names and units; the builder converts units and regrids.
+The default environment uses it to hold the parametric Antarctic Slope / Coastal Current
+against a real (model) field, and as an optional source of the currents in the Antarctic shelf
+band (``DemoSettings.shelf_currents = "pop"``; docs/decisions.md, Default environment). Like
+every reader it returns the source's native grid, names and units; the builder converts units
+and regrids.
 
 Reference
 ---------
@@ -32,6 +33,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ..._typing import PathLike
 from ...errors import InputError
 from ..grid import provenance
 from ._common import require_variables
@@ -44,7 +46,7 @@ POP_FILE = Path("/usr/share/ncarg/data/cdf/pop.nc")
 POP_INSTALL = "apt-get install -y --no-install-recommends libncarg-data"
 
 
-def read_pop_velocity(path=None) -> xr.Dataset:
+def read_pop_velocity(path: PathLike | None = None) -> xr.Dataset:
     """Read the POP time-mean 5 m velocity of ``pop.nc`` on its native curvilinear grid.
 
     Parameters
