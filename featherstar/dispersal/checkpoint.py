@@ -24,7 +24,9 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from .._typing import PathLike
 from ..io import atomic_path
+from .scenario import Scenario
 
 __all__ = [
     "CHECKPOINT_FORMAT",
@@ -69,7 +71,7 @@ def environment_fingerprint(env: xr.Dataset) -> str:
     return h.hexdigest()
 
 
-def run_key(scenario, env_fingerprint: str) -> str:
+def run_key(scenario: Scenario, env_fingerprint: str) -> str:
     """SHA-256 key of one run: the scenario's parameters and the environment's fingerprint.
 
     Parameters
@@ -90,7 +92,7 @@ def run_key(scenario, env_fingerprint: str) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-def save_checkpoint(path, key: str, state: dict, *, event: int, t0: float,
+def save_checkpoint(path: PathLike, key: str, state: dict, *, event: int, t0: float,
                     quiet_since: float) -> Path:
     """Write the working arrays and the loop position of a run atomically (``.npz``).
 
@@ -121,7 +123,7 @@ def save_checkpoint(path, key: str, state: dict, *, event: int, t0: float,
     return path
 
 
-def is_checkpoint_file(path) -> bool:
+def is_checkpoint_file(path: PathLike) -> bool:
     """Whether *path* is absent, empty or (even truncated) a checkpoint of ours.
 
     A checkpoint is an ``.npz`` (zip) whose first member is ``meta.npy``; anything else at a
@@ -137,7 +139,7 @@ def is_checkpoint_file(path) -> bool:
     return not head or (head.startswith(b"PK\x03\x04") and b"meta.npy" in head)
 
 
-def load_checkpoint(path, key: str, n: int) -> dict | None:
+def load_checkpoint(path: PathLike, key: str, n: int) -> dict | None:
     """Read a checkpoint of the run *key* on *n* cells, or None (with a warning) if unusable.
 
     Parameters

@@ -55,7 +55,7 @@ def comparison_table(ensemble: xr.Dataset) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _cell(value) -> str:
+def _cell(value: object) -> str:
     if isinstance(value, bool | np.bool_):
         return "yes" if value else "no"
     if isinstance(value, float | np.floating):

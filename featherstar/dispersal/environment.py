@@ -1,5 +1,4 @@
-"""What the dispersal engine takes from an environment: the seabed-energy maps of a
-productivity mode.
+"""What the dispersal engine takes from an environment: a productivity mode's seabed-energy maps.
 
 The ENV.nc contract itself — variables, ranges, opening and validation — is
 :mod:`featherstar.environment.contract` (:func:`~featherstar.environment.contract.

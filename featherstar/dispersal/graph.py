@@ -55,6 +55,7 @@ import pyproj
 import scipy.sparse as sp
 import xarray as xr
 
+from .._typing import ArrayLike, BoolArray, FloatArray
 from ..environment.food import is_habitable
 from ..environment.tides import C_SEMIDIURNAL as TIDAL_FREQUENCY
 from ..environment.tides import tidal_excursion
@@ -156,9 +157,10 @@ class EdgeGeometry:
         return sp.csr_matrix((data, indices, indptr), shape=(self.n_nodes, self.n_nodes))
 
 
-def _pair_slices(d_row: int, d_col: int, ny: int, nx: int):
+def _pair_slices(d_row: int, d_col: int, ny: int,
+                 nx: int) -> tuple[tuple[slice, slice], tuple[slice, slice]]:
     """Slices (source, target) of all in-bounds cell pairs of one offset."""
-    def axis(d, n):
+    def axis(d: int, n: int) -> tuple[slice, slice]:
         if d > 0:
             return slice(0, n - d), slice(d, n)
         if d < 0:
@@ -254,7 +256,8 @@ def edge_geometry(env: xr.Dataset) -> EdgeGeometry:
 TIDES_MODES = ("zigzag", "slack", "off")
 
 
-def baseline_rule_speed(u_along, u_cross, swim_speed, tolerance, length):
+def baseline_rule_speed(u_along: ArrayLike, u_cross: ArrayLike, swim_speed: ArrayLike,
+                        tolerance: ArrayLike, length: ArrayLike) -> FloatArray:
     """Best along-edge ground speed of the thesis's baseline rule (SPEC §9, Eq 4.102-4.104).
 
     The animal starts anywhere on the baseline of the source cell within *tolerance* of the
@@ -307,7 +310,7 @@ def baseline_rule_speed(u_along, u_cross, swim_speed, tolerance, length):
         return np.where(open_free, free, np.where(open_side, tau / n, np.nan))
 
 
-def ground_speed(u_along, u_cross, swim_speed):
+def ground_speed(u_along: ArrayLike, u_cross: ArrayLike, swim_speed: float) -> FloatArray:
     """Ground speed holding the line between the centres, m s-1 (zero-tolerance rule).
 
     Parameters
@@ -326,7 +329,7 @@ def ground_speed(u_along, u_cross, swim_speed):
     return baseline_rule_speed(u_along, u_cross, swim_speed, 0.0, 1.0)
 
 
-def edge_currents(geom: EdgeGeometry, currents: bool = True):
+def edge_currents(geom: EdgeGeometry, currents: bool = True) -> tuple[FloatArray, FloatArray]:
     """Mean current (u_x, u_y) on every edge, m s-1; zeros when *currents* is False."""
     if currents:
         return geom.current_x, geom.current_y
@@ -387,7 +390,7 @@ def swim_ground_speed(geom: EdgeGeometry, swim_speed: float, *, currents: bool =
     cx, cy = edge_currents(geom, currents)
     tol = edge_tolerance(geom, mode)
 
-    def speed(ux, uy):
+    def speed(ux: FloatArray, uy: FloatArray) -> FloatArray:
         return baseline_rule_speed(ux * geom.ex + uy * geom.ey, -ux * geom.ey + uy * geom.ex,
                                    swim_speed, tol, geom.length)
 
@@ -398,7 +401,8 @@ def swim_ground_speed(geom: EdgeGeometry, swim_speed: float, *, currents: bool =
     return best
 
 
-def swimming_hours(energy, *, feeding_area: float, cost_of_living: float, swim_cost: float):
+def swimming_hours(energy: ArrayLike, *, feeding_area: float, cost_of_living: float,
+                   swim_cost: float) -> FloatArray:
     """Hours per day an animal can swim on the cell's food (SPEC §9, Eq 4.105).
 
     Parameters
@@ -423,9 +427,12 @@ def swimming_hours(energy, *, feeding_area: float, cost_of_living: float, swim_c
     return np.clip((feeding_area * energy - cost_of_living) / swim_cost, 0.0, 24.0)
 
 
-def habitable_cells(energy, ocean, *, arm_length: float, cost_of_living: float):
-    """Habitable ocean cells as a bool array (SPEC §8; the rule of
-    :func:`featherstar.environment.food.is_habitable`, with NaN energy not habitable).
+def habitable_cells(energy: ArrayLike, ocean: ArrayLike, *, arm_length: float,
+                    cost_of_living: float) -> BoolArray:
+    """Habitable ocean cells as a bool array (SPEC §8).
+
+    The rule of :func:`featherstar.environment.food.is_habitable`, with NaN energy not
+    habitable.
 
     Parameters
     ----------
@@ -437,6 +444,11 @@ def habitable_cells(energy, ocean, *, arm_length: float, cost_of_living: float):
         Arm length l, m (feeding area π·l²).
     cost_of_living : float
         E_living, cal d-1.
+
+    Returns
+    -------
+    numpy.ndarray of bool
+        True for habitable ocean cells (the broadcast shape of *energy* and *ocean*).
     """
     energy = np.nan_to_num(np.asarray(energy, dtype=float), nan=-np.inf)
     return np.asarray(ocean, dtype=bool) & np.asarray(

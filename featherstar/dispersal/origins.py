@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import warnings
+from collections.abc import Iterable, Sequence
 
 import numpy as np
 import pyproj
@@ -68,7 +69,8 @@ def _position(lat: float, lon: float) -> str:
     return f"{abs(lat):.3f}°{'S' if lat < 0 else 'N'} {abs(lon):.3f}°{'W' if lon < 0 else 'E'}"
 
 
-def resolve_origins(env: xr.Dataset, origins, habitable: np.ndarray, *,
+def resolve_origins(env: xr.Dataset, origins: Iterable[str | Sequence[float]],
+                    habitable: np.ndarray, *,
                     snap_radius: float = 50.0, energy: np.ndarray | None = None,
                     threshold: float | None = None) -> list[OriginCell]:
     """Place origins on the grid: snap within *snap_radius*, else seed their own cell (SPEC §9).

@@ -30,11 +30,13 @@ from __future__ import annotations
 import json
 import math
 import warnings
+from collections.abc import Iterable
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
+from .._typing import PathLike
 from ..io import atomic_path, jsonable
 
 __all__ = [
@@ -64,7 +66,7 @@ def _in_sector(lon: np.ndarray, west: float, east: float) -> np.ndarray:
     return ((lon - west) % 360.0) < width
 
 
-def _opt(value) -> float | None:
+def _opt(value: float | None) -> float | None:
     return None if value is None or not math.isfinite(value) else float(value)
 
 
@@ -115,7 +117,7 @@ def summarize(run: xr.Dataset, *, ring_sectors: int = RING_SECTORS,
     n_col = int((reached & hab).sum())
     times = np.sort(t[reached & hab])
 
-    def quantile(q):
+    def quantile(q: float) -> float | None:
         if times.size == 0:
             return None
         return float(times[max(int(math.ceil(q * times.size)) - 1, 0)])
@@ -163,7 +165,7 @@ def summarize(run: xr.Dataset, *, ring_sectors: int = RING_SECTORS,
     return out
 
 
-def write_run(run: xr.Dataset, path, *, summary: dict | None = None) -> Path:
+def write_run(run: xr.Dataset, path: PathLike, *, summary: dict | None = None) -> Path:
     """Write RUN.nc atomically (temporary file renamed on success).
 
     Parameters
@@ -198,7 +200,8 @@ def write_run(run: xr.Dataset, path, *, summary: dict | None = None) -> Path:
     return path
 
 
-def write_geotiff(run: xr.Dataset, prefix, variables=("arrival_time", "mechanism")) -> list:
+def write_geotiff(run: xr.Dataset, prefix: PathLike,
+                  variables: Iterable[str] = ("arrival_time", "mechanism")) -> list[Path]:
     """Write each map of *run* as a GeoTIFF on EPSG:3031, atomically.
 
     Parameters

@@ -11,6 +11,7 @@ import numpy as np
 import xarray as xr
 from scipy.sparse.csgraph import dijkstra
 
+from .._typing import ArrayLike
 from ..environment.contract import validate_environment
 from ..errors import InputError
 from .environment import energy_maps
@@ -26,7 +27,7 @@ __all__ = ["drift_reachable", "drift_times"]
 
 
 
-def drift_times(env: xr.Dataset, sources, scenario: Scenario | None = None, *,
+def drift_times(env: xr.Dataset, sources: ArrayLike, scenario: Scenario | None = None, *,
                 geometry: EdgeGeometry | None = None) -> xr.DataArray:
     """Passive drift time from a set of source cells, within the pelagic budget (SPEC §9).
 

@@ -17,9 +17,14 @@ import dataclasses
 import datetime as _dt
 import math
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
+from .._typing import PathLike
 from ..errors import InputError
 from .graph import TIDES_MODES, check_tides
+
+if TYPE_CHECKING:
+    from ..morphology import Species
 
 __all__ = [
     "DAYS_PER_YEAR",
@@ -52,7 +57,7 @@ DRIFT_ENGINES = ("grid", "lagrangian")
 MAX_SNAP_RADIUS_KM = 1000.0
 
 
-def parse_origin(value) -> str | tuple[float, float]:
+def parse_origin(value: object) -> str | tuple[float, float]:
     """Normalise one origin: a name of :data:`NAMED_ORIGINS` or a (lat, lon) pair.
 
     Parameters
@@ -99,7 +104,8 @@ _LIMITS = {
 }
 
 
-def _number(name, value, *, minimum=None, strict=False, maximum=None, integer=False):
+def _number(name: str, value: object, *, minimum: float | None = None, strict: bool = False,
+            maximum: float | None = None, integer: bool = False) -> int | float:
     if isinstance(value, bool):
         raise InputError(f"expected a number, got {value!r}", variable=name,
                          fix="give a number, not true/false")
@@ -124,7 +130,7 @@ def _number(name, value, *, minimum=None, strict=False, maximum=None, integer=Fa
     return v
 
 
-def _spawning_date(value) -> tuple[int, int]:
+def _spawning_date(value: object) -> tuple[int, int]:
     if isinstance(value, str):
         parts = value.strip().replace("/", "-").split("-")
         value = parts[-2:] if len(parts) >= 2 else parts
@@ -215,8 +221,8 @@ class Scenario:
     snap_radius: float = 50.0
     drift: str = "lagrangian"
 
-    def __post_init__(self):
-        def put(field, value):
+    def __post_init__(self) -> None:
+        def put(field: str, value: object) -> None:
             object.__setattr__(self, field, value)
 
         origins = self.origins
@@ -305,7 +311,7 @@ class Scenario:
         month, day = self.spawning_date
         return float(_dt.date(2001, month, day).timetuple().tm_yday - 1)
 
-    def replace(self, **changes) -> Scenario:
+    def replace(self, **changes: object) -> Scenario:
         """A copy with *changes* applied (and validated)."""
         return dataclasses.replace(self, **changes)
 
@@ -317,7 +323,8 @@ class Scenario:
         return out
 
     @classmethod
-    def from_species(cls, species=None, **changes) -> Scenario:
+    def from_species(cls, species: Species | PathLike | None = None,
+                     **changes: object) -> Scenario:
         """A scenario with the swimming performance and costs of a species (Fig 2.3's link).
 
         Parameters

@@ -13,10 +13,11 @@ import dataclasses
 import itertools
 import re
 import tomllib
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from importlib import resources
 from pathlib import Path
 
+from .._typing import PathLike
 from ..errors import InputError
 from .scenario import Scenario
 
@@ -46,7 +47,7 @@ def thesis_scenarios_path() -> Path:
     return Path(str(resources.files("featherstar").joinpath(THESIS_SCENARIOS)))
 
 
-def _build(params: Mapping, source, where: str) -> Scenario:
+def _build(params: Mapping, source: PathLike | None, where: str) -> Scenario:
     """A validated Scenario; errors name the file and the key (``where.key``)."""
     try:
         return Scenario.from_dict(params)
@@ -61,7 +62,7 @@ def _build(params: Mapping, source, where: str) -> Scenario:
         raise InputError(message, source=source, variable=key, fix=exc.fix) from None
 
 
-def _check_keys(table: Mapping, allowed: set, source, where: str) -> None:
+def _check_keys(table: Mapping, allowed: set, source: PathLike | None, where: str) -> None:
     if not isinstance(table, Mapping):
         raise InputError(f"must be a table, got {table!r}", source=source,
                          variable=where or "file", fix=f"write [{where or 'defaults'}] "
@@ -73,7 +74,7 @@ def _check_keys(table: Mapping, allowed: set, source, where: str) -> None:
                          fix=f"use only {', '.join(sorted(allowed))}")
 
 
-def _label(value) -> str:
+def _label(value: object) -> str:
     if isinstance(value, float):
         return f"{value:g}"
     if isinstance(value, list | tuple):
@@ -81,8 +82,8 @@ def _label(value) -> str:
     return str(value)
 
 
-def expand_sweep(sweep: Mapping, defaults: Mapping | None = None, *, source=None,
-                 where: str = "sweep") -> list[Scenario]:
+def expand_sweep(sweep: Mapping, defaults: Mapping | None = None, *,
+                 source: PathLike | None = None, where: str = "sweep") -> list[Scenario]:
     """Scenarios of one ``[[sweep]]`` table: the Cartesian product of its ``vary`` lists.
 
     Parameters
@@ -152,7 +153,7 @@ def expand_sweep(sweep: Mapping, defaults: Mapping | None = None, *, source=None
     return out
 
 
-def load_scenarios(path) -> list[Scenario]:
+def load_scenarios(path: PathLike) -> list[Scenario]:
     """Read and validate a scenario file (TOML), expanding its sweeps.
 
     Parameters
@@ -226,7 +227,7 @@ def run_file_name(scenario: Scenario) -> str:
     return re.sub(r"[^A-Za-z0-9._=+,-]", "_", scenario.name).strip(".") + ".nc"
 
 
-def _check_names(scenarios, source=None) -> None:
+def _check_names(scenarios: Iterable[Scenario], source: PathLike | None = None) -> None:
     seen = {}
     for k, s in enumerate(scenarios):
         if not s.name.strip():
