@@ -25,26 +25,39 @@ import contextlib
 import json
 import re
 import warnings
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
+from typing import TYPE_CHECKING, TypeAlias
 
 import numpy as np
 import xarray as xr
 
+from .._typing import PathLike
 from ..errors import InputError
 from ..io import atomic_path, write_text_atomic
 from .checkpoint import environment_fingerprint, is_checkpoint_file, run_key
 from .comparison import SUMMARY_VARIABLES, comparison_markdown, comparison_table
+from .graph import EdgeGeometry
 from .outputs import NAMED_SECTORS, summarize, write_run
 from .scenario import Scenario
 from .scenario_files import _check_names, run_file_name
 
+if TYPE_CHECKING:
+    from distributed import Client
+    from rich.progress import Progress
+
+    from .lagrangian.connectivity import Footprints
+
 __all__ = ["ensemble_dataset", "run_ensemble", "write_ensemble"]
 
+#: Footprint parameters shared by Lagrangian-drift scenarios: (pelagic days, tides on,
+#: feeding area m², cost of living cal d-1).
+_FootprintGroup: TypeAlias = tuple[float, bool, float, float]
 
 
-def _simulate_task(env: xr.Dataset, geometry, scenario: Scenario, checkpoint=None,
-                   checkpoint_every_years: float = 10.0, footprints=None):
+def _simulate_task(env: xr.Dataset, geometry: EdgeGeometry | None, scenario: Scenario,
+                   checkpoint: PathLike | None = None, checkpoint_every_years: float = 10.0,
+                   footprints: Footprints | None = None) -> tuple[xr.Dataset, list[str]]:
     """Run one scenario (on a worker); returns (run Dataset, list of warning messages)."""
     from .simulate import simulate
 
@@ -80,7 +93,7 @@ def _store(run: xr.Dataset, path: Path, key: str, fingerprint: str) -> xr.Datase
 
 
 @contextlib.contextmanager
-def _quiet_distributed(level=None):
+def _quiet_distributed(level: int | None = None) -> Iterator[None]:
     """Keep dask.distributed's INFO chatter and its shutdown tracebacks off the user's screen.
 
     distributed sets its own loggers to INFO when it is imported, and a library elsewhere
@@ -105,7 +118,7 @@ def _quiet_distributed(level=None):
 
 
 @contextlib.contextmanager
-def _client(workers, scheduler):
+def _client(workers: int | None, scheduler: str | Client | None) -> Iterator[Client]:
     """A distributed Client: connected to *scheduler*, or on a new LocalCluster (closed after).
 
     The LocalCluster has no dashboard, and its scheduler's HTTP endpoint listens on a free
@@ -141,7 +154,8 @@ def _client(workers, scheduler):
         yield client
 
 
-def _progress_bar(enabled: bool, total: int):
+def _progress_bar(enabled: bool,
+                  total: int) -> contextlib.AbstractContextManager[Progress | None]:
     if not enabled:
         return contextlib.nullcontext(None)
     from rich.console import Console
@@ -158,14 +172,15 @@ def _progress_bar(enabled: bool, total: int):
                     console=Console(stderr=True, markup=False), transient=False)
 
 
-def _footprint_group(s: Scenario):
+def _footprint_group(s: Scenario) -> _FootprintGroup | None:
     """Footprint parameters a Lagrangian-drift scenario needs (None: no footprints)."""
     if s.drift != "lagrangian" or s.pelagic_days <= 0 or not s.currents:
         return None
     return (s.pelagic_days, s.tides != "off", s.feeding_area, s.cost_of_living)
 
 
-def _footprints(env, env_path, groups, fingerprint, client):
+def _footprints(env: xr.Dataset, env_path: PathLike | None, groups: Iterable[_FootprintGroup],
+                fingerprint: str, client: Client | None) -> dict[_FootprintGroup, Footprints]:
     """{group: Footprints} from the cache next to *env_path* (built on *client* if stale)."""
     from .lagrangian.cache import cached_footprints
 
@@ -175,10 +190,12 @@ def _footprints(env, env_path, groups, fingerprint, client):
             for g in groups}
 
 
-def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir=None,
-                 workers: int | None = None, scheduler=None, progress: bool = True,
+def run_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scenario], *,
+                 out_dir: PathLike | None = None, workers: int | None = None,
+                 scheduler: str | Client | None = None, progress: bool = True,
                  serial: bool = False, checkpoint_every_years: float | None = None,
-                 write_outputs: bool = True, footprint_cache=None) -> xr.Dataset:
+                 write_outputs: bool = True,
+                 footprint_cache: PathLike | None = None) -> xr.Dataset:
     """Run a scenario set on dask.distributed and gather it into one Dataset.
 
     Parameters
@@ -251,7 +268,7 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir=None,
     todo = [i for i, r in enumerate(results) if r is None]
     messages: dict[str, None] = {}
 
-    def ckpt(i):
+    def ckpt(i: int) -> tuple[str | None, float]:
         if checkpoint_every_years is None:
             return (None, 10.0)
         return (str(paths[i].with_suffix(".ckpt.npz")), float(checkpoint_every_years))
@@ -265,7 +282,7 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir=None,
         task = None if bar is None else bar.add_task("", total=len(scenarios),
                                                      completed=len(scenarios) - len(todo))
 
-        def done(i, run, warns):
+        def done(i: int, run: xr.Dataset, warns: list[str]) -> None:
             results[i] = run if paths[i] is None else _store(run, paths[i], keys[i],
                                                              fingerprint)
             ckpt_file = ckpt(i)[0]
@@ -296,7 +313,7 @@ def run_ensemble(env_path_or_ds, scenarios: Iterable[Scenario], *, out_dir=None,
     return ensemble
 
 
-def _checked_inputs(env_path_or_ds, scenarios: list) -> xr.Dataset:
+def _checked_inputs(env_path_or_ds: PathLike | xr.Dataset, scenarios: list) -> xr.Dataset:
     """The validated environment of a scenario list (every productivity mode it uses)."""
     from ..environment.contract import load_environment, validate_environment
 
@@ -318,7 +335,9 @@ def _checked_inputs(env_path_or_ds, scenarios: list) -> xr.Dataset:
     return env
 
 
-def _run_on_cluster(client, env, geometry, footprints: dict, tasks: list, done) -> None:
+def _run_on_cluster(client: Client, env: xr.Dataset, geometry: EdgeGeometry | None,
+                    footprints: dict, tasks: list,
+                    done: Callable[[int, xr.Dataset, list[str]], None]) -> None:
     """Scatter the shared inputs once, submit one task per scenario, hand results to *done*.
 
     *tasks* holds (index, scenario, (checkpoint, every years), dask key); every future and
@@ -352,7 +371,7 @@ def _write_outputs(ensemble: xr.Dataset, out_dir: Path) -> None:
     write_text_atomic(out_dir / "comparison.md", comparison_markdown(table))
 
 
-def _nan(value) -> float:
+def _nan(value: float | None) -> float:
     return np.nan if value is None else float(value)
 
 
@@ -433,7 +452,7 @@ def ensemble_dataset(runs: list[xr.Dataset], scenarios: list[Scenario]) -> xr.Da
     return ds
 
 
-def write_ensemble(ensemble: xr.Dataset, path) -> Path:
+def write_ensemble(ensemble: xr.Dataset, path: PathLike) -> Path:
     """Write the ensemble Dataset as NetCDF atomically (bools as int8 flags).
 
     Parameters

@@ -33,7 +33,9 @@ from __future__ import annotations
 
 import dataclasses
 import json
+from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import xarray as xr
@@ -41,6 +43,7 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from .. import __version__
+from .._typing import ArrayLike, BoolArray, FloatArray, PathLike
 from ..environment.contract import validate_environment
 from ..environment.grid import provenance
 from ..errors import InputError
@@ -58,6 +61,9 @@ from .graph import (
 from .origins import OriginCell, resolve_origins
 from .reach import _empty_like_grid, drift_reachable, drift_times
 from .scenario import DAYS_PER_YEAR, Scenario
+
+if TYPE_CHECKING:
+    from .lagrangian.connectivity import Footprints
 
 __all__ = [
     "MECHANISM_DRIFT",
@@ -94,7 +100,8 @@ def _augmented(graph: csr_matrix) -> csr_matrix:
     return csr_matrix((data, indices, indptr), shape=(n + 1, n + 1))
 
 
-def _out_edges(graph: csr_matrix, nodes: np.ndarray):
+def _out_edges(graph: csr_matrix,
+               nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray, FloatArray]:
     """(sources repeated, targets, weights) of the out-edges of *nodes* (vectorised)."""
     starts = graph.indptr[nodes].astype(np.int64)
     counts = graph.indptr[nodes + 1].astype(np.int64) - starts
@@ -120,10 +127,11 @@ class _State:
     reach: np.ndarray       # drift reach R (min drift time from any source so far), d
     used: np.ndarray        # already released larvae into `reach`
 
-    def pending(self, before=np.inf):
+    def pending(self, before: float = np.inf) -> BoolArray:
+        """Cells not yet final whose tentative time is below *before* (d)."""
         return ~self.final & (self.tent < before)
 
-    def offer(self, nodes, times, kind):
+    def offer(self, nodes: np.ndarray, times: FloatArray, kind: int) -> None:
         """Lower the tentative time of *nodes* to *times* (min-reduction over duplicates)."""
         if nodes.size == 0:
             return
@@ -134,7 +142,7 @@ class _State:
         self.kind[better] = kind
 
 
-def _advance(state: _State, t_end: float, aug) -> bool:
+def _advance(state: _State, t_end: float, aug: csr_matrix | None) -> bool:
     """Finalise every cell whose source time is < *t_end* (one Dijkstra window).
 
     *aug* is the swimming graph with its virtual source (:func:`_augmented`), or None.
@@ -168,7 +176,8 @@ def _advance(state: _State, t_end: float, aug) -> bool:
     return True
 
 
-def _restart_year(state: _State, t: float, aug, edges_src: np.ndarray | None):
+def _restart_year(state: _State, t: float, aug: csr_matrix | None,
+                  edges_src: np.ndarray | None) -> None:
     """Cycling mode, 1 January at *t*: mature cells may start any edge of the new year."""
     if aug is None:
         return
@@ -178,7 +187,8 @@ def _restart_year(state: _State, t: float, aug, edges_src: np.ndarray | None):
     state.offer(dst[sel], t + aug.data[:m][sel], MECHANISM_SWIM)
 
 
-def _drift(state: _State, t: float, graph, budget: float, habitable_at, delay: float) -> None:
+def _drift(state: _State, t: float, graph: csr_matrix | Footprints | None, budget: float,
+           habitable_at: Callable[[FloatArray, np.ndarray], BoolArray], delay: float) -> None:
     """Yearly larval release at *t* from every mature cell (SPEC §9).
 
     *graph* is the drift graph (``drift="grid"``) or the Lagrangian
@@ -207,7 +217,7 @@ def _drift(state: _State, t: float, graph, budget: float, habitable_at, delay: f
     state.offer(cand, ts + delay, MECHANISM_DRIFT)
 
 
-def _events(scenario: Scenario, cycling: bool):
+def _events(scenario: Scenario, cycling: bool) -> list[tuple[float, bool, bool]]:
     """Sorted (time d, is_spawn, is_new_year) breakpoints of the run."""
     out = []
     for k in range(scenario.years):
@@ -218,8 +228,10 @@ def _events(scenario: Scenario, cycling: bool):
     return out
 
 
-def _run(n: int, origins: np.ndarray, swim: list, drift, habitable: np.ndarray,
-         scenario: Scenario, cycling: bool, checkpoint=None):
+def _run(n: int, origins: np.ndarray, swim: list, drift: csr_matrix | Footprints | None,
+         habitable: np.ndarray, scenario: Scenario, cycling: bool,
+         checkpoint: tuple[PathLike, float, str] | None = None,
+         ) -> tuple[FloatArray, np.ndarray, bool, float]:
     """Event loop; returns (arrival d, mechanism, converged, stop year).
 
     *swim* holds one augmented swimming graph (or None) per productivity map. *checkpoint*
@@ -246,10 +258,10 @@ def _run(n: int, origins: np.ndarray, swim: list, drift, habitable: np.ndarray,
                                                  np.diff(g.indptr[:n + 1])) for g in swim]
     end = scenario.years * DAYS_PER_YEAR
 
-    def year_map(t):
+    def year_map(t: float) -> int:
         return int(np.floor(t / DAYS_PER_YEAR)) % n_maps if cycling else 0
 
-    def habitable_at(times, cells):
+    def habitable_at(times: FloatArray, cells: np.ndarray) -> BoolArray:
         return habitable[np.floor(times / DAYS_PER_YEAR).astype(np.int64) % n_maps, cells] \
             if cycling else habitable[0, cells]
 
@@ -304,7 +316,7 @@ class _Graphs:
 
 
 def _graphs(env: xr.Dataset, scenario: Scenario, geom: EdgeGeometry,
-            footprints=None) -> _Graphs:
+            footprints: Footprints | None = None) -> _Graphs:
     maps, map_years = energy_maps(env, scenario.productivity)
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
     n = ocean.size
@@ -328,9 +340,12 @@ def _graphs(env: xr.Dataset, scenario: Scenario, geom: EdgeGeometry,
     return _Graphs(hab, swim, drift, map_years, np.asarray(maps[0], dtype=float).ravel())
 
 
-def _lagrangian_footprints(env: xr.Dataset, scenario: Scenario, footprints, origins):
-    """The scenario's footprint matrix: *footprints* checked (or built in memory), plus the
-    rows of seeded (non-habitable) origins, which the habitable-cell matrix lacks.
+def _lagrangian_footprints(env: xr.Dataset, scenario: Scenario, footprints: Footprints | None,
+                           origins: ArrayLike) -> Footprints | None:
+    """The scenario's footprint matrix: *footprints* checked or built in memory, and completed.
+
+    Completed with the rows of seeded (non-habitable) origins, which the habitable-cell
+    matrix lacks; None when the scenario has no drift (no pelagic days or no currents).
     """
     from .lagrangian.connectivity import (
         DEFAULT_PARTICLES,
@@ -377,9 +392,10 @@ def _lagrangian_footprints(env: xr.Dataset, scenario: Scenario, footprints, orig
 
 
 def simulate(env: xr.Dataset, scenario: Scenario, *,
-             geometry: EdgeGeometry | None = None, checkpoint=None,
+             geometry: EdgeGeometry | None = None, checkpoint: PathLike | None = None,
              checkpoint_every_years: float = 10.0,
-             remove_checkpoint: bool = True, footprints=None) -> xr.Dataset:
+             remove_checkpoint: bool = True,
+             footprints: Footprints | None = None) -> xr.Dataset:
     """Earliest colonisation time and mechanism of every cell (SPEC §9; thesis Sec 4.8, 5.8).
 
     Parameters
