@@ -1,4 +1,4 @@
-"""The footprint cache next to the environment: ``ENV.footprints-<key>.npz`` (issue 9).
+"""The footprint cache next to the environment: ``ENV.footprints-<key>.npz``.
 
 Footprints (:class:`~.connectivity.Footprints`) depend on the environment, the pelagic days,
 the particles per cell K, the time step, the tide setting and the habitable target cells.
@@ -6,7 +6,8 @@ the particles per cell K, the time step, the tide setting and the habitable targ
 hash of everything but the environment); the file stores every parameter and the
 environment's fingerprint, and :func:`load_footprints` trusts it only when all of them
 match. A stale (environment changed), foreign or unreadable file is **rebuilt with a
-warning**, never used; writes are atomic (temporary file, then ``os.replace``).
+warning**, never used; writes are atomic (temporary file, then ``os.replace``). The design
+is recorded in docs/decisions.md ("Particle-tracking larval drift", "Cache").
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Footprints of every habitable cell at once: the Lagrangian connectivity matrix (issue 9).
+"""Footprints of every habitable cell at once: the Lagrangian connectivity matrix.
 
 For every ocean cell habitable in any year (the max-productivity map, SPEC §8-9) K particles
 (default 4, an n × n lattice of sub-cell centres for a square K, otherwise an R2
@@ -15,14 +15,13 @@ larval release when ``drift="lagrangian"``.
 
 The matrix is built in blocks of sources: in this process (the numba kernel runs its
 particles on all cores) or, given a dask.distributed client, one task per block on its
-workers.
+workers. The design and its speed targets are recorded in docs/decisions.md
+("Particle-tracking larval drift").
 
 References
 ----------
-Lange, M. & van Sebille, E. (2017) Parcels v0.9: prototyping a Lagrangian ocean analysis
-framework for the petascale age. Geosci. Model Dev. 10, 4175-4186.
-Delandmeter, P. & van Sebille, E. (2019) The Parcels v2.0 Lagrangian framework: new field
-interpolation schemes. Geosci. Model Dev. 12, 3571-3584.
+Parcels (Lange & van Sebille 2017; Delandmeter & van Sebille 2019): the full references are
+in :mod:`featherstar.dispersal.lagrangian`.
 """
 
 from __future__ import annotations
@@ -49,7 +48,7 @@ __all__ = [
     "release_in_cells",
 ]
 
-#: Particles released per source cell (issue 9).
+#: Particles released per source cell.
 DEFAULT_PARTICLES = 4
 #: Version of the footprint layout and kernel (cache files of another version are rebuilt;
 #: 2: the tide as the excursion band).

@@ -6,7 +6,8 @@ cell it enters and the time it first got there. It is compiled with numba (one p
 loop iteration, ``prange`` over particles): profiled on the default 801 × 801 grid, the
 NumPy RK4 of :func:`~featherstar.dispersal.lagrangian.engines.advect_rk4` runs ~0.1 M
 particle-steps s-1, 81 % of it in the temporaries of the bilinear gathers, which a compiled
-loop keeps in registers (issue 9: 0.4 × 10⁹ particle-steps in ≤ 60 s).
+loop keeps in registers (the target of docs/decisions.md, "Particle-tracking larval drift":
+0.4 × 10⁹ particle-steps in ≤ 60 s).
 
 Kernel (the same advection as :func:`~featherstar.dispersal.lagrangian.engines.advect_rk4`
 and :func:`~featherstar.dispersal.lagrangian.engines.advect_parcels`)::

@@ -1,4 +1,4 @@
-"""The connectivity product: cell-to-cell and region-to-region matrices (issue 9 item 3).
+"""The connectivity product: cell-to-cell and region-to-region matrices.
 
 :func:`connectivity_dataset` turns a :class:`~.connectivity.Footprints` matrix into the
 product connectivity studies publish: the sparse cell-to-cell links (source, target,
@@ -15,6 +15,9 @@ Region matrix (sources and targets are the habitable cells of the footprints):
 * ``region_first_visit_days[A, B]`` — earliest first visit of B by larvae from A, d (NaN:
   never within the pelagic days);
 * ``region_sources[A]`` — number of source cells in A.
+
+The layout of CONN.nc, CONN.png and CONN.json is recorded in docs/decisions.md
+("Connectivity product").
 """
 
 from __future__ import annotations
