@@ -16,11 +16,14 @@ import hashlib
 import json
 import warnings
 import zipfile
+from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import xarray as xr
 
+from ..._typing import PathLike
 from ...io import atomic_path
 from .connectivity import (
     DEFAULT_PARTICLES,
@@ -30,10 +33,13 @@ from .connectivity import (
     lagrangian_connectivity,
 )
 
+if TYPE_CHECKING:
+    from distributed import Client
+
 __all__ = ["cached_footprints", "footprint_cache_path", "load_footprints", "save_footprints"]
 
 
-def footprint_cache_path(env_path, params: dict) -> Path:
+def footprint_cache_path(env_path: PathLike, params: dict) -> Path:
     """``<ENV stem>.footprints-<hash>.npz`` next to *env_path* for the parameters *params*.
 
     The hash covers every parameter except the environment fingerprint, so an edited
@@ -46,7 +52,7 @@ def footprint_cache_path(env_path, params: dict) -> Path:
     return env_path.with_name(f"{env_path.stem}.footprints-{digest}.npz")
 
 
-def save_footprints(footprints: Footprints, path) -> Path:
+def save_footprints(footprints: Footprints, path: PathLike) -> Path:
     """Write *footprints* atomically as ``.npz``."""
     path = Path(path)
     with atomic_path(path, suffix=".npz") as tmp, open(tmp, "wb") as fh:
@@ -54,7 +60,7 @@ def save_footprints(footprints: Footprints, path) -> Path:
     return path
 
 
-def load_footprints(path, params: dict) -> Footprints | None:
+def load_footprints(path: PathLike, params: dict) -> Footprints | None:
     """The footprints in *path* if they were built with exactly *params*, else None.
 
     Warns
@@ -84,11 +90,12 @@ def load_footprints(path, params: dict) -> Footprints | None:
     return fp
 
 
-def cached_footprints(env: xr.Dataset, env_path=None, *, pelagic_days: float = 75.0,
+def cached_footprints(env: xr.Dataset, env_path: PathLike | None = None, *,
+                      pelagic_days: float = 75.0,
                       particles_per_cell: int = DEFAULT_PARTICLES, dt: float = 3600.0,
                       tides: bool = True, feeding_area: float, cost_of_living: float,
-                      env_fingerprint: str | None = None, client=None, progress=None
-                      ) -> Footprints:
+                      env_fingerprint: str | None = None, client: Client | None = None,
+                      progress: Callable[[int, int], None] | None = None) -> Footprints:
     """Footprints of every habitable cell, from the cache next to *env_path* or built.
 
     Parameters

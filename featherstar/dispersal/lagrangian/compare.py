@@ -8,10 +8,12 @@ currents and reports the plain and one-cell-tolerant Jaccard index and the wall-
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 
 import numpy as np
 import xarray as xr
 
+from ..._typing import ArrayLike, BoolArray
 from ...errors import InputError
 from ..environment import energy_maps, validate_environment
 from ..graph import edge_geometry, habitable_cells
@@ -30,7 +32,7 @@ __all__ = ["DEFAULT_ORIGINS", "compare_drift", "jaccard", "jaccard_within_one_ce
 DEFAULT_ORIGINS = ("AP", "AS", "KP", "RS", "WS")
 
 
-def jaccard(a, b) -> float:
+def jaccard(a: ArrayLike, b: ArrayLike) -> float:
     """Jaccard index |A ∩ B| / |A ∪ B| of two boolean masks (1 for two empty sets)."""
     a = np.asarray(a, dtype=bool)
     b = np.asarray(b, dtype=bool)
@@ -38,7 +40,7 @@ def jaccard(a, b) -> float:
     return 1.0 if union == 0 else int(np.count_nonzero(a & b)) / union
 
 
-def jaccard_within_one_cell(a, b, where=None) -> float:
+def jaccard_within_one_cell(a: ArrayLike, b: ArrayLike, where: ArrayLike | None = None) -> float:
     """Jaccard index of two (ny, nx) masks each dilated by one cell (3 × 3), within *where*.
 
     Tolerates a lateral offset of one cell, which dominates the plain index of the thin,
@@ -52,16 +54,17 @@ def jaccard_within_one_cell(a, b, where=None) -> float:
                    binary_dilation(np.asarray(b, bool), box) & where)
 
 
-def _habitable(env: xr.Dataset, scenario: Scenario) -> np.ndarray:
+def _habitable(env: xr.Dataset, scenario: Scenario) -> BoolArray:
     maps, _ = energy_maps(env, scenario.productivity)
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
     return habitable_cells(maps, ocean[None], arm_length=scenario.arm_length,
                            cost_of_living=scenario.cost_of_living).any(axis=0)
 
 
-def compare_drift(env: xr.Dataset, origins=DEFAULT_ORIGINS, *, pelagic_days: float = 75.0,
-                  engine: str = "parcels", dt: float = 3600.0, particles_per_cell: int = 1,
-                  tides: str = "off", record_interval: float = _SECONDS_PER_DAY) -> dict:
+def compare_drift(env: xr.Dataset, origins: Sequence[str | Sequence[float]] = DEFAULT_ORIGINS,
+                  *, pelagic_days: float = 75.0, engine: str = "parcels", dt: float = 3600.0,
+                  particles_per_cell: int = 1, tides: str = "off",
+                  record_interval: float = _SECONDS_PER_DAY) -> dict:
     """Grid versus Lagrangian settlement footprint of one larval release per origin.
 
     Parameters

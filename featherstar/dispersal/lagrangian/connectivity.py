@@ -30,12 +30,18 @@ import dataclasses
 import hashlib
 import json
 import math
+from collections.abc import Callable, Mapping, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 import xarray as xr
 
+from ..._typing import ArrayLike, BoolArray, FloatArray, IntArray
 from ...errors import InputError
 from .field import _SECONDS_PER_DAY, LagrangianField, lagrangian_field
+
+if TYPE_CHECKING:
+    from distributed import Client
 
 __all__ = [
     "DEFAULT_PARTICLES",
@@ -56,7 +62,8 @@ FOOTPRINT_FORMAT = 2
 _BLOCK_CELLS = 4096
 
 
-def check_footprint_parameters(pelagic_days, particles_per_cell, dt):
+def check_footprint_parameters(pelagic_days: object, particles_per_cell: object,
+                               dt: object) -> tuple[float, int, float]:
     """Validate (pelagic days, K, dt); returns them as (float, int, float).
 
     Raises
@@ -89,7 +96,7 @@ def check_footprint_parameters(pelagic_days, particles_per_cell, dt):
 
 
 def footprint_targets(env: xr.Dataset, *, feeding_area: float, cost_of_living: float
-                      ) -> np.ndarray:
+                      ) -> BoolArray:
     """(ny, nx) cells habitable in any year (the max-productivity map): sources and targets.
 
     Parameters
@@ -110,8 +117,8 @@ def footprint_targets(env: xr.Dataset, *, feeding_area: float, cost_of_living: f
                            cost_of_living=cost_of_living).any(axis=0)
 
 
-def footprint_parameters(*, pelagic_days, particles_per_cell, dt, tides: bool,
-                         targets: np.ndarray, env_fingerprint: str) -> dict:
+def footprint_parameters(*, pelagic_days: float, particles_per_cell: int, dt: float,
+                         tides: bool, targets: np.ndarray, env_fingerprint: str) -> dict:
     """The parameters a footprint matrix depends on (its cache key; JSON-serialisable)."""
     p, k, step = check_footprint_parameters(pelagic_days, particles_per_cell, dt)
     mask = np.ascontiguousarray(np.asarray(targets, dtype=bool))
@@ -162,7 +169,7 @@ class Footprints:
         """Number of (source, target) entries."""
         return int(self.targets.size)
 
-    def rows(self, nodes):
+    def rows(self, nodes: ArrayLike) -> tuple[IntArray, np.ndarray, np.ndarray, np.ndarray]:
         """(source, target, days, share) of the rows of *nodes* (vectorised gather)."""
         nodes = np.asarray(nodes, dtype=np.int64)
         starts = self.indptr[nodes]
@@ -172,7 +179,7 @@ class Footprints:
         pos = np.repeat(starts - first, counts) + np.arange(total)
         return np.repeat(nodes, counts), self.targets[pos], self.days[pos], self.share[pos]
 
-    def first_visit(self, nodes) -> np.ndarray:
+    def first_visit(self, nodes: ArrayLike) -> FloatArray:
         """Earliest first-visit time from any of *nodes* to every cell, d (inf: never).
 
         The column-wise minimum of the rows of *nodes*: one larval release from those
@@ -183,7 +190,7 @@ class Footprints:
         np.minimum.at(out, tgt, days.astype(np.float64))
         return out
 
-    def has_sources(self, nodes) -> np.ndarray:
+    def has_sources(self, nodes: ArrayLike) -> BoolArray:
         """True for every node of *nodes* that is a source of the matrix."""
         nodes = np.asarray(nodes, dtype=np.int64)
         i = np.searchsorted(self.sources, nodes)
@@ -209,7 +216,7 @@ class Footprints:
                 "share": self.share, "params": np.asarray(json.dumps(self.params))}
 
     @classmethod
-    def from_arrays(cls, data) -> Footprints:
+    def from_arrays(cls, data: Mapping[str, np.ndarray]) -> Footprints:
         """Inverse of :meth:`to_arrays` (raises KeyError/ValueError on a foreign file)."""
         shape = tuple(int(v) for v in np.asarray(data["shape"]))
         out = cls(shape=shape, sources=np.asarray(data["sources"], dtype=np.int64),
@@ -224,7 +231,8 @@ class Footprints:
         return out
 
 
-def _assemble(shape, sources, src, tgt, days, share, params) -> Footprints:
+def _assemble(shape: Sequence[int], sources: ArrayLike, src: np.ndarray, tgt: ArrayLike,
+              days: ArrayLike, share: ArrayLike, params: dict) -> Footprints:
     n = int(shape[0] * shape[1])
     indptr = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(np.bincount(src, minlength=n), out=indptr[1:])
@@ -235,7 +243,8 @@ def _assemble(shape, sources, src, tgt, days, share, params) -> Footprints:
                       share=np.asarray(share, dtype=np.float32), params=params)
 
 
-def release_in_cells(field: LagrangianField, rows, cols, particles_per_cell: int):
+def release_in_cells(field: LagrangianField, rows: ArrayLike, cols: ArrayLike,
+                     particles_per_cell: int) -> tuple[FloatArray, FloatArray, IntArray]:
     """K release positions spread over each source cell.
 
     A square K = n² gives the n × n lattice of sub-cell centres (K = 1: the centre); any
@@ -281,7 +290,8 @@ def _cell_ids(field: LagrangianField, targets: np.ndarray) -> np.ndarray:
 
 
 def _block(field: LagrangianField, cell_id: np.ndarray, nodes: np.ndarray, nx: int,
-           k: int, n_steps: int, dt: float, tide: bool, threads: int | None = None):
+           k: int, n_steps: int, dt: float, tide: bool, threads: int | None = None
+           ) -> tuple[IntArray, np.ndarray, np.ndarray, np.ndarray]:
     """(source, target, days, share) of the sources *nodes* (env flat indices), sorted."""
     from .kernel import track_first_visits
 
@@ -310,12 +320,14 @@ def _block(field: LagrangianField, cell_id: np.ndarray, nodes: np.ndarray, nx: i
             (visits / k).astype(np.float32))
 
 
-def lagrangian_connectivity(env: xr.Dataset, targets: np.ndarray, *, sources=None,
+def lagrangian_connectivity(env: xr.Dataset, targets: np.ndarray, *,
+                            sources: ArrayLike | None = None,
                             pelagic_days: float = 75.0,
                             particles_per_cell: int = DEFAULT_PARTICLES, dt: float = 3600.0,
                             tides: bool = True, env_fingerprint: str | None = None,
-                            client=None, block_cells: int = _BLOCK_CELLS,
-                            progress=None) -> Footprints:
+                            client: Client | None = None, block_cells: int = _BLOCK_CELLS,
+                            progress: Callable[[int, int], None] | None = None
+                            ) -> Footprints:
     """Footprints of many sources at once: the sparse Lagrangian connectivity matrix.
 
     Parameters

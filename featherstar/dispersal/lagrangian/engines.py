@@ -11,11 +11,19 @@ framework for the petascale age. Geosci. Model Dev. 10, 4175-4186.
 
 from __future__ import annotations
 
+from types import ModuleType
+from typing import TYPE_CHECKING
+
 import numpy as np
 import xarray as xr
 
+from ..._typing import ArrayLike, FloatArray
 from ...errors import InputError
 from .field import _SECONDS_PER_DAY, LagrangianField, _bilinear
+
+if TYPE_CHECKING:
+    from parcels import FieldSet
+    from parcels._core.particlesetview import ParticleSetView
 
 __all__ = ["ENGINES", "advect_parcels", "advect_rk4", "parcels_version"]
 
@@ -42,7 +50,7 @@ def parcels_version() -> str | None:
     return str(getattr(parcels, "__version__", "unknown"))
 
 
-def _import_parcels():
+def _import_parcels() -> ModuleType:
     """Import Parcels v4, or raise a one-line InputError saying how to get it."""
     try:
         import parcels
@@ -77,8 +85,9 @@ def _schedule(pelagic_days: float, dt: float, record_interval: float) -> tuple[i
     return n_records, steps_per_record, total_steps
 
 
-def advect_rk4(field: LagrangianField, px, py, *, pelagic_days: float, dt: float = 3600.0,
-               record_interval: float = _SECONDS_PER_DAY):
+def advect_rk4(field: LagrangianField, px: ArrayLike, py: ArrayLike, *, pelagic_days: float,
+               dt: float = 3600.0, record_interval: float = _SECONDS_PER_DAY
+               ) -> tuple[FloatArray, FloatArray]:
     """Fixed-step classical RK4 advection on the bilinear field (engine ``"rk4"``).
 
     Parameters
@@ -122,7 +131,7 @@ def advect_rk4(field: LagrangianField, px, py, *, pelagic_days: float, dt: float
     return np.asarray(tx), np.asarray(ty)
 
 
-def _parcels_fieldset(parcels, field: LagrangianField):
+def _parcels_fieldset(parcels: ModuleType, field: LagrangianField) -> FieldSet:
     """Flat-mesh SGRID A-grid FieldSet with U, V on the cell centres (Parcels v4)."""
     dx, dy = field.spacing
     dims = ["time", "depth", "YG", "XG"]
@@ -147,15 +156,16 @@ def _parcels_fieldset(parcels, field: LagrangianField):
     return parcels.FieldSet.from_sgrid_conventions(ds, mesh="flat")
 
 
-def _delete_out_of_bounds(particles, fieldset):  # pragma: no cover - run inside Parcels
+def _delete_out_of_bounds(particles: ParticleSetView,  # pragma: no cover - run inside Parcels
+                          fieldset: FieldSet) -> None:
     """Parcels kernel: delete particles that left the grid (their track ends there)."""
     particles[particles.state == _STATUS_OUT_OF_BOUNDS].state = _STATUS_DELETE
 
 
-def advect_parcels(field: LagrangianField, px, py, *, pelagic_days: float,
-                   dt: float = 3600.0, record_interval: float = _SECONDS_PER_DAY):
-    """Advection with OceanParcels v4 (engine ``"parcels"``), same contract as
-    :func:`advect_rk4`.
+def advect_parcels(field: LagrangianField, px: ArrayLike, py: ArrayLike, *,
+                   pelagic_days: float, dt: float = 3600.0,
+                   record_interval: float = _SECONDS_PER_DAY) -> tuple[FloatArray, FloatArray]:
+    """Advection with OceanParcels v4 (engine ``"parcels"``), same contract as :func:`advect_rk4`.
 
     A :class:`parcels.ParticleSet` of all particles is run with ``[AdvectionRK4,
     delete-out-of-bounds]`` for ``record_interval`` at a time with a fixed ``dt``; positions

@@ -13,6 +13,7 @@ import numpy as np
 import pyproj
 import xarray as xr
 
+from ..._typing import ArrayLike, BoolArray, FloatArray, IntArray
 from ...errors import InputError
 
 __all__ = ["LagrangianField", "lagrangian_field", "release_positions"]
@@ -100,7 +101,7 @@ def lagrangian_field(env: xr.Dataset, *, currents: bool = True,
     if x[1] < x[0]:
         raise InputError("x must increase along the columns", variable="x")
 
-    def asc(a):
+    def asc(a: np.ndarray) -> np.ndarray:
         return np.ascontiguousarray(a[::-1] if flip else a)
 
     tu = tv = None
@@ -118,7 +119,8 @@ def lagrangian_field(env: xr.Dataset, *, currents: bool = True,
                            tide_v=tv)
 
 
-def release_positions(field: LagrangianField, rows, cols, particles_per_cell: int = 1):
+def release_positions(field: LagrangianField, rows: ArrayLike, cols: ArrayLike,
+                      particles_per_cell: int = 1) -> tuple[FloatArray, FloatArray, IntArray]:
     """Release positions in the source cells (environment row/col indices).
 
     Parameters
@@ -159,7 +161,8 @@ def release_positions(field: LagrangianField, rows, cols, particles_per_cell: in
     return px, py, owner
 
 
-def _bilinear(field: LagrangianField, px, py):
+def _bilinear(field: LagrangianField, px: FloatArray,
+              py: FloatArray) -> tuple[FloatArray, FloatArray, BoolArray]:
     """(u, v, inside) at positions; NaN velocity outside the hull of the centres."""
     dx, dy = field.spacing
     fx = (px - field.x[0]) / dx
@@ -172,7 +175,7 @@ def _bilinear(field: LagrangianField, px, py):
     j = np.clip(np.floor(fy).astype(np.int64), 0, ny - 2)
     tx, ty = fx - i, fy - j
 
-    def interp(a):
+    def interp(a: FloatArray) -> FloatArray:
         return ((1 - tx) * (1 - ty) * a[j, i] + tx * (1 - ty) * a[j, i + 1]
                 + (1 - tx) * ty * a[j + 1, i] + tx * ty * a[j + 1, i + 1])
 

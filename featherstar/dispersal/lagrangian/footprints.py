@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from ..._typing import ArrayLike, BoolArray, FloatArray
 from ...errors import InputError
 from .engines import ENGINES, _import_parcels, advect_parcels, advect_rk4
 from .field import _SECONDS_PER_DAY, LagrangianField, lagrangian_field, release_positions
@@ -17,7 +18,7 @@ __all__ = ["lagrangian_footprints", "visited_cells"]
 
 
 
-def _densify(tx, ty, max_step: float):
+def _densify(tx: FloatArray, ty: FloatArray, max_step: float) -> tuple[FloatArray, FloatArray]:
     """Sample every recorded segment at ≤ *max_step* m; returns (m·n_seg + 1, n) tracks."""
     if tx.shape[0] < 2:
         return tx, ty
@@ -34,8 +35,8 @@ def _densify(tx, ty, max_step: float):
     return np.concatenate([sx, tx[-1:]]), np.concatenate([sy, ty[-1:]])
 
 
-def visited_cells(field: LagrangianField, tx, ty, owner, n_owners: int, *,
-                  tides: bool = False) -> np.ndarray:
+def visited_cells(field: LagrangianField, tx: ArrayLike, ty: ArrayLike, owner: ArrayLike,
+                  n_owners: int, *, tides: bool = False) -> BoolArray:
     """Cells visited by the tracks of every owner, until a particle leaves or beaches.
 
     Parameters
@@ -96,11 +97,12 @@ def visited_cells(field: LagrangianField, tx, ty, owner, n_owners: int, *,
     return out.reshape(n_owners, ny, nx)
 
 
-def lagrangian_footprints(env: xr.Dataset, rows, cols, *, pelagic_days: float = 75.0,
+def lagrangian_footprints(env: xr.Dataset, rows: ArrayLike, cols: ArrayLike, *,
+                          pelagic_days: float = 75.0,
                           engine: str = "parcels", dt: float = 3600.0,
                           particles_per_cell: int = 1,
                           record_interval: float = _SECONDS_PER_DAY,
-                          currents: bool = True, tides: bool = False) -> np.ndarray:
+                          currents: bool = True, tides: bool = False) -> BoolArray:
     """Cells visited by larvae released in each source cell (before habitability).
 
     Parameters

@@ -35,13 +35,18 @@ import math
 import numba
 import numpy as np
 
+from ..._typing import ArrayLike, BoolArray, FloatArray, IntArray
+from .field import LagrangianField
+
 __all__ = ["band_samples", "interleaved_field", "track_first_visits"]
 
 
 @numba.njit(inline="always", cache=True, error_model="numpy")
-def _velocity(x, y, x0, y0, dx, dy, w):
-    """(u, v, inside) at (x, y): bilinear mean current of the interleaved field *w*
-    (ny, nx, 4: u, v, then the tidal excursion vector, one cache line per corner).
+def _velocity(x: float, y: float, x0: float, y0: float, dx: float, dy: float,
+              w: FloatArray) -> tuple[float, float, bool]:
+    """(u, v, inside) at (x, y): bilinear mean current of the interleaved field *w*.
+
+    *w* is (ny, nx, 4): u, v, then the tidal excursion vector, one cache line per corner.
     """
     ny, nx, _ = w.shape
     fx = (x - x0) / dx
@@ -62,7 +67,8 @@ def _velocity(x, y, x0, y0, dx, dy, w):
 
 
 @numba.njit(inline="always", cache=True, error_model="numpy")
-def _record(p, tgt, t, count, max_visits, out_cell, out_time, overflow):
+def _record(p: int, tgt: int, t: float, count: int, max_visits: int, out_cell: np.ndarray,
+            out_time: np.ndarray, overflow: BoolArray) -> int:
     """Append target *tgt* at time *t* to particle *p*'s visits unless already there."""
     for q in range(count):
         if out_cell[p, q] == tgt:
@@ -76,8 +82,10 @@ def _record(p, tgt, t, count, max_visits, out_cell, out_time, overflow):
 
 
 @numba.njit(inline="always", cache=True, error_model="numpy")
-def _band(p, sx, sy, row, col, t, w, n_band, x0, y0, dx, dy, cell_id, band_last, count,
-          max_visits, out_cell, out_time, overflow):
+def _band(p: int, sx: float, sy: float, row: int, col: int, t: float, w: FloatArray,
+          n_band: int, x0: float, y0: float, dx: float, dy: float, cell_id: np.ndarray,
+          band_last: IntArray, count: int, max_visits: int, out_cell: np.ndarray,
+          out_time: np.ndarray, overflow: BoolArray) -> int:
     """Record the target cells of the tidal band (sx, sy) + λ·(A/c)·ê_tide, λ ∈ [−1, 1]."""
     ny, nx, _ = w.shape
     bx = w[row, col, 2]
@@ -103,8 +111,12 @@ def _band(p, sx, sy, row, col, t, w, n_band, x0, y0, dx, dy, cell_id, band_last,
 
 
 @numba.njit(parallel=True, cache=True, error_model="numpy")
-def _kernel(px, py, x0, y0, dx, dy, w, n_band, dt, n_steps, cell_id, max_visits, out_cell,  # noqa: C901  (one numba loop)
-            out_time, out_count, overflow):
+def _kernel(  # noqa: C901  (one numba prange loop: split into helpers, the hot loop runs slower)
+        px: FloatArray, py: FloatArray, x0: float, y0: float, dx: float, dy: float,
+        w: FloatArray, n_band: int, dt: float, n_steps: int, cell_id: np.ndarray,
+        max_visits: int, out_cell: np.ndarray, out_time: np.ndarray, out_count: np.ndarray,
+        overflow: BoolArray) -> None:
+    """Advect every particle (``prange``) and write its first visits into the ``out_*`` arrays."""
     n = px.size
     ny, nx, _ = w.shape
     quarter = 0.25 * min(dx, dy)
@@ -186,9 +198,11 @@ def _kernel(px, py, x0, y0, dx, dy, w, n_band, dt, n_steps, cell_id, max_visits,
         out_count[p] = count
 
 
-def interleaved_field(field, tide: bool) -> np.ndarray:
-    """(ny, nx, 4) float64 array: u, v and the tidal excursion vector (tide_u, tide_v)/c
-    (grid metres, Eq 4.101; 0 when *tide* is off) of *field*.
+def interleaved_field(field: LagrangianField, tide: bool) -> FloatArray:
+    """(ny, nx, 4) float64 array of *field*: u, v and the tidal excursion vector.
+
+    The excursion vector is (tide_u, tide_v)/c, in grid metres (Eq 4.101); 0 when *tide* is
+    off.
     """
     from ...dispersal.graph import TIDAL_FREQUENCY
 
@@ -206,8 +220,9 @@ def band_samples(w: np.ndarray, spacing: float) -> int:
     return 0 if longest == 0.0 else max(2, int(np.ceil(2.0 * longest / (0.25 * spacing))))
 
 
-def track_first_visits(field, px, py, *, n_steps: int, dt: float, tide: bool,
-                       cell_id: np.ndarray, max_visits: int = 128):
+def track_first_visits(field: LagrangianField, px: ArrayLike, py: ArrayLike, *, n_steps: int,
+                       dt: float, tide: bool, cell_id: np.ndarray, max_visits: int = 128
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Advect particles and record their first visit of every target cell (numba kernel).
 
     Parameters

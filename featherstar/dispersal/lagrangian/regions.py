@@ -23,12 +23,14 @@ The layout of CONN.nc, CONN.png and CONN.json is recorded in docs/decisions.md
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
 from ... import __version__
+from ..._typing import FloatArray, IntArray, PathLike
 from ...errors import InputError
 from ...io import atomic_path, write_json_atomic
 from .connectivity import Footprints
@@ -52,7 +54,7 @@ def sector_regions(env: xr.Dataset) -> tuple[list[str], np.ndarray]:
     return names, np.stack([_in_sector(lon, *NAMED_SECTORS[k]) for k in names])
 
 
-def _crs_of(doc: dict, source) -> str:
+def _crs_of(doc: dict, source: PathLike) -> str:
     crs = doc.get("crs")
     if crs is None:
         return "EPSG:4326"          # RFC 7946: GeoJSON is WGS 84 longitude, latitude
@@ -65,7 +67,7 @@ def _crs_of(doc: dict, source) -> str:
                      fix="give the polygons in EPSG:4326 (longitude, latitude) or EPSG:3031")
 
 
-def geojson_regions(path, env: xr.Dataset) -> tuple[list[str], np.ndarray]:
+def geojson_regions(path: PathLike, env: xr.Dataset) -> tuple[list[str], np.ndarray]:
     """Regions from the Polygon/MultiPolygon features of a GeoJSON file.
 
     Parameters
@@ -139,7 +141,7 @@ def geojson_regions(path, env: xr.Dataset) -> tuple[list[str], np.ndarray]:
     return names, masks
 
 
-def region_matrix(fp: Footprints, masks: np.ndarray):
+def region_matrix(fp: Footprints, masks: np.ndarray) -> tuple[FloatArray, FloatArray, IntArray]:
     """(connected share (R, R), first-visit days (R, R), sources per region (R,))."""
     n_reg = masks.shape[0]
     flat = masks.reshape(n_reg, -1)
@@ -162,7 +164,8 @@ def region_matrix(fp: Footprints, masks: np.ndarray):
     return share, first, n_src
 
 
-def connectivity_dataset(fp: Footprints, env: xr.Dataset, names, masks, *,
+def connectivity_dataset(fp: Footprints, env: xr.Dataset, names: Sequence[str],
+                         masks: np.ndarray, *,
                          region_source: str = "named sectors") -> xr.Dataset:
     """CONN.nc: the sparse cell-to-cell links and the region matrix (CF attributes, CRS).
 
@@ -249,7 +252,7 @@ def connectivity_dataset(fp: Footprints, env: xr.Dataset, names, masks, *,
     return out
 
 
-def plot_region_matrix(conn: xr.Dataset, path) -> Path:
+def plot_region_matrix(conn: xr.Dataset, path: PathLike) -> Path:
     """Heat map of ``region_connected_share`` (PNG, written atomically)."""
     import matplotlib
 
@@ -281,7 +284,7 @@ def plot_region_matrix(conn: xr.Dataset, path) -> Path:
     return path
 
 
-def write_connectivity(conn: xr.Dataset, path) -> list[Path]:
+def write_connectivity(conn: xr.Dataset, path: PathLike) -> list[Path]:
     """Write CONN.nc, CONN.png (heat map) and CONN.json (region matrix), atomically."""
     path = Path(path)
     ds = conn.copy()
@@ -294,7 +297,7 @@ def write_connectivity(conn: xr.Dataset, path) -> list[Path]:
         ds.to_netcdf(tmp, encoding=enc)
     png = plot_region_matrix(conn, path.with_suffix(".png"))
 
-    def clean(a):
+    def clean(a: np.ndarray) -> list[list[float | None]]:
         return [[None if not np.isfinite(v) else float(v) for v in row] for row in a]
 
     js = write_json_atomic(path.with_suffix(".json"), {
