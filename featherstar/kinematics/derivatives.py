@@ -1,18 +1,21 @@
-"""Circular finite differences and moving-average smoothing over a stroke cycle
-(thesis Eq 4.27-4.29; SPEC §3). Time is axis 0; the cycle is circular (frame N+1 = frame 1).
+"""Circular finite differences and moving-average smoothing over a stroke cycle.
+
+Thesis Eq 4.27-4.29; SPEC §3. Time is axis 0; the cycle is circular (frame N+1 = frame 1).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from .._typing import ArrayLike, FloatArray
 
-def wrap_angle(a):
+
+def wrap_angle(a: ArrayLike) -> FloatArray:
     """Wrap angles [rad] into [-pi, pi)."""
     return (np.asarray(a) + np.pi) % (2.0 * np.pi) - np.pi
 
 
-def circular_moving_average(values, passes: int = 2):
+def circular_moving_average(values: ArrayLike, passes: int = 2) -> FloatArray:
     """3-point circular moving average applied *passes* times along axis 0 (Eq 4.29).
 
     Parameters
@@ -28,7 +31,7 @@ def circular_moving_average(values, passes: int = 2):
     return out
 
 
-def circular_angle_average(angles, passes: int = 2):
+def circular_angle_average(angles: ArrayLike, passes: int = 2) -> FloatArray:
     """Circular 3-point moving average of angles [rad] (Eq 4.29), robust to 2*pi jumps.
 
     Each angle is averaged with its neighbours expressed on its own branch, so a cycle whose
@@ -42,7 +45,7 @@ def circular_angle_average(angles, passes: int = 2):
     return out
 
 
-def circular_central_difference(values, dt: float):
+def circular_central_difference(values: ArrayLike, dt: float) -> FloatArray:
     """Circular central difference (Eq 4.27): (v[t+1] - v[t-1]) / (2 dt).
 
     Parameters
@@ -55,7 +58,7 @@ def circular_central_difference(values, dt: float):
     return (np.roll(v, -1, axis=0) - np.roll(v, 1, axis=0)) / (2.0 * dt)
 
 
-def circular_angular_rate(angles, dt: float):
+def circular_angular_rate(angles: ArrayLike, dt: float) -> FloatArray:
     """Angular velocity [rad s-1] by circular central differences of angles (Eq 4.28)."""
     a = np.asarray(angles, dtype=float)
     fwd = wrap_angle(np.roll(a, -1, axis=0) - a)

@@ -6,6 +6,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .._typing import ArrayLike, FloatArray
 from ..errors import InputError
 from .derivatives import (
     circular_angle_average,
@@ -57,14 +58,17 @@ class ArmKinematics:
 
     @property
     def n_frames(self) -> int:
+        """Number of frames of the cycle."""
         return int(self.angle.shape[0])
 
     @property
     def n_segments(self) -> int:
+        """Number of segments (brachials) of the arm."""
         return int(self.angle.shape[1])
 
     @property
     def fps(self) -> float:
+        """Frame rate [frames s-1] = 1 / dt."""
         return 1.0 / self.dt
 
     @property
@@ -78,12 +82,12 @@ class ArmKinematics:
         return 1.0 / self.period
 
     @property
-    def axis(self) -> np.ndarray:
+    def axis(self) -> FloatArray:
         """Unit vectors along each segment, shape (n_frames, n_seg, 2)."""
         return np.stack([np.cos(self.angle), np.sin(self.angle)], axis=-1)
 
     @property
-    def arm_position(self) -> np.ndarray:
+    def arm_position(self) -> FloatArray:
         """Relative position s/L of each segment centre along the arm, shape (n_seg,)."""
         cum = np.cumsum(self.length)
         return (cum - self.length / 2.0) / cum[-1]
@@ -102,7 +106,7 @@ class ArmKinematics:
                        alpha=self.alpha * k**2)
 
 
-def kinematics_from_positions(slicing_points, lengths, dt: float, *,
+def kinematics_from_positions(slicing_points: ArrayLike, lengths: ArrayLike, dt: float, *,
                               smooth_passes: int = 2) -> ArmKinematics:
     """Derive segment kinematics from joint positions over a cycle (Eq 4.26-4.29; SPEC §3).
 
@@ -139,7 +143,8 @@ def kinematics_from_positions(slicing_points, lengths, dt: float, *,
                          smooth_passes=int(smooth_passes))
 
 
-def positions_from_angles(angles, lengths, base=(0.0, 0.0)) -> np.ndarray:
+def positions_from_angles(angles: ArrayLike, lengths: ArrayLike,
+                          base: ArrayLike = (0.0, 0.0)) -> FloatArray:
     """Joint positions [m] of a chain of segments from their orientations [rad] and lengths [m].
 
     Returns shape (n_frames, n_seg + 1, 2), the first joint at *base*.
@@ -151,8 +156,9 @@ def positions_from_angles(angles, lengths, base=(0.0, 0.0)) -> np.ndarray:
     return S + np.asarray(base, dtype=float)
 
 
-def kinematics_from_angles(angles, lengths, dt: float, *, smooth_passes: int = 2,
-                           base=(0.0, 0.0)) -> ArmKinematics:
+def kinematics_from_angles(angles: ArrayLike, lengths: ArrayLike, dt: float, *,
+                           smooth_passes: int = 2, base: ArrayLike = (0.0, 0.0)
+                           ) -> ArmKinematics:
     """Rebuild positions from segment angles and derive the kinematics (Sec 4.2.2, SPEC §3).
 
     Used after cycle averaging, where angles are averaged and positions rebuilt.
@@ -166,7 +172,7 @@ def mean_arm_length(arm: TrackedArm, *, smoothing: float = 1e-4) -> float:
     return float(fit_arm_splines(arm.xy, smoothing=smoothing).length.mean())
 
 
-def arm_kinematics(arm: TrackedArm, brachial_lengths, *, fps: float | None = None,
+def arm_kinematics(arm: TrackedArm, brachial_lengths: ArrayLike, *, fps: float | None = None,
                    smooth_passes: int = 2, smoothing: float = 1e-4) -> ArmKinematics:
     """Kinematics of a tracked arm: spline fit, scale to the mean length, slice, differentiate.
 

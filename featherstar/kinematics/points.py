@@ -29,11 +29,13 @@ from __future__ import annotations
 import csv
 import io
 import tomllib
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from .._typing import FloatArray, IntArray, PathLike
 from ..errors import InputError
 from ..io import write_text_atomic
 
@@ -65,6 +67,7 @@ class TrackedArm:
 
     @property
     def n_frames(self) -> int:
+        """Number of frames."""
         return int(self.xy.shape[0])
 
     @property
@@ -115,7 +118,8 @@ def _parse_header(lines: list[str]) -> dict:
     return meta
 
 
-def read_tracks(path, *, fps: float | None = None, arm: str | None = None) -> TrackedPoints:  # noqa: C901
+def read_tracks(path: PathLike, *, fps: float | None = None,  # noqa: C901
+                arm: str | None = None) -> TrackedPoints:
     """Read a tracked-points CSV file (see module docstring for the format).
 
     Parameters
@@ -210,7 +214,12 @@ def read_tracks(path, *, fps: float | None = None, arm: str | None = None) -> Tr
     return TrackedPoints(arms=result, metadata=meta, source=str(path))
 
 
-def _assemble_arm(name, frame, point, xy, fps, path) -> TrackedArm:
+def _assemble_arm(name: str, frame: IntArray, point: IntArray, xy: FloatArray, fps: float,
+                  path: Path) -> TrackedArm:
+    """Check one arm's rows (monotonic frames, enough frames and points, no duplicates).
+
+    Returns its :class:`TrackedArm`, points NaN-padded to shape (n_frames, n_points, 2).
+    """
     # frames must appear in increasing order in the file (a time series)
     change = np.flatnonzero(np.diff(frame) != 0)
     order_frames = np.concatenate([frame[:1], frame[change + 1]])
@@ -247,7 +256,8 @@ def _assemble_arm(name, frame, point, xy, fps, path) -> TrackedArm:
     return TrackedArm(arm=str(name), frames=frames, xy=out, fps=float(fps))
 
 
-def format_tracks(arms, *, fps: float, metadata: dict | None = None) -> str:
+def format_tracks(arms: Iterable[TrackedArm], *, fps: float,
+                  metadata: Mapping[str, object] | None = None) -> str:
     """Render arms as tracked-points CSV text (inverse of :func:`read_tracks`)."""
     lines = ["# featherstar tracked points v1", f"# fps: {fps:g}"]
     for key, value in (metadata or {}).items():
@@ -262,6 +272,7 @@ def format_tracks(arms, *, fps: float, metadata: dict | None = None) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_tracks(path, arms, *, fps: float, metadata: dict | None = None) -> Path:
+def write_tracks(path: PathLike, arms: Iterable[TrackedArm], *, fps: float,
+                 metadata: Mapping[str, object] | None = None) -> Path:
     """Write arms to a tracked-points CSV file atomically."""
     return write_text_atomic(path, format_tracks(arms, fps=fps, metadata=metadata))

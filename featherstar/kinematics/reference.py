@@ -1,5 +1,6 @@
-"""The reference stroke: a parametric arm model fitted to the published kinematic descriptors
-(SPEC §3 "Reference stroke"; thesis Sec 5.2, Fig 5.7-5.9).
+"""The reference stroke: a parametric arm model fitted to the published kinematic descriptors.
+
+See SPEC §3 ("Reference stroke") and thesis Sec 5.2, Fig 5.7-5.9.
 
 The thesis's tracked points are not published. The tangent angle of the arm along its arc
 length s at time t is
@@ -24,7 +25,9 @@ from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
+from .._typing import ArrayLike, FloatArray
 from ..errors import InputError
+from .model import ArmKinematics
 from .points import TrackedArm
 
 #: Published descriptors of the mean stroke (thesis Sec 5.2; SPEC §3), SI units.
@@ -74,14 +77,17 @@ class StrokeParameters:
     r: float = 1.0
     p: float = 0.4
 
-    def as_array(self) -> np.ndarray:
+    def as_array(self) -> FloatArray:
+        """The parameters as an array, in field order."""
         return np.array([getattr(self, f.name) for f in fields(self)])
 
     @classmethod
-    def from_array(cls, x) -> StrokeParameters:
+    def from_array(cls, x: ArrayLike) -> StrokeParameters:
+        """Parameters from an array in field order (inverse of :meth:`as_array`)."""
         return cls(*map(float, x))
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, float]:
+        """The parameters by field name."""
         return asdict(self)
 
 
@@ -89,7 +95,7 @@ LOWER = StrokeParameters(-1.5, -3.0, 0.05, 0.05, -1.0, 0.3, 0.2, 0.5 - 0.95 / np
 UPPER = StrokeParameters(1.5, 3.0, 2.0, 2.5, 1.0, 4.0, 5.0, 0.5 + 0.95 / np.pi)
 
 
-def phase_warp(tau, p: float, iterations: int = 30):
+def phase_warp(tau: ArrayLike, p: float, iterations: int = 30) -> FloatArray:
     """Monotone periodic phase warp w(tau) with w(p) = 1/2 (see module docstring).
 
     Parameters
@@ -112,7 +118,7 @@ def phase_warp(tau, p: float, iterations: int = 30):
     return base + w
 
 
-def tangent_angle(params: StrokeParameters, s_frac, tau):
+def tangent_angle(params: StrokeParameters, s_frac: ArrayLike, tau: ArrayLike) -> FloatArray:
     """Tangent angle theta(s, t) [rad] of the parametric arm (SPEC §3).
 
     Parameters
@@ -130,7 +136,7 @@ def tangent_angle(params: StrokeParameters, s_frac, tau):
 
 
 def stroke_points(params: StrokeParameters, *, frames: int = FRAMES, arm_length: float = ARM_LENGTH,
-                  n_points: int = N_POINTS, substeps: int = 40) -> np.ndarray:
+                  n_points: int = N_POINTS, substeps: int = 40) -> FloatArray:
     """Arm points [m] of the parametric stroke, shape (frames, n_points, 2), base at origin.
 
     The tangent angle is integrated along the arc length with the trapezoidal rule on
@@ -148,18 +154,23 @@ def stroke_points(params: StrokeParameters, *, frames: int = FRAMES, arm_length:
     return xy[:, ::substeps]
 
 
-def stroke_arm(params: StrokeParameters, *, fps: float = FPS, **kwargs) -> TrackedArm:
-    """The parametric stroke as a :class:`TrackedArm` (one right arm, id "R")."""
+def stroke_arm(params: StrokeParameters, *, fps: float = FPS, **kwargs: int | float
+               ) -> TrackedArm:
+    """The parametric stroke as a :class:`TrackedArm` (one right arm, id "R").
+
+    *kwargs* (``frames``, ``arm_length``, ``n_points``, ``substeps``) go to
+    :func:`stroke_points`.
+    """
     xy = stroke_points(params, **kwargs)
     return TrackedArm(arm="R", frames=np.arange(xy.shape[0]), xy=xy, fps=float(fps))
 
 
-def _soft_step(x, width):
+def _soft_step(x: FloatArray, width: float) -> FloatArray:
     return 0.5 * (1.0 + np.tanh(x / width))
 
 
-def stroke_descriptors(kin, *, speed: float = REFERENCE_SPEED, unfold_ratio: float = 0.6,
-                       soft: bool = False) -> dict:
+def stroke_descriptors(kin: ArmKinematics, *, speed: float = REFERENCE_SPEED,
+                       unfold_ratio: float = 0.6, soft: bool = False) -> dict[str, float]:
     """Kinematic descriptors of an arm's kinematics, comparable with :data:`DESCRIPTORS`.
 
     Parameters
@@ -203,7 +214,7 @@ def stroke_descriptors(kin, *, speed: float = REFERENCE_SPEED, unfold_ratio: flo
     }
 
 
-def descriptor_residuals(kin) -> dict:
+def descriptor_residuals(kin: ArmKinematics) -> dict[str, dict[str, float | str]]:
     """Measured descriptors next to their published targets."""
     d = stroke_descriptors(kin)
     return {n: {"target": DESCRIPTORS[n], "model": d[n], "residual": d[n] - DESCRIPTORS[n]}

@@ -9,6 +9,7 @@ import tomllib
 from importlib import resources
 from pathlib import Path
 
+from .._typing import PathLike
 from ..io import write_text_atomic
 from .points import TrackedPoints, read_tracks, write_tracks
 from .reference import FPS, StrokeParameters, stroke_arm
@@ -32,14 +33,14 @@ def load_reference_tracks() -> TrackedPoints:
     return read_tracks(reference_tracks_path())
 
 
-def load_reference_parameters(path=None) -> tuple[StrokeParameters, dict]:
+def load_reference_parameters(path: PathLike | None = None) -> tuple[StrokeParameters, dict]:
     """Fitted stroke parameters and the stored descriptor residuals."""
     path = Path(path) if path else data_dir() / PARAMS_NAME
     data = tomllib.loads(path.read_text(encoding="utf-8"))
     return StrokeParameters(**data["parameters"]), data.get("descriptors", {})
 
 
-def _toml_value(v):
+def _toml_value(v: object) -> str:
     if isinstance(v, str):
         return '"' + v.replace('"', '\\"') + '"'
     if v is None:
@@ -47,7 +48,7 @@ def _toml_value(v):
     return repr(float(v)) if isinstance(v, float) else repr(v)
 
 
-def write_reference(params: StrokeParameters, residuals: dict, out_dir=None,
+def write_reference(params: StrokeParameters, residuals: dict, out_dir: PathLike | None = None,
                     *, calibrate_thrust: bool = True, calibrate_speed: bool = False,
                     name: str = "reference_stroke", extra: dict | None = None
                     ) -> tuple[Path, Path]:

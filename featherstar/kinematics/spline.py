@@ -1,5 +1,7 @@
-"""Arm curves: smoothing parametric cubic B-splines fitted to every frame at once, and their
-slicing into brachials by arc length (thesis Sec 4.2, Eq 4.24-4.26; SPEC §3).
+"""Arm curves: smoothing cubic B-splines fitted to every frame, and their slicing into brachials.
+
+Parametric cubic B-splines are fitted to every frame at once and sliced into brachials by arc
+length (thesis Sec 4.2, Eq 4.24-4.26; SPEC §3).
 
 All frames of an arm are fitted in one batched solve: each frame's points are parameterised
 by normalised cumulative chord length, the cubic B-spline basis (``scipy.interpolate.BSpline``)
@@ -15,18 +17,19 @@ import numpy as np
 from numpy.polynomial.legendre import leggauss
 from scipy.interpolate import BSpline
 
+from .._typing import ArrayLike, FloatArray
 from ..errors import InputError
 
 DEGREE = 3
 _GAUSS_X, _GAUSS_W = leggauss(5)
 
 
-def _knots(n_basis: int) -> np.ndarray:
+def _knots(n_basis: int) -> FloatArray:
     inner = np.linspace(0.0, 1.0, n_basis - DEGREE + 1)
     return np.concatenate([np.zeros(DEGREE), inner, np.ones(DEGREE)])
 
 
-def _basis(knots: np.ndarray, u: np.ndarray, nu: int = 0) -> np.ndarray:
+def _basis(knots: FloatArray, u: ArrayLike, nu: int = 0) -> FloatArray:
     """B-spline basis (or its nu-th derivative) at parameters u: shape u.shape + (n_basis,)."""
     nb = knots.size - DEGREE - 1
     spl = BSpline(knots, np.eye(nb), DEGREE, extrapolate=True)
@@ -57,25 +60,26 @@ class ArmSplines:
 
     @property
     def n_frames(self) -> int:
+        """Number of frames (curves)."""
         return int(self.coef.shape[0])
 
     @property
-    def length(self) -> np.ndarray:
+    def length(self) -> FloatArray:
         """Arc length of each frame's curve [m] (Eq 4.24)."""
         return self.s_table[:, -1]
 
-    def points(self, u) -> np.ndarray:
+    def points(self, u: ArrayLike) -> FloatArray:
         """Curve points [m] at parameters u of shape (n_frames, k) -> (n_frames, k, 2)."""
         return np.einsum("fkb,fbc->fkc", _basis(self.knots, u), self.coef)
 
-    def tangents(self, u) -> np.ndarray:
+    def tangents(self, u: ArrayLike) -> FloatArray:
         """dr/du [m] at parameters u of shape (n_frames, k) -> (n_frames, k, 2)."""
         return np.einsum("fkb,fbc->fkc", _basis(self.knots, u, 1), self.coef)
 
-    def _speed(self, u) -> np.ndarray:
+    def _speed(self, u: ArrayLike) -> FloatArray:
         return np.linalg.norm(self.tangents(u), axis=-1)
 
-    def arc_length(self, u) -> np.ndarray:
+    def arc_length(self, u: ArrayLike) -> FloatArray:
         """Arc length s(u) [m] from the base, u of shape (n_frames, k) (Eq 4.24)."""
         u = np.clip(np.asarray(u, dtype=float), 0.0, 1.0)
         i = np.clip(np.searchsorted(self.u_table, u, side="right") - 1, 0, self.u_table.size - 2)
@@ -86,7 +90,7 @@ class ArmSplines:
         speed = self._speed(nodes.reshape(u.shape[0], -1)).reshape(nodes.shape)
         return s0 + half * (speed * _GAUSS_W).sum(axis=-1)
 
-    def parameter_at(self, s, tol: float = 1e-9, max_iter: int = 8) -> np.ndarray:
+    def parameter_at(self, s: ArrayLike, tol: float = 1e-9, max_iter: int = 8) -> FloatArray:
         """Parameters u where the arc length equals s [m], shape (n_frames, k).
 
         Initial guess from the arc-length table, then Newton iterations on s(u) - s = 0 until
@@ -109,11 +113,11 @@ class ArmSplines:
             u = np.clip(u - resid / np.maximum(self._speed(u), 1e-12), 0.0, 1.0)
         return u
 
-    def at_arc_length(self, s) -> np.ndarray:
+    def at_arc_length(self, s: ArrayLike) -> FloatArray:
         """Curve points [m] at arc lengths s [m] (shape (k,) or (n_frames, k))."""
         return self.points(self.parameter_at(s))
 
-    def scaled(self, target_length) -> ArmSplines:
+    def scaled(self, target_length: ArrayLike) -> ArmSplines:
         """Scale each frame's curve about its base point to *target_length* [m] (Eq 4.23)."""
         k = np.asarray(target_length, dtype=float) / self.length
         base = self.coef[:, :1, :]
@@ -121,7 +125,7 @@ class ArmSplines:
         return ArmSplines(self.knots, coef, self.u_table, self.s_table * k[:, None])
 
 
-def fit_arm_splines(xy, *, smoothing: float = 1e-4, n_basis: int | None = None,
+def fit_arm_splines(xy: ArrayLike, *, smoothing: float = 1e-4, n_basis: int | None = None,
                     n_table: int = 512) -> ArmSplines:
     """Fit a smoothing parametric cubic B-spline to each frame's tracked arm points.
 
@@ -178,7 +182,7 @@ def fit_arm_splines(xy, *, smoothing: float = 1e-4, n_basis: int | None = None,
     return ArmSplines(knots, coef, u_table, s_table)
 
 
-def slice_arm(splines: ArmSplines, brachial_lengths) -> np.ndarray:
+def slice_arm(splines: ArmSplines, brachial_lengths: ArrayLike) -> FloatArray:
     """Slicing points S between brachials on every frame (Eq 4.24-4.25, Fig 4.9).
 
     Parameters
@@ -201,7 +205,7 @@ def slice_arm(splines: ArmSplines, brachial_lengths) -> np.ndarray:
     return splines.at_arc_length(cum)
 
 
-def segment_angles(slicing_points) -> np.ndarray:
+def segment_angles(slicing_points: ArrayLike) -> FloatArray:
     """Orientation phi [rad] of each segment chord (Eq 4.28 with atan2, SPEC §3).
 
     Unwrapped along the arm and in time. Shape (n_frames, n_seg).
