@@ -118,8 +118,8 @@ def _parse_header(lines: list[str]) -> dict:
     return meta
 
 
-def read_tracks(path: PathLike, *, fps: float | None = None,  # noqa: C901
-                arm: str | None = None) -> TrackedPoints:
+def read_tracks(path: PathLike, *, fps: float | None = None, arm: str | None = None
+                ) -> TrackedPoints:
     """Read a tracked-points CSV file (see module docstring for the format).
 
     Parameters
@@ -144,12 +144,32 @@ def read_tracks(path: PathLike, *, fps: float | None = None,  # noqa: C901
     path = Path(path)
     if not path.is_file():
         raise InputError("file not found", source=path, fix="give the path of a tracked-points CSV")
-    from ..validation import check_number, read_text
+    from ..validation import read_text
 
     text = read_text(path, what="tracked-points CSV")
     lines = text.splitlines()
     header = [ln for ln in lines if ln.lstrip().startswith("#")]
     body = [ln for ln in lines if ln.strip() and not ln.lstrip().startswith("#")]
+    meta = _read_metadata(path, header, fps)
+    rate = _frame_rate(meta, path)
+    frame, arms, point, xy = _read_rows(path, body)
+    if arm is not None:
+        keep = arms == arm
+        if not keep.any():
+            raise InputError(f"no arm {arm!r} (arms: {', '.join(sorted(set(arms)))})",
+                             source=path, variable="arm")
+        frame, arms, point, xy = frame[keep], arms[keep], point[keep], xy[keep]
+    result = {}
+    for name in dict.fromkeys(arms):  # file order
+        sel = arms == name
+        result[name] = _assemble_arm(name, frame[sel], point[sel], xy[sel], rate, path)
+    return TrackedPoints(arms=result, metadata=meta, source=str(path))
+
+
+def _read_metadata(path: Path, header: list[str], fps: float | None) -> dict:
+    """Metadata of the header lines, updated by the side-car TOML and by *fps*; needs an fps."""
+    from ..validation import read_text
+
     meta = _parse_header(header)
     sidecar = path.with_suffix(".toml")
     if sidecar.is_file():
@@ -164,14 +184,26 @@ def read_tracks(path: PathLike, *, fps: float | None = None,  # noqa: C901
             "no frame rate", source=path, variable="fps",
             fix="add a '# fps: 15' header line, a side-car TOML with fps = 15, or pass --fps",
         )
+    return meta
+
+
+def _frame_rate(meta: dict, path: Path) -> float:
+    """The checked frame rate [frames s-1] of the metadata (a numeric string is accepted)."""
+    from ..validation import check_number
+
     rate = meta["fps"]
     if isinstance(rate, str):
         try:
             rate = float(rate)
         except ValueError:
             pass
-    rate = check_number(rate, "fps", source=path, low=0.0, low_open=True, high=10_000.0,
+    return check_number(rate, "fps", source=path, low=0.0, low_open=True, high=10_000.0,
                         unit="frames s-1", fix="give the frame rate, e.g. '# fps: 15'")
+
+
+def _read_rows(path: Path, body: list[str]
+               ) -> tuple[IntArray, np.ndarray, IntArray, FloatArray]:
+    """Frame, arm, point and (x, y) [m] columns of the data rows (the CSV lines after '#')."""
     if not body:
         raise InputError("no data rows", source=path, fix=f"columns must be {','.join(COLUMNS)}")
     reader = csv.reader(io.StringIO("\n".join(body)))
@@ -201,17 +233,7 @@ def read_tracks(path: PathLike, *, fps: float | None = None,  # noqa: C901
             f"NaN or infinite coordinate in data row {bad + 1} (frame {frame[bad]})",
             source=path, variable="x_m/y_m", fix="drop or re-track the point",
         )
-    if arm is not None:
-        keep = arms == arm
-        if not keep.any():
-            raise InputError(f"no arm {arm!r} (arms: {', '.join(sorted(set(arms)))})",
-                             source=path, variable="arm")
-        frame, arms, point, xy = frame[keep], arms[keep], point[keep], xy[keep]
-    result = {}
-    for name in dict.fromkeys(arms):  # file order
-        sel = arms == name
-        result[name] = _assemble_arm(name, frame[sel], point[sel], xy[sel], rate, path)
-    return TrackedPoints(arms=result, metadata=meta, source=str(path))
+    return frame, arms, point, xy
 
 
 def _assemble_arm(name: str, frame: IntArray, point: IntArray, xy: FloatArray, fps: float,
