@@ -55,6 +55,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._typing import ArrayLike, FloatArray, PathLike
 from ..errors import InputError
 
 #: Thesis camera (Kongsberg OE14-502, converted to 1280 x 720; Sec 4.2.1).
@@ -89,28 +90,30 @@ class Camera:
     laser_separation_m: float = LASER_SEPARATION
 
     @property
-    def centre(self) -> np.ndarray:
+    def centre(self) -> FloatArray:
+        """Image centre (res_h/2, res_v/2) [px]."""
         return 0.5 * np.asarray(self.resolution, dtype=float)
 
     @property
-    def gamma(self) -> np.ndarray:
+    def gamma(self) -> FloatArray:
         """Angle per pixel γ_h, γ_v [rad px-1] (Eq 4.10)."""
         return np.radians(np.asarray(self.fov_deg, dtype=float)) / np.asarray(self.resolution)
 
     @property
-    def focal(self) -> np.ndarray:
+    def focal(self) -> FloatArray:
         """Pinhole focal lengths f_x, f_y [px] that give the field of view."""
         half = np.radians(np.asarray(self.fov_deg, dtype=float)) / 2.0
         return self.centre / np.tan(half)
 
-    def attitude(self, n_frames: int) -> tuple[np.ndarray, np.ndarray]:
+    def attitude(self, n_frames: int) -> tuple[FloatArray, FloatArray]:
         """Pitch and roll [rad] broadcast to (n_frames,)."""
         p = np.broadcast_to(np.radians(np.asarray(self.pitch_deg, dtype=float)), (n_frames,))
         r = np.broadcast_to(np.radians(np.asarray(self.roll_deg, dtype=float)), (n_frames,))
         return p, r
 
 
-def camera_from_dict(table: dict, *, source=None, frames=None, fps=None) -> Camera:
+def camera_from_dict(table: dict, *, source: PathLike | None = None,
+                     frames: ArrayLike | None = None, fps: float | None = None) -> Camera:
     """Build a :class:`Camera` from the ``[camera]`` TOML table.
 
     Parameters
@@ -150,7 +153,8 @@ def camera_from_dict(table: dict, *, source=None, frames=None, fps=None) -> Came
                   roll_deg=roll if roll.ndim else float(roll), laser_separation_m=sep)
 
 
-def read_rov_log(path, *, frames=None, fps=None):
+def read_rov_log(path: PathLike, *, frames: ArrayLike | None = None, fps: float | None = None
+                 ) -> tuple[FloatArray, FloatArray]:
     """Camera pitch and roll [deg] per frame from a ROV log CSV.
 
     The log has columns ``frame`` or ``time_s`` and ``pitch_deg``, ``roll_deg``; values are
@@ -180,7 +184,7 @@ def read_rov_log(path, *, frames=None, fps=None):
 
 
 # --------------------------------------------------------------------------- exact pinhole
-def rotation_matrix(pitch, roll) -> np.ndarray:
+def rotation_matrix(pitch: ArrayLike, roll: ArrayLike) -> FloatArray:
     """World-from-camera rotation, shape (..., 3, 3); columns: camera right, down, forward.
 
     Parameters
@@ -200,13 +204,14 @@ def rotation_matrix(pitch, roll) -> np.ndarray:
     return np.stack([right, down, fwd], axis=-1)
 
 
-def _normalised(camera: Camera, pixels) -> np.ndarray:
+def _normalised(camera: Camera, pixels: ArrayLike) -> FloatArray:
     px = np.asarray(pixels, dtype=float)
     q = (px - camera.centre) / camera.focal
     return np.concatenate([q, np.ones(q.shape[:-1] + (1,))], axis=-1)
 
 
-def project(camera: Camera, points, *, pitch=None, roll=None) -> np.ndarray:
+def project(camera: Camera, points: ArrayLike, *,
+            pitch: ArrayLike | None = None, roll: ArrayLike | None = None) -> FloatArray:
     """Pinhole projection of world points [m] (camera-anchored frame) to pixels.
 
     Parameters
@@ -230,7 +235,7 @@ def project(camera: Camera, points, *, pitch=None, roll=None) -> np.ndarray:
     return camera.centre + camera.focal * c[..., :2] / c[..., 2:3]
 
 
-def laser_depth(camera: Camera, lasers) -> np.ndarray:
+def laser_depth(camera: Camera, lasers: ArrayLike) -> FloatArray:
     """Depth [m] along the optical axis of the two laser dots (assumed at the same depth).
 
     Parameters
@@ -244,7 +249,8 @@ def laser_depth(camera: Camera, lasers) -> np.ndarray:
         return camera.laser_separation_m / sep
 
 
-def plane_distance(camera: Camera, lasers, *, pitch=None, roll=None) -> np.ndarray:
+def plane_distance(camera: Camera, lasers: ArrayLike, *,
+                   pitch: ArrayLike | None = None, roll: ArrayLike | None = None) -> FloatArray:
     """Horizontal distance D [m] from the camera to the vertical plane through the laser midpoint.
 
     Parameters
@@ -261,7 +267,8 @@ def plane_distance(camera: Camera, lasers, *, pitch=None, roll=None) -> np.ndarr
     return np.einsum("fij,fj->fi", R, mid_c)[:, 1]
 
 
-def back_project(camera: Camera, pixels, distance, *, pitch=None, roll=None) -> np.ndarray:
+def back_project(camera: Camera, pixels: ArrayLike, distance: ArrayLike, *,
+                 pitch: ArrayLike | None = None, roll: ArrayLike | None = None) -> FloatArray:
     """Exact back-projection of pixels onto the vertical plane Y = D (world frame).
 
     Parameters
@@ -288,7 +295,8 @@ def back_project(camera: Camera, pixels, distance, *, pitch=None, roll=None) -> 
 
 
 # --------------------------------------------------------------------------- thesis method
-def thesis_angles(camera: Camera, pixels, *, pitch=None, roll=None):
+def thesis_angles(camera: Camera, pixels: ArrayLike, *,
+                  pitch: ArrayLike | None = None, roll: ArrayLike | None = None) -> FloatArray:
     """Absolute angles Φ_h, Φ_v [rad] of pixels (Eq 4.8-4.11), levelled by the roll.
 
     Φ_h is measured from the image centre column, Φ_v from the horizon (Eq 4.9 with α_v the
@@ -311,7 +319,8 @@ def thesis_angles(camera: Camera, pixels, *, pitch=None, roll=None):
     return np.stack([ch, cv + p], axis=-1)
 
 
-def thesis_rectify(camera: Camera, pixels, laser_mid, *, pitch=None, roll=None) -> np.ndarray:
+def thesis_rectify(camera: Camera, pixels: ArrayLike, laser_mid: ArrayLike, *,
+                   pitch: ArrayLike | None = None, roll: ArrayLike | None = None) -> FloatArray:
     """Rectified absolute pixel coordinates (Eq 4.12-4.16).
 
     Parameters
@@ -337,7 +346,8 @@ def thesis_rectify(camera: Camera, pixels, laser_mid, *, pitch=None, roll=None) 
     return absolute * ldrf
 
 
-def thesis_scale(camera: Camera, lasers, *, pitch=None, roll=None) -> np.ndarray:
+def thesis_scale(camera: Camera, lasers: ArrayLike, *,
+                 pitch: ArrayLike | None = None, roll: ArrayLike | None = None) -> FloatArray:
     """Laser scale f_scl [m per rectified px] (Eq 4.21) per frame.
 
     n is the distance between the two laser dots after rectification (Eq 4.16).
@@ -349,7 +359,8 @@ def thesis_scale(camera: Camera, lasers, *, pitch=None, roll=None) -> np.ndarray
         return camera.laser_separation_m / n
 
 
-def rectify(camera: Camera, pixels, lasers, *, method: str = "exact", pitch=None, roll=None):
+def rectify(camera: Camera, pixels: ArrayLike, lasers: ArrayLike, *, method: str = "exact",
+            pitch: ArrayLike | None = None, roll: ArrayLike | None = None) -> FloatArray:
     """Pixels to plane coordinates [m] (x right, y up) with either method.
 
     Parameters
@@ -417,8 +428,9 @@ class RectificationDeviation:
         }
 
 
-def rectification_deviation(camera: Camera, lasers, *, pitch: float | None = None,
-                            roll: float | None = None, grid=(33, 19)) -> RectificationDeviation:
+def rectification_deviation(camera: Camera, lasers: ArrayLike, *, pitch: float | None = None,
+                            roll: float | None = None, grid: tuple[int, int] = (33, 19)
+                            ) -> RectificationDeviation:
     """Quantify the thesis method's deviation from the exact back-projection over the frame.
 
     Parameters

@@ -25,10 +25,13 @@ their lateral speed).
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .._typing import ArrayLike, FloatArray
 from ..errors import InputError
 from ..kinematics import (
     ArmKinematics,
@@ -39,6 +42,9 @@ from ..kinematics import (
     slice_arm,
 )
 from ..kinematics.derivatives import wrap_angle
+
+if TYPE_CHECKING:
+    from ..morphology import Species
 
 #: Share of thrusting segments that marks the power stroke (Sec 5.2).
 POWER_FRACTION = 0.4
@@ -69,27 +75,29 @@ class Cycle:
 
     @property
     def n_frames(self) -> int:
+        """Number of frames."""
         return int(self.xy.shape[0])
 
     @property
     def period(self) -> float:
+        """Stroke-cycle period [s] = n_frames / fps."""
         return self.n_frames / self.fps
 
 
-def mean_angle(phi) -> np.ndarray:
+def mean_angle(phi: ArrayLike) -> FloatArray:
     """Mean segment angle of the arm per frame [rad] (its overall direction)."""
     return np.asarray(phi, float).mean(axis=1)
 
 
-def _parabolic_peak(y, k):
+def _parabolic_peak(y: FloatArray, k: int) -> float:
     n = y.size
     a, b, c = y[(k - 1) % n], y[k], y[(k + 1) % n]
     den = a - 2 * b + c
     return float(k + (0.5 * (a - c) / den if den < 0 else 0.0))
 
 
-def power_stroke_start(phi, *, start: str = "angle", fps: float | None = None,
-                       lengths=None, swim_speed: float = 0.0) -> float:
+def power_stroke_start(phi: ArrayLike, *, start: str = "angle", fps: float | None = None,
+                       lengths: ArrayLike | None = None, swim_speed: float = 0.0) -> float:
     """Fractional frame index at which the power stroke starts (see module docstring).
 
     Parameters
@@ -123,7 +131,8 @@ def power_stroke_start(phi, *, start: str = "angle", fps: float | None = None,
                      fix="use 'angle' or 'thrust'")
 
 
-def cut_cycles(phi, *, min_frames: int = 10, prominence: float = 0.25) -> list[tuple[int, int]]:
+def cut_cycles(phi: ArrayLike, *, min_frames: int = 10, prominence: float = 0.25
+               ) -> list[tuple[int, int]]:
     """Cut a multi-cycle sequence at the power-stroke starts (maxima of the mean angle).
 
     Parameters
@@ -148,7 +157,7 @@ def cut_cycles(phi, *, min_frames: int = 10, prominence: float = 0.25) -> list[t
     return [(int(a), int(b)) for a, b in zip(peaks[:-1], peaks[1:], strict=True)]
 
 
-def resample_cycle(phi, n_out: int, start: float = 0.0) -> np.ndarray:
+def resample_cycle(phi: ArrayLike, n_out: int, start: float = 0.0) -> FloatArray:
     """Linear, circular resampling of a cycle's angles to *n_out* frames (Eq 4.33-4.34).
 
     Output frame k samples the input at the fractional frame ``start + k n_in / n_out``.
@@ -219,6 +228,7 @@ class CycleAverage:
 
     @property
     def mean_period(self) -> float:
+        """Mean of the cycle periods [s] (Eq 4.32)."""
         return float(self.periods.mean())
 
     def spread(self) -> dict:
@@ -249,7 +259,7 @@ def cycle_arm_length(cycle: Cycle, *, smoothing: float = 1e-4) -> float:
     return float(fit_arm_splines(cycle.xy, smoothing=smoothing).length.mean())
 
 
-def target_length(cycles, lengths=None) -> float:
+def target_length(cycles: Sequence[Cycle], lengths: ArrayLike | None = None) -> float:
     """Mean arm length l̄ [m] (Eq 4.30): mean over groups of the mean within each group."""
     ln = np.asarray(lengths if lengths is not None else [cycle_arm_length(c) for c in cycles])
     groups = np.array([c.group for c in cycles])
@@ -257,15 +267,15 @@ def target_length(cycles, lengths=None) -> float:
     return float(np.mean(means))
 
 
-def cycle_angles(cycle: Cycle, brachial_lengths, arm_length: float, *,
-                 smoothing: float = 1e-4) -> np.ndarray:
+def cycle_angles(cycle: Cycle, brachial_lengths: ArrayLike, arm_length: float, *,
+                 smoothing: float = 1e-4) -> FloatArray:
     """Segment angles of a cycle scaled to *arm_length* (Eq 4.31) and sliced into brachials."""
     splines = fit_arm_splines(cycle.xy, smoothing=smoothing)
     splines = splines.scaled(np.full(splines.n_frames, float(arm_length)))
     return segment_angles(slice_arm(splines, brachial_lengths))
 
 
-def brachials_for(arm_length: float, species=None) -> np.ndarray:
+def brachials_for(arm_length: float, species: Species | None = None) -> FloatArray:
     """Brachial lengths [m] of an arm of *arm_length* (Eq 5.1, SPEC §2)."""
     from ..morphology import brachial_dimensions, load_species
 
@@ -273,8 +283,10 @@ def brachials_for(arm_length: float, species=None) -> np.ndarray:
     return brachial_dimensions(sp, arm_length)[0]
 
 
-def average_angles(angle_sets, fps_list, *, fps: float | None = None, start: str = "angle",
-                   lengths=None, swim_speed: float = 0.0):
+def average_angles(angle_sets: Sequence[FloatArray], fps_list: Sequence[float], *,
+                   fps: float | None = None, start: str = "angle",
+                   lengths: ArrayLike | None = None, swim_speed: float = 0.0
+                   ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
     """Time-normalise, synchronise and average cycles given as segment angles (Eq 4.32-4.35).
 
     Parameters
@@ -310,7 +322,8 @@ def average_angles(angle_sets, fps_list, *, fps: float | None = None, start: str
     return res.mean(axis=0), res.std(axis=0), res, periods, starts
 
 
-def average_cycles(cycles, *, fps: float | None = None, brachial_lengths=None,
+def average_cycles(cycles: Iterable[Cycle], *, fps: float | None = None,
+                   brachial_lengths: ArrayLike | None = None,
                    arm_length: float | None = None, start: str = "angle",
                    swim_speed: float = 0.0, smooth_passes: int = 2,
                    smoothing: float = 1e-4) -> CycleAverage:

@@ -30,11 +30,16 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .._typing import ArrayLike, FloatArray, IntArray, PathLike
 from ..errors import InputError
 from ..validation import read_text
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 #: DeepLabCut's default likelihood threshold (``pcutoff`` in its config.yaml).
 DEFAULT_P_CUTOFF = 0.6
@@ -65,6 +70,7 @@ class ImagePoints:
     source: str | None = None
 
     def index(self, label: str) -> int:
+        """Column of *label* in :attr:`labels` (axis 1 of ``xy`` and ``likelihood``)."""
         return self.labels.index(label)
 
 
@@ -91,6 +97,7 @@ class DropReport:
 
     @property
     def n_dropped(self) -> int:
+        """Number of points dropped, over all labels."""
         return int(sum(self.dropped.values()))
 
     def summary(self, max_labels: int = 12) -> str:
@@ -109,12 +116,14 @@ class DropReport:
                 f"{self.total} points ({pct:.1f} %): " + "; ".join(parts) + more)
 
     def as_dict(self) -> dict:
+        """JSON-ready copy of the report (with the total number dropped)."""
         return {"p_cutoff": self.p_cutoff, "total": self.total, "n_dropped": self.n_dropped,
                 "dropped": dict(self.dropped), "frames": {k: list(v) for k, v in
                                                           self.frames.items()}}
 
 
-def _from_dataframe(df, source, individual=None) -> ImagePoints:
+def _from_dataframe(df: pd.DataFrame, source: PathLike | None, individual: str | None = None
+                    ) -> ImagePoints:
     """Convert a DeepLabCut DataFrame (column MultiIndex ... bodyparts, coords) to ImagePoints."""
     if df.shape[0] == 0:
         raise InputError("no frames (only the header rows)", source=source,
@@ -169,7 +178,7 @@ def _from_dataframe(df, source, individual=None) -> ImagePoints:
                        source=None if source is None else str(source))
 
 
-def read_deeplabcut(path, *, key: str | None = None, individual: str | None = None
+def read_deeplabcut(path: PathLike, *, key: str | None = None, individual: str | None = None
                     ) -> ImagePoints:
     """Read DeepLabCut output (``.csv`` or ``.h5``/``.hdf5``).
 
@@ -219,7 +228,7 @@ def read_deeplabcut(path, *, key: str | None = None, individual: str | None = No
     return _from_dataframe(df, path, individual)
 
 
-def read_image_points(path) -> ImagePoints:
+def read_image_points(path: PathLike) -> ImagePoints:
     """Read the featherstar image-points CSV (see module docstring).
 
     Raises
@@ -269,10 +278,11 @@ def read_image_points(path) -> ImagePoints:
     return ImagePoints(frames=frames, labels=labels, xy=xy, likelihood=lik, source=str(path))
 
 
-def read_points_file(path, **kwargs) -> ImagePoints:
+def read_points_file(path: PathLike, **kwargs: str | None) -> ImagePoints:
     """Read image points from a DeepLabCut ``.csv``/``.h5`` or a featherstar image-points CSV.
 
     The format is recognised from the content (a DeepLabCut CSV starts with ``scorer``).
+    *kwargs* (``key``, ``individual``) go to :func:`read_deeplabcut`.
     """
     path = Path(path)
     if not path.is_file():
@@ -357,8 +367,8 @@ class SplitPoints:
     arms: dict
 
 
-def split_labels(points: ImagePoints, labels: Labels = Labels(), *, require_lasers=True
-                 ) -> SplitPoints:
+def split_labels(points: ImagePoints, labels: Labels = Labels(), *,
+                 require_lasers: bool = True) -> SplitPoints:
     """Sort labels into body, reference, lasers and arms; fail clearly when parts are missing.
 
     Raises
@@ -414,7 +424,7 @@ def split_labels(points: ImagePoints, labels: Labels = Labels(), *, require_lase
     return SplitPoints(frames=points.frames, body=body, reference=ref, lasers=lasers, arms=arms)
 
 
-def compact_arm(xy):
+def compact_arm(xy: ArrayLike) -> tuple[FloatArray, IntArray]:
     """Move each frame's valid (finite) points to the front, keeping their order (NaN padding).
 
     Parameters
@@ -433,7 +443,7 @@ def compact_arm(xy):
     return out, valid.sum(axis=1)
 
 
-def write_image_points(path, points: ImagePoints):
+def write_image_points(path: PathLike, points: ImagePoints) -> Path:
     """Write *points* as a featherstar image-points CSV (untracked entries are left out)."""
     import pandas as pd
 

@@ -25,11 +25,19 @@ from __future__ import annotations
 import contextlib
 import pickletools
 import threading
+from collections.abc import Iterator
 from pathlib import Path
+from types import ModuleType
+from typing import TYPE_CHECKING, NoReturn
 
 import numpy as np
 
+from .._typing import ArrayLike, PathLike
 from ..errors import InputError
+
+if TYPE_CHECKING:
+    import pandas as pd
+    from tables import Group, Node
 
 #: Pickle opcodes that only build plain data (no import, no call, no persistent id).
 _DATA_OPCODES = frozenset("""
@@ -50,7 +58,7 @@ class UnsafePickle(ValueError):
     """A pickle that would import or call something (or is malformed)."""
 
 
-def decode_data_pickle(data: bytes):  # noqa: C901
+def decode_data_pickle(data: bytes) -> object:  # noqa: C901
     """Decode a pickle that holds plain data only, without :mod:`pickle` (nothing is executed).
 
     Parameters
@@ -73,7 +81,7 @@ def decode_data_pickle(data: bytes):  # noqa: C901
     stack: list = []
     memo: dict = {}
 
-    def pop_mark():
+    def pop_mark() -> list:
         for i in range(len(stack) - 1, -1, -1):
             if stack[i] is _MARK:
                 items = stack[i + 1:]
@@ -161,18 +169,21 @@ class _RefusingPickle:
         pass
 
     @staticmethod
-    def loads(*_args, **_kwargs):
+    def loads(*_args: object, **_kwargs: object) -> NoReturn:
+        """Refuse to unpickle."""
         raise _RefusingPickle.Refused("unpickling refused")
 
     @staticmethod
-    def dumps(*_args, **_kwargs):
+    def dumps(*_args: object, **_kwargs: object) -> NoReturn:
+        """Refuse to pickle."""
         raise _RefusingPickle.Refused("pickling refused")
 
 
 @contextlib.contextmanager
-def _pytables_without_pickle():
-    """Open PyTables files with ``pickle.loads`` disabled in PyTables (a pickled attribute is
-    then returned as its raw bytes, and an object atom cannot be decoded).
+def _pytables_without_pickle() -> Iterator[ModuleType]:
+    """Open PyTables files with ``pickle.loads`` disabled in PyTables; yields :mod:`tables`.
+
+    A pickled attribute is then returned as its raw bytes, and an object atom cannot be decoded.
     """
     import tables.atom
     import tables.attributeset
@@ -189,7 +200,7 @@ def _pytables_without_pickle():
                 m.pickle = p
 
 
-def _attr(node, name, default=None):
+def _attr(node: Node, name: str, default: object = None) -> object:
     attrs = node._v_attrs
     if name not in attrs._v_attrnames:
         return default
@@ -199,7 +210,7 @@ def _attr(node, name, default=None):
     return value
 
 
-def _text(value):
+def _text(value: object) -> object:
     if isinstance(value, bytes):
         if value.endswith(b"."):  # a pickled attribute kept raw: decode the data only
             return decode_data_pickle(value)
@@ -207,7 +218,8 @@ def _text(value):
     return value
 
 
-def _read_leaf(tables, node, source, *, allow_text=False):
+def _read_leaf(tables: ModuleType, node: Node, source: PathLike, *, allow_text: bool = False
+               ) -> np.ndarray:
     """Read a numeric (or, with *allow_text*, fixed-width string) array; refuse anything else."""
     if isinstance(node, tables.VLArray) or not isinstance(node, (tables.Array, tables.Table)):
         raise InputError(f"node {node._v_pathname} holds pickled Python objects "
@@ -226,11 +238,12 @@ def _read_leaf(tables, node, source, *, allow_text=False):
     return node.read()
 
 
-def _strings(arr) -> list[str]:
+def _strings(arr: ArrayLike) -> list[str]:
     return [v.decode("utf-8") if isinstance(v, bytes) else str(v) for v in np.asarray(arr)]
 
 
-def _fixed_index(tables, group, prefix, source):
+def _fixed_index(tables: ModuleType, group: Group, prefix: str, source: PathLike
+                 ) -> tuple[list, list[str | None]]:
     """A pandas fixed-format Index/MultiIndex as (list of label tuples, names)."""
     variety = _text(_attr(group, f"{prefix}_variety"))
     if variety == "multi":
@@ -256,7 +269,7 @@ def _fixed_index(tables, group, prefix, source):
                      variable=prefix, fix="export the predictions again with DeepLabCut")
 
 
-def _read_fixed(tables, group, source):
+def _read_fixed(tables: ModuleType, group: Group, source: PathLike) -> pd.DataFrame:
     import pandas as pd
 
     columns, names = _fixed_index(tables, group, "axis0", source)
@@ -284,7 +297,7 @@ def _read_fixed(tables, group, source):
     return pd.DataFrame(data, columns=cols, index=index)
 
 
-def _read_table(tables, group, source):
+def _read_table(tables: ModuleType, group: Group, source: PathLike) -> pd.DataFrame:
     import pandas as pd
 
     table = group.table
@@ -322,7 +335,7 @@ def _read_table(tables, group, source):
     return pd.DataFrame(data, columns=cols, index=index)
 
 
-def read_deeplabcut_hdf5(path, key: str | None = None):
+def read_deeplabcut_hdf5(path: PathLike, key: str | None = None) -> pd.DataFrame:
     """Read a DeepLabCut ``.h5`` predictions table as a DataFrame, never unpickling anything.
 
     Parameters

@@ -1,5 +1,6 @@
-"""Diagnostic figures of the tracking steps: extracted frames (Sec 4.2) and the cycle
-average (Eq 4.30-4.35, Fig 5.11-5.12).
+"""Diagnostic figures of the tracking steps: extracted frames and the cycle average.
+
+Extracted frames: Sec 4.2; cycle average: Eq 4.30-4.35, Fig 5.11-5.12.
 
 Plain :class:`matplotlib.figure.Figure` objects on an Agg canvas (no pyplot state), written
 atomically as PNG, like :mod:`featherstar.report.figures`.
@@ -14,22 +15,25 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.image import imread
 
+from .._typing import PathLike
 from ..io import atomic_path
+from .cycles import CycleAverage
+from .video import FrameSequence
 
 
-def _figure(size) -> Figure:
+def _figure(size: tuple[float, float]) -> Figure:
     fig = Figure(figsize=size, layout="constrained")
     FigureCanvasAgg(fig)
     return fig
 
 
-def _save_png(fig: Figure, path, dpi: int) -> Path:
+def _save_png(fig: Figure, path: PathLike, dpi: int) -> Path:
     with atomic_path(path, suffix=".png") as tmp:
         fig.savefig(tmp, dpi=dpi, format="png")
     return Path(path)
 
 
-def make_frames_figure(seq, n_show: int = 6) -> Figure:
+def make_frames_figure(seq: FrameSequence, n_show: int = 6) -> Figure:
     """Up to *n_show* evenly spaced extracted frames with their index and time [s].
 
     Parameters
@@ -47,14 +51,16 @@ def make_frames_figure(seq, n_show: int = 6) -> Figure:
     return fig
 
 
-def plot_frames(seq, path) -> Path:
+def plot_frames(seq: FrameSequence, path: PathLike) -> Path:
     """Write :func:`make_frames_figure` as a PNG at *path*."""
     return _save_png(make_frames_figure(seq), path, dpi=90)
 
 
-def make_cycle_average_figure(average) -> Figure:
-    """The cycle average: tip-segment angle of every cycle and the mean +- s.d.; the averaged
-    arm poses [mm]; the angle s.d. over the cycles along the arm and the cycle.
+def make_cycle_average_figure(average: CycleAverage) -> Figure:
+    """The cycle average in three panels.
+
+    The tip-segment angle of every cycle and the mean +- s.d.; the averaged arm poses [mm]; the
+    angle s.d. over the cycles along the arm and the cycle.
 
     Parameters
     ----------
@@ -83,6 +89,6 @@ def make_cycle_average_figure(average) -> Figure:
     return fig
 
 
-def plot_cycle_average(average, path) -> Path:
+def plot_cycle_average(average: CycleAverage, path: PathLike) -> Path:
     """Write :func:`make_cycle_average_figure` as a PNG at *path*."""
     return _save_png(make_cycle_average_figure(average), path, dpi=100)

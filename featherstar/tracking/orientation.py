@@ -17,8 +17,11 @@
 
 from __future__ import annotations
 
+from collections.abc import Collection, Mapping
+
 import numpy as np
 
+from .._typing import ArrayLike, FloatArray
 from ..errors import InputError
 
 #: Arms at 30° to the image plane (Fig 4.8) and their angle [deg].
@@ -26,12 +29,12 @@ OBLIQUE_ARMS = ("C", "D", "E", "F")
 OBLIQUE_ANGLE_DEG = 30.0
 
 
-def heading(chi_deg, roll_deg):
+def heading(chi_deg: ArrayLike, roll_deg: ArrayLike) -> FloatArray:
     """Real heading φ [deg] of the organism (Eq 4.17): φ = χ + ψ."""
     return np.asarray(chi_deg, dtype=float) + np.asarray(roll_deg, dtype=float)
 
 
-def heading_from_axis(axis_xy) -> np.ndarray:
+def heading_from_axis(axis_xy: ArrayLike) -> FloatArray:
     """Heading φ [rad] of an axis vector in world-aligned plane coordinates (x right, y up).
 
     Counter-clockwise from the vertical: φ = atan2(−x, y).
@@ -40,14 +43,14 @@ def heading_from_axis(axis_xy) -> np.ndarray:
     return np.arctan2(-a[..., 0], a[..., 1])
 
 
-def rotation(phi) -> np.ndarray:
+def rotation(phi: ArrayLike) -> FloatArray:
     """Rotation matrix R_φ of Eq 4.18, shape (..., 2, 2), φ in radians."""
     phi = np.asarray(phi, dtype=float)
     c, s = np.cos(phi), np.sin(phi)
     return np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)
 
 
-def to_body_frame(points, origin, phi) -> np.ndarray:
+def to_body_frame(points: ArrayLike, origin: ArrayLike, phi: ArrayLike) -> FloatArray:
     """Points relative to *origin*, rotated by Eq 4.19 (P' = P R_φ) into the body frame.
 
     Parameters
@@ -70,7 +73,8 @@ def to_body_frame(points, origin, phi) -> np.ndarray:
     return np.einsum("fpi,fij->fpj", P, R)
 
 
-def oblique_correction(x, *, angle_deg: float = OBLIQUE_ANGLE_DEG, mode: str = "divide"):
+def oblique_correction(x: ArrayLike, *, angle_deg: float = OBLIQUE_ANGLE_DEG,
+                       mode: str = "divide") -> FloatArray:
     """Correct lateral components of an arm at *angle_deg* to the image plane (Eq 4.20).
 
     Parameters
@@ -91,9 +95,10 @@ def oblique_correction(x, *, angle_deg: float = OBLIQUE_ANGLE_DEG, mode: str = "
                      fix="use 'divide', 'thesis' or 'off'")
 
 
-def arm_body_frame(arms: dict, body, phi, *, oblique_arms=OBLIQUE_ARMS,
+def arm_body_frame(arms: Mapping[str, ArrayLike], body: ArrayLike, phi: ArrayLike, *,
+                   oblique_arms: Collection[str] = OBLIQUE_ARMS,
                    oblique_angle_deg: float = OBLIQUE_ANGLE_DEG, oblique: str = "divide",
-                   mirror_left: bool = True):
+                   mirror_left: bool = True) -> tuple[dict[str, FloatArray], dict[str, bool]]:
     """Every arm in the body frame with its base at the origin (the points-file convention).
 
     Steps: rotate about the calyx centre (Eq 4.19), correct oblique arms (Eq 4.20), mirror arms

@@ -70,11 +70,14 @@ Tracking configuration (TOML; example ``featherstar/data/camera_example.toml``):
 from __future__ import annotations
 
 import tomllib
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from .._typing import ArrayLike, BoolArray, FloatArray, IntArray, PathLike
 from ..errors import InputError
 from ..kinematics.points import TrackedArm, write_tracks
 from . import camera as cam
@@ -144,11 +147,13 @@ class TrackConfig:
     raw: dict = field(default_factory=dict)
     source: str | None = None
 
-    def get(self, section: str, key: str, default=None):
+    def get(self, section: str, key: str, default: object = None) -> Any:
+        """Value of *key* in the table *section* (any TOML value), or *default* when absent."""
         return self.raw.get(section, {}).get(key, default)
 
     @property
     def method(self) -> str:
+        """Rectification method, ``"exact"`` (default) or ``"thesis"``."""
         m = self.get("rectification", "method", "exact")
         if m not in ("exact", "thesis"):
             raise InputError(f"unknown method {m!r}", source=self.source,
@@ -157,6 +162,7 @@ class TrackConfig:
 
     @property
     def labels(self) -> Labels:
+        """Label names of the ``[labels]`` table, defaults for the keys not given."""
         t = self.raw.get("labels", {})
         d = Labels()
         lasers = tuple(t.get("lasers", d.lasers))
@@ -167,7 +173,7 @@ class TrackConfig:
                       lasers=lasers, arm_pattern=t.get("arm_pattern", d.arm_pattern))
 
 
-def load_config(path=None, **overrides) -> TrackConfig:
+def load_config(path: PathLike | None = None, **overrides: object) -> TrackConfig:
     """Read a tracking configuration TOML (``None``: the shipped example's defaults)."""
     if path is None:
         return TrackConfig(raw=dict(overrides))
@@ -193,7 +199,7 @@ def load_config(path=None, **overrides) -> TrackConfig:
     return TrackConfig(raw=raw, source=str(path))
 
 
-def fill_gaps(xy, max_gap: int):
+def fill_gaps(xy: ArrayLike, max_gap: int) -> tuple[FloatArray, BoolArray]:
     """Fill interior gaps of at most *max_gap* frames by linear interpolation in time.
 
     Parameters
@@ -298,7 +304,7 @@ class ProcessResult:
         }
 
 
-def _frame_index(frames, frame, what, src):
+def _frame_index(frames: IntArray, frame: int, what: str, src: str | None) -> int:
     k = np.flatnonzero(frames == frame)
     if not k.size:
         raise InputError(f"{what} {frame} is not in the file (frames {frames[0]}-{frames[-1]})",
@@ -306,7 +312,8 @@ def _frame_index(frames, frame, what, src):
     return int(k[0])
 
 
-def _regressions(cfg: TrackConfig, arms, frames_i, ref_i, lengths):
+def _regressions(cfg: TrackConfig, arms: Sequence[str], frames_i: IntArray, ref_i: int,
+                 lengths: Mapping[str, FloatArray]) -> dict[str, LengthRegression]:
     mode = cfg.get("scale", "regression", "fit")
     src = cfg.source
     if mode == "none":
@@ -340,8 +347,8 @@ def _regressions(cfg: TrackConfig, arms, frames_i, ref_i, lengths):
     return {a: table[a] for a in arms}
 
 
-def process_points(points, config: TrackConfig | None = None, *, fps: float | None = None  # noqa: C901
-                   ) -> ProcessResult:
+def process_points(points: PathLike | ImagePoints, config: TrackConfig | None = None, *,  # noqa: C901
+                   fps: float | None = None) -> ProcessResult:
     """Run the tracking pipeline on image points (see module docstring).
 
     Parameters
@@ -504,7 +511,8 @@ def process_points(points, config: TrackConfig | None = None, *, fps: float | No
         reference_frame=int(frames[k_ref]))
 
 
-def write_result(result: ProcessResult, out, *, source=None) -> Path:
+def write_result(result: ProcessResult, out: PathLike, *, source: PathLike | None = None
+                 ) -> Path:
     """Write the body-frame arms as a tracked-points CSV (the locomotion engine's input)."""
     meta = {"units": "m, body frame (x outward, y oral-aboral), origin at each arm base",
             "rectification": result.method, "reference_frame": result.reference_frame,
@@ -514,9 +522,11 @@ def write_result(result: ProcessResult, out, *, source=None) -> Path:
     return write_tracks(out, list(result.arms.values()), fps=result.fps, metadata=meta)
 
 
-def process_figure(result: ProcessResult, path) -> Path:
-    """Diagnostic figure: raw vs rectified points, scale regression (Fig 5.6), swim track
-    (Fig 5.5). Written with the Agg backend.
+def process_figure(result: ProcessResult, path: PathLike) -> Path:
+    """Diagnostic figure: raw vs rectified points, scale regression, swim track.
+
+    The panels follow Fig 5.6 (scale regression) and Fig 5.5 (swim track). Written with the
+    Agg backend.
     """
     import matplotlib
 

@@ -16,12 +16,14 @@ regression was made (Tab A.1 counts images from 1).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
+from .._typing import ArrayLike, FloatArray, PathLike
 from ..errors import InputError
 
 TAB_A1 = "tab_a1_scale_coefficients.csv"
@@ -54,11 +56,11 @@ class LengthRegression:
     arm: str = ""
     sample: str = ""
 
-    def length(self, i) -> np.ndarray:
+    def length(self, i: ArrayLike) -> FloatArray:
         """Regression length a i + b at image number(s) *i*."""
         return self.a * np.asarray(i, dtype=float) + self.b
 
-    def factors(self, i) -> np.ndarray:
+    def factors(self, i: ArrayLike) -> FloatArray:
         """Scale factors scl_i = (a i_ref + b)/(a i + b) (Eq 4.22)."""
         den = self.length(i)
         if np.any(den <= 0):
@@ -67,7 +69,7 @@ class LengthRegression:
         return self.length(self.ref_frame) / den
 
 
-def laser_scale(distance_px, separation_m: float = 0.04):
+def laser_scale(distance_px: ArrayLike, separation_m: float = 0.04) -> FloatArray:
     """Metres per pixel f_scl = 0.04 m / n px (Eq 4.21)."""
     n = np.asarray(distance_px, dtype=float)
     if np.any(~(n > 0)):
@@ -75,7 +77,7 @@ def laser_scale(distance_px, separation_m: float = 0.04):
     return separation_m / n
 
 
-def fit_length_regression(frames, lengths, ref_frame: int, *, arm: str = "",
+def fit_length_regression(frames: ArrayLike, lengths: ArrayLike, ref_frame: int, *, arm: str = "",
                           sample: str = "") -> LengthRegression:
     """Least-squares line through an arm's lengths over the frames (Fig 5.6).
 
@@ -100,7 +102,7 @@ def fit_length_regression(frames, lengths, ref_frame: int, *, arm: str = "",
                             sample=sample)
 
 
-def polyline_length(xy) -> np.ndarray:
+def polyline_length(xy: ArrayLike) -> FloatArray:
     """Length of each frame's point chain [same unit as xy], NaN padding ignored.
 
     Parameters
@@ -111,19 +113,21 @@ def polyline_length(xy) -> np.ndarray:
     return np.nansum(d, axis=1)
 
 
-def scale_factors(regressions: dict, frames) -> dict:
+def scale_factors(regressions: Mapping[str, LengthRegression], frames: ArrayLike
+                  ) -> dict[str, FloatArray]:
     """Per-arm scale factors scl_i (Eq 4.22) on *frames*."""
     return {arm: reg.factors(frames) for arm, reg in regressions.items()}
 
 
-def apply_scale(xy, factors) -> np.ndarray:
+def apply_scale(xy: ArrayLike, factors: ArrayLike) -> FloatArray:
     """SPL_i = SPL_i scl_i (Eq 4.23): scale each frame's points about the arm base (point 0)."""
     xy = np.asarray(xy, dtype=float)
     base = xy[:, :1, :]
     return base + (xy - base) * np.asarray(factors, float)[:, None, None]
 
 
-def load_tab_a1(sample: str | None = None, path=None) -> dict:
+def load_tab_a1(sample: str | None = None, path: PathLike | None = None
+                ) -> dict[str, dict[str, LengthRegression]] | dict[str, LengthRegression]:
     """Tab A.1 regressions, keyed by sample then arm (or by arm for one *sample*).
 
     Parameters

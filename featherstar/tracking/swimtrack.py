@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._typing import ArrayLike
 from ..errors import InputError
 
 
@@ -28,7 +29,7 @@ class SwimTrack:
         Time [s] from the first frame.
     position : ndarray (n_frames, 2)
         Body minus reference, relative to frame 0 [m] (x right, y up).
-    velocity : float
+    velocity : ndarray (2,)
         Least-squares slope of the track [m s-1], (horizontal, vertical).
     """
 
@@ -38,6 +39,7 @@ class SwimTrack:
 
     @property
     def vertical_speed(self) -> float:
+        """Vertical (upward) component of the track's velocity [m s-1]."""
         return float(self.velocity[1])
 
     @property
@@ -46,6 +48,7 @@ class SwimTrack:
         return float(np.linalg.norm(np.diff(self.position, axis=0), axis=-1).sum())
 
     def as_dict(self) -> dict:
+        """JSON-ready summary: speeds [mm s-1], path length and displacement [mm], duration [s]."""
         return {"vertical_speed_mm_s": self.vertical_speed * 1e3,
                 "horizontal_speed_mm_s": float(self.velocity[0]) * 1e3,
                 "path_length_mm": self.distance * 1e3,
@@ -53,7 +56,8 @@ class SwimTrack:
                 "duration_s": float(self.time[-1])}
 
 
-def swim_track(body, reference, fps: float, *, scale=None) -> SwimTrack:
+def swim_track(body: ArrayLike, reference: ArrayLike, fps: float, *,
+               scale: ArrayLike | None = None) -> SwimTrack:
     """Absolute swim track: body track minus reference track (Fig 5.5).
 
     Parameters
@@ -108,14 +112,15 @@ class VerticalSpeed:
     duration: float
 
     def as_dict(self) -> dict:
+        """JSON-ready summary: speeds [mm s-1], heights [mm], duration [s]."""
         return {"vertical_speed_mm_s": self.speed * 1e3, "min_mm_s": self.minimum * 1e3,
                 "max_mm_s": self.maximum * 1e3,
                 "start_height_mm": (self.start_height * 1e3).tolist(),
                 "end_height_mm": (self.end_height * 1e3).tolist(), "duration_s": self.duration}
 
 
-def vertical_speed(body_start, body_end, seabed_start, seabed_end, *, n_frames: int,
-                   fps: float) -> VerticalSpeed:
+def vertical_speed(body_start: ArrayLike, body_end: ArrayLike, seabed_start: ArrayLike,
+                   seabed_end: ArrayLike, *, n_frames: int, fps: float) -> VerticalSpeed:
     """Vertical speed from heights above the seabed on the first and last frame (Tab 5.3).
 
     Parameters

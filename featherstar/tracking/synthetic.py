@@ -11,12 +11,18 @@ of frame 0). The organism swims in the vertical plane Y = ``distance``; arms lis
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .._typing import ArrayLike, FloatArray
 from .camera import Camera, project, rotation_matrix
 from .deeplabcut import ImagePoints
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 @dataclass(frozen=True)
@@ -47,7 +53,7 @@ class SyntheticFootage:
 
 
 def arm_shape(n_frames: int, n_points: int, *, length: float = 0.14, phase: float = 0.0,
-              amplitude: float = 0.8, curl: float = 0.6):
+              amplitude: float = 0.8, curl: float = 0.6) -> FloatArray:
     """Body-frame points of one right arm beating over *n_frames* (one cycle) [m].
 
     The tangent angle along the arm is θ(s, t) = θ_m + curl s/L + A cos(2π t/n − 2 s/L + phase)
@@ -63,9 +69,12 @@ def arm_shape(n_frames: int, n_points: int, *, length: float = 0.14, phase: floa
 
 
 def make_footage(camera: Camera, *, n_frames: int = 30, n_points: int = 20,
-                 arms=("A", "B"), oblique=(), oblique_deg: float = 30.0,
+                 arms: Sequence[str] = ("A", "B"), oblique: Sequence[str] = (),
+                 oblique_deg: float = 30.0,
                  distance: float = 1.0, body_height: float = -0.9, heading_deg: float = 10.0,
-                 vertical_speed: float = 0.0, camera_motion=None, reference=(0.0, -1.6),
+                 vertical_speed: float = 0.0,
+                 camera_motion: Callable[[FloatArray], ArrayLike] | None = None,
+                 reference: tuple[float, float] = (0.0, -1.6),
                  fps: float = 15.0, arm_length: float = 0.14, base_radius: float = 0.006,
                  noise_px: float = 0.0, seed: int = 0) -> SyntheticFootage:
     """Project a beating crinoid through *camera* (pitch/roll from the camera).
@@ -142,7 +151,7 @@ def make_footage(camera: Camera, *, n_frames: int = 30, n_points: int = 20,
                             fps=fps, image_orientation_deg=chi)
 
 
-def to_deeplabcut_frame(points: ImagePoints, scorer: str = "DLC_synthetic"):
+def to_deeplabcut_frame(points: ImagePoints, scorer: str = "DLC_synthetic") -> pd.DataFrame:
     """The points as a DeepLabCut DataFrame (column levels scorer, bodyparts, coords)."""
     import pandas as pd
 

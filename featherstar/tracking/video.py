@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._typing import PathLike
 from ..errors import InputError
 from ..io import write_text_atomic
 
@@ -70,6 +71,7 @@ class FrameSequence:
 
     @property
     def n_frames(self) -> int:
+        """Number of extracted frames."""
         return len(self.paths)
 
 
@@ -83,7 +85,7 @@ def ffmpeg_executable() -> str:
     return imageio_ffmpeg.get_ffmpeg_exe()
 
 
-def probe_video(video) -> VideoInfo:
+def probe_video(video: PathLike) -> VideoInfo:
     """Read frame rate, size, duration and frame count of *video*.
 
     Raises
@@ -125,8 +127,8 @@ def _listed_frames(out_dir: Path) -> list[Path]:
     return [out_dir / n for n in names if n and "/" not in n and n not in (".", "..")]
 
 
-def _run_ffmpeg(video: Path, folder: Path, pattern: str, fps: float, size, info,
-                progress: bool) -> None:
+def _run_ffmpeg(video: Path, folder: Path, pattern: str, fps: float,
+                size: tuple[int, int] | None, info: VideoInfo, progress: bool) -> None:
     vf = f"fps={fps:g}"
     if size is not None:
         vf += f",scale={int(size[0])}:{int(size[1])}"
@@ -141,7 +143,7 @@ def _run_ffmpeg(video: Path, folder: Path, pattern: str, fps: float, size, info,
         raise InputError(f"ffmpeg failed: {err.strip()[-400:]}", source=video)
 
 
-def _follow_ffmpeg(proc, video: Path, total: float, progress: bool) -> str:
+def _follow_ffmpeg(proc: subprocess.Popen[str], video: Path, total: float, progress: bool) -> str:
     """Read ffmpeg's progress lines (a progress bar when asked); returns its stderr."""
     if progress:
         from rich.console import Console
@@ -163,7 +165,8 @@ def _follow_ffmpeg(proc, video: Path, total: float, progress: bool) -> str:
     return err
 
 
-def extract_frames(video, out_dir, *, fps: float = THESIS_FPS, size=None,
+def extract_frames(video: PathLike, out_dir: PathLike, *, fps: float = THESIS_FPS,
+                   size: tuple[int, int] | None = None,
                    pattern: str = "frame_%05d.png", progress: bool = True,
                    overwrite: bool = True) -> FrameSequence:
     """Extract frames from *video* at *fps* frames per second into *out_dir*.
@@ -241,7 +244,8 @@ def extract_frames(video, out_dir, *, fps: float = THESIS_FPS, size=None,
     return FrameSequence(paths=paths, times=times, fps=float(fps), index=index)
 
 
-def write_test_video(path, *, n_frames: int = 30, fps: float = 30.0, size=(64, 48)) -> Path:
+def write_test_video(path: PathLike, *, n_frames: int = 30, fps: float = 30.0,
+                     size: tuple[int, int] = (64, 48)) -> Path:
     """Write a small synthetic video (a bright square moving right) for tests and examples.
 
     Parameters
