@@ -86,6 +86,7 @@ from .deeplabcut import (
     DropReport,
     ImagePoints,
     Labels,
+    SplitPoints,
     compact_arm,
     filter_likelihood,
     read_points_file,
@@ -347,7 +348,91 @@ def _regressions(cfg: TrackConfig, arms: Sequence[str], frames_i: IntArray, ref_
     return {a: table[a] for a in arms}
 
 
-def process_points(points: PathLike | ImagePoints, config: TrackConfig | None = None, *,  # noqa: C901
+def _reference_frame(cfg: TrackConfig, split: SplitPoints, labels: Labels, src: str | None
+                     ) -> tuple[int, BoolArray]:
+    """Index of the laser reference frame and the mask of the frames showing both laser dots.
+
+    The reference frame is ``laser.reference_frame`` (which must show both dots), by default
+    the first frame that shows both.
+    """
+    frames = split.frames
+    both = np.all(np.isfinite(split.lasers), axis=(1, 2))
+    ref = cfg.get("laser", "reference_frame")
+    if ref is None:
+        if not both.any():
+            raise InputError("no frame shows both laser dots", source=src, variable="lasers",
+                             fix="track both laser dots on at least the reference frame")
+        return int(np.flatnonzero(both)[0]), both
+    k_ref = _frame_index(frames, int(ref), "reference frame", src)
+    if not both[k_ref]:
+        gone = [lab for lab, ok in zip(labels.lasers, np.all(np.isfinite(
+            split.lasers[k_ref]), axis=1), strict=True) if not ok]
+        raise InputError(f"laser dot(s) {', '.join(gone)} missing on the reference frame "
+                         f"{frames[k_ref]}", source=src, variable="lasers",
+                         fix="track both laser dots there or choose another reference_frame")
+    return k_ref, both
+
+
+def _laser_dots(cfg: TrackConfig, split: SplitPoints, both: BoolArray, k_ref: int
+                ) -> FloatArray:
+    """Laser dots [px] used on every frame (``laser.use``), shape (n_frames, 2, 2).
+
+    ``"reference"``: the reference frame's dots on every frame (thesis); ``"all"``: each
+    frame's own dots where both are visible, the reference frame's elsewhere.
+    """
+    use = cfg.get("laser", "use", "reference")
+    if use == "all":
+        return np.where(both[:, None, None], split.lasers, split.lasers[k_ref])
+    if use == "reference":
+        return np.broadcast_to(split.lasers[k_ref], split.lasers.shape)
+    raise InputError(f"unknown laser.use {use!r}", source=cfg.source, variable="laser.use",
+                     fix="use 'reference' or 'all'")
+
+
+def _image_axis(cfg: TrackConfig, points: ImagePoints, body: FloatArray, src: str | None
+                ) -> tuple[FloatArray, float | FloatArray]:
+    """A pixel on the oral-aboral axis ahead of the body and the image orientation χ [rad].
+
+    From ``organism.orientation_deg`` (a point 20 px from the body) or, with
+    ``organism.axis_label``, from that tracked aboral point frame by frame (its mirror image
+    through the body).
+    """
+    chi = np.radians(float(cfg.get("organism", "orientation_deg", 0.0)))
+    axis_px = body + 20.0 * np.array([-np.sin(chi), -np.cos(chi)])
+    axis_label = cfg.get("organism", "axis_label")
+    if axis_label is None:
+        return axis_px, chi
+    if axis_label not in points.labels:
+        raise InputError(f"axis label {axis_label!r} is not in the file", source=src,
+                         variable="organism.axis_label")
+    aboral = points.xy[:, points.index(axis_label)]
+    if not np.isfinite(aboral).all():
+        raise InputError(f"axis label {axis_label!r} is missing on some frames", source=src,
+                         variable="organism.axis_label", fix="track it on every frame")
+    d = body - aboral
+    return 2.0 * body - aboral, np.arctan2(-d[:, 0], -d[:, 1])  # image orientation per frame
+
+
+def _compact_arms(bodyframe: Mapping[str, FloatArray], names: Sequence[str], frames: IntArray,
+                  src: str | None) -> tuple[dict[str, FloatArray], dict[str, FloatArray]]:
+    """Each arm's valid points moved to the front and its polyline length per frame [m].
+
+    Every frame must keep at least 4 points (a cubic spline).
+    """
+    compacted, lengths = {}, {}
+    for a in names:
+        c, count = compact_arm(bodyframe[a])
+        if count.min() < 4:
+            bad = frames[count < 4]
+            raise InputError(f"arm {a!r} has fewer than 4 usable points on frame(s) "
+                             f"{', '.join(map(str, bad[:10]))}", source=src, variable=a,
+                             fix="re-track these frames, lower p_cutoff or raise max_gap")
+        compacted[a] = c
+        lengths[a] = polyline_length(c)
+    return compacted, lengths
+
+
+def process_points(points: PathLike | ImagePoints, config: TrackConfig | None = None, *,
                    fps: float | None = None) -> ProcessResult:
     """Run the tracking pipeline on image points (see module docstring).
 
@@ -395,46 +480,12 @@ def process_points(points: PathLike | ImagePoints, config: TrackConfig | None = 
                                   source=cfg.source, frames=frames, fps=rate)
     pitch, roll = camera.attitude(n_f)
     # laser dots: reference frame and the dots used on every frame
-    both = np.all(np.isfinite(split.lasers), axis=(1, 2))
-    ref = cfg.get("laser", "reference_frame")
-    if ref is None:
-        if not both.any():
-            raise InputError("no frame shows both laser dots", source=src, variable="lasers",
-                             fix="track both laser dots on at least the reference frame")
-        k_ref = int(np.flatnonzero(both)[0])
-    else:
-        k_ref = _frame_index(frames, int(ref), "reference frame", src)
-        if not both[k_ref]:
-            gone = [lab for lab, ok in zip(labels.lasers, np.all(np.isfinite(
-                split.lasers[k_ref]), axis=1), strict=True) if not ok]
-            raise InputError(f"laser dot(s) {', '.join(gone)} missing on the reference frame "
-                             f"{frames[k_ref]}", source=src, variable="lasers",
-                             fix="track both laser dots there or choose another reference_frame")
-    use = cfg.get("laser", "use", "reference")
-    if use == "all":
-        lasers = np.where(both[:, None, None], split.lasers, split.lasers[k_ref])
-    elif use == "reference":
-        lasers = np.broadcast_to(split.lasers[k_ref], split.lasers.shape)
-    else:
-        raise InputError(f"unknown laser.use {use!r}", source=cfg.source, variable="laser.use",
-                         fix="use 'reference' or 'all'")
+    k_ref, both = _reference_frame(cfg, split, labels, src)
+    lasers = _laser_dots(cfg, split, both, k_ref)
     # everything rectified in one vectorised call
     names = list(split.arms)
     sizes = [split.arms[a].shape[1] for a in names]
-    chi = np.radians(float(cfg.get("organism", "orientation_deg", 0.0)))
-    axis_px = split.body + 20.0 * np.array([-np.sin(chi), -np.cos(chi)])
-    axis_label = cfg.get("organism", "axis_label")
-    if axis_label is not None:
-        if axis_label not in points.labels:
-            raise InputError(f"axis label {axis_label!r} is not in the file", source=src,
-                             variable="organism.axis_label")
-        aboral = points.xy[:, points.index(axis_label)]
-        if not np.isfinite(aboral).all():
-            raise InputError(f"axis label {axis_label!r} is missing on some frames", source=src,
-                             variable="organism.axis_label", fix="track it on every frame")
-        axis_px = 2.0 * split.body - aboral
-        d = split.body - aboral
-        chi = np.arctan2(-d[:, 0], -d[:, 1])  # image orientation per frame
+    axis_px, chi = _image_axis(cfg, points, split.body, src)
     ref_px = split.reference if split.reference is not None else np.full((n_f, 2), np.nan)
     stack = np.concatenate([split.body[:, None], ref_px[:, None], axis_px[:, None]]
                            + [split.arms[a] for a in names], axis=1)
@@ -458,16 +509,7 @@ def process_points(points: PathLike | ImagePoints, config: TrackConfig | None = 
     method = cfg.method
     body, refp, phi, arms_plane, bodyframe, mirrored = results[method]
     # arms: compact, check point counts
-    compacted, lengths = {}, {}
-    for a in names:
-        c, count = compact_arm(bodyframe[a])
-        if count.min() < 4:
-            bad = frames[count < 4]
-            raise InputError(f"arm {a!r} has fewer than 4 usable points on frame(s) "
-                             f"{', '.join(map(str, bad[:10]))}", source=src, variable=a,
-                             fix="re-track these frames, lower p_cutoff or raise max_gap")
-        compacted[a] = c
-        lengths[a] = polyline_length(c)
+    compacted, lengths = _compact_arms(bodyframe, names, frames, src)
     offset = int(cfg.get("scale", "frame_offset", 0))
     frames_i = frames + offset
     regs = _regressions(cfg, names, frames_i, int(frames_i[k_ref]), lengths)
