@@ -58,8 +58,11 @@ class UnsafePickle(ValueError):
     """A pickle that would import or call something (or is malformed)."""
 
 
-def decode_data_pickle(data: bytes) -> object:  # noqa: C901
+def decode_data_pickle(data: bytes) -> object:
     """Decode a pickle that holds plain data only, without :mod:`pickle` (nothing is executed).
+
+    Every opcode is checked against the plain-data allow-list before it is carried out, on a
+    stack of builtin containers.
 
     Parameters
     ----------
@@ -80,86 +83,115 @@ def decode_data_pickle(data: bytes) -> object:  # noqa: C901
     """
     stack: list = []
     memo: dict = {}
-
-    def pop_mark() -> list:
-        for i in range(len(stack) - 1, -1, -1):
-            if stack[i] is _MARK:
-                items = stack[i + 1:]
-                del stack[i:]
-                return items
-        raise UnsafePickle("MARK missing")
-
     try:
         for op, arg, _pos in pickletools.genops(bytes(data)):
             name = op.name
             if name not in _DATA_OPCODES:
                 raise UnsafePickle(f"opcode {name} would import or call code")
-            if name in ("PROTO", "FRAME"):
-                continue
             if name == "STOP":
                 if len(stack) != 1:
                     raise UnsafePickle("malformed pickle")
                 return stack[0]
-            if name == "MARK":
-                stack.append(_MARK)
-            elif name == "POP":
-                stack.pop()
-            elif name == "POP_MARK":
-                pop_mark()
-            elif name == "DUP":
-                stack.append(stack[-1])
-            elif name == "NONE":
-                stack.append(None)
-            elif name in ("NEWTRUE", "NEWFALSE"):
-                stack.append(name == "NEWTRUE")
-            elif name in ("EMPTY_LIST", "EMPTY_DICT", "EMPTY_SET", "EMPTY_TUPLE"):
-                stack.append({"EMPTY_LIST": list, "EMPTY_DICT": dict, "EMPTY_SET": set,
-                              "EMPTY_TUPLE": tuple}[name]())
-            elif name == "LIST":
-                stack.append(pop_mark())
-            elif name == "TUPLE":
-                stack.append(tuple(pop_mark()))
-            elif name in ("TUPLE1", "TUPLE2", "TUPLE3"):
-                n = int(name[-1])
-                items = tuple(stack[-n:])
-                del stack[-n:]
-                stack.append(items)
-            elif name == "DICT":
-                items = pop_mark()
-                stack.append(dict(zip(items[::2], items[1::2], strict=True)))
-            elif name == "FROZENSET":
-                stack.append(frozenset(pop_mark()))
-            elif name == "APPEND":
-                value = stack.pop()
-                stack[-1].append(value)
-            elif name == "APPENDS":
-                items = pop_mark()
-                stack[-1].extend(items)
-            elif name == "ADDITEMS":
-                items = pop_mark()
-                stack[-1].update(items)
-            elif name == "SETITEM":
-                value = stack.pop()
-                key = stack.pop()
-                stack[-1][key] = value
-            elif name == "SETITEMS":
-                items = pop_mark()
-                stack[-1].update(zip(items[::2], items[1::2], strict=True))
-            elif name in ("PUT", "BINPUT", "LONG_BINPUT"):
-                memo[arg] = stack[-1]
-            elif name == "MEMOIZE":
-                memo[len(memo)] = stack[-1]
-            elif name in ("GET", "BINGET", "LONG_BINGET"):
-                stack.append(memo[arg])
-            elif name == "BYTEARRAY8":
-                stack.append(bytearray(arg))
-            else:  # numbers, strings, bytes: genops has decoded the argument
-                stack.append(arg)
+            _apply_opcode(name, arg, stack, memo)
     except UnsafePickle:
         raise
     except (ValueError, KeyError, IndexError, TypeError, AttributeError) as exc:
         raise UnsafePickle(f"malformed pickle ({exc})") from None
     raise UnsafePickle("pickle without STOP")
+
+
+#: Opcodes that create an empty container, and its type.
+_EMPTY = {"EMPTY_LIST": list, "EMPTY_DICT": dict, "EMPTY_SET": set, "EMPTY_TUPLE": tuple}
+#: Opcodes that build a container from the items on top of the stack.
+_COLLECTIONS = frozenset({"LIST", "TUPLE", "TUPLE1", "TUPLE2", "TUPLE3", "DICT", "FROZENSET"})
+#: Opcodes that add items to the container below them on the stack.
+_UPDATES = frozenset({"APPEND", "APPENDS", "ADDITEMS", "SETITEM", "SETITEMS"})
+
+
+def _pop_mark(stack: list) -> list:
+    """Remove the items above the topmost MARK, and the MARK, from *stack*; return the items."""
+    for i in range(len(stack) - 1, -1, -1):
+        if stack[i] is _MARK:
+            items = stack[i + 1:]
+            del stack[i:]
+            return items
+    raise UnsafePickle("MARK missing")
+
+
+def _apply_opcode(name: str, arg: object, stack: list, memo: dict) -> None:
+    """Carry out one allow-listed opcode other than STOP on *stack* and *memo*."""
+    if name in ("PROTO", "FRAME"):
+        return
+    if name == "POP":
+        stack.pop()
+    elif name == "POP_MARK":
+        _pop_mark(stack)
+    elif name in ("PUT", "BINPUT", "LONG_BINPUT"):
+        memo[arg] = stack[-1]
+    elif name == "MEMOIZE":
+        memo[len(memo)] = stack[-1]
+    elif name in _UPDATES:
+        _update_container(name, stack)
+    else:
+        stack.append(_new_value(name, arg, stack, memo))
+
+
+def _update_container(name: str, stack: list) -> None:
+    """APPEND, APPENDS, ADDITEMS, SETITEM or SETITEMS: add items to the container below them."""
+    if name == "APPEND":
+        value = stack.pop()
+        stack[-1].append(value)
+    elif name == "APPENDS":
+        items = _pop_mark(stack)
+        stack[-1].extend(items)
+    elif name == "ADDITEMS":
+        items = _pop_mark(stack)
+        stack[-1].update(items)
+    elif name == "SETITEM":
+        value = stack.pop()
+        key = stack.pop()
+        stack[-1][key] = value
+    else:  # SETITEMS
+        items = _pop_mark(stack)
+        stack[-1].update(zip(items[::2], items[1::2], strict=True))
+
+
+def _new_value(name: str, arg: object, stack: list, memo: dict) -> object:
+    """The value an opcode pushes (items it consumes are taken off *stack* first)."""
+    if name == "MARK":
+        return _MARK
+    if name == "DUP":
+        return stack[-1]
+    if name == "NONE":
+        return None
+    if name in ("NEWTRUE", "NEWFALSE"):
+        return name == "NEWTRUE"
+    if name in _EMPTY:
+        return _EMPTY[name]()
+    if name in _COLLECTIONS:
+        return _collection(name, stack)
+    if name in ("GET", "BINGET", "LONG_BINGET"):
+        return memo[arg]
+    if name == "BYTEARRAY8":
+        return bytearray(arg)
+    return arg  # numbers, strings, bytes: genops has decoded the argument
+
+
+def _collection(name: str, stack: list) -> list | tuple | dict | frozenset:
+    """LIST, TUPLE, TUPLE1-3, DICT or FROZENSET of the items taken off the top of *stack*."""
+    if name in ("TUPLE1", "TUPLE2", "TUPLE3"):
+        n = int(name[-1])
+        items = tuple(stack[-n:])
+        del stack[-n:]
+        return items
+    items = _pop_mark(stack)
+    if name == "LIST":
+        return items
+    if name == "TUPLE":
+        return tuple(items)
+    if name == "DICT":
+        return dict(zip(items[::2], items[1::2], strict=True))
+    return frozenset(items)  # FROZENSET
 
 
 class _RefusingPickle:
