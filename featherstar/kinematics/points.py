@@ -44,8 +44,29 @@ COLUMNS = ("frame", "arm", "point", "x_m", "y_m")
 MIN_FRAMES = 8
 
 
+class SampledCycle:
+    """Frame count and period of a stroke cycle held as points ``xy`` sampled at ``fps``.
+
+    A mixin of the dataclasses that hold the two fields ``xy`` (time on axis 0) and ``fps``
+    [frames s-1]: :class:`TrackedArm` and :class:`featherstar.tracking.cycles.Cycle`.
+    """
+
+    xy: np.ndarray
+    fps: float
+
+    @property
+    def n_frames(self) -> int:
+        """Number of frames."""
+        return int(self.xy.shape[0])
+
+    @property
+    def period(self) -> float:
+        """Stroke-cycle period [s] = n_frames / fps."""
+        return self.n_frames / self.fps
+
+
 @dataclass(frozen=True)
-class TrackedArm:
+class TrackedArm(SampledCycle):
     """Tracked points of one arm over one stroke cycle.
 
     Attributes
@@ -64,16 +85,6 @@ class TrackedArm:
     frames: np.ndarray
     xy: np.ndarray
     fps: float
-
-    @property
-    def n_frames(self) -> int:
-        """Number of frames."""
-        return int(self.xy.shape[0])
-
-    @property
-    def period(self) -> float:
-        """Stroke-cycle period [s] = n_frames / fps."""
-        return self.n_frames / self.fps
 
 
 @dataclass(frozen=True)

@@ -42,6 +42,7 @@ from ..kinematics import (
     slice_arm,
 )
 from ..kinematics.derivatives import wrap_angle
+from ..kinematics.points import SampledCycle
 
 if TYPE_CHECKING:
     from ..morphology import Species
@@ -51,7 +52,7 @@ POWER_FRACTION = 0.4
 
 
 @dataclass(frozen=True)
-class Cycle:
+class Cycle(SampledCycle):
     """One stroke cycle of one arm (body-frame points, base at the origin).
 
     Attributes
@@ -72,16 +73,6 @@ class Cycle:
     arm: str = ""
     group: str = ""
     label: str = ""
-
-    @property
-    def n_frames(self) -> int:
-        """Number of frames."""
-        return int(self.xy.shape[0])
-
-    @property
-    def period(self) -> float:
-        """Stroke-cycle period [s] = n_frames / fps."""
-        return self.n_frames / self.fps
 
 
 def mean_angle(phi: ArrayLike) -> FloatArray:
