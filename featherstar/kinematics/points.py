@@ -29,11 +29,13 @@ from __future__ import annotations
 import csv
 import io
 import tomllib
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from .._typing import FloatArray, IntArray, PathLike
 from ..errors import InputError
 from ..io import write_text_atomic
 
@@ -42,8 +44,29 @@ COLUMNS = ("frame", "arm", "point", "x_m", "y_m")
 MIN_FRAMES = 8
 
 
+class SampledCycle:
+    """Frame count and period of a stroke cycle held as points ``xy`` sampled at ``fps``.
+
+    A mixin of the dataclasses that hold the two fields ``xy`` (time on axis 0) and ``fps``
+    [frames s-1]: :class:`TrackedArm` and :class:`featherstar.tracking.cycles.Cycle`.
+    """
+
+    xy: np.ndarray
+    fps: float
+
+    @property
+    def n_frames(self) -> int:
+        """Number of frames."""
+        return int(self.xy.shape[0])
+
+    @property
+    def period(self) -> float:
+        """Stroke-cycle period [s] = n_frames / fps."""
+        return self.n_frames / self.fps
+
+
 @dataclass(frozen=True)
-class TrackedArm:
+class TrackedArm(SampledCycle):
     """Tracked points of one arm over one stroke cycle.
 
     Attributes
@@ -62,15 +85,6 @@ class TrackedArm:
     frames: np.ndarray
     xy: np.ndarray
     fps: float
-
-    @property
-    def n_frames(self) -> int:
-        return int(self.xy.shape[0])
-
-    @property
-    def period(self) -> float:
-        """Stroke-cycle period [s] = n_frames / fps."""
-        return self.n_frames / self.fps
 
 
 @dataclass(frozen=True)
@@ -115,7 +129,8 @@ def _parse_header(lines: list[str]) -> dict:
     return meta
 
 
-def read_tracks(path, *, fps: float | None = None, arm: str | None = None) -> TrackedPoints:  # noqa: C901
+def read_tracks(path: PathLike, *, fps: float | None = None, arm: str | None = None
+                ) -> TrackedPoints:
     """Read a tracked-points CSV file (see module docstring for the format).
 
     Parameters
@@ -140,12 +155,32 @@ def read_tracks(path, *, fps: float | None = None, arm: str | None = None) -> Tr
     path = Path(path)
     if not path.is_file():
         raise InputError("file not found", source=path, fix="give the path of a tracked-points CSV")
-    from ..validation import check_number, read_text
+    from ..validation import read_text
 
     text = read_text(path, what="tracked-points CSV")
     lines = text.splitlines()
     header = [ln for ln in lines if ln.lstrip().startswith("#")]
     body = [ln for ln in lines if ln.strip() and not ln.lstrip().startswith("#")]
+    meta = _read_metadata(path, header, fps)
+    rate = _frame_rate(meta, path)
+    frame, arms, point, xy = _read_rows(path, body)
+    if arm is not None:
+        keep = arms == arm
+        if not keep.any():
+            raise InputError(f"no arm {arm!r} (arms: {', '.join(sorted(set(arms)))})",
+                             source=path, variable="arm")
+        frame, arms, point, xy = frame[keep], arms[keep], point[keep], xy[keep]
+    result = {}
+    for name in dict.fromkeys(arms):  # file order
+        sel = arms == name
+        result[name] = _assemble_arm(name, frame[sel], point[sel], xy[sel], rate, path)
+    return TrackedPoints(arms=result, metadata=meta, source=str(path))
+
+
+def _read_metadata(path: Path, header: list[str], fps: float | None) -> dict:
+    """Metadata of the header lines, updated by the side-car TOML and by *fps*; needs an fps."""
+    from ..validation import read_text
+
     meta = _parse_header(header)
     sidecar = path.with_suffix(".toml")
     if sidecar.is_file():
@@ -160,14 +195,26 @@ def read_tracks(path, *, fps: float | None = None, arm: str | None = None) -> Tr
             "no frame rate", source=path, variable="fps",
             fix="add a '# fps: 15' header line, a side-car TOML with fps = 15, or pass --fps",
         )
+    return meta
+
+
+def _frame_rate(meta: dict, path: Path) -> float:
+    """The checked frame rate [frames s-1] of the metadata (a numeric string is accepted)."""
+    from ..validation import check_number
+
     rate = meta["fps"]
     if isinstance(rate, str):
         try:
             rate = float(rate)
         except ValueError:
             pass
-    rate = check_number(rate, "fps", source=path, low=0.0, low_open=True, high=10_000.0,
+    return check_number(rate, "fps", source=path, low=0.0, low_open=True, high=10_000.0,
                         unit="frames s-1", fix="give the frame rate, e.g. '# fps: 15'")
+
+
+def _read_rows(path: Path, body: list[str]
+               ) -> tuple[IntArray, np.ndarray, IntArray, FloatArray]:
+    """Frame, arm, point and (x, y) [m] columns of the data rows (the CSV lines after '#')."""
     if not body:
         raise InputError("no data rows", source=path, fix=f"columns must be {','.join(COLUMNS)}")
     reader = csv.reader(io.StringIO("\n".join(body)))
@@ -197,20 +244,15 @@ def read_tracks(path, *, fps: float | None = None, arm: str | None = None) -> Tr
             f"NaN or infinite coordinate in data row {bad + 1} (frame {frame[bad]})",
             source=path, variable="x_m/y_m", fix="drop or re-track the point",
         )
-    if arm is not None:
-        keep = arms == arm
-        if not keep.any():
-            raise InputError(f"no arm {arm!r} (arms: {', '.join(sorted(set(arms)))})",
-                             source=path, variable="arm")
-        frame, arms, point, xy = frame[keep], arms[keep], point[keep], xy[keep]
-    result = {}
-    for name in dict.fromkeys(arms):  # file order
-        sel = arms == name
-        result[name] = _assemble_arm(name, frame[sel], point[sel], xy[sel], rate, path)
-    return TrackedPoints(arms=result, metadata=meta, source=str(path))
+    return frame, arms, point, xy
 
 
-def _assemble_arm(name, frame, point, xy, fps, path) -> TrackedArm:
+def _assemble_arm(name: str, frame: IntArray, point: IntArray, xy: FloatArray, fps: float,
+                  path: Path) -> TrackedArm:
+    """Check one arm's rows (monotonic frames, enough frames and points, no duplicates).
+
+    Returns its :class:`TrackedArm`, points NaN-padded to shape (n_frames, n_points, 2).
+    """
     # frames must appear in increasing order in the file (a time series)
     change = np.flatnonzero(np.diff(frame) != 0)
     order_frames = np.concatenate([frame[:1], frame[change + 1]])
@@ -247,7 +289,8 @@ def _assemble_arm(name, frame, point, xy, fps, path) -> TrackedArm:
     return TrackedArm(arm=str(name), frames=frames, xy=out, fps=float(fps))
 
 
-def format_tracks(arms, *, fps: float, metadata: dict | None = None) -> str:
+def format_tracks(arms: Iterable[TrackedArm], *, fps: float,
+                  metadata: Mapping[str, object] | None = None) -> str:
     """Render arms as tracked-points CSV text (inverse of :func:`read_tracks`)."""
     lines = ["# featherstar tracked points v1", f"# fps: {fps:g}"]
     for key, value in (metadata or {}).items():
@@ -262,6 +305,7 @@ def format_tracks(arms, *, fps: float, metadata: dict | None = None) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_tracks(path, arms, *, fps: float, metadata: dict | None = None) -> Path:
+def write_tracks(path: PathLike, arms: Iterable[TrackedArm], *, fps: float,
+                 metadata: Mapping[str, object] | None = None) -> Path:
     """Write arms to a tracked-points CSV file atomically."""
     return write_text_atomic(path, format_tracks(arms, fps=fps, metadata=metadata))
