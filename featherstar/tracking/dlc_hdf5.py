@@ -89,7 +89,7 @@ def decode_data_pickle(data: bytes) -> object:
             if name not in _DATA_OPCODES:
                 raise UnsafePickle(f"opcode {name} would import or call code")
             if name == "STOP":
-                if len(stack) != 1:
+                if len(stack) != 1 or _holds_mark(stack[0]):
                     raise UnsafePickle("malformed pickle")
                 return stack[0]
             _apply_opcode(name, arg, stack, memo)
@@ -106,6 +106,20 @@ _EMPTY = {"EMPTY_LIST": list, "EMPTY_DICT": dict, "EMPTY_SET": set, "EMPTY_TUPLE
 _COLLECTIONS = frozenset({"LIST", "TUPLE", "TUPLE1", "TUPLE2", "TUPLE3", "DICT", "FROZENSET"})
 #: Opcodes that add items to the container below them on the stack.
 _UPDATES = frozenset({"APPEND", "APPENDS", "ADDITEMS", "SETITEM", "SETITEMS"})
+
+
+def _holds_mark(value: object) -> bool:
+    """True when the internal MARK is *value* or inside one of its (possibly cyclic) containers."""
+    seen: set[int] = set()
+    todo = [value]
+    while todo:
+        item = todo.pop()
+        if item is _MARK:
+            return True
+        if isinstance(item, list | tuple | set | frozenset | dict) and id(item) not in seen:
+            seen.add(id(item))
+            todo.extend(item.items() if isinstance(item, dict) else item)
+    return False
 
 
 def _pop_mark(stack: list) -> list:

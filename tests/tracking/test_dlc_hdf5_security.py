@@ -138,3 +138,19 @@ def test_data_pickle_decoder():
             decode_data_pickle(pickle.dumps(Payload("/nonexistent/x"), proto))
     with pytest.raises(UnsafePickle):
         decode_data_pickle(b"(lp0\n")
+
+
+@pytest.mark.parametrize("data", [b"(.", b"(\x87.", b"]((\x86a.", b"}K\x01(s."])
+def test_a_dangling_mark_is_refused_not_returned(data):
+    """Pickles whose value would hold the decoder's internal MARK are malformed."""
+    with pytest.raises(UnsafePickle, match="malformed"):
+        decode_data_pickle(data)
+
+
+def test_a_self_referencing_list_still_decodes():
+    import pickle
+
+    value: list = [1]
+    value.append(value)
+    out = decode_data_pickle(pickle.dumps(value, 2))
+    assert out[0] == 1 and out[1] is out
