@@ -15,7 +15,9 @@ import json
 import os
 import sys
 import warnings
+from collections.abc import Callable, Iterator
 from functools import wraps
+from typing import TYPE_CHECKING, ParamSpec, TypeVar
 
 import typer
 import typer.core
@@ -23,6 +25,12 @@ from rich.console import Console
 
 from ..errors import FeatherStarError
 from ..io import jsonable
+
+if TYPE_CHECKING:
+    from typer._click import Context
+
+P = ParamSpec("P")
+R = TypeVar("R")
 
 #: Consoles for tables and progress; markup off so that user text is printed verbatim.
 console = Console(markup=False, highlight=False)
@@ -53,7 +61,7 @@ def echo_error(message: str) -> None:
     typer.echo(f"error: {_one_line(message)}", err=True)
 
 
-def echo_warning(message) -> None:
+def echo_warning(message: str) -> None:
     """Print ``warning: <message>`` as one plain line on stderr."""
     typer.echo(f"warning: {_one_line(message)}", err=True)
 
@@ -106,16 +114,16 @@ def _passes_through(exc: BaseException) -> bool:
                       | GeneratorExit) or bool(os.environ.get(DEBUG_ENV))
 
 
-def emit_json(obj) -> None:
+def emit_json(obj: object) -> None:
     """Print *obj* as JSON on stdout (machine-readable result of a command)."""
     sys.stdout.write(json.dumps(jsonable(obj), indent=2) + "\n")
 
 
-def cli_errors(func):
+def cli_errors(func: Callable[P, R]) -> Callable[P, R]:
     """Turn any error of a command into one clear stderr line and a non-zero exit code."""
 
     @wraps(func)
-    def wrapper(*args, **kwargs):
+    def wrapper(*args: P.args, **kwargs: P.kwargs) -> R:
         try:
             return func(*args, **kwargs)
         except BaseException as exc:  # noqa: BLE001  (the one place errors become a line)
@@ -129,7 +137,8 @@ def cli_errors(func):
 class ErrorHandlingGroup(typer.core.TyperGroup):
     """The ``featherstar`` command group: any error of any sub-command becomes one line."""
 
-    def invoke(self, ctx):
+    def invoke(self, ctx: Context) -> object:
+        """Run the sub-command of *ctx*; an error becomes one line and its exit code."""
         try:
             return super().invoke(ctx)
         except BaseException as exc:  # noqa: BLE001
@@ -147,7 +156,7 @@ def plain_help(app: typer.Typer) -> None:
 
 
 @contextlib.contextmanager
-def relay_warnings():
+def relay_warnings() -> Iterator[None]:
     """Collect the library's UserWarnings during a command and print each once on stderr.
 
     The library warns (origin snapping, ignored checkpoints, Reynolds numbers); the command

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+from typer.models import OptionInfo
 
 from ..errors import InputError
 from .common import cli_errors, console, emit_json
@@ -93,7 +94,7 @@ def info(
 _BUILD_WIDTH = 801 * 8322.29
 
 
-def _check_build_size(resolution: float, first_last) -> None:
+def _check_build_size(resolution: float, first_last: tuple[int, int]) -> None:
     """Refuse a build whose grid would not fit in memory (estimate in the message)."""
     from ..validation import check_memory, check_number
 
@@ -107,7 +108,7 @@ def _check_build_size(resolution: float, first_last) -> None:
                  variable="--resolution", fix="choose a coarser --resolution, e.g. 8322.29")
 
 
-def _field_option(field: str, examples: str):
+def _field_option(field: str, examples: str) -> OptionInfo:
     return typer.Option(f"--{field}", help=f"Source of the {field}: default (offline) or "
                         f"real ({examples}); overrides --source and --config.")
 

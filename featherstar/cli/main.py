@@ -44,11 +44,11 @@ def demo(
     out: str = typer.Option("out/demo", help="Output folder for the report and figures."),
     environment: bool = typer.Option(True, help="Build the default environment."),
     dispersal: bool = typer.Option(True, help="Run the demo scenario set."),
-    resolution: float = typer.Option(None, help="Environment grid cell size [m]."),
+    resolution: float | None = typer.Option(None, help="Environment grid cell size [m]."),
     workers: int = typer.Option(2, help="Local dask workers for the scenarios."),
     stroke: str = typer.Option("default", help="default | speed-calibrated | kinematic-only | "
                                                "FILE: the stroke of the locomotion part."),
-):
+) -> None:
     """Run the main job on the embedded default data and write a report."""
     from ..io import Outputs
     from ..report.demo import run_demo
@@ -69,13 +69,13 @@ def demo(
 @app.command()
 def reproduction(
     out: str = typer.Option("docs/reproduction.md", help="Markdown file to write."),
-    dispersal_env: str = typer.Option(
+    dispersal_env: str | None = typer.Option(
         None, "--dispersal-env", help="ENV.nc to rerun the Sec 5.8 outcome table on (the "
         "default 801 x 801 environment of `env build --source demo`); without it the "
         "file's current dispersal block is kept."),
     no_compare: bool = typer.Option(False, "--no-compare",
                                     help="Skip the grid-vs-Parcels drift check."),
-):
+) -> None:
     """Regenerate docs/reproduction.md (and its figures/): thesis numbers next to ours."""
     from ..io import Outputs
     from ..report.dispersal_outcomes import existing_block
@@ -120,7 +120,8 @@ def _dispersal_block(env_path: str, *, compare: bool) -> str:
 plain_help(app)
 
 
-def main() -> None:  # console-script entry point
+def main() -> None:
+    """Console-script entry point: run the ``featherstar`` app."""
     # libraries such as pyTMD configure the root logger; keep dask's scheduler chatter out of
     # the command's output (warnings still show)
     logging.getLogger("distributed").setLevel(logging.WARNING)

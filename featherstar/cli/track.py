@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.table import Table
 
 from ..errors import InputError
 from .common import cli_errors, console, emit_json, err_console
+
+if TYPE_CHECKING:
+    from ..tracking.cycles import CycleAverage
 
 app = typer.Typer(
     help="From ROV video to arm kinematics: extract frames, rectify and scale tracked points "
@@ -21,7 +24,7 @@ Json = Annotated[bool, typer.Option("--json", help="Print machine-readable JSON 
 Figure = Annotated[Path | None, typer.Option("--figure", help="Write a diagnostic PNG figure.")]
 
 
-def _size(text: str | None):
+def _size(text: str | None) -> tuple[int, int] | None:
     if text is None:
         return None
     try:
@@ -41,7 +44,7 @@ def frames(
     progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
     figure: Figure = None,
     json: Json = False,
-):
+) -> None:
     """Extract frames at FPS with the ffmpeg bundled in imageio-ffmpeg; writes frames.csv."""
     from ..io import Outputs
     from ..tracking.video import extract_frames, probe_video
@@ -87,7 +90,7 @@ def process(
                                                         "DeepLabCut file.")] = None,
     figure: Figure = None,
     json: Json = False,
-):
+) -> None:
     """Rectify, orient and scale tracked points; swim track; write the points file."""
     from ..tracking.deeplabcut import read_points_file
     from ..tracking.pipeline import load_config, process_figure, process_points, write_result
@@ -162,7 +165,7 @@ def average(
     species: Annotated[str | None, typer.Option(help="Species preset or TOML.")] = None,
     figure: Figure = None,
     json: Json = False,
-):
+) -> None:
     """Cut, time-normalise, synchronise and average stroke cycles (Eq 4.30-4.35)."""
     from ..io import Outputs
 
@@ -179,7 +182,9 @@ def average(
     _print_average(report, avg, performance)
 
 
-def _average(cycles, out, cut, arm, fps, start, swim_speed, performance, species, figure):
+def _average(cycles: list[Path], out: Path, cut: bool, arm: list[str] | None, fps: float | None,
+             start: str, swim_speed: float, performance: bool, species: str | None,
+             figure: Path | None) -> tuple[dict, CycleAverage]:
     from ..kinematics.points import read_tracks, write_tracks
     from ..tracking.cycles import average_cycles, cycles_from_arm
 
@@ -209,7 +214,7 @@ def _average(cycles, out, cut, arm, fps, start, swim_speed, performance, species
     return report, avg
 
 
-def _print_average(report, avg, performance):
+def _print_average(report: dict, avg: CycleAverage, performance: bool) -> None:
     console.print(f"{report['n_cycles']} cycles, mean period {avg.mean_period:.3f} s "
                   f"-> {report['frames']} frames; arm length {avg.arm_length * 1e3:.1f} mm; "
                   f"angle s.d. mean {report['mean_angle_sd_deg']:.1f} deg")
