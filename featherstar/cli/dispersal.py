@@ -1,20 +1,33 @@
-"""``featherstar disperse`` (one dispersal run) and ``featherstar scenarios`` (scenario sets and
-sweeps on dask.distributed) (SPEC §9).
+"""Dispersal commands: ``disperse``, ``scenarios``, ``connectivity``, ``compare-drift`` (SPEC §9).
+
+``featherstar disperse`` is one dispersal run and ``featherstar scenarios`` runs scenario sets and
+sweeps on dask.distributed.
 """
 
 from __future__ import annotations
 
+import contextlib
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from ..errors import InputError
 from .common import cli_errors, console, emit_json, err_console, relay_warnings
 
+if TYPE_CHECKING:
+    from distributed import Client
+    from rich.progress import Progress
 
-def _scenario(origins, pelagic_days, no_swim, tides, years, productivity, maturity_delay,
-              no_currents, snap_radius, species=None, drift="lagrangian"):
+    from .._typing import PathLike
+    from ..dispersal.scenario import Scenario
+
+
+def _scenario(origins: Sequence[str], pelagic_days: float, no_swim: bool, tides: str,
+              years: int, productivity: str, maturity_delay: float, no_currents: bool,
+              snap_radius: float, species: PathLike | None = None,
+              drift: str = "lagrangian") -> Scenario:
     from ..dispersal.scenario import Scenario
 
     return Scenario.from_species(
@@ -30,7 +43,7 @@ NETCDF = (".nc", ".nc4", ".netcdf")
 IMAGES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
 
 
-def footprint_progress():
+def footprint_progress() -> tuple[Progress, Callable[[int, int], None]]:
     """(context manager, callback) of a rich progress bar on stderr for footprint builds."""
     from rich.progress import (
         BarColumn,
@@ -45,7 +58,7 @@ def footprint_progress():
                    transient=True)
     state = {}
 
-    def update(done, total):
+    def update(done: int, total: int) -> None:
         if "task" not in state:
             state["task"] = bar.add_task("", total=total)
         bar.update(state["task"], completed=done)
@@ -53,10 +66,8 @@ def footprint_progress():
     return bar, update
 
 
-def _local_client(workers):
+def _local_client(workers: int | None) -> contextlib.AbstractContextManager[Client | None]:
     """A dask Client on a new LocalCluster of *workers* processes, or a null context."""
-    import contextlib
-
     if workers is None:
         return contextlib.nullcontext(None)
     from ..dispersal.ensemble import _client
@@ -64,305 +75,309 @@ def _local_client(workers):
     return _client(workers, None)
 
 
-def register(app: typer.Typer) -> None:  # noqa: C901
-    """Add the ``disperse`` and ``scenarios`` commands to *app*."""
+@cli_errors
+def disperse(
+    env: Annotated[Path, typer.Option("--env", help="Environment file (ENV.nc).")],
+    out: Annotated[Path, typer.Option("--out", help="Output NetCDF (RUN.nc).")],
+    origin: Annotated[list[str], typer.Option(
+        "--origin", help="AP, AS, KP, RS, WS or LAT,LON in degrees; repeat for several.")],
+    pelagic_days: Annotated[float, typer.Option(
+        "--pelagic-days", help="Larval drift per year, d.")] = 75.0,
+    no_swim: Annotated[bool, typer.Option(
+        "--no-swim", help="Drift only (no adult swimming).")] = False,
+    tides: Annotated[str, typer.Option(
+        "--tides", help="zigzag (tidal excursion widens every edge, SPEC §9), slack "
+        "(swimmers also ride the along-edge tide) or off.")] = "zigzag",
+    years: Annotated[int, typer.Option("--years", help="Simulated years.")] = 1000,
+    productivity: Annotated[str, typer.Option(
+        "--productivity", help="max, mean, min or cycle (annual maps in order).")] = "max",
+    maturity_delay: Annotated[float, typer.Option(
+        "--maturity-delay", help="Days before settled larvae swim or spawn.")] = 0.0,
+    no_currents: Annotated[bool, typer.Option(
+        "--no-currents", help="Still water (no currents, no passive drift).")] = False,
+    species: Annotated[Path | None, typer.Option(
+        "--species", help="Species TOML (preset by default): swimming speed and energy at "
+        "the MRV ([performance], e.g. from `featherstar mrv --write-performance`), costs "
+        "of living and feeding radius.")] = None,
+    snap_radius: Annotated[float, typer.Option(
+        "--snap-radius", help="Largest distance an origin moves to a habitable cell, km; "
+        "beyond it the origin cell itself is seeded.")] = 50.0,
+    drift: Annotated[str, typer.Option(
+        "--drift", help="Larval drift engine: lagrangian (particle-tracking footprints, "
+        "cached next to ENV.nc) or grid (the thesis's edge rule).")] = "lagrangian",
+    geotiff: Annotated[bool, typer.Option(
+        "--geotiff", help="Also write <out>_arrival_time.tif and <out>_mechanism.tif.")
+    ] = False,
+    map_png: Annotated[Path | None, typer.Option(
+        "--map", help="Also draw the arrival map (PNG, Fig 5.36 style).")] = None,
+    checkpoint: Annotated[Path | None, typer.Option(
+        "--checkpoint", help="Checkpoint file (.npz) of a long run: resumed from when it "
+        "matches, removed when the run completes.")] = None,
+    checkpoint_every: Annotated[float, typer.Option(
+        "--checkpoint-every", help="Simulated years between checkpoints.")] = 10.0,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")
+                       ] = False,
+) -> None:
+    """Colonisation from an origin by swimming and yearly larval drift (SPEC §9).
 
-    @app.command("disperse")
-    @cli_errors
-    def disperse(
-        env: Annotated[Path, typer.Option("--env", help="Environment file (ENV.nc).")],
-        out: Annotated[Path, typer.Option("--out", help="Output NetCDF (RUN.nc).")],
-        origin: Annotated[list[str], typer.Option(
-            "--origin", help="AP, AS, KP, RS, WS or LAT,LON in degrees; repeat for several.")],
-        pelagic_days: Annotated[float, typer.Option(
-            "--pelagic-days", help="Larval drift per year, d.")] = 75.0,
-        no_swim: Annotated[bool, typer.Option(
-            "--no-swim", help="Drift only (no adult swimming).")] = False,
-        tides: Annotated[str, typer.Option(
-            "--tides", help="zigzag (tidal excursion widens every edge, SPEC §9), slack "
-            "(swimmers also ride the along-edge tide) or off.")] = "zigzag",
-        years: Annotated[int, typer.Option("--years", help="Simulated years.")] = 1000,
-        productivity: Annotated[str, typer.Option(
-            "--productivity", help="max, mean, min or cycle (annual maps in order).")] = "max",
-        maturity_delay: Annotated[float, typer.Option(
-            "--maturity-delay", help="Days before settled larvae swim or spawn.")] = 0.0,
-        no_currents: Annotated[bool, typer.Option(
-            "--no-currents", help="Still water (no currents, no passive drift).")] = False,
-        species: Annotated[Path | None, typer.Option(
-            "--species", help="Species TOML (preset by default): swimming speed and energy at "
-            "the MRV ([performance], e.g. from `featherstar mrv --write-performance`), costs "
-            "of living and feeding radius.")] = None,
-        snap_radius: Annotated[float, typer.Option(
-            "--snap-radius", help="Largest distance an origin moves to a habitable cell, km; "
-            "beyond it the origin cell itself is seeded.")] = 50.0,
-        drift: Annotated[str, typer.Option(
-            "--drift", help="Larval drift engine: lagrangian (particle-tracking footprints, "
-            "cached next to ENV.nc) or grid (the thesis's edge rule).")] = "lagrangian",
-        geotiff: Annotated[bool, typer.Option(
-            "--geotiff", help="Also write <out>_arrival_time.tif and <out>_mechanism.tif.")
-        ] = False,
-        map_png: Annotated[Path | None, typer.Option(
-            "--map", help="Also draw the arrival map (PNG, Fig 5.36 style).")] = None,
-        checkpoint: Annotated[Path | None, typer.Option(
-            "--checkpoint", help="Checkpoint file (.npz) of a long run: resumed from when it "
-            "matches, removed when the run completes.")] = None,
-        checkpoint_every: Annotated[float, typer.Option(
-            "--checkpoint-every", help="Simulated years between checkpoints.")] = 10.0,
-        as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")
-                           ] = False,
-    ) -> None:
-        """Colonisation from an origin by swimming and yearly larval drift (SPEC §9).
+    Defaults: the P. kerguelensis preset of Tab 5.9 (swim 0.029 m s-1 at 12.3 cal h-1, 2.7 + 0.8 cal d-1, arm length 0.142 m, 75 pelagic days, currents and tides on, max-productivity year).
+    """  # noqa: E501  (one line: typer keeps docstring line breaks in --help)
+    from ..dispersal import load_environment, simulate, summarize, write_geotiff, write_run
+    from ..dispersal.checkpoint import is_checkpoint_file
+    from ..io import Outputs
 
-        Defaults: the P. kerguelensis preset of Tab 5.9 (swim 0.029 m s-1 at 12.3 cal h-1, 2.7 + 0.8 cal d-1, arm length 0.142 m, 75 pelagic days, currents and tides on, max-productivity year).
-        """  # noqa: E501  (one line: typer keeps docstring line breaks in --help)
-        from ..dispersal import load_environment, simulate, summarize, write_geotiff, write_run
-        from ..dispersal.checkpoint import is_checkpoint_file
-        from ..io import Outputs
-
-        scenario = _scenario(origin, pelagic_days, no_swim, tides, years, productivity,
-                             maturity_delay, no_currents, snap_radius, species, drift)
-        outs = Outputs({"--env": env, "--species": species})
-        outs.file(out, "--out", suffixes=NETCDF)
-        if geotiff:
-            stem = out.with_suffix("")
-            for name in ("arrival_time", "mechanism"):
-                outs.file(Path(f"{stem}_{name}.tif"), "--geotiff")
-        if map_png is not None:
-            outs.file(map_png, "--map", suffixes=IMAGES)
-        if checkpoint is not None:
-            outs.file(checkpoint, "--checkpoint", suffixes=(".npz",), defer=False)
-            if not is_checkpoint_file(checkpoint):
-                raise InputError(f"{checkpoint} exists and is not a featherstar checkpoint",
-                                 source="--checkpoint", fix="choose another --checkpoint "
-                                 "path; the file is left as it is")
-        with outs:
-            ds = load_environment(env, productivity=scenario.productivity)
-            with relay_warnings():
-                footprints = None
-                if scenario.drift == "lagrangian" and scenario.pelagic_days > 0 \
-                        and scenario.currents:
-                    from ..dispersal.lagrangian import cached_footprints
-
-                    bar, update = footprint_progress()
-                    with bar:
-                        footprints = cached_footprints(
-                            ds, env, pelagic_days=scenario.pelagic_days,
-                            tides=scenario.tides != "off", feeding_area=scenario.feeding_area,
-                            cost_of_living=scenario.cost_of_living, progress=update)
-                run = simulate(ds, scenario, checkpoint=checkpoint,
-                               checkpoint_every_years=checkpoint_every, remove_checkpoint=False,
-                               footprints=footprints)
-            summary = summarize(run)
-            write_run(run, out, summary=summary)
-            written = [out]
-            if geotiff:
-                written += write_geotiff(run, out)
-            if map_png is not None:
-                from ..report.dispersal_maps import plot_arrival_map
-
-                written.append(plot_arrival_map(run, ds, map_png))
-        # every output is in place: only now is the checkpoint no longer needed
-        if checkpoint is not None and checkpoint.is_file() and is_checkpoint_file(checkpoint):
-            checkpoint.unlink()
-        if as_json:
-            emit_json(summary)
-            return
-        fmt = lambda v: "never" if v is None else f"{v:.4g} years"  # noqa: E731
-        for o in summary["origins"]:
-            how = ("seeded in its own cell" if o.get("seeded") else
-                   "snapped to" if o["snapped"] else "in")
-            console.print(f"origin {o['label']}: {how} cell ({o['row']}, {o['col']}) at "
-                          f"{o['cell_lat']:.3f}°, {o['cell_lon']:.3f}°, "
-                          f"{o['distance'] / 1000:.1f} km from the position given")
-        console.print(
-            f"wrote {', '.join(str(p) for p in written)}: colonised share "
-            f"{summary['colonised_share']:.3f} of {summary['n_habitable']} habitable cells; "
-            f"50 % after {fmt(summary['years_to_50'])}, all after "
-            f"{fmt(summary['years_to_all'])}, ring closed {fmt(summary['ring_closed_years'])}",
-            highlight=False)
-
-    @app.command("scenarios")
-    @cli_errors
-    def scenarios(
-        config: Annotated[Path, typer.Argument(
-            help="Scenario file (TOML); e.g. a copy of featherstar/data/thesis_scenarios.toml.")],
-        env: Annotated[Path, typer.Option("--env", help="Environment file (ENV.nc).")],
-        out: Annotated[Path, typer.Option(
-            "--out", help="Output folder (ensemble.nc, comparison.csv/.md, panel.png, runs/).")],
-        workers: Annotated[int | None, typer.Option(
-            "--workers", min=1, help="Worker processes of the LocalCluster (default 2).")
-        ] = None,
-        scheduler: Annotated[str | None, typer.Option(
-            "--scheduler", help="Address of an existing dask scheduler, e.g. tcp://host:8786.")
-        ] = None,
-        serial: Annotated[bool, typer.Option(
-            "--serial", help="Run in this process, one after the other (debugging).")] = False,
-        checkpoint_every: Annotated[float | None, typer.Option(
-            "--checkpoint-every", help="Also checkpoint inside each run every N simulated "
-            "years (workers must see --out).")] = None,
-        no_panel: Annotated[bool, typer.Option(
-            "--no-panel", help="Do not draw panel.png.")] = False,
-        no_progress: Annotated[bool, typer.Option(
-            "--no-progress", help="No progress bar.")] = False,
-        as_json: Annotated[bool, typer.Option(
-            "--json", help="Print the per-scenario summaries as JSON.")] = False,
-    ) -> None:
-        """Run a scenario set or sweep on dask.distributed and compare the runs (SPEC §9).
-
-        Reruns of the same command skip every scenario whose result in OUT/runs/ was computed from the same scenario and environment (resume after a kill).
-        """  # noqa: E501  (one line: typer keeps docstring line breaks in --help)
-        from ..dispersal import comparison_table, load_scenarios, run_ensemble
-
-        if serial and scheduler:
-            raise InputError("--serial and --scheduler exclude each other", source="--serial")
-        if checkpoint_every is not None and not checkpoint_every > 0:
-            raise InputError(f"must be > 0, got {checkpoint_every:g}",
-                             source="--checkpoint-every")
-        from ..dispersal import load_environment
-        from ..io import Outputs
-
-        scenario_list = load_scenarios(config)
-        outs = Outputs({"CONFIG": config, "--env": env})
-        outs.folder(out, "--out")
-        written = [out / "ensemble.nc", out / "comparison.csv", out / "comparison.md"]
-        if not no_panel:
-            written.append(out / "panel.png")
-        for path in written:
-            outs.file(path, "--out")
-        with outs:
-            modes = sorted({s.productivity for s in scenario_list})
-            ds = load_environment(env, productivity=modes[0])
-            with relay_warnings():
-                ensemble = run_ensemble(ds, scenario_list, out_dir=out, workers=workers,
-                                        scheduler=scheduler, serial=serial,
-                                        progress=not no_progress and not as_json,
-                                        checkpoint_every_years=checkpoint_every,
-                                        footprint_cache=env)
-            if not no_panel:
-                from ..report.dispersal_maps import plot_scenario_panel
-
-                plot_scenario_panel(ensemble, ds, out / "panel.png", title=config.stem)
-        table = comparison_table(ensemble)
-        if as_json:
-            emit_json({
-                "outputs": [str(p) for p in written],
-                "runs": str(out / "runs"),
-                "scenarios": table.replace({float("nan"): None}).to_dict(orient="records"),
-            })
-            return
-        console.print(f"wrote {', '.join(str(p) for p in written)} and {len(scenario_list)} "
-                      f"run(s) in {out / 'runs'}", highlight=False)
-        fmt = lambda v: "never" if v != v else f"{v:.4g} years"  # noqa: E731  (NaN: never)
-        for row in table.itertuples(index=False):
-            console.print(f"  {row.scenario}: colonised share {row.colonised_share:.3f}, "
-                          f"50 % after {fmt(row.years_to_50)}, all after "
-                          f"{fmt(row.years_to_all)}, ring closed {fmt(row.ring_closed_years)}",
-                          highlight=False)
-
-    @app.command("connectivity")
-    @cli_errors
-    def connectivity_cmd(
-        env: Annotated[Path, typer.Option("--env", help="Environment file (ENV.nc).")],
-        out: Annotated[Path, typer.Option(
-            "--out", help="Output NetCDF (CONN.nc); CONN.png and CONN.json are written "
-            "beside it.")],
-        pelagic_days: Annotated[float, typer.Option(
-            "--pelagic-days", help="Larval drift duration, d (0-365).")] = 75.0,
-        particles: Annotated[int, typer.Option(
-            "--particles", help="Particles released per habitable cell (K).")] = 4,
-        dt: Annotated[float, typer.Option(
-            "--dt", help="RK4 time step, s (must divide a day).")] = 3600.0,
-        tides: Annotated[str, typer.Option(
-            "--tides", help="zigzag or slack: the tidal excursion A/c widens every larval "
-            "track (Eq 4.101); off: mean currents only.")] = "zigzag",
-        regions: Annotated[Path | None, typer.Option(
-            "--regions", help="GeoJSON polygons (EPSG:4326 or EPSG:3031) to aggregate over, "
-            "e.g. marine protected areas (default: the five named Antarctic sectors).")
-        ] = None,
-        workers: Annotated[int | None, typer.Option(
-            "--workers", min=1, help="Build on a dask LocalCluster of this many workers "
-            "(default: in this process, all cores).")] = None,
-        as_json: Annotated[bool, typer.Option("--json", help="Print the region matrix as "
-                                                             "JSON.")] = False,
-    ) -> None:
-        """Larval connectivity of every habitable cell by particle tracking: the sparse cell-to-cell matrix and the region matrix with its heat map (issue 9)."""  # noqa: E501
-        from ..dispersal import Scenario, load_environment
-        from ..dispersal.graph import check_tides
-        from ..dispersal.lagrangian import cached_footprints
-        from ..dispersal.lagrangian.connectivity import check_footprint_parameters
-        from ..dispersal.lagrangian.regions import (
-            connectivity_dataset,
-            geojson_regions,
-            sector_regions,
-            write_connectivity,
-        )
-
-        if out.suffix.lower() not in (".nc", ".nc4", ".netcdf"):
-            raise InputError("output must be a NetCDF file (.nc)", source="--out",
-                             fix="pass e.g. --out CONN.nc")
-        check_footprint_parameters(pelagic_days, particles, dt)
-        tide_on = check_tides(tides) != "off"
-        ds = load_environment(env)
-        names, masks = (sector_regions(ds) if regions is None else
-                        geojson_regions(regions, ds))
-        species = Scenario.from_species()
+    scenario = _scenario(origin, pelagic_days, no_swim, tides, years, productivity,
+                         maturity_delay, no_currents, snap_radius, species, drift)
+    outs = Outputs({"--env": env, "--species": species})
+    outs.file(out, "--out", suffixes=NETCDF)
+    if geotiff:
+        stem = out.with_suffix("")
+        for name in ("arrival_time", "mechanism"):
+            outs.file(Path(f"{stem}_{name}.tif"), "--geotiff")
+    if map_png is not None:
+        outs.file(map_png, "--map", suffixes=IMAGES)
+    if checkpoint is not None:
+        outs.file(checkpoint, "--checkpoint", suffixes=(".npz",), defer=False)
+        if not is_checkpoint_file(checkpoint):
+            raise InputError(f"{checkpoint} exists and is not a featherstar checkpoint",
+                             source="--checkpoint", fix="choose another --checkpoint "
+                             "path; the file is left as it is")
+    with outs:
+        ds = load_environment(env, productivity=scenario.productivity)
         with relay_warnings():
-            bar, update = footprint_progress()
-            client_cm = _local_client(workers)
-            with client_cm as client, bar:
-                fp = cached_footprints(ds, env, pelagic_days=pelagic_days,
-                                       particles_per_cell=particles, dt=dt, tides=tide_on,
-                                       feeding_area=species.feeding_area,
-                                       cost_of_living=species.cost_of_living, client=client,
-                                       progress=update)
-        conn = connectivity_dataset(fp, ds, names, masks, region_source=str(
-            regions) if regions is not None else "named sectors (Zwally et al. 1983)")
-        written = write_connectivity(conn, out)
-        if as_json:
-            import json
+            footprints = None
+            if scenario.drift == "lagrangian" and scenario.pelagic_days > 0 \
+                    and scenario.currents:
+                from ..dispersal.lagrangian import cached_footprints
 
-            emit_json(json.loads(written[2].read_text()))
-            return
-        console.print(f"wrote {', '.join(str(p) for p in written)}: {conn.sizes['link']} "
-                      f"links from {fp.sources.size} habitable cells, {len(names)} regions",
+                bar, update = footprint_progress()
+                with bar:
+                    footprints = cached_footprints(
+                        ds, env, pelagic_days=scenario.pelagic_days,
+                        tides=scenario.tides != "off", feeding_area=scenario.feeding_area,
+                        cost_of_living=scenario.cost_of_living, progress=update)
+            run = simulate(ds, scenario, checkpoint=checkpoint,
+                           checkpoint_every_years=checkpoint_every, remove_checkpoint=False,
+                           footprints=footprints)
+        summary = summarize(run)
+        write_run(run, out, summary=summary)
+        written = [out]
+        if geotiff:
+            written += write_geotiff(run, out)
+        if map_png is not None:
+            from ..report.dispersal_maps import plot_arrival_map
+
+            written.append(plot_arrival_map(run, ds, map_png))
+    # every output is in place: only now is the checkpoint no longer needed
+    if checkpoint is not None and checkpoint.is_file() and is_checkpoint_file(checkpoint):
+        checkpoint.unlink()
+    if as_json:
+        emit_json(summary)
+        return
+    fmt = lambda v: "never" if v is None else f"{v:.4g} years"  # noqa: E731
+    for o in summary["origins"]:
+        how = ("seeded in its own cell" if o.get("seeded") else
+               "snapped to" if o["snapped"] else "in")
+        console.print(f"origin {o['label']}: {how} cell ({o['row']}, {o['col']}) at "
+                      f"{o['cell_lat']:.3f}°, {o['cell_lon']:.3f}°, "
+                      f"{o['distance'] / 1000:.1f} km from the position given")
+    console.print(
+        f"wrote {', '.join(str(p) for p in written)}: colonised share "
+        f"{summary['colonised_share']:.3f} of {summary['n_habitable']} habitable cells; "
+        f"50 % after {fmt(summary['years_to_50'])}, all after "
+        f"{fmt(summary['years_to_all'])}, ring closed {fmt(summary['ring_closed_years'])}",
+        highlight=False)
+
+
+@cli_errors
+def scenarios(
+    config: Annotated[Path, typer.Argument(
+        help="Scenario file (TOML); e.g. a copy of featherstar/data/thesis_scenarios.toml.")],
+    env: Annotated[Path, typer.Option("--env", help="Environment file (ENV.nc).")],
+    out: Annotated[Path, typer.Option(
+        "--out", help="Output folder (ensemble.nc, comparison.csv/.md, panel.png, runs/).")],
+    workers: Annotated[int | None, typer.Option(
+        "--workers", min=1, help="Worker processes of the LocalCluster (default 2).")
+    ] = None,
+    scheduler: Annotated[str | None, typer.Option(
+        "--scheduler", help="Address of an existing dask scheduler, e.g. tcp://host:8786.")
+    ] = None,
+    serial: Annotated[bool, typer.Option(
+        "--serial", help="Run in this process, one after the other (debugging).")] = False,
+    checkpoint_every: Annotated[float | None, typer.Option(
+        "--checkpoint-every", help="Also checkpoint inside each run every N simulated "
+        "years (workers must see --out).")] = None,
+    no_panel: Annotated[bool, typer.Option(
+        "--no-panel", help="Do not draw panel.png.")] = False,
+    no_progress: Annotated[bool, typer.Option(
+        "--no-progress", help="No progress bar.")] = False,
+    as_json: Annotated[bool, typer.Option(
+        "--json", help="Print the per-scenario summaries as JSON.")] = False,
+) -> None:
+    """Run a scenario set or sweep on dask.distributed and compare the runs (SPEC §9).
+
+    Reruns of the same command skip every scenario whose result in OUT/runs/ was computed from the same scenario and environment (resume after a kill).
+    """  # noqa: E501  (one line: typer keeps docstring line breaks in --help)
+    from ..dispersal import comparison_table, load_scenarios, run_ensemble
+
+    if serial and scheduler:
+        raise InputError("--serial and --scheduler exclude each other", source="--serial")
+    if checkpoint_every is not None and not checkpoint_every > 0:
+        raise InputError(f"must be > 0, got {checkpoint_every:g}",
+                         source="--checkpoint-every")
+    from ..dispersal import load_environment
+    from ..io import Outputs
+
+    scenario_list = load_scenarios(config)
+    outs = Outputs({"CONFIG": config, "--env": env})
+    outs.folder(out, "--out")
+    written = [out / "ensemble.nc", out / "comparison.csv", out / "comparison.md"]
+    if not no_panel:
+        written.append(out / "panel.png")
+    for path in written:
+        outs.file(path, "--out")
+    with outs:
+        modes = sorted({s.productivity for s in scenario_list})
+        ds = load_environment(env, productivity=modes[0])
+        with relay_warnings():
+            ensemble = run_ensemble(ds, scenario_list, out_dir=out, workers=workers,
+                                    scheduler=scheduler, serial=serial,
+                                    progress=not no_progress and not as_json,
+                                    checkpoint_every_years=checkpoint_every,
+                                    footprint_cache=env)
+        if not no_panel:
+            from ..report.dispersal_maps import plot_scenario_panel
+
+            plot_scenario_panel(ensemble, ds, out / "panel.png", title=config.stem)
+    table = comparison_table(ensemble)
+    if as_json:
+        emit_json({
+            "outputs": [str(p) for p in written],
+            "runs": str(out / "runs"),
+            "scenarios": table.replace({float("nan"): None}).to_dict(orient="records"),
+        })
+        return
+    console.print(f"wrote {', '.join(str(p) for p in written)} and {len(scenario_list)} "
+                  f"run(s) in {out / 'runs'}", highlight=False)
+    fmt = lambda v: "never" if v != v else f"{v:.4g} years"  # noqa: E731  (NaN: never)
+    for row in table.itertuples(index=False):
+        console.print(f"  {row.scenario}: colonised share {row.colonised_share:.3f}, "
+                      f"50 % after {fmt(row.years_to_50)}, all after "
+                      f"{fmt(row.years_to_all)}, ring closed {fmt(row.ring_closed_years)}",
                       highlight=False)
 
-    @app.command("compare-drift")
-    @cli_errors
-    def compare_drift_cmd(
-        env: Annotated[Path, typer.Option("--env", help="Environment file (ENV.nc).")],
-        origin: Annotated[list[str] | None, typer.Option(
-            "--origin", help="AP, AS, KP, RS, WS or LAT,LON in degrees; repeat for several "
-                             "(default: all five named origins).")] = None,
-        pelagic_days: Annotated[float, typer.Option(
-            "--pelagic-days", help="Larval drift duration, d.")] = 75.0,
-        engine: Annotated[str, typer.Option(
-            "--engine", help="parcels (OceanParcels v4) or rk4 (built-in RK4).")] = "parcels",
-        dt: Annotated[float, typer.Option("--dt", help="Lagrangian time step, s.")] = 3600.0,
-        particles_per_cell: Annotated[int, typer.Option(
-            "--particles-per-cell", help="Particles per origin cell (1 or a square).")] = 1,
-        tides: Annotated[str, typer.Option(
-            "--tides", help="Grid-engine tides: off (same physics) or zigzag.")] = "off",
-        as_json: Annotated[bool, typer.Option("--json", help="Print the result as JSON.")
-                           ] = False,
-    ) -> None:
-        """Grid drift versus a Lagrangian (Parcels) run: Jaccard index of the settlement footprints per origin and wall-clock times."""  # noqa: E501
-        from ..dispersal import load_environment
-        from ..dispersal.lagrangian import DEFAULT_ORIGINS, compare_drift
 
-        ds = load_environment(env)
-        with relay_warnings():
-            result = compare_drift(ds, tuple(origin or DEFAULT_ORIGINS),
-                                   pelagic_days=pelagic_days, engine=engine, dt=dt,
-                                   particles_per_cell=particles_per_cell, tides=tides)
-        if as_json:
-            emit_json(result)
-            return
-        for row in result["origins"]:
-            console.print(f"  {row['label']}: Jaccard {row['jaccard']:.3f}, within one cell "
-                          f"{row['jaccard_1cell']:.3f} (grid "
-                          f"{row['grid_cells']}, {engine} {row['lagrangian_cells']}, common "
-                          f"{row['common_cells']} cells)", highlight=False)
-        console.print(f"grid {result['grid_seconds']:.3g} s, {engine} "
-                      f"{result['lagrangian_seconds']:.3g} s: grid {result['speedup']:.3g}× "
-                      "faster", highlight=False)
+@cli_errors
+def connectivity_cmd(
+    env: Annotated[Path, typer.Option("--env", help="Environment file (ENV.nc).")],
+    out: Annotated[Path, typer.Option(
+        "--out", help="Output NetCDF (CONN.nc); CONN.png and CONN.json are written "
+        "beside it.")],
+    pelagic_days: Annotated[float, typer.Option(
+        "--pelagic-days", help="Larval drift duration, d (0-365).")] = 75.0,
+    particles: Annotated[int, typer.Option(
+        "--particles", help="Particles released per habitable cell (K).")] = 4,
+    dt: Annotated[float, typer.Option(
+        "--dt", help="RK4 time step, s (must divide a day).")] = 3600.0,
+    tides: Annotated[str, typer.Option(
+        "--tides", help="zigzag or slack: the tidal excursion A/c widens every larval "
+        "track (Eq 4.101); off: mean currents only.")] = "zigzag",
+    regions: Annotated[Path | None, typer.Option(
+        "--regions", help="GeoJSON polygons (EPSG:4326 or EPSG:3031) to aggregate over, "
+        "e.g. marine protected areas (default: the five named Antarctic sectors).")
+    ] = None,
+    workers: Annotated[int | None, typer.Option(
+        "--workers", min=1, help="Build on a dask LocalCluster of this many workers "
+        "(default: in this process, all cores).")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the region matrix as "
+                                                         "JSON.")] = False,
+) -> None:
+    """Larval connectivity of every habitable cell by particle tracking: the sparse cell-to-cell matrix and the region matrix with its heat map (docs/decisions.md)."""  # noqa: E501
+    from ..dispersal import Scenario, load_environment
+    from ..dispersal.graph import check_tides
+    from ..dispersal.lagrangian import cached_footprints
+    from ..dispersal.lagrangian.connectivity import check_footprint_parameters
+    from ..dispersal.lagrangian.regions import (
+        connectivity_dataset,
+        geojson_regions,
+        sector_regions,
+        write_connectivity,
+    )
+
+    if out.suffix.lower() not in (".nc", ".nc4", ".netcdf"):
+        raise InputError("output must be a NetCDF file (.nc)", source="--out",
+                         fix="pass e.g. --out CONN.nc")
+    check_footprint_parameters(pelagic_days, particles, dt)
+    tide_on = check_tides(tides) != "off"
+    ds = load_environment(env)
+    names, masks = (sector_regions(ds) if regions is None else
+                    geojson_regions(regions, ds))
+    species = Scenario.from_species()
+    with relay_warnings():
+        bar, update = footprint_progress()
+        client_cm = _local_client(workers)
+        with client_cm as client, bar:
+            fp = cached_footprints(ds, env, pelagic_days=pelagic_days,
+                                   particles_per_cell=particles, dt=dt, tides=tide_on,
+                                   feeding_area=species.feeding_area,
+                                   cost_of_living=species.cost_of_living, client=client,
+                                   progress=update)
+    conn = connectivity_dataset(fp, ds, names, masks, region_source=str(
+        regions) if regions is not None else "named sectors (Zwally et al. 1983)")
+    written = write_connectivity(conn, out)
+    if as_json:
+        import json
+
+        emit_json(json.loads(written[2].read_text()))
+        return
+    console.print(f"wrote {', '.join(str(p) for p in written)}: {conn.sizes['link']} "
+                  f"links from {fp.sources.size} habitable cells, {len(names)} regions",
+                  highlight=False)
+
+
+@cli_errors
+def compare_drift_cmd(
+    env: Annotated[Path, typer.Option("--env", help="Environment file (ENV.nc).")],
+    origin: Annotated[list[str] | None, typer.Option(
+        "--origin", help="AP, AS, KP, RS, WS or LAT,LON in degrees; repeat for several "
+                         "(default: all five named origins).")] = None,
+    pelagic_days: Annotated[float, typer.Option(
+        "--pelagic-days", help="Larval drift duration, d.")] = 75.0,
+    engine: Annotated[str, typer.Option(
+        "--engine", help="parcels (OceanParcels v4) or rk4 (built-in RK4).")] = "parcels",
+    dt: Annotated[float, typer.Option("--dt", help="Lagrangian time step, s.")] = 3600.0,
+    particles_per_cell: Annotated[int, typer.Option(
+        "--particles-per-cell", help="Particles per origin cell (1 or a square).")] = 1,
+    tides: Annotated[str, typer.Option(
+        "--tides", help="Grid-engine tides: off (same physics) or zigzag.")] = "off",
+    as_json: Annotated[bool, typer.Option("--json", help="Print the result as JSON.")
+                       ] = False,
+) -> None:
+    """Grid drift versus a Lagrangian (Parcels) run: Jaccard index of the settlement footprints per origin and wall-clock times."""  # noqa: E501
+    from ..dispersal import load_environment
+    from ..dispersal.lagrangian import DEFAULT_ORIGINS, compare_drift
+
+    ds = load_environment(env)
+    with relay_warnings():
+        result = compare_drift(ds, tuple(origin or DEFAULT_ORIGINS),
+                               pelagic_days=pelagic_days, engine=engine, dt=dt,
+                               particles_per_cell=particles_per_cell, tides=tides)
+    if as_json:
+        emit_json(result)
+        return
+    for row in result["origins"]:
+        console.print(f"  {row['label']}: Jaccard {row['jaccard']:.3f}, within one cell "
+                      f"{row['jaccard_1cell']:.3f} (grid "
+                      f"{row['grid_cells']}, {engine} {row['lagrangian_cells']}, common "
+                      f"{row['common_cells']} cells)", highlight=False)
+    console.print(f"grid {result['grid_seconds']:.3g} s, {engine} "
+                  f"{result['lagrangian_seconds']:.3g} s: grid {result['speedup']:.3g}× "
+                  "faster", highlight=False)
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``disperse``, ``scenarios``, ``connectivity`` and ``compare-drift`` commands."""
+    app.command("disperse")(disperse)
+    app.command("scenarios")(scenarios)
+    app.command("connectivity")(connectivity_cmd)
+    app.command("compare-drift")(compare_drift_cmd)

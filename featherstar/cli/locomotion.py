@@ -1,17 +1,22 @@
-"""Locomotion commands: seawater, morphology, swim, mrv, swimmers, reference-stroke
-(thesis ch. 4.1-4.6, 6.3).
+"""Locomotion commands: seawater, morphology, swim, mrv, swimmers, reference-stroke.
+
+The commands of the thesis's ch. 4.1-4.6 and 6.3.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.table import Table
 
 from ..errors import InputError
 from .common import cli_errors, console, emit_json
+
+if TYPE_CHECKING:
+    from ..kinematics import TrackedArm
+    from ..locomotion import AnalysisOptions, SweepResult
 
 Json = Annotated[bool, typer.Option("--json", help="Print machine-readable JSON.")]
 Species = Annotated[
@@ -48,347 +53,351 @@ def _table(title: str, rows: dict) -> Table:
     return t
 
 
-def register(app: typer.Typer) -> None:  # noqa: C901
-    """Add the locomotion commands to *app*."""
+@cli_errors
+def seawater(
+    temperature: Annotated[float, typer.Option(help="Temperature [degC].")] = -1.84,
+    pressure: Annotated[float, typer.Option(help="Pressure [MPa].")] = 2.70,
+    salinity: Annotated[float, typer.Option(help="NaCl mass fraction [kg/kg].")] = 0.0344,
+    method: Annotated[str, typer.Option(help="kuder2011 or teos10.")] = "kuder2011",
+    json: Json = False,
+) -> None:
+    """Density and viscosity of seawater (Sec 4.3.1, Tab 5.6)."""
+    from ..seawater import seawater_properties
 
-    @app.command()
-    @cli_errors
-    def seawater(
-        temperature: Annotated[float, typer.Option(help="Temperature [degC].")] = -1.84,
-        pressure: Annotated[float, typer.Option(help="Pressure [MPa].")] = 2.70,
-        salinity: Annotated[float, typer.Option(help="NaCl mass fraction [kg/kg].")] = 0.0344,
-        method: Annotated[str, typer.Option(help="kuder2011 or teos10.")] = "kuder2011",
-        json: Json = False,
-    ):
-        """Density and viscosity of seawater (Sec 4.3.1, Tab 5.6)."""
-        from ..seawater import seawater_properties
+    props = seawater_properties(temperature, pressure, salinity, method=method)
+    out = props.as_dict()
+    if json:
+        emit_json(out)
+    else:
+        console.print(_table(f"Seawater ({method})", out))
 
-        props = seawater_properties(temperature, pressure, salinity, method=method)
-        out = props.as_dict()
-        if json:
-            emit_json(out)
-        else:
-            console.print(_table(f"Seawater ({method})", out))
 
-    @app.command()
-    @cli_errors
-    def morphology(
-        arm_length: Annotated[float | None, typer.Option(help="Arm length [m].")] = None,
-        arms: Annotated[int | None, typer.Option(help="Number of arms.")] = None,
-        pinnule_angle: Annotated[float | None, typer.Option(help="Pinnule angle [deg].")] = None,
-        density_excess: Annotated[
-            float | None, typer.Option(help="Tissue density over seawater [kg m-3].")] = None,
-        species: Species = None,
-        json: Json = False,
-    ):
-        """Virtual crinoid: segment counts, volume, mass, weight in water (Sec 4.1, Tab 5.1)."""
+@cli_errors
+def morphology(
+    arm_length: Annotated[float | None, typer.Option(help="Arm length [m].")] = None,
+    arms: Annotated[int | None, typer.Option(help="Number of arms.")] = None,
+    pinnule_angle: Annotated[float | None, typer.Option(help="Pinnule angle [deg].")] = None,
+    density_excess: Annotated[
+        float | None, typer.Option(help="Tissue density over seawater [kg m-3].")] = None,
+    species: Species = None,
+    json: Json = False,
+) -> None:
+    """Virtual crinoid: segment counts, volume, mass, weight in water (Sec 4.1, Tab 5.1)."""
+    from ..morphology import virtual_crinoid
+
+    c = virtual_crinoid(species, arm_length=arm_length, arms=arms,
+                        pinnule_angle=pinnule_angle, density_excess=density_excess)
+    out = c.summary()
+    if json:
+        emit_json(out)
+    else:
+        console.print(_table("Virtual crinoid", out))
+
+
+@cli_errors
+def swim(
+    tracks: Tracks = None,
+    stroke: StrokeOpt = None,
+    stroke_ensemble: EnsembleOpt = False,
+    arm: Annotated[str | None, typer.Option(help="Arm id in the tracks file.")] = None,
+    fps: Annotated[float | None, typer.Option(help="Replay frame rate [s-1].")] = None,
+    pinnule_angle: Annotated[
+        float | None, typer.Option(help="Unfolded pinnule angle [deg].")] = None,
+    no_pinnules: Annotated[bool, typer.Option("--no-pinnules",
+                                              help="Arms without pinnules.")] = False,
+    omega: Annotated[str, typer.Option(help="Joint power with 'joint' or 'segment' omega.")]
+    = "joint",
+    moment: Moment = "cross",
+    pinnule_z: Annotated[str, typer.Option(help="'drop' or 'thesis' (SPEC §4).")] = "drop",
+    pinnule_normal: Annotated[str, typer.Option(help="'separate' or 'combined'.")]
+    = "separate",
+    added_mass: Annotated[bool, typer.Option(help="Added mass in the inverse dynamics.")]
+    = True,
+    smooth_passes: Annotated[int, typer.Option(help="Moving-average passes.")] = 2,
+    cirri_angle: Annotated[float | None, typer.Option(
+        help="Cirri angle to the oral-aboral axis [deg].")] = None,
+    seawater_method: Annotated[str | None, typer.Option(
+        help="kuder2011 or teos10 (default: the species file's).")] = None,
+    species: Species = None,
+    json: Json = False,
+) -> None:
+    """Thrust, drag, speeds, payload, energy and COT of one stroke (Sec 4.3-4.5)."""
+    _check_options(fps=fps, pinnule_angle=pinnule_angle, cirri_angle=cirri_angle,
+                   smooth_passes=smooth_passes)
+    opts = _options(fps=fps, pinnule_angle=pinnule_angle, pinnules=not no_pinnules,
+                    omega=omega, moment=moment, pinnule_z=pinnule_z,
+                    pinnule_normal=pinnule_normal, added_mass=added_mass,
+                    smooth_passes=smooth_passes, cirri_angle=cirri_angle,
+                    seawater_method=seawater_method)
+    if stroke_ensemble:
+        from ..locomotion import ensemble_swim
+
+        _no_stroke_with_ensemble(tracks, stroke)
+        out = ensemble_swim(None, species, opts)
+        _print_ensemble(out, "Swimming performance over the stroke ensemble", json)
+        return
+    from ..locomotion import analyse, build_model
+
+    out = analyse(build_model(_arm(tracks, stroke, arm), species, opts)).as_dict()
+    if json:
+        emit_json(out)
+    else:
+        flat = {k: v for k, v in out.items() if not isinstance(v, dict)}
+        flat |= {f"reynolds {k}": v for k, v in out["reynolds"].items()}
+        console.print(_table("Swimming performance", flat))
+
+
+@cli_errors
+def mrv(
+    tracks: Tracks = None,
+    stroke: StrokeOpt = None,
+    stroke_ensemble: EnsembleOpt = False,
+    table: Annotated[Path | None, typer.Option(
+        help="CSV with frequency_hz,v_mm_s,u_mm_s,energy_cal_h to fit instead of the model.")]
+    = None,
+    mass: Annotated[float | None, typer.Option(help="Body mass in air [g] for --table.")]
+    = None,
+    arm: Annotated[str | None, typer.Option(help="Arm id in the tracks file.")] = None,
+    omega: Annotated[str, typer.Option(help="'joint' or 'segment'.")] = "joint",
+    moment: Moment = "cross",
+    species: Species = None,
+    write_performance: Annotated[Path | None, typer.Option(
+        "--write-performance",
+        help="Write a copy of the species file with the stroke's MRV as its [performance] "
+             "table (swim_speed, swim_cost; for the dispersal engine); with "
+             "--stroke-ensemble the ensemble's ranges are added.")] = None,
+    workers: Annotated[int, typer.Option(
+        help="Processes for the ensemble members.")] = 1,
+    json: Json = False,
+) -> None:
+    """Stroke-frequency sweep 6-15 fps and the maximum range velocity (Sec 4.6, Tab 5.7)."""
+    _check_options(mass=mass)
+    opts = _options(omega=omega, moment=moment)
+    if table is not None:
+        from ..locomotion import mrv_from_sweep_table
         from ..morphology import virtual_crinoid
 
-        c = virtual_crinoid(species, arm_length=arm_length, arms=arms,
-                            pinnule_angle=pinnule_angle, density_excess=density_excess)
-        out = c.summary()
-        if json:
-            emit_json(out)
-        else:
-            console.print(_table("Virtual crinoid", out))
+        if write_performance is not None:
+            raise InputError("--write-performance needs a stroke, not --table",
+                             variable="--write-performance")
+        m = mass if mass is not None else virtual_crinoid(species).mass_in_air * 1e3
+        out = mrv_from_sweep_table(table, m).as_dict()
+    elif stroke_ensemble and write_performance is None:
+        from ..locomotion import ensemble_mrv
 
-    @app.command()
-    @cli_errors
-    def swim(
-        tracks: Tracks = None,
-        stroke: StrokeOpt = None,
-        stroke_ensemble: EnsembleOpt = False,
-        arm: Annotated[str | None, typer.Option(help="Arm id in the tracks file.")] = None,
-        fps: Annotated[float | None, typer.Option(help="Replay frame rate [s-1].")] = None,
-        pinnule_angle: Annotated[
-            float | None, typer.Option(help="Unfolded pinnule angle [deg].")] = None,
-        no_pinnules: Annotated[bool, typer.Option("--no-pinnules",
-                                                  help="Arms without pinnules.")] = False,
-        omega: Annotated[str, typer.Option(help="Joint power with 'joint' or 'segment' omega.")]
-        = "joint",
-        moment: Moment = "cross",
-        pinnule_z: Annotated[str, typer.Option(help="'drop' or 'thesis' (SPEC §4).")] = "drop",
-        pinnule_normal: Annotated[str, typer.Option(help="'separate' or 'combined'.")]
-        = "separate",
-        added_mass: Annotated[bool, typer.Option(help="Added mass in the inverse dynamics.")]
-        = True,
-        smooth_passes: Annotated[int, typer.Option(help="Moving-average passes.")] = 2,
-        cirri_angle: Annotated[float | None, typer.Option(
-            help="Cirri angle to the oral-aboral axis [deg].")] = None,
-        seawater_method: Annotated[str | None, typer.Option(
-            help="kuder2011 or teos10 (default: the species file's).")] = None,
-        species: Species = None,
-        json: Json = False,
-    ):
-        """Thrust, drag, speeds, payload, energy and COT of one stroke (Sec 4.3-4.5)."""
-        _check_options(fps=fps, pinnule_angle=pinnule_angle, cirri_angle=cirri_angle,
-                       smooth_passes=smooth_passes)
-        opts = _options(fps=fps, pinnule_angle=pinnule_angle, pinnules=not no_pinnules,
-                        omega=omega, moment=moment, pinnule_z=pinnule_z,
-                        pinnule_normal=pinnule_normal, added_mass=added_mass,
-                        smooth_passes=smooth_passes, cirri_angle=cirri_angle,
-                        seawater_method=seawater_method)
-        if stroke_ensemble:
-            from ..locomotion import ensemble_swim
+        _no_stroke_with_ensemble(tracks, stroke)
+        _print_ensemble(ensemble_mrv(None, species, opts, workers=workers),
+                        "MRV over the stroke ensemble", json)
+        return
+    else:
+        from ..locomotion import build_model, frequency_sweep
 
-            _no_stroke_with_ensemble(tracks, stroke)
-            out = ensemble_swim(None, species, opts)
-            _print_ensemble(out, "Swimming performance over the stroke ensemble", json)
-            return
-        from ..locomotion import analyse, build_model
-
-        out = analyse(build_model(_arm(tracks, stroke, arm), species, opts)).as_dict()
-        if json:
-            emit_json(out)
-        else:
-            flat = {k: v for k, v in out.items() if not isinstance(v, dict)}
-            flat |= {f"reynolds {k}": v for k, v in out["reynolds"].items()}
-            console.print(_table("Swimming performance", flat))
-
-    @app.command()
-    @cli_errors
-    def mrv(
-        tracks: Tracks = None,
-        stroke: StrokeOpt = None,
-        stroke_ensemble: EnsembleOpt = False,
-        table: Annotated[Path | None, typer.Option(
-            help="CSV with frequency_hz,v_mm_s,u_mm_s,energy_cal_h to fit instead of the model.")]
-        = None,
-        mass: Annotated[float | None, typer.Option(help="Body mass in air [g] for --table.")]
-        = None,
-        arm: Annotated[str | None, typer.Option(help="Arm id in the tracks file.")] = None,
-        omega: Annotated[str, typer.Option(help="'joint' or 'segment'.")] = "joint",
-        moment: Moment = "cross",
-        species: Species = None,
-        write_performance: Annotated[Path | None, typer.Option(
-            "--write-performance",
-            help="Write a copy of the species file with the stroke's MRV as its [performance] "
-                 "table (swim_speed, swim_cost; for the dispersal engine); with "
-                 "--stroke-ensemble the ensemble's ranges are added.")] = None,
-        workers: Annotated[int, typer.Option(
-            help="Processes for the ensemble members.")] = 1,
-        json: Json = False,
-    ):
-        """Stroke-frequency sweep 6-15 fps and the maximum range velocity (Sec 4.6, Tab 5.7)."""
-        _check_options(mass=mass)
-        opts = _options(omega=omega, moment=moment)
-        if table is not None:
-            from ..locomotion import mrv_from_sweep_table
-            from ..morphology import virtual_crinoid
-
-            if write_performance is not None:
-                raise InputError("--write-performance needs a stroke, not --table",
-                                 variable="--write-performance")
-            m = mass if mass is not None else virtual_crinoid(species).mass_in_air * 1e3
-            out = mrv_from_sweep_table(table, m).as_dict()
-        elif stroke_ensemble and write_performance is None:
-            from ..locomotion import ensemble_mrv
-
-            _no_stroke_with_ensemble(tracks, stroke)
-            _print_ensemble(ensemble_mrv(None, species, opts, workers=workers),
-                            "MRV over the stroke ensemble", json)
-            return
-        else:
-            from ..locomotion import build_model, frequency_sweep
-
-            sweep = frequency_sweep(build_model(_arm(tracks, stroke, arm), species, opts))
-            out = sweep.as_dict()
-            if write_performance is not None:
-                out["performance"] = _write_performance(sweep, tracks, stroke, species, opts,
-                                                        write_performance, stroke_ensemble,
-                                                        workers)
-        if json:
-            emit_json(out)
-        else:
-            t = Table(title="Frequency sweep")
-            for col in ("frequency_hz", "v_mm_s", "u_mm_s", "energy_cal_h", "cot_cal_g_km"):
-                t.add_column(col, justify="right")
-            for r in out["sweep"]:
-                t.add_row(*(f"{r[c]:.3g}" for c in ("frequency_hz", "v_mm_s", "u_mm_s",
-                                                    "energy_cal_h", "cot_cal_g_km")))
-            console.print(t)
-            console.print(_table("MRV", {k: v for k, v in out.items()
-                                         if isinstance(v, float)}))
-            if "performance" in out:
-                console.print(f"wrote {out['performance']['file']}")
-
-    @app.command()
-    @cli_errors
-    def swimmers(
-        tracks: Tracks = None,
-        stroke: StrokeOpt = None,
-        arm: Annotated[str | None, typer.Option(help="Arm id in the tracks file.")] = None,
-        species: Species = None,
-        figure: Annotated[Path | None, typer.Option(
-            help="Write the COT-against-mass figure (PNG and SVG, suffix added).")] = None,
-        json: Json = False,
-    ):
-        """Our MRV next to a fish of the same mass (Sec 6.3, Tab 6.1, Fig 6.3)."""
-        from ..locomotion import build_model, frequency_sweep, stroke_label
-        from ..locomotion.swimmers import swimmer_comparison
-
-        model = build_model(_arm(tracks, stroke, arm), species)
-        sweep = frequency_sweep(model)
-        if sweep.mrv is None:
-            raise InputError("the sweep has no MRV (energy does not rise with speed)",
-                             variable="stroke")
-        out = swimmer_comparison(model, sweep)
-        out["stroke"] = stroke_label(tracks if tracks is not None else stroke)
-        if figure is not None:
-            from ..report.figures import plot_cot_mass
-
-            out["figure"] = [str(p) for p in plot_cot_mass({out["stroke"]: out},
-                                                            figure.with_suffix(""))]
-        if json:
-            emit_json(out)
-            return
-        t = Table(title=f"Against a fish of {out['mass_g']:.2f} g ({out['stroke']} stroke)")
-        for col in ("quantity", "P. kerguelensis", "fish"):
+        sweep = frequency_sweep(build_model(_arm(tracks, stroke, arm), species, opts))
+        out = sweep.as_dict()
+        if write_performance is not None:
+            out["performance"] = _write_performance(sweep, tracks, stroke, species, opts,
+                                                    write_performance, stroke_ensemble,
+                                                    workers)
+    if json:
+        emit_json(out)
+    else:
+        t = Table(title="Frequency sweep")
+        for col in ("frequency_hz", "v_mm_s", "u_mm_s", "energy_cal_h", "cot_cal_g_km"):
             t.add_column(col, justify="right")
-        for k, v in out["crinoid"].items():
-            f = out["fish"][k]
-            t.add_row(k, f"{v:.4g}", "–" if f is None else f"{f:.4g}")
+        for r in out["sweep"]:
+            t.add_row(*(f"{r[c]:.3g}" for c in ("frequency_hz", "v_mm_s", "u_mm_s",
+                                                "energy_cal_h", "cot_cal_g_km")))
         console.print(t)
-        console.print(f"share of thrust left after gravity {out['thrust_share_after_gravity']:.3f}"
-                      f"; Brett & Glass COT {out['brett_glass_cot_cal_g_km']:.3g} cal/g/km")
-        for p in out.get("figure", []):
-            console.print(f"wrote {p}")
+        console.print(_table("MRV", {k: v for k, v in out.items()
+                                     if isinstance(v, float)}))
+        if "performance" in out:
+            console.print(f"wrote {out['performance']['file']}")
 
-    ref = typer.Typer(help="The shipped reference strokes (SPEC §3, issue 11).")
+
+@cli_errors
+def swimmers(
+    tracks: Tracks = None,
+    stroke: StrokeOpt = None,
+    arm: Annotated[str | None, typer.Option(help="Arm id in the tracks file.")] = None,
+    species: Species = None,
+    figure: Annotated[Path | None, typer.Option(
+        help="Write the COT-against-mass figure (PNG and SVG, suffix added).")] = None,
+    json: Json = False,
+) -> None:
+    """Our MRV next to a fish of the same mass (Sec 6.3, Tab 6.1, Fig 6.3)."""
+    from ..locomotion import build_model, frequency_sweep, stroke_label
+    from ..locomotion.swimmers import swimmer_comparison
+
+    model = build_model(_arm(tracks, stroke, arm), species)
+    sweep = frequency_sweep(model)
+    if sweep.mrv is None:
+        raise InputError("the sweep has no MRV (energy does not rise with speed)",
+                         variable="stroke")
+    out = swimmer_comparison(model, sweep)
+    out["stroke"] = stroke_label(tracks if tracks is not None else stroke)
+    if figure is not None:
+        from ..report.figures import plot_cot_mass
+
+        out["figure"] = [str(p) for p in plot_cot_mass({out["stroke"]: out},
+                                                        figure.with_suffix(""))]
+    if json:
+        emit_json(out)
+        return
+    t = Table(title=f"Against a fish of {out['mass_g']:.2f} g ({out['stroke']} stroke)")
+    for col in ("quantity", "P. kerguelensis", "fish"):
+        t.add_column(col, justify="right")
+    for k, v in out["crinoid"].items():
+        f = out["fish"][k]
+        t.add_row(k, f"{v:.4g}", "–" if f is None else f"{f:.4g}")
+    console.print(t)
+    console.print(f"share of thrust left after gravity {out['thrust_share_after_gravity']:.3f}"
+                  f"; Brett & Glass COT {out['brett_glass_cot_cal_g_km']:.3g} cal/g/km")
+    for p in out.get("figure", []):
+        console.print(f"wrote {p}")
+
+
+@cli_errors
+def reference_fit(
+    out_dir: Annotated[Path | None, typer.Option(
+        help="Where to write the stroke .toml/.csv (default: the package data).")]
+    = None,
+    calibrate_thrust: Annotated[bool, typer.Option(
+        help="Also fit the published zero-speed thrust (13.72 mN).")] = True,
+    calibrate_speed: Annotated[bool, typer.Option(
+        help="Also fit v(15 fps) = 36.3 mm/s (writes reference_stroke_speed_calibrated).")]
+    = False,
+    starts: Annotated[int, typer.Option(help="Number of starts (seeded).")] = 4,
+    seed: Annotated[int, typer.Option(help="Seed of the perturbed starts.")] = 0,
+    spread: Annotated[float, typer.Option(
+        help="Start perturbation, share of each parameter's bound range.")] = 0.15,
+    max_nfev: Annotated[int, typer.Option(
+        help="Evaluations per start with the smoothed pinnule pose.")] = 200,
+    refine_nfev: Annotated[int, typer.Option(
+        help="Evaluations per start of the refine with the real pose.")] = 40,
+    workers: Annotated[int, typer.Option(help="Processes for the starts.")] = 1,
+    write: Annotated[bool, typer.Option(help="Write the fitted stroke files.")] = True,
+    write_ensemble: Annotated[bool, typer.Option(
+        help="With --calibrate-speed: also write the ensemble of equally good starts.")]
+    = False,
+    json: Json = False,
+) -> None:
+    """Refit the parametric stroke (multi-start, smoothed pose then real pose).
+
+    The starts are the default and the kinematic-only strokes (both, with
+    --calibrate-speed) and seeded perturbations of them, so a rerun with the same
+    options reproduces the shipped files.
+    """
+    from ..kinematics.reference_data import data_dir, write_reference
+    from ..locomotion.stroke_fit import (
+        build_stroke_ensemble,
+        descriptor_misfit,
+        fit_reference_stroke,
+    )
+    from ..locomotion.strokes import ENSEMBLE_NAME, STROKES, load_stroke_parameters
+    from ..morphology import virtual_crinoid
+
+    if out_dir is not None:  # checked before the fit
+        from ..io import Outputs
+
+        Outputs().folder(out_dir, "--out-dir")
+    crinoid = virtual_crinoid()
+    name = "speed-calibrated" if calibrate_speed else (
+        "default" if calibrate_thrust else "kinematic-only")
+    centres = {"speed-calibrated": ["default", "kinematic-only"],
+               "default": ["default"], "kinematic-only": ["kinematic-only"]}[name]
+    start = [load_stroke_parameters(c) for c in centres]
+    with console.status(f"fitting the {name} stroke ({starts} starts) ..."):
+        fit = fit_reference_stroke(crinoid, start, calibrate_thrust=calibrate_thrust,
+                                   calibrate_speed=calibrate_speed, starts=starts,
+                                   seed=seed, spread=spread, max_nfev=max_nfev,
+                                   refine_nfev=refine_nfev, workers=workers)
+    out = fit.as_dict() | {"stroke": name, "default_descriptor_misfit": descriptor_misfit(
+        load_stroke_parameters("default"), crinoid)}
+    if write:
+        p1, p2 = write_reference(fit.params, fit.residuals, out_dir,
+                                 calibrate_thrust=calibrate_thrust,
+                                 calibrate_speed=calibrate_speed, name=STROKES[name],
+                                 extra={"descriptor_misfit": fit.misfit, "starts": starts,
+                                        "seed": seed, "spread": spread,
+                                        "max_nfev": max_nfev, "refine_nfev": refine_nfev})
+        out["files"] = [str(p1), str(p2)]
+    if write_ensemble:
+        if not calibrate_speed:
+            raise InputError("--write-ensemble needs --calibrate-speed",
+                             variable="--write-ensemble")
+        folder = out_dir if out_dir is not None else data_dir()
+        ens = build_stroke_ensemble(crinoid, fit=fit, out=Path(folder) / ENSEMBLE_NAME)
+        out["ensemble"] = {k: ens[k] for k in ("members", "criterion", "file", "table")}
+        if ens["file"] is not None:
+            out.setdefault("files", []).append(ens["file"])
+    _print_fit(out, json)
+
+
+@cli_errors
+def reference_ensemble(
+    out: Annotated[Path | None, typer.Option(
+        help="Ensemble TOML (default: the package's reference_stroke_ensemble.toml).")]
+    = None,
+    starts: Annotated[int, typer.Option(help="Number of speed-calibrated starts.")] = 40,
+    seed: Annotated[int, typer.Option(help="Seed of the perturbed starts.")] = 1,
+    spread: Annotated[float, typer.Option(
+        help="Start perturbation, share of each parameter's bound range.")] = 0.15,
+    max_nfev: Annotated[int, typer.Option(help="Smoothed-pose evaluations per start.")]
+    = 120,
+    refine_nfev: Annotated[int, typer.Option(help="Real-pose evaluations per start.")]
+    = 20,
+    workers: Annotated[int, typer.Option(help="Processes for the starts.")] = 1,
+    json: Json = False,
+) -> None:
+    """Fit many speed-calibrated strokes and keep the equally good ones (docs/decisions.md)."""
+    from ..kinematics.reference_data import data_dir
+    from ..locomotion.stroke_fit import build_stroke_ensemble
+    from ..locomotion.strokes import ENSEMBLE_NAME, load_stroke_parameters
+    from ..morphology import virtual_crinoid
+
+    centres = [load_stroke_parameters(c) for c in ("default", "kinematic-only")]
+    with console.status(f"fitting {starts} speed-calibrated strokes ..."):
+        res = build_stroke_ensemble(virtual_crinoid(), centres, starts=starts, seed=seed,
+                                    spread=spread, max_nfev=max_nfev,
+                                    refine_nfev=refine_nfev, workers=workers,
+                                    out=out or data_dir() / ENSEMBLE_NAME)
+    if json:
+        emit_json(res)
+    else:
+        console.print(f"{res['members']} of {starts} starts meet: {res['criterion']}")
+        console.print(f"wrote {res['file']}")
+
+
+@cli_errors
+def reference_show(stroke: StrokeOpt = None, json: Json = False) -> None:
+    """Print a stroke's parameters and its stored residual table."""
+    from ..kinematics.reference_data import load_reference_parameters
+    from ..locomotion.stroke_fit import descriptor_misfit
+    from ..locomotion.strokes import STROKES, load_stroke_parameters, stroke_parameters_path
+    from ..morphology import virtual_crinoid
+
+    key = stroke or "default"
+    path = stroke_parameters_path(key) if key in STROKES else Path(key)
+    params, res = load_reference_parameters(path)
+    crinoid = virtual_crinoid()
+    _print_fit({"stroke": key, "parameters": params.as_dict(), "descriptors": res,
+                "descriptor_misfit": descriptor_misfit(params, crinoid),
+                "default_descriptor_misfit": descriptor_misfit(
+                    load_stroke_parameters("default"), crinoid)}, json)
+
+
+def register(app: typer.Typer) -> None:
+    """Add the locomotion commands and the ``reference-stroke`` group to *app*."""
+    for command in (seawater, morphology, swim, mrv, swimmers):
+        app.command()(command)
+    ref = typer.Typer(help="The shipped reference strokes (SPEC §3).")
     app.add_typer(ref, name="reference-stroke")
-
-    @ref.command("fit")
-    @cli_errors
-    def reference_fit(
-        out_dir: Annotated[Path | None, typer.Option(
-            help="Where to write the stroke .toml/.csv (default: the package data).")]
-        = None,
-        calibrate_thrust: Annotated[bool, typer.Option(
-            help="Also fit the published zero-speed thrust (13.72 mN).")] = True,
-        calibrate_speed: Annotated[bool, typer.Option(
-            help="Also fit v(15 fps) = 36.3 mm/s (writes reference_stroke_speed_calibrated).")]
-        = False,
-        starts: Annotated[int, typer.Option(help="Number of starts (seeded).")] = 4,
-        seed: Annotated[int, typer.Option(help="Seed of the perturbed starts.")] = 0,
-        spread: Annotated[float, typer.Option(
-            help="Start perturbation, share of each parameter's bound range.")] = 0.15,
-        max_nfev: Annotated[int, typer.Option(
-            help="Evaluations per start with the smoothed pinnule pose.")] = 200,
-        refine_nfev: Annotated[int, typer.Option(
-            help="Evaluations per start of the refine with the real pose.")] = 40,
-        workers: Annotated[int, typer.Option(help="Processes for the starts.")] = 1,
-        write: Annotated[bool, typer.Option(help="Write the fitted stroke files.")] = True,
-        write_ensemble: Annotated[bool, typer.Option(
-            help="With --calibrate-speed: also write the ensemble of equally good starts.")]
-        = False,
-        json: Json = False,
-    ):
-        """Refit the parametric stroke (multi-start, smoothed pose then real pose).
-
-        The starts are the default and the kinematic-only strokes (both, with
-        --calibrate-speed) and seeded perturbations of them, so a rerun with the same
-        options reproduces the shipped files.
-        """
-        from ..kinematics.reference_data import data_dir, write_reference
-        from ..locomotion.stroke_fit import (
-            build_stroke_ensemble,
-            descriptor_misfit,
-            fit_reference_stroke,
-        )
-        from ..locomotion.strokes import ENSEMBLE_NAME, STROKES, load_stroke_parameters
-        from ..morphology import virtual_crinoid
-
-        if out_dir is not None:  # checked before the fit
-            from ..io import Outputs
-
-            Outputs().folder(out_dir, "--out-dir")
-        crinoid = virtual_crinoid()
-        name = "speed-calibrated" if calibrate_speed else (
-            "default" if calibrate_thrust else "kinematic-only")
-        centres = {"speed-calibrated": ["default", "kinematic-only"],
-                   "default": ["default"], "kinematic-only": ["kinematic-only"]}[name]
-        start = [load_stroke_parameters(c) for c in centres]
-        with console.status(f"fitting the {name} stroke ({starts} starts) ..."):
-            fit = fit_reference_stroke(crinoid, start, calibrate_thrust=calibrate_thrust,
-                                       calibrate_speed=calibrate_speed, starts=starts,
-                                       seed=seed, spread=spread, max_nfev=max_nfev,
-                                       refine_nfev=refine_nfev, workers=workers)
-        out = fit.as_dict() | {"stroke": name, "default_descriptor_misfit": descriptor_misfit(
-            load_stroke_parameters("default"), crinoid)}
-        if write:
-            p1, p2 = write_reference(fit.params, fit.residuals, out_dir,
-                                     calibrate_thrust=calibrate_thrust,
-                                     calibrate_speed=calibrate_speed, name=STROKES[name],
-                                     extra={"descriptor_misfit": fit.misfit, "starts": starts,
-                                            "seed": seed, "spread": spread,
-                                            "max_nfev": max_nfev, "refine_nfev": refine_nfev})
-            out["files"] = [str(p1), str(p2)]
-        if write_ensemble:
-            if not calibrate_speed:
-                raise InputError("--write-ensemble needs --calibrate-speed",
-                                 variable="--write-ensemble")
-            folder = out_dir if out_dir is not None else data_dir()
-            ens = build_stroke_ensemble(crinoid, fit=fit, out=Path(folder) / ENSEMBLE_NAME)
-            out["ensemble"] = {k: ens[k] for k in ("members", "criterion", "file", "table")}
-            if ens["file"] is not None:
-                out.setdefault("files", []).append(ens["file"])
-        _print_fit(out, json)
-
-    @ref.command("ensemble")
-    @cli_errors
-    def reference_ensemble(
-        out: Annotated[Path | None, typer.Option(
-            help="Ensemble TOML (default: the package's reference_stroke_ensemble.toml).")]
-        = None,
-        starts: Annotated[int, typer.Option(help="Number of speed-calibrated starts.")] = 40,
-        seed: Annotated[int, typer.Option(help="Seed of the perturbed starts.")] = 1,
-        spread: Annotated[float, typer.Option(
-            help="Start perturbation, share of each parameter's bound range.")] = 0.15,
-        max_nfev: Annotated[int, typer.Option(help="Smoothed-pose evaluations per start.")]
-        = 120,
-        refine_nfev: Annotated[int, typer.Option(help="Real-pose evaluations per start.")]
-        = 20,
-        workers: Annotated[int, typer.Option(help="Processes for the starts.")] = 1,
-        json: Json = False,
-    ):
-        """Fit many speed-calibrated strokes and keep the equally good ones (issue 11)."""
-        from ..kinematics.reference_data import data_dir
-        from ..locomotion.stroke_fit import build_stroke_ensemble
-        from ..locomotion.strokes import ENSEMBLE_NAME, load_stroke_parameters
-        from ..morphology import virtual_crinoid
-
-        centres = [load_stroke_parameters(c) for c in ("default", "kinematic-only")]
-        with console.status(f"fitting {starts} speed-calibrated strokes ..."):
-            res = build_stroke_ensemble(virtual_crinoid(), centres, starts=starts, seed=seed,
-                                        spread=spread, max_nfev=max_nfev,
-                                        refine_nfev=refine_nfev, workers=workers,
-                                        out=out or data_dir() / ENSEMBLE_NAME)
-        if json:
-            emit_json(res)
-        else:
-            console.print(f"{res['members']} of {starts} starts meet: {res['criterion']}")
-            console.print(f"wrote {res['file']}")
-
-    @ref.command("show")
-    @cli_errors
-    def reference_show(stroke: StrokeOpt = None, json: Json = False):
-        """Print a stroke's parameters and its stored residual table."""
-        from ..kinematics.reference_data import load_reference_parameters
-        from ..locomotion.stroke_fit import descriptor_misfit
-        from ..locomotion.strokes import STROKES, load_stroke_parameters, stroke_parameters_path
-        from ..morphology import virtual_crinoid
-
-        key = stroke or "default"
-        path = stroke_parameters_path(key) if key in STROKES else Path(key)
-        params, res = load_reference_parameters(path)
-        crinoid = virtual_crinoid()
-        _print_fit({"stroke": key, "parameters": params.as_dict(), "descriptors": res,
-                    "descriptor_misfit": descriptor_misfit(params, crinoid),
-                    "default_descriptor_misfit": descriptor_misfit(
-                        load_stroke_parameters("default"), crinoid)}, json)
+    ref.command("fit")(reference_fit)
+    ref.command("ensemble")(reference_ensemble)
+    ref.command("show")(reference_show)
 
 
-def _check_options(**values) -> None:
+def _check_options(**values: float | None) -> None:
     """Command-line numbers: finite and within range, or one clear error naming the option."""
     from ..validation import check_number
 
@@ -402,7 +411,7 @@ def _check_options(**values) -> None:
             check_number(value, "--" + name.replace("_", "-"), **limits[name])
 
 
-def _print_fit(out, json):
+def _print_fit(out: dict, json: bool) -> None:
     if json:
         emit_json(out)
         return
@@ -431,7 +440,7 @@ def _print_fit(out, json):
         console.print(f"wrote {f}")
 
 
-def _print_ensemble(out, title, json):
+def _print_ensemble(out: dict, title: str, json: bool) -> None:
     if json:
         emit_json(out)
         return
@@ -439,7 +448,7 @@ def _print_ensemble(out, title, json):
     for col in ("quantity", "median", "min", "max"):
         t.add_column(col, justify="right")
 
-    def rows(d, prefix=""):
+    def rows(d: dict, prefix: str = "") -> None:
         for k, v in d.items():
             if isinstance(v, dict) and "median" in v:
                 t.add_row(prefix + k, *(f"{v[c]:.4g}" if v[c] is not None else "–"
@@ -451,13 +460,15 @@ def _print_ensemble(out, title, json):
     console.print(t)
 
 
-def _no_stroke_with_ensemble(tracks, stroke):
+def _no_stroke_with_ensemble(tracks: Path | None, stroke: str | None) -> None:
     if tracks is not None or stroke is not None:
         raise InputError("--stroke-ensemble runs the shipped ensemble; leave out --stroke "
                          "and --tracks", variable="--stroke-ensemble")
 
 
-def _write_performance(sweep, tracks, stroke, species, opts, path, with_ensemble, workers):
+def _write_performance(sweep: SweepResult, tracks: Path | None, stroke: str | None,
+                       species: str | None, opts: AnalysisOptions, path: Path,
+                       with_ensemble: bool, workers: int) -> dict:
     from ..locomotion import ensemble_mrv, stroke_label, swim_performance_from_mrv
     from ..locomotion import write_performance as write
 
@@ -468,9 +479,11 @@ def _write_performance(sweep, tracks, stroke, species, opts, path, with_ensemble
     return perf.as_dict() | {"file": str(written)}
 
 
-def _options(*, fps=None, pinnule_angle=None, pinnules=True, omega="joint", moment="cross",
-             pinnule_z="drop", pinnule_normal="separate", added_mass=True, smooth_passes=2,
-             cirri_angle=None, seawater_method=None):
+def _options(*, fps: float | None = None, pinnule_angle: float | None = None,
+             pinnules: bool = True, omega: str = "joint", moment: str = "cross",
+             pinnule_z: str = "drop", pinnule_normal: str = "separate", added_mass: bool = True,
+             smooth_passes: int = 2, cirri_angle: float | None = None,
+             seawater_method: str | None = None) -> AnalysisOptions:
     from ..hydrodynamics import HydroOptions
     from ..locomotion import AnalysisOptions
 
@@ -480,7 +493,7 @@ def _options(*, fps=None, pinnule_angle=None, pinnules=True, omega="joint", mome
                            hydro=HydroOptions(pinnule_z=pinnule_z, pinnule_normal=pinnule_normal))
 
 
-def _arm(tracks, stroke, arm):
+def _arm(tracks: Path | None, stroke: str | None, arm: str | None) -> TrackedArm:
     from ..locomotion import load_stroke
 
     if tracks is not None and stroke is not None:
