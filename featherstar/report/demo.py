@@ -3,20 +3,30 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..io import write_json_atomic, write_text_atomic
 from . import thesis_values as T
 
+if TYPE_CHECKING:
+    import pandas as pd
+    import xarray as xr
+    from rich.console import Console
 
-def _f(x, digits=3):
+    from .._typing import PathLike
+    from ..locomotion import SweepResult, SwimAnalysis
+
+
+def _f(x: float | None, digits: int = 3) -> str:
     if x is None or (isinstance(x, float) and not np.isfinite(x)):
         return "–"
     return f"{x:.{digits}g}"
 
 
-def locomotion_report(analysis, sweep, study, figures: dict, out: Path) -> str:
+def locomotion_report(analysis: SwimAnalysis, sweep: SweepResult, study: list[dict],
+                      figures: dict, out: Path) -> str:
     """Markdown section: the locomotion numbers next to the thesis values, and the figures."""
     d = analysis.as_dict()
     m = analysis.crinoid.summary()
@@ -93,7 +103,8 @@ def environment_report(info: dict, maps: list, out: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
-def dispersal_report(table, panel: Path, habitat: Path, out: Path, outcomes: str = "") -> str:
+def dispersal_report(table: pd.DataFrame, panel: Path, habitat: Path, out: Path,
+                     outcomes: str = "") -> str:
     """Markdown section of the 15 thesis scenarios (Sec 5.8, Tab 5.10) and their outcomes."""
     from ..dispersal.comparison import comparison_markdown
 
@@ -107,7 +118,7 @@ def dispersal_report(table, panel: Path, habitat: Path, out: Path, outcomes: str
                       ""])
 
 
-def run_demo(out, *, environment: bool = True, dispersal: bool = True,
+def run_demo(out: PathLike, *, environment: bool = True, dispersal: bool = True,
              resolution: float | None = None, workers: int = 2,
              stroke: str | None = "default") -> Path:
     """The main job on the embedded default data, written to *out*.
@@ -179,7 +190,8 @@ def run_demo(out, *, environment: bool = True, dispersal: bool = True,
     return path
 
 
-def _demo_environment(out: Path, resolution, console):
+def _demo_environment(out: Path, resolution: float | None,
+                      console: Console) -> tuple[xr.Dataset, dict, list[Path]]:
     from ..environment.builder import demo_environment
     from ..environment.contract import environment_info, write_environment
     from ..environment.defaults import DemoSettings
@@ -194,7 +206,8 @@ def _demo_environment(out: Path, resolution, console):
     return env, environment_info(env, source=out / "env.nc"), maps
 
 
-def _demo_dispersal(env, out: Path, workers: int, console):
+def _demo_dispersal(env: xr.Dataset, out: Path, workers: int,
+                    console: Console) -> tuple[pd.DataFrame, Path, Path, str]:
     from ..dispersal import drift_reachable
     from ..dispersal.comparison import comparison_table
     from ..dispersal.ensemble import run_ensemble

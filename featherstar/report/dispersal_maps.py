@@ -14,7 +14,9 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import xarray as xr
@@ -30,10 +32,18 @@ from .maps import (
     save_figure,
 )
 
+if TYPE_CHECKING:
+    import cartopy.crs as ccrs
+    from cartopy.mpl.geoaxes import GeoAxes
+    from matplotlib.colors import ListedColormap
+    from matplotlib.figure import Figure
+
+    from .._typing import PathLike
+
 __all__ = ["plot_arrival_map", "plot_habitat_map", "plot_scenario_panel", "progress_cmap"]
 
 
-def progress_cmap():
+def progress_cmap() -> ListedColormap:
     """Yellow -> red colour map of relative colonisation progress (Figs 5.36-5.38).
 
     Matplotlib's ``YlOrRd`` without its palest third, so that the earliest arrivals stay
@@ -45,13 +55,14 @@ def progress_cmap():
     return ListedColormap(colormaps["YlOrRd"](np.linspace(0.3, 1.0, 256)), name="progress")
 
 
-def _origin_points(attrs) -> dict:
+def _origin_points(attrs: Mapping) -> dict:
     """{label: (lat, lon)} of the cells a run's origins were placed in."""
     return {o["label"]: (o["cell_lat"], o["cell_lon"])
             for o in json.loads(attrs.get("origins", "[]") or "[]")}
 
 
-def _single_map(env: xr.Dataset, title: str | None):
+def _single_map(env: xr.Dataset,
+                title: str | None) -> tuple[Figure, GeoAxes, ccrs.SouthPolarStereo]:
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(7.5, 7.0), dpi=150)
@@ -62,7 +73,7 @@ def _single_map(env: xr.Dataset, title: str | None):
     return fig, ax, proj
 
 
-def plot_arrival_map(run: xr.Dataset, env: xr.Dataset, path, *, title: str | None = None,
+def plot_arrival_map(run: xr.Dataset, env: xr.Dataset, path: PathLike, *, title: str | None = None,
                      time_scale: float | None = None) -> Path:
     """Arrival map in the style of Fig 5.36-5.38, written atomically as PNG.
 
@@ -106,8 +117,9 @@ def plot_arrival_map(run: xr.Dataset, env: xr.Dataset, path, *, title: str | Non
     return save_figure(fig, path)
 
 
-def plot_habitat_map(reach: xr.Dataset, env: xr.Dataset, path, *, title: str | None = None,
-                     origins=None) -> Path:
+def plot_habitat_map(reach: xr.Dataset, env: xr.Dataset, path: PathLike, *,
+                     title: str | None = None,
+                     origins: Mapping[str, tuple[float, float]] | None = None) -> Path:
     """Habitable (yellow) and drift-reachable (olive) cells as in Fig 5.35, PNG (atomic).
 
     Parameters
@@ -145,7 +157,7 @@ def plot_habitat_map(reach: xr.Dataset, env: xr.Dataset, path, *, title: str | N
     return save_figure(fig, path)
 
 
-def _runs(results) -> list[tuple[str, np.ndarray, dict, float]]:
+def _runs(results: xr.Dataset | Sequence[xr.Dataset]) -> list[tuple[str, np.ndarray, dict, float]]:
     """(name, arrival years (y, x), run attrs, time scale) per scenario."""
     if isinstance(results, xr.Dataset):
         if "scenario" not in results["arrival_time"].dims:
@@ -167,8 +179,9 @@ def _runs(results) -> list[tuple[str, np.ndarray, dict, float]]:
     return out
 
 
-def plot_scenario_panel(results, env: xr.Dataset, path, *, ncols: int | None = None,
-                        title: str | None = None, panel_size: float = 3.2) -> Path:
+def plot_scenario_panel(results: xr.Dataset | Sequence[xr.Dataset], env: xr.Dataset,
+                        path: PathLike, *, ncols: int | None = None, title: str | None = None,
+                        panel_size: float = 3.2) -> Path:
     """Arrival maps of all scenarios in one figure (Figs 5.36-5.38), PNG written atomically.
 
     Parameters

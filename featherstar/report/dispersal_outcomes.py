@@ -33,13 +33,20 @@ from __future__ import annotations
 
 import json
 import warnings
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pyproj
 import xarray as xr
 
+from .._typing import ArrayLike, FloatArray, PathLike
 from ..dispersal.outputs import NAMED_SECTORS, summarize
-from ..dispersal.scenario import NAMED_ORIGINS
+from ..dispersal.scenario import NAMED_ORIGINS, Scenario
+
+if TYPE_CHECKING:
+    from ..dispersal.graph import EdgeGeometry
+    from ..dispersal.lagrangian.connectivity import Footprints
 
 __all__ = [
     "BEGIN",
@@ -82,7 +89,7 @@ STATEMENTS = {
 }
 
 
-def _wrap(dlon):
+def _wrap(dlon: ArrayLike) -> FloatArray:
     return (np.asarray(dlon, dtype=float) + 180.0) % 360.0 - 180.0
 
 
@@ -98,7 +105,7 @@ def _facts(run: xr.Dataset) -> dict:
     dlon = _wrap(lon - origin["cell_lon"])
     reached = [k for k, v in s["sectors"].items() if v is not None]
 
-    def band(lo, hi):
+    def band(lo: float, hi: float) -> float | None:
         sel = col & (dlon >= lo) & (dlon <= hi)
         return float(np.median(t[sel])) if sel.any() else None
 
@@ -128,21 +135,21 @@ def _facts(run: xr.Dataset) -> dict:
     }
 
 
-def _pct(x):
+def _pct(x: float) -> str:
     return f"{100.0 * x:.1f} %"
 
 
-def _sect(f):
+def _sect(f: dict) -> str:
     short = {"Weddell Sea": "WS", "Indian Ocean": "IO", "Western Pacific Ocean": "WP",
              "Ross Sea": "RS", "Bellingshausen-Amundsen Seas": "BA"}
     return "/".join(short[k] for k in NAMED_SECTORS if k in f["sectors"]) or "none"
 
 
-def _ring(v):
+def _ring(v: float | None) -> str:
     return "never" if v is None else f"{v:.0f} y ({16 * v:.0f} y)"
 
 
-def _yr(v):
+def _yr(v: float | None) -> str:
     return "never" if v is None else f"{v:.0f} y"
 
 
@@ -284,9 +291,11 @@ def outcome_rows(facts: dict) -> list[dict]:
     return rows
 
 
-def thesis_outcomes(env: xr.Dataset, tides=("zigzag", "slack"), *, years: int = 1000,
-                    geometry=None, progress=None, drift: str = "grid",
-                    footprints=None) -> dict:
+def thesis_outcomes(env: xr.Dataset, tides: Sequence[str] = ("zigzag", "slack"), *,
+                    years: int = 1000, geometry: EdgeGeometry | None = None,
+                    progress: Callable[[str], None] | None = None, drift: str = "grid",
+                    footprints: Footprints | Callable[[Scenario], Footprints] | None = None,
+                    ) -> dict:
     """Run the 15 thesis scenarios for each tide reading and collect their facts.
 
     Parameters
@@ -321,7 +330,7 @@ def thesis_outcomes(env: xr.Dataset, tides=("zigzag", "slack"), *, years: int = 
     base = load_scenarios(thesis_scenarios_path())
     built = {}
 
-    def matrix(s):
+    def matrix(s: Scenario) -> Footprints | None:
         if s.drift != "lagrangian" or s.pelagic_days <= 0 or not s.currents:
             return None
         if callable(footprints):
@@ -422,7 +431,7 @@ def outcomes_markdown(result: dict, *, title: str, env_note: str) -> str:
                 + [_ring(x["ring_years"]) for x in f]) + " |")
     facts = result[modes[0]]["facts"]
 
-    def place(f):
+    def place(f: dict) -> str:
         return "its own cell seeded (no food within 50 km)" if f["seeded"] else "cell"
 
     lines += ["", "Origins (distance from the thesis's position to the centre of the cell "
@@ -459,9 +468,12 @@ def splice(document: str, block: str | None) -> str:
 
 
 def dispersal_section(env: xr.Dataset, *, env_note: str, compare: dict | None = None,
-                      progress=None, env_path=None) -> str:
-    """The generated dispersal block: thesis outcomes (zigzag, slack, Lagrangian drift) and
-    the grid-vs-Parcels drift check.
+                      progress: Callable[[str], None] | None = None,
+                      env_path: PathLike | None = None) -> str:
+    """The generated dispersal block: the thesis outcomes of Sec 5.8 and the drift check.
+
+    The thesis outcomes with zigzag and slack tides and with Lagrangian drift, the scenarios
+    rerun with our own MRV, and (with *compare*) the grid-vs-Parcels drift check.
 
     Parameters
     ----------
@@ -480,7 +492,7 @@ def dispersal_section(env: xr.Dataset, *, env_note: str, compare: dict | None = 
 
     res = thesis_outcomes(env, ("zigzag", "slack"), progress=progress)
 
-    def footprints(s):
+    def footprints(s: Scenario) -> Footprints:
         return cached_footprints(env, env_path, pelagic_days=s.pelagic_days,
                                  tides=s.tides != "off", feeding_area=s.feeding_area,
                                  cost_of_living=s.cost_of_living)
@@ -525,7 +537,8 @@ def dispersal_section(env: xr.Dataset, *, env_note: str, compare: dict | None = 
 
 
 def performance_rows(env: xr.Dataset, performances: dict, *, tides: str = "zigzag",
-                     years: int = 1000, geometry=None, progress=None) -> dict:
+                     years: int = 1000, geometry: EdgeGeometry | None = None,
+                     progress: Callable[[str], None] | None = None) -> dict:
     """The 15 thesis scenarios rerun with other swimming performances (speed, energy at MRV).
 
     Parameters
@@ -556,7 +569,7 @@ def performance_rows(env: xr.Dataset, performances: dict, *, tides: str = "zigza
     geom = geometry or edge_geometry(env)
     base = load_scenarios(thesis_scenarios_path())
     out = {label: {} for label in performances}
-    def share(s, speed, cost):
+    def share(s: Scenario, speed: float, cost: float) -> float:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)
             run = simulate(env, s.replace(tides=tides, years=years, swim_speed=speed,

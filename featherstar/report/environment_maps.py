@@ -6,14 +6,28 @@ fields, never from Natural Earth downloads.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .maps import cmocean as cmocean_module
 from .maps import grid_extent, polar_axes, save_figure
 
+if TYPE_CHECKING:
+    import cartopy.crs as ccrs
+    import xarray as xr
+    from cartopy.mpl.geoaxes import GeoAxes
+    from matplotlib.colors import Colormap, LogNorm, Normalize
+    from matplotlib.figure import Figure
+    from matplotlib.ticker import FixedLocator
 
-def _panel(fig, n, index, ds, values, *, title, cmap, label, norm=None, vmin=None, vmax=None,
-           arrows=None):
+    from .._typing import ArrayLike, BoolArray, FloatArray
+
+
+def _panel(fig: Figure, n: int, index: int, ds: xr.Dataset, values: ArrayLike, *, title: str,
+           cmap: Colormap, label: str, norm: Normalize | None = None, vmin: float | None = None,
+           vmax: float | None = None,
+           arrows: tuple[ArrayLike, ArrayLike] | None = None) -> GeoAxes:
     """One South-Polar-Stereographic map panel; land and ice shelves from the fields.
 
     ``arrows``: optional (u_x, u_y) in grid axes (EPSG:3031 = the map's axes), drawn as unit
@@ -49,7 +63,9 @@ def _panel(fig, n, index, ds, values, *, title, cmap, label, norm=None, vmin=Non
     return ax
 
 
-def _direction_arrows(ax, proj, x, y, ocean, u_x, u_y, n_arrows: int = 45):
+def _direction_arrows(ax: GeoAxes, proj: ccrs.Projection, x: FloatArray, y: FloatArray,
+                      ocean: BoolArray, u_x: ArrayLike, u_y: ArrayLike,
+                      n_arrows: int = 45) -> None:
     """Unit arrows of the flow direction on about ``n_arrows`` x ``n_arrows`` ocean cells."""
     import numpy as np
 
@@ -64,19 +80,19 @@ def _direction_arrows(ax, proj, x, y, ocean, u_x, u_y, n_arrows: int = 45):
               scale=n_arrows * 1.3, width=0.0022, headwidth=3.5, zorder=4)
 
 
-def _plate_carree():
+def _plate_carree() -> ccrs.PlateCarree:
     import cartopy.crs as ccrs
 
     return ccrs.PlateCarree()
 
 
-def _locator(values):
+def _locator(values: Sequence[float]) -> FixedLocator:
     import matplotlib.ticker as mticker
 
     return mticker.FixedLocator(values)
 
 
-def plot_environment(ds, out_dir: Path, *, dpi: int = 110) -> list[Path]:
+def plot_environment(ds: xr.Dataset, out_dir: Path, *, dpi: int = 110) -> list[Path]:
     """Write the Fig 5.20-5.35 family of maps of an ENV.nc dataset (PNG, offline).
 
     Land (and ice shelves, when an ``ice_shelf`` variable exists) are drawn from the
@@ -123,21 +139,21 @@ def plot_environment(ds, out_dir: Path, *, dpi: int = 110) -> list[Path]:
 class _MapWriter:
     """The figures of one :func:`plot_environment` call: field access, norms, saving."""
 
-    def __init__(self, ds, out_dir: Path, dpi: int):
+    def __init__(self, ds: xr.Dataset, out_dir: Path, dpi: int) -> None:
         self.ds, self.out_dir, self.dpi = ds, out_dir, dpi
         self.cm = cmocean_module().cm
         self.written: list[Path] = []
 
-    def has(self, *names) -> bool:
+    def has(self, *names: str) -> bool:
         return all(n in self.ds for n in names)
 
-    def val(self, name):
+    def val(self, name: str) -> FloatArray:
         import numpy as np
 
         return np.asarray(self.ds[name].values, dtype=float)
 
     @staticmethod
-    def lognorm(a, floor):
+    def lognorm(a: FloatArray, floor: float) -> LogNorm:
         import matplotlib.colors as mcolors
         import numpy as np
 
@@ -146,13 +162,13 @@ class _MapWriter:
         hi = max(float(a.max()) if a.size else 1.0, lo * 10)
         return mcolors.LogNorm(lo, hi)
 
-    def save(self, fig, name) -> None:
+    def save(self, fig: Figure, name: str) -> None:
         import matplotlib.pyplot as plt
 
         self.written.append(save_figure(fig, self.out_dir / name, dpi=self.dpi))
         plt.close(fig)
 
-    def maps(self, name, panels, suptitle) -> None:
+    def maps(self, name: str, panels: list[dict], suptitle: str) -> None:
         import matplotlib.pyplot as plt
 
         fig = plt.figure(figsize=(5.2 * len(panels), 4.6))
@@ -162,7 +178,7 @@ class _MapWriter:
         self.save(fig, name)
 
 
-def _mean_and_std(w: _MapWriter, mean: str, std: str, **kw) -> list[dict]:
+def _mean_and_std(w: _MapWriter, mean: str, std: str, **kw: object) -> list[dict]:
     """Panels "a mean" (and "b standard deviation" when *std* is in the dataset)."""
     panels = [dict(values=w.val(mean), title="a mean", **kw)]
     if w.has(std):

@@ -19,18 +19,27 @@ s/L (0 = base, 1 = tip) on the y-axis, as in the thesis; signed quantities use
 from __future__ import annotations
 
 import contextlib
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import cmocean
 import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.cm import ScalarMappable
-from matplotlib.colors import Normalize
+from matplotlib.collections import QuadMesh
+from matplotlib.colors import Colormap, Normalize
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
+from .._typing import ArrayLike, BoolArray, FloatArray, PathLike
 from ..io import atomic_path
 from ..units import cot_cal_per_g_km
+
+if TYPE_CHECKING:
+    from ..kinematics import ArmKinematics
+    from ..locomotion import SweepResult, SwimAnalysis
 
 #: Resolution of the PNG files [dots per inch].
 DPI = 150
@@ -76,31 +85,32 @@ def _new_figure(name: str) -> Figure:
     return fig
 
 
-def _frame_times(kin) -> np.ndarray:
+def _frame_times(kin: ArmKinematics) -> FloatArray:
     """Time of each frame [s] within the cycle."""
     return np.arange(kin.n_frames) * kin.dt
 
 
-def power_stroke_frames(analysis) -> np.ndarray:
+def power_stroke_frames(analysis: SwimAnalysis) -> BoolArray:
     """Boolean (n_frames,): frames where more than 40 % of the brachials have unfolded pinnules."""
     pose = np.asarray(analysis.performance.forces.pose, dtype=bool)
     return pose.mean(axis=1) > POWER_STROKE_SHARE
 
 
-def joint_positions(kin) -> np.ndarray:
+def joint_positions(kin: ArmKinematics) -> FloatArray:
     """Relative position s/L of each segment's proximal joint (where the joint loads act)."""
     cum = np.cumsum(kin.length)
     return (cum - kin.length) / cum[-1]
 
 
-def _symmetric_limit(values) -> float:
+def _symmetric_limit(values: ArrayLike) -> float:
     v = np.asarray(values, dtype=float)
     v = v[np.isfinite(v)]
     m = float(np.max(np.abs(v))) if v.size else 0.0
     return m if m > 0 else 1.0
 
 
-def _map(ax, fig, t, s, values, *, title, label, gid, cmap=None):
+def _map(ax: Axes, fig: Figure, t: FloatArray, s: FloatArray, values: ArrayLike, *, title: str,
+         label: str, gid: str, cmap: Colormap | None = None) -> QuadMesh:
     """Time x arm-position map of *values* (n_frames, n_seg) on *ax*; returns the QuadMesh.
 
     The mesh holds ``values.T`` (arm position along rows) and carries the *gid*.
@@ -117,7 +127,7 @@ def _map(ax, fig, t, s, values, *, title, label, gid, cmap=None):
     return mesh
 
 
-def _mark_power_stroke(ax, t, power, dt):
+def _mark_power_stroke(ax: Axes, t: FloatArray, power: BoolArray, dt: float) -> None:
     """Shade the power-stroke frames along the time axis (x)."""
     for i in np.flatnonzero(power):
         ax.axvspan(t[i] - dt / 2, t[i] + dt / 2, ymin=0.0, ymax=0.025, color="k", lw=0,
@@ -126,7 +136,8 @@ def _mark_power_stroke(ax, t, power, dt):
         ax.set_xlabel(_TIME_AXIS + " (black bar: power stroke)")
 
 
-def save_figure(fig: Figure, path, formats=FORMATS, *, dpi: int = DPI) -> list[Path]:
+def save_figure(fig: Figure, path: PathLike, formats: Sequence[str] = FORMATS, *,
+                dpi: int = DPI) -> list[Path]:
     """Save *fig* as ``<path>.<fmt>`` for every format, atomically and all-or-nothing.
 
     Every format is first rendered into a temporary file next to its target; only when all
@@ -166,7 +177,7 @@ def save_figure(fig: Figure, path, formats=FORMATS, *, dpi: int = DPI) -> list[P
 # ----------------------------------------------------------------------------- Fig 5.7
 
 
-def make_arm_poses_figure(analysis) -> Figure:
+def make_arm_poses_figure(analysis: SwimAnalysis) -> Figure:
     """Fig 5.7: (a) arm poses over the cycle, (b) angular velocity, (c) angular acceleration.
 
     Panel a draws the slicing points of every frame, coloured by time within the cycle
@@ -211,7 +222,7 @@ def make_arm_poses_figure(analysis) -> Figure:
     return fig
 
 
-def plot_arm_poses(analysis, path) -> list[Path]:
+def plot_arm_poses(analysis: SwimAnalysis, path: PathLike) -> list[Path]:
     """Write Fig 5.7 (arm poses, angular velocity and acceleration) to ``path.{png,svg}``."""
     return save_figure(make_arm_poses_figure(analysis), path)
 
@@ -219,9 +230,11 @@ def plot_arm_poses(analysis, path) -> list[Path]:
 # ----------------------------------------------------------------------------- Fig 5.8
 
 
-def make_velocity_maps_figure(analysis) -> Figure:
-    """Fig 5.8: x- and y-velocity [cm s-1] (a, b) and x- and y-acceleration [cm s-2] (c, d)
-    of the brachial centres, time x arm-position maps.
+def make_velocity_maps_figure(analysis: SwimAnalysis) -> Figure:
+    """Fig 5.8: velocity and acceleration maps of the brachial centres.
+
+    Panels a and b are the x- and y-velocity [cm s-1], panels c and d the x- and
+    y-acceleration [cm s-2] of the brachial centres, as time x arm-position maps.
     """
     kin = analysis.model.kinematics
     t = _frame_times(kin)
@@ -243,7 +256,7 @@ def make_velocity_maps_figure(analysis) -> Figure:
     return fig
 
 
-def plot_velocity_maps(analysis, path) -> list[Path]:
+def plot_velocity_maps(analysis: SwimAnalysis, path: PathLike) -> list[Path]:
     """Write Fig 5.8 (linear velocity and acceleration maps) to ``path.{png,svg}``."""
     return save_figure(make_velocity_maps_figure(analysis), path)
 
@@ -251,7 +264,7 @@ def plot_velocity_maps(analysis, path) -> list[Path]:
 # ----------------------------------------------------------------------------- Fig 5.9
 
 
-def make_pinnule_state_figure(analysis) -> Figure:
+def make_pinnule_state_figure(analysis: SwimAnalysis) -> Figure:
     """Fig 5.9: pinnule state over the cycle (a) and the power/recovery poses (b).
 
     Panel a follows the thesis: arm position (proximal left, distal right) on x, time on y;
@@ -297,7 +310,7 @@ def make_pinnule_state_figure(analysis) -> Figure:
     return fig
 
 
-def plot_pinnule_state(analysis, path) -> list[Path]:
+def plot_pinnule_state(analysis: SwimAnalysis, path: PathLike) -> list[Path]:
     """Write Fig 5.9 (unfolded pinnules over the cycle) to ``path.{png,svg}``."""
     return save_figure(make_pinnule_state_figure(analysis), path)
 
@@ -305,10 +318,12 @@ def plot_pinnule_state(analysis, path) -> list[Path]:
 # ----------------------------------------------------------------------------- Fig 5.13
 
 
-def make_thrust_figure(analysis) -> Figure:
-    """Fig 5.13: (a) thrust of every segment over the cycle [mN] (y-component of the brachial
-    plus pinnule force at the vertical swimming speed), (b) its cycle mean along the arm;
-    negative values are drag.
+def make_thrust_figure(analysis: SwimAnalysis) -> Figure:
+    """Fig 5.13: thrust of every segment over the cycle and its cycle mean along the arm.
+
+    (a) Thrust of every segment over the cycle [mN] (y-component of the brachial plus pinnule
+    force at the vertical swimming speed), (b) its cycle mean along the arm; negative values
+    are drag.
     """
     kin = analysis.model.kinematics
     t = _frame_times(kin)
@@ -337,7 +352,7 @@ def make_thrust_figure(analysis) -> Figure:
     return fig
 
 
-def plot_thrust_distribution(analysis, path) -> list[Path]:
+def plot_thrust_distribution(analysis: SwimAnalysis, path: PathLike) -> list[Path]:
     """Write Fig 5.13 (thrust distribution over cycle and arm) to ``path.{png,svg}``."""
     return save_figure(make_thrust_figure(analysis), path)
 
@@ -345,9 +360,11 @@ def plot_thrust_distribution(analysis, path) -> list[Path]:
 # ----------------------------------------------------------------------------- Fig 5.16-5.17
 
 
-def make_joint_loads_figure(analysis) -> Figure:
-    """Fig 5.16-5.17: joint reaction x-force and y-force [mN] and joint moment [mN m] over
-    the cycle; the y-axis is the position of each segment's proximal joint.
+def make_joint_loads_figure(analysis: SwimAnalysis) -> Figure:
+    """Fig 5.16-5.17: joint reaction forces and joint moment over the cycle.
+
+    Joint reaction x-force and y-force [mN] and joint moment [mN m] over the cycle; the y-axis
+    is the position of each segment's proximal joint.
     """
     kin = analysis.model.kinematics
     t = _frame_times(kin)
@@ -370,7 +387,7 @@ def make_joint_loads_figure(analysis) -> Figure:
     return fig
 
 
-def plot_joint_loads(analysis, path) -> list[Path]:
+def plot_joint_loads(analysis: SwimAnalysis, path: PathLike) -> list[Path]:
     """Write Fig 5.16-5.17 (joint forces and moments) to ``path.{png,svg}``."""
     return save_figure(make_joint_loads_figure(analysis), path)
 
@@ -378,7 +395,7 @@ def plot_joint_loads(analysis, path) -> list[Path]:
 # ----------------------------------------------------------------------------- Fig 5.19
 
 
-def make_cot_figure(sweep) -> Figure:
+def make_cot_figure(sweep: SweepResult) -> Figure:
     """Fig 5.19: cost of transport of a stroke-frequency sweep over the vertical speed v.
 
     (a) ln of the COT per time and body mass [cal g-1 h-1] with the fitted line
@@ -434,7 +451,7 @@ def make_cot_figure(sweep) -> Figure:
     return fig
 
 
-def plot_cost_of_transport(sweep, path) -> list[Path]:
+def plot_cost_of_transport(sweep: SweepResult, path: PathLike) -> list[Path]:
     """Write Fig 5.19 (cost of transport over speed, MRV) to ``path.{png,svg}``."""
     return save_figure(make_cot_figure(sweep), path)
 
@@ -442,7 +459,7 @@ def plot_cost_of_transport(sweep, path) -> list[Path]:
 # ----------------------------------------------------------------------------- Fig 6.3
 
 
-def make_cot_mass_figure(comparisons: dict, masses_g=(0.1, 1e5)) -> Figure:
+def make_cot_mass_figure(comparisons: dict, masses_g: tuple[float, float] = (0.1, 1e5)) -> Figure:
     """Fig 6.3 / Tab 6.1: cost of transport per distance against body mass, log-log.
 
     Lines: Videler (1993) ``COT = 1.1 m^-0.38`` J kg-1 m-1 (fish at their MRV) and Brett &
@@ -487,7 +504,7 @@ def make_cot_mass_figure(comparisons: dict, masses_g=(0.1, 1e5)) -> Figure:
     return fig
 
 
-def plot_cot_mass(comparisons: dict, path) -> list[Path]:
+def plot_cot_mass(comparisons: dict, path: PathLike) -> list[Path]:
     """Write the COT-against-mass figure to ``path.{png,svg}``."""
     return save_figure(make_cot_mass_figure(comparisons), path)
 
@@ -495,7 +512,8 @@ def plot_cot_mass(comparisons: dict, path) -> list[Path]:
 # ----------------------------------------------------------------------------- all
 
 
-def locomotion_figures(analysis, sweep, out_dir) -> dict[str, list[Path]]:
+def locomotion_figures(analysis: SwimAnalysis, sweep: SweepResult | None,
+                       out_dir: PathLike) -> dict[str, list[Path]]:
     """Write all locomotion figures into *out_dir* (created when missing).
 
     Parameters

@@ -10,12 +10,23 @@ stars and the atomic save. Used by :mod:`.environment_maps` (Figs 5.20-5.35) and
 from __future__ import annotations
 
 import warnings
+from collections.abc import Mapping
 from pathlib import Path
+from types import ModuleType
+from typing import TYPE_CHECKING
 
 import numpy as np
 import xarray as xr
 
 from ..io import atomic_path
+
+if TYPE_CHECKING:
+    import cartopy.crs as ccrs
+    from cartopy.mpl.geoaxes import GeoAxes
+    from matplotlib.figure import Figure
+    from matplotlib.image import AxesImage
+
+    from .._typing import PathLike
 
 __all__ = [
     "cmocean",
@@ -29,7 +40,7 @@ __all__ = [
 ]
 
 
-def cmocean():
+def cmocean() -> ModuleType:
     """The cmocean module, imported without its matplotlib deprecation noise (cmocean 4.0)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DeprecationWarning)
@@ -38,7 +49,7 @@ def cmocean():
     return cmo
 
 
-def polar_projection():
+def polar_projection() -> ccrs.SouthPolarStereo:
     """Cartopy's SouthPolarStereo with true scale at 71°S: EPSG:3031."""
     import cartopy.crs as ccrs
 
@@ -60,7 +71,8 @@ def image_origin(ds: xr.Dataset) -> str:
     return "upper" if y.size < 2 or y[0] > y[-1] else "lower"
 
 
-def polar_axes(fig, nrows: int, ncols: int, index: int, ds: xr.Dataset):
+def polar_axes(fig: Figure, nrows: int, ncols: int, index: int,
+               ds: xr.Dataset) -> tuple[GeoAxes, ccrs.SouthPolarStereo]:
     """A polar-stereographic subplot of *fig* set to the extent of *ds*; returns (ax, proj)."""
     proj = polar_projection()
     ax = fig.add_subplot(nrows, ncols, index, projection=proj)
@@ -68,7 +80,7 @@ def polar_axes(fig, nrows: int, ncols: int, index: int, ds: xr.Dataset):
     return ax, proj
 
 
-def draw_backdrop(ax, proj, env: xr.Dataset):
+def draw_backdrop(ax: GeoAxes, proj: ccrs.Projection, env: xr.Dataset) -> AxesImage:
     """Bathymetry (cmocean ``deep``, m) and land (grey) of *env* under the data layers."""
     kw = dict(extent=grid_extent(env), origin=image_origin(env), transform=proj,
               interpolation="nearest")
@@ -81,7 +93,8 @@ def draw_backdrop(ax, proj, env: xr.Dataset):
     return bathy
 
 
-def mark_points(ax, points, *, markersize: float = 14) -> None:
+def mark_points(ax: GeoAxes, points: Mapping[str, tuple[float, float]], *,
+                markersize: float = 14) -> None:
     """Red stars with labels at {label: (lat, lon)} (degrees)."""
     import cartopy.crs as ccrs
 
@@ -93,7 +106,7 @@ def mark_points(ax, points, *, markersize: float = 14) -> None:
                     textcoords="offset points", fontsize=8, zorder=6)
 
 
-def save_figure(fig, path, **kwargs) -> Path:
+def save_figure(fig: Figure, path: PathLike, **kwargs: object) -> Path:
     """Write *fig* atomically (temporary file, then rename) in the format of *path*'s suffix."""
     path = Path(path)
     with atomic_path(path, suffix=path.suffix or ".png") as tmp:
