@@ -6,16 +6,23 @@ file comes from this module running the model.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..errors import FeatherStarError
 from . import thesis_values as T
 
+if TYPE_CHECKING:
+    from .._typing import PathLike
+    from ..kinematics import TrackedArm
+    from ..locomotion import StrokeEnsemble, SweepResult, SwimAnalysis
 
-def _f(x, digits=3):
+
+def _f(x: float | np.integer | None, digits: int = 3) -> str:
     if x is None or (isinstance(x, float) and not np.isfinite(x)):
         return "–"
     if isinstance(x, int | np.integer):
@@ -23,20 +30,20 @@ def _f(x, digits=3):
     return f"{x:.{digits}g}"
 
 
-def _dev(ours, thesis):
+def _dev(ours: float | None, thesis: float | None) -> str:
     if thesis in (None, 0) or ours is None or not np.isfinite(ours):
         return "–"
     dev = 100.0 * (ours - thesis) / abs(thesis)
     return f"{dev:+.1f} %" if abs(dev) < 10 else f"{dev:+.0f} %"
 
 
-def _table(header, rows):
+def _table(header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
     out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
     return "\n".join(out)
 
 
-def kinematic_only_stroke():
+def kinematic_only_stroke() -> TrackedArm | None:
     """The reference stroke refitted without the thrust target, if its parameters ship."""
     from ..kinematics.reference import stroke_arm
     from ..kinematics.reference_data import data_dir, load_reference_parameters
@@ -47,7 +54,7 @@ def kinematic_only_stroke():
     return stroke_arm(load_reference_parameters(path)[0])
 
 
-def _loads(a) -> dict:
+def _loads(a: SwimAnalysis) -> dict:
     """Peak joint loads of Sec 5.4 from an analysis (power / recovery stroke split)."""
     power = a.performance.forces.pose.mean(axis=1) > 0.4  # power-stroke frames (Sec 5.2)
     base_moment = np.abs(a.loads.moment[:, 0]) * 1e3
@@ -58,7 +65,7 @@ def _loads(a) -> dict:
             if (~power).any() else None}
 
 
-def _payload_at_mrv(sweep):
+def _payload_at_mrv(sweep: SweepResult) -> float | None:
     rows = sweep.table()
     v = np.array([r["v_mm_s"] for r in rows])
     pay = np.array([r["payload_g"] for r in rows])
@@ -66,7 +73,7 @@ def _payload_at_mrv(sweep):
     return float(np.interp(sweep.mrv.v_mrv * 1e3, v[ok], pay[ok])) if sweep.mrv else None
 
 
-def stroke_results(arm, *, study: bool = True, swimmers: bool = True) -> dict:
+def stroke_results(arm: TrackedArm, *, study: bool = True, swimmers: bool = True) -> dict:
     """Everything the report shows for one stroke (default options)."""
     from ..locomotion import analyse, build_model, frequency_sweep, pinnule_angle_study
     from ..locomotion.stroke_fit import descriptor_misfit
@@ -88,11 +95,11 @@ def stroke_results(arm, *, study: bool = True, swimmers: bool = True) -> dict:
     return out
 
 
-def _angle_key(angle) -> str:
+def _angle_key(angle: float | None) -> str:
     return "without" if angle is None else f"{angle:g}"
 
 
-def _ensemble_results(ensemble) -> dict:
+def _ensemble_results(ensemble: StrokeEnsemble) -> dict:
     from ..locomotion import summarise
 
     rows = []
@@ -107,7 +114,7 @@ def _ensemble_results(ensemble) -> dict:
     return out
 
 
-def compute(arm=None) -> dict:
+def compute(arm: TrackedArm | None = None) -> dict:
     """Run every analysis the reproduction report needs; returns plain numbers."""
     from ..hydrodynamics import HydroOptions
     from ..kinematics.reference_data import load_reference_tracks
@@ -159,20 +166,20 @@ def compute(arm=None) -> dict:
     return res
 
 
-def _rng(d, digits=3):
+def _rng(d: object, digits: int = 3) -> str:
     """Ensemble range "min–max" of a summary entry (or "–")."""
     if not isinstance(d, dict) or d.get("min") is None:
         return "–"
     return f"{_f(d['min'], digits)}–{_f(d['max'], digits)}"
 
 
-def _pct_rng(d):
+def _pct_rng(d: object) -> str:
     if not isinstance(d, dict) or d.get("min") is None:
         return "–"
     return f"{d['min']:+.2%} … {d['max']:+.2%}"
 
 
-def _get(d, *keys):
+def _get(d: object, *keys: str) -> object:
     for k in keys:
         if not isinstance(d, dict) or k not in d:
             return None
@@ -181,11 +188,11 @@ def _get(d, *keys):
 
 
 def _acceptance_rows(cal: dict) -> list:
-    """Issue 11 acceptance of the speed-calibrated stroke, computed against the thesis."""
+    """Acceptance of the speed-calibrated stroke, computed against the thesis."""
     rows = []
     s, sw = cal["swim"], cal["sweep"]
 
-    def row(name, ours, thesis, lo, hi):
+    def row(name: str, ours: float | None, thesis: float, lo: float, hi: float) -> None:
         dev = 100.0 * (ours - thesis) / thesis if ours is not None and np.isfinite(ours) else None
         ok = dev is not None and lo <= dev <= hi
         rows.append([name, _f(thesis), _f(ours), "–" if dev is None else f"{dev:+.1f} %",
@@ -206,19 +213,37 @@ def _acceptance_rows(cal: dict) -> list:
     return rows
 
 
-def reproduction_markdown(res: dict | None = None, figure_dir: str | None = None) -> str:  # noqa: C901
+def reproduction_markdown(res: dict | None = None, figure_dir: str | None = None) -> str:
     """Render ``docs/reproduction.md`` from :func:`compute` results.
 
     *figure_dir* is the folder of the figures, relative to the Markdown file, that
-    :func:`write_reproduction` writes (linked when given).
+    :func:`write_reproduction` writes (linked when given). The sections follow one another
+    in the order of the helpers below.
     """
     res = res or compute()
-    d = res["default"]
     strokes = res["strokes"]
-    names = list(strokes)
     ens = res.get("ensemble")
     cal = strokes.get("speed-calibrated")
-    n_ens = ens["members"] if ens else 0
+    lines = _intro_lines(strokes, cal, ens)
+    lines += _identification_lines(res["default"], strokes, ens)
+    if cal:
+        lines += _acceptance_lines(cal)
+    lines += _seawater_lines(res)
+    lines += _morphology_lines(res)
+    lines += _force_split_lines(strokes, ens)
+    lines += _reynolds_lines(strokes, ens)
+    lines += _alternatives_lines(res)
+    lines += _payload_lines(res, ens)
+    lines += _pinnule_angle_lines(strokes, ens)
+    lines += _sweep_lines(res, ens)
+    lines += _joint_load_lines(strokes, ens)
+    lines += _swimmer_lines(strokes, figure_dir)
+    lines += ["", "## Where we differ by more than 10 %, and why", "", *WHY, ""]
+    return "\n".join(lines)
+
+
+def _intro_lines(strokes: dict, cal: dict | None, ens: dict | None) -> list[str]:
+    """Title, provenance and the kinds of stroke shown."""
     lines = [
         "# Reproduction of the thesis's locomotion numbers",
         "",
@@ -239,9 +264,14 @@ def reproduction_markdown(res: dict | None = None, figure_dir: str | None = None
                   "mm s⁻¹; it gives up descriptor fit for the speed (descriptor misfit "
                   f"{_f(cal['descriptor_misfit'])}; 1 = every descriptor off by its fit scale)."]
     if ens:
-        lines += [f"- **ensemble** — {n_ens} strokes the published data do not tell apart: "
-                  f"{ens['criterion']}. Shown as the range min–max."]
-    lines += [
+        lines += [f"- **ensemble** — {ens['members']} strokes the published data do not tell "
+                  f"apart: {ens['criterion']}. Shown as the range min–max."]
+    return lines
+
+
+def _identification_lines(d: dict, strokes: dict, ens: dict | None) -> list[str]:
+    """What the published data pin down and what they leave open (ensemble ranges)."""
+    lines = [
         "",
         "## What the published data pin down",
         "",
@@ -265,14 +295,19 @@ def reproduction_markdown(res: dict | None = None, figure_dir: str | None = None
                   "The ensemble's spread is conditional on its criterion "
                   "and on the 8-parameter stroke family: it is a lower bound of what the data "
                   "leave open."]
-    lines += [""]
-    if cal:
-        lines += ["## Acceptance of the speed-calibrated stroke (issue 11)", "",
-                  "T₀ and v(15 fps) are fitted; every other row is held out of the fit.", ""]
-        lines.append(_table(["quantity", "thesis", "speed-calibrated", "Δ", "band", "within"],
-                            _acceptance_rows(cal)))
-        lines += [""]
-    lines += ["## Tab 5.6 — seawater", ""]
+    return [*lines, ""]
+
+
+def _acceptance_lines(cal: dict) -> list[str]:
+    """The acceptance table of the speed-calibrated stroke."""
+    return ["## Acceptance of the speed-calibrated stroke (issue 11)", "",
+            "T₀ and v(15 fps) are fitted; every other row is held out of the fit.", "",
+            _table(["quantity", "thesis", "speed-calibrated", "Δ", "band", "within"],
+                   _acceptance_rows(cal)), ""]
+
+
+def _seawater_lines(res: dict) -> list[str]:
+    """Tab 5.6: density and viscosity with kuder2011, TEOS-10 and the pure-water reading."""
     rows = []
     for key, (rho, mu, nu) in T.TAB_5_6.items():
         s = res["seawater"][key]
@@ -286,57 +321,83 @@ def reproduction_markdown(res: dict | None = None, figure_dir: str | None = None
         rows.append([cond, "ν [m² s⁻¹]", f"{nu:.3e}", f"{k['kinematic_viscosity']:.3e}",
                      f"{g['kinematic_viscosity']:.3e} ({_dev(g['kinematic_viscosity'], nu)})",
                      "–"])
-    lines.append(_table(["condition", "quantity", "thesis", "ours (kuder2011)",
-                         "alternative: teos10", "alternative: pure-water ρ in Eq 4.42"], rows))
-    lines += ["", "`kuder2011` reproduces every printed digit only with the seawater density fed "
-              "into the pure-water viscosity (SPEC §1). TEOS-10 with Sharqawy (2010) is denser "
-              "and more viscous; its effect on the swimming numbers is in the alternatives "
-              "table below. The water does not depend on the stroke.",
-              "", "## Tab 5.1 — virtual crinoid (kinematic mean model)", ""]
+    return ["## Tab 5.6 — seawater", "",
+            _table(["condition", "quantity", "thesis", "ours (kuder2011)", "alternative: teos10",
+                    "alternative: pure-water ρ in Eq 4.42"], rows),
+            "", "`kuder2011` reproduces every printed digit only with the seawater density fed "
+            "into the pure-water viscosity (SPEC §1). TEOS-10 with Sharqawy (2010) is denser "
+            "and more viscous; its effect on the swimming numbers is in the alternatives "
+            "table below. The water does not depend on the stroke."]
+
+
+def _morphology_lines(res: dict) -> list[str]:
+    """Tab 5.1: the virtual crinoid."""
     m = res["morphology"]
     rows = [[k, _f(v), _f(m[k], 4), _dev(m[k], v)] for k, v in T.TAB_5_1.items()]
-    lines.append(_table(["quantity", "thesis", "ours", "Δ"], rows))
+    return ["", "## Tab 5.1 — virtual crinoid (kinematic mean model)", "",
+            _table(["quantity", "thesis", "ours", "Δ"], rows)]
 
-    head = ["quantity", "thesis", *[f"{n}" for n in names]] + (["ensemble range"] if ens else [])
 
-    def compare(label, thesis, values, ens_entry, digits=3):
-        cells = [label, _f(thesis, digits) if isinstance(thesis, float | int) else
-                 (thesis if thesis is not None else "–")]
-        for v in values:
-            cells.append(_f(v, digits) + (f" ({_dev(v, thesis)})" if isinstance(thesis, float)
-                                          and v is not None else ""))
-        if ens:
-            cells.append(_rng(ens_entry, digits))
-        return cells
+def _head(names: Sequence[str], ens: dict | None) -> list[str]:
+    """Columns of the per-stroke tables: quantity, thesis, one per stroke, the ensemble range."""
+    return ["quantity", "thesis", *[f"{n}" for n in names]] + (["ensemble range"] if ens else [])
 
-    lines += ["", "## Sec 5.3 — force split, speeds and energy at 15 fps", ""]
-    keys = ["thrust_mN", "arm_drag_mN", "weight_mN", "body_drag_mN", "vertical_speed_mm_s",
-            "horizontal_speed_mm_s", "payload_g"]
-    rows = [compare(k, T.SEC_5_3[k], [strokes[n]["swim"][k] for n in names],
-                    _get(ens, "swim", k)) for k in keys]
+
+def _compare(label: str, thesis: float | str | None, values: Sequence[float | None],
+             ens: dict | None, ens_entry: object, digits: int = 3) -> list[str]:
+    """One row of a per-stroke table: thesis, each stroke's value (with Δ), ensemble range."""
+    cells = [label, _f(thesis, digits) if isinstance(thesis, float | int) else
+             (thesis if thesis is not None else "–")]
+    for v in values:
+        cells.append(_f(v, digits) + (f" ({_dev(v, thesis)})" if isinstance(thesis, float)
+                                      and v is not None else ""))
+    if ens:
+        cells.append(_rng(ens_entry, digits))
+    return cells
+
+
+#: Sec 5.3 quantities of the force-split table (and of the alternatives' check).
+_SWIM_KEYS = ["thrust_mN", "arm_drag_mN", "weight_mN", "body_drag_mN", "vertical_speed_mm_s",
+              "horizontal_speed_mm_s", "payload_g"]
+
+
+def _force_split_lines(strokes: dict, ens: dict | None) -> list[str]:
+    """Sec 5.3: force split, speeds and energy at 15 fps, with the work balance."""
+    names = list(strokes)
+    rows = [_compare(k, T.SEC_5_3[k], [strokes[n]["swim"][k] for n in names], ens,
+                     _get(ens, "swim", k)) for k in _SWIM_KEYS]
     for k, label in (("energy_cal_h", "energy_cal_h (not identified)"),
                      ("cot_cal_g_km", "cot_cal_g_km (not identified)"),
                      ("energy_other_omega_cal_h", "energy_cal_h with omega = segment"),
                      ("fluid_work_energy_cal_h", "floor: net work on the water and against "
                                                  "gravity ÷ η")):
         thesis = T.SEC_5_3.get(k, T.SEC_5_3["energy_cal_h"] if "omega" in k else None)
-        rows.append(compare(label, thesis, [strokes[n]["swim"][k] for n in names],
-                            _get(ens, "swim", k)))
+        rows.append(_compare(label, thesis, [strokes[n]["swim"][k] for n in names], ens,
+                             _get(ens, "swim", k)))
     rows.append(["work-balance residual (added mass on, pose switching)", "–",
                  *[f"{strokes[n]['swim']['work_balance_residual']:+.2%}" for n in names],
                  *([_pct_rng(_get(ens, "swim", "work_balance_residual"))] if ens else [])])
-    lines.append(_table(head, rows))
-    lines += ["", "### Reynolds numbers (Fig 5.10)", ""]
-    rows = [compare(k, v, [strokes[n]["swim"]["reynolds"][k] for n in names],
-                    _get(ens, "swim", "reynolds", k)) for k, v in T.REYNOLDS.items()]
-    rows.append(compare("share_above_2000", "0",
-                        [strokes[n]["swim"]["reynolds"]["share_above_2000"] for n in names],
-                        _get(ens, "swim", "reynolds", "share_above_2000")))
-    lines.append(_table(["statistic", *head[1:]], rows))
-    lines += ["", "### SPEC switches and model alternatives (default stroke)", "",
-              "Each row changes one switch from the default; listed when it moves a number by "
-              "more than 2 %.", ""]
-    akeys = keys + ["energy_cal_h", "cot_cal_g_km"]
+    return ["", "## Sec 5.3 — force split, speeds and energy at 15 fps", "",
+            _table(_head(names, ens), rows)]
+
+
+def _reynolds_lines(strokes: dict, ens: dict | None) -> list[str]:
+    """Fig 5.10: statistics of the segment Reynolds numbers."""
+    names = list(strokes)
+    rows = [_compare(k, v, [strokes[n]["swim"]["reynolds"][k] for n in names], ens,
+                     _get(ens, "swim", "reynolds", k)) for k, v in T.REYNOLDS.items()]
+    rows.append(_compare("share_above_2000", "0",
+                         [strokes[n]["swim"]["reynolds"]["share_above_2000"] for n in names],
+                         ens, _get(ens, "swim", "reynolds", "share_above_2000")))
+    return ["", "### Reynolds numbers (Fig 5.10)", "",
+            _table(["statistic", *_head(names, ens)[1:]], rows)]
+
+
+def _alternatives_lines(res: dict) -> list[str]:
+    """SPEC switches and model alternatives on the default stroke (moves of more than 2 %)."""
+    d = res["default"]
+    strokes = res["strokes"]
+    akeys = [*_SWIM_KEYS, "energy_cal_h", "cot_cal_g_km"]
     rows = []
     for name, alt in res["alternatives"].items():
         moved = {k: alt[k] for k in akeys if np.isfinite(d[k]) and d[k] != 0
@@ -353,7 +414,7 @@ def reproduction_markdown(res: dict | None = None, figure_dir: str | None = None
     rows.append(["omega = segment (Eq 4.81 literal)",
                  f"energy_cal_h {_f(d['energy_other_omega_cal_h'])} "
                  f"({_dev(d['energy_other_omega_cal_h'], d['energy_cal_h'])} vs default)", ""])
-    for n in names:
+    for n in strokes:
         th = strokes[n]["thesis_moment"]
         rows.append([f"moment = thesis (Eq 4.71 as printed; reproduction device), {n} stroke",
                      f"energy_cal_h {_f(th['energy_cal_h'])} (omega = segment "
@@ -363,22 +424,34 @@ def reproduction_markdown(res: dict | None = None, figure_dir: str | None = None
                      f"{_f(th['fluid_work_energy_cal_h'])} cal h⁻¹",
                      "below the floor: not physical" if th["energy_cal_h"]
                      < th["fluid_work_energy_cal_h"] else ""])
-    lines.append(_table(["alternative", "effect", "note"], rows))
-    lines += ["", "## Tab 5.4 — body mass and payload", ""]
+    return ["", "### SPEC switches and model alternatives (default stroke)", "",
+            "Each row changes one switch from the default; listed when it moves a number by "
+            "more than 2 %.", "", _table(["alternative", "effect", "note"], rows)]
+
+
+def _payload_lines(res: dict, ens: dict | None) -> list[str]:
+    """Tab 5.4: body mass and payload."""
+    strokes = res["strokes"]
+    names = list(strokes)
+    m = res["morphology"]
     rows = [["wet mass [g]", "5.57", *[_f(m["mass_g"])] * len(names),
              *([_f(m["mass_g"])] if ens else [])],
             ["mass in water [g]", "0.29", *[_f(m["weight_in_water_g"])] * len(names),
              *([_f(m["weight_in_water_g"])] if ens else [])],
-            compare("max payload Avg_kin [g]", 1.40, [strokes[n]["swim"]["payload_g"]
-                                                      for n in names], _get(ens, "swim",
-                                                                            "payload_g")),
-            compare("max payload at MRV [g]", 0.73, [strokes[n]["payload_mrv_g"] for n in names],
-                    _get(ens, "payload_mrv_g")),
+            _compare("max payload Avg_kin [g]", 1.40, [strokes[n]["swim"]["payload_g"]
+                                                       for n in names], ens,
+                     _get(ens, "swim", "payload_g")),
+            _compare("max payload at MRV [g]", 0.73, [strokes[n]["payload_mrv_g"] for n in names],
+                     ens, _get(ens, "payload_mrv_g")),
             ["max payload Avg_dyn (53 cycles) [g]", "1.36 ± 0.26",
              *["– (needs the 53 tracked cycles, not published)"] * len(names),
              *(["–"] if ens else [])]]
-    lines.append(_table(head, rows))
-    lines += ["", "## Tab 5.5 — pinnule angle of attack", ""]
+    return ["", "## Tab 5.4 — body mass and payload", "", _table(_head(names, ens), rows)]
+
+
+def _pinnule_angle_lines(strokes: dict, ens: dict | None) -> list[str]:
+    """Tab 5.5: thrust and vertical speed at each pinnule angle of attack."""
+    names = list(strokes)
     rows = []
     for i, r in enumerate(strokes["default"]["pinnule_study"]):
         ang = r["pinnule_angle_deg"]
@@ -387,11 +460,19 @@ def reproduction_markdown(res: dict | None = None, figure_dir: str | None = None
         label = "without" if ang is None else f"{ang:g}°"
         for qty, thesis, digits in (("thrust_mN", tt, 3), ("vertical_speed_mm_s", tv, 3)):
             vals = [strokes[n]["pinnule_study"][i][qty] for n in names]
-            rows.append(compare(f"{label} {qty}", thesis, vals,
-                                _get(ens, "pinnule_study", _angle_key(ang), qty), digits))
-    lines.append(_table(["angle, quantity", *head[1:]], rows))
-    lines += ["", "Payload = thrust / g in every row (Tab 5.5 mass column).", "",
-              "## Tab 5.7 — stroke-frequency sweep and MRV", ""]
+            rows.append(_compare(f"{label} {qty}", thesis, vals, ens,
+                                 _get(ens, "pinnule_study", _angle_key(ang), qty), digits))
+    return ["", "## Tab 5.5 — pinnule angle of attack", "",
+            _table(["angle, quantity", *_head(names, ens)[1:]], rows),
+            "", "Payload = thrust / g in every row (Tab 5.5 mass column)."]
+
+
+def _sweep_lines(res: dict, ens: dict | None) -> list[str]:
+    """Tab 5.7: the stroke-frequency sweep per column and the MRV."""
+    strokes = res["strokes"]
+    names = list(strokes)
+    columns = _head(names, ens)[1:]
+    lines = ["", "## Tab 5.7 — stroke-frequency sweep and MRV", ""]
     for col, label in (("v_mm_s", "v [mm s⁻¹]"), ("u_mm_s", "u [mm s⁻¹]"),
                        ("energy_cal_h", "E [cal h⁻¹] (not identified)"),
                        ("cot_cal_g_km", "COT [cal g⁻¹ km⁻¹] (not identified)")):
@@ -399,17 +480,16 @@ def reproduction_markdown(res: dict | None = None, figure_dir: str | None = None
         for i, r in enumerate(strokes["default"]["sweep"]["sweep"]):
             fps = r["fps"]
             vals = [strokes[n]["sweep"]["sweep"][i][col] for n in names]
-            rows.append(compare(f"{fps:g} fps ({T.TAB_5_7['frequency_hz'][i]:.2f} Hz)",
-                                float(T.TAB_5_7[col][i]), vals,
-                                _get(ens, "sweep", "sweep", f"{fps:g}", col)))
-        lines += [f"**{label}**", ""]
-        lines.append(_table(["fps", *head[1:]], rows))
-        lines += [""]
+            rows.append(_compare(f"{fps:g} fps ({T.TAB_5_7['frequency_hz'][i]:.2f} Hz)",
+                                 float(T.TAB_5_7[col][i]), vals, ens,
+                                 _get(ens, "sweep", "sweep", f"{fps:g}", col)))
+        lines += [f"**{label}**", "", _table(["fps", *columns], rows), ""]
     rows = []
     for k, v in T.MRV.items():
-        rows.append(compare(k + ("" if k in ("v_mrv_mm_s", "u_mrv_mm_s") else
-                                 " (not identified)"), v,
-                            [strokes[n]["sweep"].get(k) for n in names], _get(ens, "sweep", k)))
+        rows.append(_compare(k + ("" if k in ("v_mrv_mm_s", "u_mrv_mm_s") else
+                                  " (not identified)"), v,
+                             [strokes[n]["sweep"].get(k) for n in names], ens,
+                             _get(ens, "sweep", k)))
     s_seg, s_th = res["sweep_segment"], res["sweep_thesis_moment"]
     rows.append(["energy_mrv_cal_h, default stroke, omega = segment", _f(T.MRV["energy_mrv_cal_h"]),
                  _f(s_seg.get("energy_mrv_cal_h")), *["–"] * (len(names) - 1),
@@ -417,27 +497,35 @@ def reproduction_markdown(res: dict | None = None, figure_dir: str | None = None
     rows.append(["energy_mrv_cal_h, default stroke, moment = thesis",
                  _f(T.MRV["energy_mrv_cal_h"]), _f(s_th.get("energy_mrv_cal_h")),
                  *["–"] * (len(names) - 1), *(["–"] if ens else [])])
-    lines.append(_table(["MRV", *head[1:]], rows))
-    lines += ["", "The MRV fit itself reproduces the thesis exactly on Tab 5.7's own columns "
-              "(v 17.59, E 12.35, u 28.96, COT 35.0 / 21.3; `tests/energetics/test_mrv.py`).",
-              "", "## Sec 5.4 — joint loads (not identified)", ""]
-    rows = [compare(k, v, [strokes[n]["loads"][k] for n in names], _get(ens, "loads", k))
+    return [*lines, _table(["MRV", *columns], rows),
+            "", "The MRV fit itself reproduces the thesis exactly on Tab 5.7's own columns "
+            "(v 17.59, E 12.35, u 28.96, COT 35.0 / 21.3; `tests/energetics/test_mrv.py`)."]
+
+
+def _joint_load_lines(strokes: dict, ens: dict | None) -> list[str]:
+    """Sec 5.4: peak joint loads, with cross-product and printed (thesis) moments."""
+    names = list(strokes)
+    rows = [_compare(k, v, [strokes[n]["loads"][k] for n in names], ens, _get(ens, "loads", k))
             for k, v in T.SEC_5_4.items()]
     for k in ("max_moment_mNm", "recovery_moment_mNm"):
-        rows.append(compare(f"{k}, moment = thesis", T.SEC_5_4[k],
-                            [strokes[n]["thesis_moment_loads"][k] for n in names],
-                            _get(ens, "thesis_moment_loads", k)))
-    lines.append(_table(head, rows))
-    lines += ["", "## Sec 6.3, Tab 6.1 — against other swimmers", "",
-              "Horizontal swimming at the MRV (u_MRV, horizontal COT), as in Tab 6.1. COT per "
-              "time = COT per distance × u; effective COT = COT per time × the share of thrust "
-              "left after gravity, √(1 − (W/T)²) at the MRV stroke frequency (thesis: 0.92); "
-              "drag = that horizontal thrust. The fish is of the same mass: Videler (1993) "
-              "u_MRV = 0.47 m^0.17, COT = 1.1 m^−0.38 J kg⁻¹ m⁻¹ (m in kg); drag from Eq "
-              "6.1–6.3 (Nesteruk et al. 2014, Bilo & Nachtigall 1980) × 3 for undulation. "
-              "`featherstar swimmers --species FILE --stroke …` gives the same for any species.",
-              ""]
-    sw_names = [n for n in names if "swimmers" in strokes[n]]
+        rows.append(_compare(f"{k}, moment = thesis", T.SEC_5_4[k],
+                             [strokes[n]["thesis_moment_loads"][k] for n in names], ens,
+                             _get(ens, "thesis_moment_loads", k)))
+    return ["", "## Sec 5.4 — joint loads (not identified)", "", _table(_head(names, ens), rows)]
+
+
+def _swimmer_lines(strokes: dict, figure_dir: str | None) -> list[str]:
+    """Sec 6.3, Tab 6.1: against a fish of the same mass (and the COT-mass figure)."""
+    lines = ["", "## Sec 6.3, Tab 6.1 — against other swimmers", "",
+             "Horizontal swimming at the MRV (u_MRV, horizontal COT), as in Tab 6.1. COT per "
+             "time = COT per distance × u; effective COT = COT per time × the share of thrust "
+             "left after gravity, √(1 − (W/T)²) at the MRV stroke frequency (thesis: 0.92); "
+             "drag = that horizontal thrust. The fish is of the same mass: Videler (1993) "
+             "u_MRV = 0.47 m^0.17, COT = 1.1 m^−0.38 J kg⁻¹ m⁻¹ (m in kg); drag from Eq "
+             "6.1–6.3 (Nesteruk et al. 2014, Bilo & Nachtigall 1980) × 3 for undulation. "
+             "`featherstar swimmers --species FILE --stroke …` gives the same for any species.",
+             ""]
+    sw_names = [n for n in strokes if "swimmers" in strokes[n]]
     rows = []
     labels = {"u_mrv_mm_s": "u_MRV [mm s⁻¹]", "cot_cal_g_km": "COT [cal g⁻¹ km⁻¹]",
               "cot_cal_g_h": "COT [cal g⁻¹ h⁻¹]",
@@ -460,11 +548,10 @@ def reproduction_markdown(res: dict | None = None, figure_dir: str | None = None
                          *[f"ours: {n}" for n in sw_names], "thesis: fish", "ours: fish"], rows))
     if figure_dir is not None:
         lines += ["", f"![COT against body mass]({figure_dir}/cot_mass.png)"]
-    lines += ["", "## Where we differ by more than 10 %, and why", "", *WHY, ""]
-    return "\n".join(lines)
+    return lines
 
 
-def write_reproduction(out="docs/reproduction.md", res: dict | None = None, *,
+def write_reproduction(out: PathLike = "docs/reproduction.md", res: dict | None = None, *,
                        dispersal_block: str | None = None) -> Path:
     """Write the reproduction report and its figure (``figures/cot_mass.png`` next to it).
 
