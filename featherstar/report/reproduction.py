@@ -300,7 +300,7 @@ def _identification_lines(d: dict, strokes: dict, ens: dict | None) -> list[str]
 
 def _acceptance_lines(cal: dict) -> list[str]:
     """The acceptance table of the speed-calibrated stroke."""
-    return ["## Acceptance of the speed-calibrated stroke (issue 11)", "",
+    return ["## Acceptance of the speed-calibrated stroke", "",
             "T₀ and v(15 fps) are fitted; every other row is held out of the fit.", "",
             _table(["quantity", "thesis", "speed-calibrated", "Δ", "band", "within"],
                    _acceptance_rows(cal)), ""]
