@@ -66,7 +66,7 @@ def _first_existing(folder: Path, names) -> Path | None:
     return None
 
 
-def real_input_files(data_dir, years=(2003, 2018), fields=tuple(REAL_FIELD_DATASETS), *,  # noqa: C901
+def real_input_files(data_dir, years=(2003, 2018), fields=tuple(REAL_FIELD_DATASETS), *,
                      bathymetry: str | None = None) -> dict:
     """The files of the real fields, or one :class:`InputError` naming every missing file.
 
@@ -94,8 +94,6 @@ def real_input_files(data_dir, years=(2003, 2018), fields=tuple(REAL_FIELD_DATAS
     InputError
         Listing every missing file, grouped by dataset, with how to get each dataset.
     """
-    from .readers import find_cats2008
-
     data_dir = Path(data_dir)
     fields = tuple(fields)
     first, last = parse_years(years)
@@ -104,36 +102,17 @@ def real_input_files(data_dir, years=(2003, 2018), fields=tuple(REAL_FIELD_DATAS
     out: dict = {}
 
     def need(name, filenames):
-        folder = _dataset_dir(data_dir, name)
-        found = []
-        for fn in filenames:
-            p = _first_existing(folder, [fn])
-            if p is None:
-                missing.setdefault(name, []).append(str(folder / fn))
-            found.append(p)
-        return found
+        return _need_files(data_dir, name, filenames, missing)
+
+    def months(prefix):
+        return [f"{prefix}_{y}-{m:02d}.FLOAT.TIFF" for y in yrs for m in range(1, 13)]
 
     if "bathymetry" in fields:
-        products = [p for p in BATHYMETRY_PRODUCTS if bathymetry in (None, p[2])]
-        bathy = None
-        for name, fns, reader in products:
-            p = _first_existing(_dataset_dir(data_dir, name), fns)
-            if p is not None:
-                bathy = (p, reader)
-                break
-        if bathy is None:
-            name, fns, _ = products[0]
-            missing[name] = [str(_dataset_dir(data_dir, name) / fns[0])]
-        out["bathymetry"] = bathy
-        out["bedmachine"] = _first_existing(_dataset_dir(data_dir, "bedmachine_antarctica"),
-                                            ["BedMachineAntarctica-v3.nc",
-                                             "BedMachineAntarctica_2020-07-15_v02.nc"])
+        out.update(_bathymetry_files(data_dir, bathymetry, missing))
     if "chlorophyll" in fields:
-        out["chlorophyll"] = need("neo_chlorophyll", [f"MY1DMM_CHLORA_{y}-{m:02d}.FLOAT.TIFF"
-                                                      for y in yrs for m in range(1, 13)])
+        out["chlorophyll"] = need("neo_chlorophyll", months("MY1DMM_CHLORA"))
     if "clouds" in fields:
-        out["cloud"] = need("neo_cloud_fraction", [f"MODAL2_M_CLD_FR_{y}-{m:02d}.FLOAT.TIFF"
-                                                   for y in yrs for m in range(1, 13)])
+        out["cloud"] = need("neo_cloud_fraction", months("MODAL2_M_CLD_FR"))
     if "ice" in fields:
         out["giomas"] = need("giomas", [f"heff.H{y}" for y in yrs])
         out["giomas_grid"] = need("giomas", ["grid.dat"])[0]
@@ -142,26 +121,69 @@ def real_input_files(data_dir, years=(2003, 2018), fields=tuple(REAL_FIELD_DATAS
         out["icemotion"] = need("nsidc_icemotion", [
             f"icemotion_daily_sh_25km_{y}0101_{y}1231_v4.1.nc" for y in yrs])
     if "tides" in fields:
-        cats = _dataset_dir(data_dir, "cats2008")
-        try:
-            find_cats2008(cats)
-            out["cats2008"] = cats
-        except InputError:
-            missing["cats2008"] = [str(cats / "CATS2008_v2023/CATS2008_v2023.nc") + " (or "
-                                   + str(cats / "CATS2008/grid_CATS2008") + " + uv.CATS2008.out)"]
+        out.update(_cats2008_folder(data_dir, missing))
     if missing:
-        lines = []
-        for name, files in missing.items():
-            shown = files if len(files) <= 4 else [*files[:2], "…", files[-1]]
-            lines.append(f"{name}: {len(files)} file(s) missing: {', '.join(shown)} — "
-                         f"{how_to_get(name)}")
-        n = sum(len(f) for f in missing.values())
-        raise InputError(f"{n} input file(s) of the real build are missing:\n  "
-                         + "\n  ".join(lines), source=data_dir,
-                         fix="fetch or download them (see `featherstar data list`), or take "
-                             "the offline default for those fields (--source demo, or e.g. "
-                             "--chlorophyll default)")
+        _raise_missing(missing, data_dir)
     return out
+
+
+def _need_files(data_dir, name, filenames, missing):
+    """The files *filenames* of dataset *name* (None where absent, added to *missing*)."""
+    folder = _dataset_dir(data_dir, name)
+    found = []
+    for fn in filenames:
+        p = _first_existing(folder, [fn])
+        if p is None:
+            missing.setdefault(name, []).append(str(folder / fn))
+        found.append(p)
+    return found
+
+
+def _bathymetry_files(data_dir, bathymetry, missing):
+    """``bathymetry`` (the first product found, with its reader) and ``bedmachine``."""
+    products = [p for p in BATHYMETRY_PRODUCTS if bathymetry in (None, p[2])]
+    bathy = None
+    for name, fns, reader in products:
+        p = _first_existing(_dataset_dir(data_dir, name), fns)
+        if p is not None:
+            bathy = (p, reader)
+            break
+    if bathy is None:
+        name, fns, _ = products[0]
+        missing[name] = [str(_dataset_dir(data_dir, name) / fns[0])]
+    bedmachine = _first_existing(_dataset_dir(data_dir, "bedmachine_antarctica"),
+                                 ["BedMachineAntarctica-v3.nc",
+                                  "BedMachineAntarctica_2020-07-15_v02.nc"])
+    return {"bathymetry": bathy, "bedmachine": bedmachine}
+
+
+def _cats2008_folder(data_dir, missing):
+    """``cats2008`` (the model folder) when pyTMD's files are there, else added to *missing*."""
+    from .readers import find_cats2008
+
+    cats = _dataset_dir(data_dir, "cats2008")
+    try:
+        find_cats2008(cats)
+    except InputError:
+        missing["cats2008"] = [str(cats / "CATS2008_v2023/CATS2008_v2023.nc") + " (or "
+                               + str(cats / "CATS2008/grid_CATS2008") + " + uv.CATS2008.out)"]
+        return {}
+    return {"cats2008": cats}
+
+
+def _raise_missing(missing, data_dir):
+    """One :class:`InputError` listing the *missing* files by dataset, with how to get each."""
+    lines = []
+    for name, files in missing.items():
+        shown = files if len(files) <= 4 else [*files[:2], "…", files[-1]]
+        lines.append(f"{name}: {len(files)} file(s) missing: {', '.join(shown)} — "
+                     f"{how_to_get(name)}")
+    n = sum(len(f) for f in missing.values())
+    raise InputError(f"{n} input file(s) of the real build are missing:\n  "
+                     + "\n  ".join(lines), source=data_dir,
+                     fix="fetch or download them (see `featherstar data list`), or take "
+                         "the offline default for those fields (--source demo, or e.g. "
+                         "--chlorophyll default)")
 
 
 def _grid_only(da, keep=("time", "y", "x")):
