@@ -19,6 +19,7 @@ assembled into the ENV.nc contract (:mod:`.contract`).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import os
 
 import numpy as np
@@ -46,7 +47,7 @@ _YEARS_NOTE = ("synthetic years: climatological months modulated by the Antarcti
                "Circumpolar Wave (featherstar.environment.parametric)")
 
 
-def build_environment(sources: EnvironmentSources | None = None,  # noqa: C901
+def build_environment(sources: EnvironmentSources | None = None,
                       settings: DemoSettings | None = None) -> xr.Dataset:
     """ENV.nc with each field from the source *sources* names for it.
 
@@ -71,42 +72,16 @@ def build_environment(sources: EnvironmentSources | None = None,  # noqa: C901
         Before any work: every missing real file of the fields asked for, with how to get
         each dataset, and every missing ferret file with the apt command.
     """
-    from .default_fields import (
-        DEFAULT_FIELD_FILES,
-        default_currents,
-        default_monthly,
-        default_tide_transports,
-        demo_inputs,
-        monthly_time,
-    )
+    from .default_fields import demo_inputs, monthly_time
     from .grid import polar_stereographic_grid
-    from .readers.ferret import ferret_paths
-    from .real_fields import (
-        real_bathymetry,
-        real_currents,
-        real_ice_thickness,
-        real_input_files,
-        real_monthly,
-        real_tides,
-    )
-    from .tides import prediction_times, tidal_fields
+    from .real_fields import real_bathymetry
 
     sources = sources or EnvironmentSources()
     settings = settings or DemoSettings()
     first, last = parse_years(settings.years)
     settings = dataclasses.replace(settings, years=(first, last))
-    real, default = sources.real_fields, sources.default_fields
-    data_dir = sources.data_dir
-    files: dict = {}
-    if real:
-        if data_dir is None:
-            from .catalog import default_data_dir
-
-            data_dir = default_data_dir()
-        bathy = sources.bathymetry if sources.bathymetry in ("ibcso", "gebco") else None
-        files = real_input_files(data_dir, (first, last), real, bathymetry=bathy)
-    if default:
-        ferret_paths(sources.ferret_dir, {k for f in default for k in DEFAULT_FIELD_FILES[f]})
+    default = sources.default_fields
+    files, data_dir = _input_files(sources, (first, last))
 
     grid = polar_stereographic_grid(settings.resolution, settings.half_width)
     time = monthly_time(first, last)
@@ -116,6 +91,57 @@ def build_environment(sources: EnvironmentSources | None = None,  # noqa: C901
         inputs = demo_inputs(settings, sources.ferret_dir, fields=default, depth=depth)
         if depth is None:
             depth = inputs["depth"]
+    chl, cloud, thickness, cover = _monthly_fields(sources, files, inputs, settings, grid, time)
+    currents, ice_drift = _surface_currents(sources, files, inputs, settings, grid)
+    tides = _tides(sources, files, inputs, settings, grid, depth)
+
+    attrs = _build_attrs(sources, (first, last), data_dir)
+    env = assemble_environment(
+        grid, depth, chl, cloud, thickness, currents, tides, ice_drift=ice_drift,
+        ice_cover=cover, arm_length=settings.arm_length, cost_of_living=settings.cost_of_living,
+        suess_cap=settings.suess_cap, workers=settings.workers,
+        coastal_boundary=settings.coastal_boundary, coastal_width=settings.coastal_width,
+        attrs=attrs)
+    if not sources.is_real("currents"):
+        env["geostrophic_valid"] = inputs["geostrophic_valid"] & env["ocean"]
+        env["geostrophic_valid"].attrs = dict(inputs["geostrophic_valid"].attrs,
+                                              grid_mapping="spatial_ref")
+    return env
+
+
+def _input_files(sources, years):
+    """The files of the real fields and the data directory, after checking every input.
+
+    Raises one :class:`InputError` for the missing real files of the fields asked for, then
+    one for the missing ferret files of the default ones, before any work is done.
+    """
+    from .default_fields import DEFAULT_FIELD_FILES
+    from .readers.ferret import ferret_paths
+    from .real_fields import real_input_files
+
+    real, default = sources.real_fields, sources.default_fields
+    data_dir = sources.data_dir
+    files: dict = {}
+    if real:
+        if data_dir is None:
+            from .catalog import default_data_dir
+
+            data_dir = default_data_dir()
+        bathy = sources.bathymetry if sources.bathymetry in ("ibcso", "gebco") else None
+        files = real_input_files(data_dir, years, real, bathymetry=bathy)
+    if default:
+        ferret_paths(sources.ferret_dir, {k for f in default for k in DEFAULT_FIELD_FILES[f]})
+    return files, data_dir
+
+
+def _monthly_fields(sources, files, inputs, settings, grid, time):
+    """Monthly chlorophyll, cloud fraction, ice thickness and ice cover, each from its source.
+
+    The ice cover exists only with the default ice (None otherwise).
+    """
+    from .default_fields import default_monthly
+    from .real_fields import real_ice_thickness, real_monthly
+
     chl = cloud = thickness = cover = None
     if inputs is not None:
         chl, cloud, thickness, cover = default_monthly(inputs, settings)
@@ -125,21 +151,39 @@ def build_environment(sources: EnvironmentSources | None = None,  # noqa: C901
         cloud = real_monthly(files["cloud"], "cloud_fraction", grid, time)
     if sources.is_real("ice"):
         thickness, cover = real_ice_thickness(files, grid, time), None
-    ice_drift = None
+    return chl, cloud, thickness, cover
+
+
+def _surface_currents(sources, files, inputs, settings, grid):
+    """Monthly surface currents and, with the real currents, the ice drift of their gaps."""
+    from .default_fields import default_currents
+    from .real_fields import real_currents
+
     if sources.is_real("currents"):
-        currents, ice_drift = real_currents(files, grid)
-    else:
-        currents = default_currents(inputs, settings.slope_current, settings.shelf_currents,
-                                    settings.pop_file)
+        return real_currents(files, grid)
+    return default_currents(inputs, settings.slope_current, settings.shelf_currents,
+                            settings.pop_file), None
+
+
+def _tides(sources, files, inputs, settings, grid, depth):
+    """Tidal fields over the prediction window of *settings*, real or parametric."""
+    from .default_fields import default_tide_transports
+    from .real_fields import real_tides
+    from .tides import prediction_times, tidal_fields
+
     times = prediction_times(settings.tide_start, settings.tide_days, settings.tide_step_hours)
     if sources.is_real("tides"):
-        tides = real_tides(files, grid, depth, workers=settings.workers, times=times,
-                           min_depth=settings.tide_min_depth)
-    else:
-        tu, tv, _ = default_tide_transports(inputs, settings)
-        tides = tidal_fields(tu, tv, depth, times=times, convergence=inputs,
-                             workers=settings.workers, min_depth=settings.tide_min_depth)
+        return real_tides(files, grid, depth, workers=settings.workers, times=times,
+                          min_depth=settings.tide_min_depth)
+    tu, tv, _ = default_tide_transports(inputs, settings)
+    return tidal_fields(tu, tv, depth, times=times, convergence=inputs,
+                        workers=settings.workers, min_depth=settings.tide_min_depth)
 
+
+def _build_attrs(sources, years, data_dir):
+    """Global attributes of a build: its sources, years and what the default fields are."""
+    first, last = years
+    real, default = sources.real_fields, sources.default_fields
     kind = sources.kind
     attrs = {"source": kind, "synthetic": 0, "field_sources": sources.describe(),
              "years": f"{first}-{last}"}
@@ -152,17 +196,7 @@ def build_environment(sources: EnvironmentSources | None = None,  # noqa: C901
             "the default fields have " + _YEARS_NOTE + "; the real ones observed years")
     if real:
         attrs["data_dir"] = str(data_dir)
-    env = assemble_environment(
-        grid, depth, chl, cloud, thickness, currents, tides, ice_drift=ice_drift,
-        ice_cover=cover, arm_length=settings.arm_length, cost_of_living=settings.cost_of_living,
-        suess_cap=settings.suess_cap, workers=settings.workers,
-        coastal_boundary=settings.coastal_boundary, coastal_width=settings.coastal_width,
-        attrs=attrs)
-    if not sources.is_real("currents"):
-        env["geostrophic_valid"] = inputs["geostrophic_valid"] & env["ocean"]
-        env["geostrophic_valid"].attrs = dict(inputs["geostrophic_valid"].attrs,
-                                              grid_mapping="spatial_ref")
-    return env
+    return attrs
 
 
 def demo_environment(settings: DemoSettings | None = None, folder=None) -> xr.Dataset:
@@ -227,7 +261,7 @@ def _compute(objs, workers):
         return dask.compute(*objs)
 
 
-def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.DataArray,  # noqa: C901
+def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.DataArray,
                          cloud_fraction: xr.DataArray, ice_thickness: xr.DataArray,
                          currents: xr.Dataset, tides: xr.Dataset, *,
                          ice_drift: xr.Dataset | None = None, ice_cover=None,
@@ -282,12 +316,48 @@ def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.Data
         ``habitable_share`` and ``habitable_share_south_of_60`` (year), ``years_habitable``,
         ``current_speed``, ``current_bearing``, ``tidal_*``.
     """
-    from .currents import coast_distance_of, mean_grid_currents, with_coastal_boundary
-    from .food import annual_mean, productivity_statistics, seabed_energy
-    from .production import monthly_npp
+    from .food import productivity_statistics
 
     ocean = depth.notnull() & (depth > 0)
     ocean_np = np.asarray(ocean.values)
+    prod, done = _monthly_maps(grid, depth, ocean, chl_sat, cloud_fraction, ice_thickness,
+                               ice_cover, suess_cap=suess_cap, workers=workers)
+    annual = done["annual"].astype("float64")
+    stats = productivity_statistics(annual, ocean, grid["lat"], arm_length=arm_length,
+                                    cost_of_living=cost_of_living)
+    cur = _mean_currents(currents, ice_drift, grid, ocean_np, min_months=min_months,
+                         coastal_boundary=coastal_boundary, coastal_width=coastal_width)
+
+    coords = {"y": grid["y"], "x": grid["x"]}
+    env = grid[["cell_area", "grid_convergence", "south_of_60"]].copy()
+    env["depth"] = depth.assign_coords(coords)
+    env["depth"].attrs.update({"units": "m", "positive": "down"})
+    env["ocean"] = xr.DataArray(ocean_np, dims=("y", "x"), coords=coords, attrs={
+        "long_name": "ocean cell (not land)",
+        "provenance": depth.attrs.get("provenance", "") + "; ocean = depth > 0"})
+    put = functools.partial(_put, env, coords)
+    _put_production_maps(put, prod, done, cloud_fraction, ice_thickness, ice_cover)
+    _put_energy_maps(env, put, prod, done, stats, suess_cap)
+    for name in ("current_x", "current_y", "current_speed", "current_bearing"):
+        put(name, cur[name].where(ocean), **cur[name].attrs)
+    for name in ("tidal_speed", "tidal_axis", "tidal_flood", "tidal_ebb", "tidal_speed_std",
+                 "tidal_axis_bearing", "tidal_excursion"):
+        if name in tides:
+            put(name, tides[name].where(ocean), **tides[name].attrs)
+    return _with_grid_mapping_and_attrs(env, grid, stats, tides, attrs)
+
+
+def _monthly_maps(grid, depth, ocean, chl_sat, cloud_fraction, ice_thickness, ice_cover, *,
+                  suess_cap, workers):
+    """The monthly NPP chain and its maps (time means, annual energy), computed in one pass.
+
+    Returns the (lazy) output of :func:`.production.monthly_npp`, for the provenance, and
+    the computed maps by key (``annual``, ``npp``, ``npp_std``, ``energy_std``, …, and
+    ``cover`` when *ice_cover* is given).
+    """
+    from .food import annual_mean, seabed_energy
+    from .production import monthly_npp
+
     lat = grid["lat"].drop_vars([c for c in ("lon", "lat") if c in grid["lat"].coords])
     if chl_sat.chunks is not None:
         lat = lat.chunk(dict(zip(("y", "x"), chl_sat.chunks[1:], strict=True)))
@@ -314,31 +384,31 @@ def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.Data
     if ice_cover is not None:
         lazy["cover"] = ice_cover.where(ocean).mean("time")
     keys = list(lazy)
-    done = dict(zip(keys, _compute([lazy[k] for k in keys], workers), strict=True))
-    annual = done["annual"].astype("float64")
-    stats = productivity_statistics(annual, ocean, grid["lat"], arm_length=arm_length,
-                                    cost_of_living=cost_of_living)
+    return prod, dict(zip(keys, _compute([lazy[k] for k in keys], workers), strict=True))
+
+
+def _mean_currents(currents, ice_drift, grid, ocean_np, *, min_months, coastal_boundary,
+                   coastal_width):
+    """Long-term mean current in grid axes, with the coastal boundary when asked."""
+    from .currents import coast_distance_of, mean_grid_currents, with_coastal_boundary
 
     cur = mean_grid_currents(currents, ice_drift, convergence=grid, min_months=min_months)
     if coastal_boundary:
         res = abs(float(grid["x"][1] - grid["x"][0]))
         cur = with_coastal_boundary(cur, coast_distance_of(ocean_np, res), convergence=grid,
                                     width=coastal_width)
+    return cur
 
-    dims = ("y", "x")
-    coords = {"y": grid["y"], "x": grid["x"]}
-    env = grid[["cell_area", "grid_convergence", "south_of_60"]].copy()
-    env["depth"] = depth.assign_coords(coords)
-    env["depth"].attrs.update({"units": "m", "positive": "down"})
-    env["ocean"] = xr.DataArray(ocean_np, dims=dims, coords=coords, attrs={
-        "long_name": "ocean cell (not land)",
-        "provenance": depth.attrs.get("provenance", "") + "; ocean = depth > 0"})
 
-    def put(name, da_, **at):
-        da_ = da_.drop_vars([c for c in da_.coords if c not in da_.dims], errors="ignore")
-        env[name] = da_.assign_coords({k: v for k, v in coords.items() if k in da_.dims})
-        env[name].attrs = at
+def _put(env, coords, name, da_, /, **attrs):
+    """``env[name] = da_`` on the grid's coordinates (other coordinates dropped), with *attrs*."""
+    da_ = da_.drop_vars([c for c in da_.coords if c not in da_.dims], errors="ignore")
+    env[name] = da_.assign_coords({k: v for k, v in coords.items() if k in da_.dims})
+    env[name].attrs = attrs
 
+
+def _put_production_maps(put, prod, done, cloud_fraction, ice_thickness, ice_cover):
+    """The NPP, chlorophyll, PAR, cloud and ice maps (means of the months) of ENV.nc."""
     npp_prov = prod["npp"].attrs["provenance"]
     put("npp", done["npp"], long_name="net primary production (combined ocean and sea ice), "
         "mean of all months", units="g m-2 d-1",
@@ -366,6 +436,13 @@ def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.Data
     if "cover" in done:
         put("ice_cover_mean", done["cover"], long_name="sea-ice cover, mean", units="1",
             provenance=ice_cover.attrs.get("provenance", "") + "; mean")
+
+
+def _put_energy_maps(env, put, prod, done, stats, suess_cap):
+    """Seabed energy (mean, std, max / mean / min year, annual) and habitability of ENV.nc."""
+    from .food import seabed_energy
+
+    npp_prov = prod["npp"].attrs["provenance"]
     eprov = stats["seabed_energy_mean"].attrs["provenance"]
     energy_mean = seabed_energy(env["npp"], env["depth"], suess_cap=suess_cap)
     put("seabed_energy", energy_mean, long_name="energy of organic matter reaching the seabed "
@@ -390,14 +467,11 @@ def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.Data
         **stats["years_habitable"].attrs)
     env["year"].attrs = {"long_name": "calendar year", "units": "1"}
 
-    for name in ("current_x", "current_y", "current_speed", "current_bearing"):
-        put(name, cur[name].where(ocean), **cur[name].attrs)
-    for name in ("tidal_speed", "tidal_axis", "tidal_flood", "tidal_ebb", "tidal_speed_std",
-                 "tidal_axis_bearing", "tidal_excursion"):
-        if name in tides:
-            put(name, tides[name].where(ocean), **tides[name].attrs)
+
+def _with_grid_mapping_and_attrs(env, grid, stats, tides, attrs):
+    """*env* with the grid mapping on its (y, x) maps, ``lon``/``lat`` and the global attributes."""
     for name in env.data_vars:
-        if env[name].dims[-2:] == dims:
+        if env[name].dims[-2:] == ("y", "x"):
             env[name].attrs["grid_mapping"] = "spatial_ref"
         env[name].encoding.pop("grid_mapping", None)
     env = env.assign_coords(lon=grid["lon"], lat=grid["lat"])
