@@ -200,7 +200,7 @@ def _build_attrs(sources, years, data_dir):
 
 
 def demo_environment(settings: DemoSettings | None = None, folder=None) -> xr.Dataset:
-    """The default environment from ferret-datasets (issue 3 §10; :mod:`.default_fields`).
+    """The default environment from ferret-datasets (:mod:`.default_fields`; docs/decisions.md).
 
     Parameters
     ----------
@@ -479,7 +479,7 @@ def _with_grid_mapping_and_attrs(env, grid, stats, tides, attrs):
         "title": "FeatherStar environment (ENV.nc)", "Conventions": "CF-1.8",
         "resolution": grid.attrs["resolution"], "half_width": grid.attrs["half_width"],
         "habitability_threshold": stats.attrs["habitability_threshold"],
-        "references": "thesis Sec 4.7, 5.7; SPEC section 8; issue 3",
+        "references": "thesis Sec 4.7, 5.7; SPEC section 8",
         "featherstar_version": __version__,
         **{k: stats.attrs[k] for k in ("most_productive_year", "least_productive_year")
            if k in stats.attrs},

@@ -1,4 +1,4 @@
-"""The ENV.nc contract: the one place that says what an environment holds (issue 10 item 2).
+"""The ENV.nc contract: the one place that says what an environment holds.
 
 Builders (:mod:`.builder`, :func:`.synthetic.synthetic_environment`) produce it; the
 dispersal engine consumes it; nobody else re-lists its variables. :data:`VARIABLES` is the

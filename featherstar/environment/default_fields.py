@@ -1,4 +1,4 @@
-"""The offline default fields of the environment (``--source demo``; issue 3 §10).
+"""The offline default fields of the environment (``--source demo``; docs/decisions.md).
 
 On the model grid from Debian's ``ferret-datasets`` (:mod:`.readers.ferret`) and the
 parametric climatologies of :mod:`.parametric`, one function per field so that a build can

@@ -1,4 +1,4 @@
-"""Settings of the environment build and of its offline default fields (issue 3 §10).
+"""Settings of the environment build and of its offline default fields.
 
 :class:`DemoSettings` holds every parameter of a build — grid, years, the physics of the
 default fields (geostrophy, Ekman layer, COADS ice cover, the parametric climatologies of
@@ -35,7 +35,7 @@ SHELF_CURRENTS = ("parametric", "pop")
 
 @dataclass(frozen=True)
 class DemoSettings:
-    """Parameters of the demo build (all have the documented defaults of issue 3 §10).
+    """Parameters of the demo build (all have the documented defaults of docs/decisions.md).
 
     Attributes
     ----------

@@ -1,4 +1,4 @@
-"""Old import path of the environment build (issue 10 split it; kept for existing notebooks).
+"""Old import path of the environment build (split into the modules below; kept for notebooks).
 
 The build is now :mod:`.builder` (:func:`~.builder.build_environment`,
 :func:`~.builder.demo_environment`, :func:`~.builder.real_environment`,

@@ -1,6 +1,6 @@
 """Parametric climatologies of the demo environment: chlorophyll, sea ice, tides, years.
 
-The default environment (``featherstar env build --source demo``, issue 3 §10) takes
+The default environment (``featherstar env build --source demo``, docs/decisions.md) takes
 bathymetry, currents, clouds and part of the sea-ice cover from the NOAA/PMEL climatologies of
 Debian's ``ferret-datasets`` (:mod:`.demo`). Three inputs of the thesis's chain have no
 counterpart there: surface chlorophyll, sea-ice thickness (and cover where COADS has no data)

@@ -1,4 +1,4 @@
-"""Parametric Antarctic Slope Current and Antarctic Coastal Current (issue 12 item 4; SPEC §8).
+"""Parametric Antarctic Slope Current and Antarctic Coastal Current (SPEC §8).
 
 The default environment's background current is the surface geostrophy of the Levitus (1982)
 1° climatology plus the 0–30 m Ekman drift (:mod:`.demo`). A 1° T/S climatology cannot resolve

@@ -1,4 +1,4 @@
-"""Which source each field of an environment build takes (issue 10 item 1).
+"""Which source each field of an environment build takes.
 
 Six fields — ``bathymetry``, ``chlorophyll``, ``clouds``, ``ice``, ``currents``, ``tides`` —
 each from the offline default (``"default"``: ferret-datasets and the parametric climatologies,

@@ -2,7 +2,7 @@
 
 :func:`synthetic_environment` builds a world centred on the South Pole (x = y = 0) on
 EPSG:3031 with a flat seabed, constant NPP and uniform currents in grid axes, satisfying the
-ENV.nc contract of the dispersal engine (issue 3 item 8):
+ENV.nc contract of the dispersal engine:
 
 dims ``(y, x)``; coordinates ``x``, ``y`` (m), ``lon``, ``lat``; variables ``depth`` (m,
 positive down, NaN on land), ``ocean`` (bool), ``npp`` (g_C m-2 d-1), ``seabed_energy`` with
@@ -57,7 +57,7 @@ def synthetic_environment(
     tidal_axis: float = 0.0,
     suess_cap: bool = True,
 ) -> xr.Dataset:
-    """Idealised environment centred on the South Pole (ENV.nc contract, issue 3 item 8).
+    """Idealised environment centred on the South Pole (the ENV.nc contract).
 
     Parameters
     ----------
