@@ -164,12 +164,10 @@ def spencer_equation_of_time(day_of_year, hour=12.0, days_in_year=365):
 
     Parameters
     ----------
-    day_of_year : array_like
-        Day of the year, 1 = 1 January.
-    hour : array_like, optional
-        Hour of the day (UTC), h.
-    days_in_year : array_like, optional
-        365 or 366.
+    day_of_year, hour, days_in_year : array_like
+        As in :func:`spencer_declination` (day of the year; optional hour UTC in h, default
+        noon; optional 365 or 366): both series take the same fractional year γ
+        (:func:`fractional_year`).
 
     Returns
     -------
@@ -222,7 +220,7 @@ def solar_hour_angle(utc_hour, longitude, day_of_year, days_in_year=365):
     longitude : array_like
         Longitude, degrees east.
     day_of_year : array_like
-        Day of the year, 1 = 1 January.
+        Day of the year, 1 = 1 January (for the equation of time at ``utc_hour``).
     days_in_year : array_like, optional
         365 or 366.
 
@@ -321,7 +319,7 @@ def noon_solar_elevation(latitude, day_of_year, days_in_year=365):
     latitude : array_like
         Latitude, degrees north.
     day_of_year : array_like
-        Day of the year, 1 = 1 January.
+        Day of the year, 1 = 1 January (the declination is taken at 12 h UTC).
     days_in_year : array_like, optional
         365 or 366.
 
