@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from .._typing import ArrayLike, BoolArray, FloatArray
 from ..errors import InputError
 
 __all__ = [
@@ -41,7 +42,7 @@ def _provenance(what: str) -> str:
                       processing=what)
 
 
-def _check_depth(depth, name="depth"):
+def _check_depth(depth: ArrayLike | xr.DataArray, name: str = "depth") -> None:
     """Raise :class:`InputError` for negative depths (only on in-memory data)."""
     data = depth.data if isinstance(depth, xr.DataArray) else depth
     if isinstance(data, np.ndarray | float | int | np.generic | list | tuple):
@@ -54,7 +55,8 @@ def _check_depth(depth, name="depth"):
             )
 
 
-def suess_flux_ratio(depth, *, suess_cap: bool = True):
+def suess_flux_ratio(depth: ArrayLike | xr.DataArray, *,
+                     suess_cap: bool = True) -> FloatArray | xr.DataArray | float:
     """Fraction of surface production reaching depth z, 1/(0.0238 z + 0.212) (Suess 1980).
 
     Parameters
@@ -82,7 +84,8 @@ def suess_flux_ratio(depth, *, suess_cap: bool = True):
     return ratio
 
 
-def suess_carbon_flux(npp, depth, *, suess_cap: bool = True):
+def suess_carbon_flux(npp: ArrayLike | xr.DataArray, depth: ArrayLike | xr.DataArray, *,
+                      suess_cap: bool = True) -> FloatArray | xr.DataArray | float:
     """Carbon flux to the seabed, C_flux(z) = C_prod/(0.0238 z + 0.212) (Eq 4.93).
 
     Parameters
@@ -102,8 +105,9 @@ def suess_carbon_flux(npp, depth, *, suess_cap: bool = True):
     return npp * suess_flux_ratio(depth, suess_cap=suess_cap)
 
 
-def seabed_energy(npp, depth, *, suess_cap: bool = True,
-                  energy_per_carbon: float = ENERGY_PER_CARBON):
+def seabed_energy(npp: ArrayLike | xr.DataArray, depth: ArrayLike | xr.DataArray, *,
+                  suess_cap: bool = True, energy_per_carbon: float = ENERGY_PER_CARBON
+                  ) -> FloatArray | xr.DataArray | float:
     """Energy reaching the seabed, cal m-2 d-1 (Suess 1980 flux × Platt & Irwin 1973).
 
     Parameters
@@ -136,7 +140,8 @@ def seabed_energy(npp, depth, *, suess_cap: bool = True,
     return out
 
 
-def _species_defaults(arm_length, cost_of_living):
+def _species_defaults(arm_length: float | None,
+                      cost_of_living: float | None) -> tuple[float, float]:
     """Fill None with the default species' feeding radius and cost of living."""
     if arm_length is None or cost_of_living is None:
         from ..morphology.species import default_habitability
@@ -169,9 +174,11 @@ def habitability_threshold(arm_length: float | None = None,
     return cost_of_living / (np.pi * arm_length**2)
 
 
-def is_habitable(energy, *, arm_length: float | None = None,
+def is_habitable(energy: ArrayLike | xr.DataArray, *, arm_length: float | None = None,
                  cost_of_living: float | None = None,
-                 depth=None, depth_range=None):
+                 depth: ArrayLike | xr.DataArray | None = None,
+                 depth_range: tuple[float | None, float | None] | None = None
+                 ) -> BoolArray | xr.DataArray | bool:
     """Cells where the food on the seabed covers the cost of living, π·l²·E_avl ≥ C.
 
     Parameters
@@ -234,8 +241,8 @@ def productivity_statistics(
     *,
     arm_length: float | None = None,
     cost_of_living: float | None = None,
-    depth=None,
-    depth_range=None,
+    depth: xr.DataArray | None = None,
+    depth_range: tuple[float | None, float | None] | None = None,
     time_dim: str = "time",
 ) -> xr.Dataset:
     """Per-year food statistics of Fig 5.30-5.31 and the max / mean / min year maps.

@@ -22,8 +22,14 @@ from __future__ import annotations
 
 import calendar
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+from .._typing import ArrayLike, FloatArray
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 __all__ = [
     "EINSTEIN_PER_JOULE",
@@ -98,7 +104,8 @@ class FrouinCoefficients:
 # ---------------------------------------------------------------------------------------------
 
 
-def fractional_year(day_of_year, hour=12.0, days_in_year=365):
+def fractional_year(day_of_year: ArrayLike, hour: ArrayLike = 12.0,
+                    days_in_year: ArrayLike = 365) -> FloatArray:
     """Fractional year γ of the NOAA / Spencer series.
 
     Parameters
@@ -126,7 +133,8 @@ def fractional_year(day_of_year, hour=12.0, days_in_year=365):
     )
 
 
-def spencer_declination(day_of_year, hour=12.0, days_in_year=365):
+def spencer_declination(day_of_year: ArrayLike, hour: ArrayLike = 12.0,
+                        days_in_year: ArrayLike = 365) -> FloatArray:
     """Solar declination δ from Spencer's (1971) Fourier series.
 
     Parameters
@@ -159,7 +167,8 @@ def spencer_declination(day_of_year, hour=12.0, days_in_year=365):
     )
 
 
-def spencer_equation_of_time(day_of_year, hour=12.0, days_in_year=365):
+def spencer_equation_of_time(day_of_year: ArrayLike, hour: ArrayLike = 12.0,
+                             days_in_year: ArrayLike = 365) -> FloatArray:
     """Equation of time from Spencer's (1971) Fourier series.
 
     Parameters
@@ -188,7 +197,7 @@ def spencer_equation_of_time(day_of_year, hour=12.0, days_in_year=365):
     )
 
 
-def earth_sun_distance_ratio(day_of_year):
+def earth_sun_distance_ratio(day_of_year: ArrayLike) -> FloatArray:
     """Earth-Sun distance relative to its mean, d/d0 (thesis Eq 4.89).
 
     Parameters
@@ -210,7 +219,8 @@ def earth_sun_distance_ratio(day_of_year):
     return 1.0 - 0.01672 * np.cos(np.deg2rad(0.9856 * (doy - 4.0)))
 
 
-def solar_hour_angle(utc_hour, longitude, day_of_year, days_in_year=365):
+def solar_hour_angle(utc_hour: ArrayLike, longitude: ArrayLike, day_of_year: ArrayLike,
+                     days_in_year: ArrayLike = 365) -> FloatArray:
     """Solar hour angle ω (NOAA), zero at local solar noon, positive in the afternoon.
 
     Parameters
@@ -241,7 +251,8 @@ def solar_hour_angle(utc_hour, longitude, day_of_year, days_in_year=365):
     return (omega + np.pi) % (2.0 * np.pi) - np.pi
 
 
-def cos_solar_zenith(latitude, declination, hour_angle):
+def cos_solar_zenith(latitude: ArrayLike, declination: ArrayLike,
+                     hour_angle: ArrayLike) -> FloatArray:
     """Cosine of the solar zenith angle, cos θ = sin φ sin δ + cos φ cos δ cos ω.
 
     Parameters
@@ -264,7 +275,8 @@ def cos_solar_zenith(latitude, declination, hour_angle):
     )
 
 
-def solar_zenith_angle(latitude, longitude, day_of_year, utc_hour, days_in_year=365):
+def solar_zenith_angle(latitude: ArrayLike, longitude: ArrayLike, day_of_year: ArrayLike,
+                       utc_hour: ArrayLike, days_in_year: ArrayLike = 365) -> FloatArray:
     """Solar zenith angle θ at a place and time (NOAA / Spencer).
 
     Parameters
@@ -291,7 +303,7 @@ def solar_zenith_angle(latitude, longitude, day_of_year, utc_hour, days_in_year=
     return np.rad2deg(np.arccos(np.clip(cz, -1.0, 1.0)))
 
 
-def sunset_hour_angle(latitude, declination):
+def sunset_hour_angle(latitude: ArrayLike, declination: ArrayLike) -> FloatArray:
     """Half-length of the day as an hour angle, ω0 = arccos(−tan φ tan δ).
 
     Parameters
@@ -311,7 +323,8 @@ def sunset_hour_angle(latitude, declination):
     return np.arccos(np.clip(x, -1.0, 1.0))
 
 
-def noon_solar_elevation(latitude, day_of_year, days_in_year=365):
+def noon_solar_elevation(latitude: ArrayLike, day_of_year: ArrayLike,
+                         days_in_year: ArrayLike = 365) -> FloatArray:
     """Solar elevation at local solar noon, α_noon = 90° − |φ − δ|.
 
     Parameters
@@ -337,7 +350,8 @@ def noon_solar_elevation(latitude, day_of_year, days_in_year=365):
 # ---------------------------------------------------------------------------------------------
 
 
-def frouin_clear_sky_par(cos_zenith, day_of_year, coefficients: FrouinCoefficients | None = None):
+def frouin_clear_sky_par(cos_zenith: ArrayLike, day_of_year: ArrayLike,
+                         coefficients: FrouinCoefficients | None = None) -> FloatArray:
     """Instantaneous clear-sky PAR irradiance at the sea surface (Frouin et al. 1989, Eq 4.88).
 
     Parameters
@@ -381,13 +395,13 @@ def frouin_clear_sky_par(cos_zenith, day_of_year, coefficients: FrouinCoefficien
 
 
 def daily_clear_sky_par(
-    latitude,
-    day_of_year,
-    days_in_year=365,
+    latitude: ArrayLike,
+    day_of_year: ArrayLike,
+    days_in_year: ArrayLike = 365,
     *,
     n_nodes: int = 48,
     coefficients: FrouinCoefficients | None = None,
-):
+) -> FloatArray:
     """Daily-integrated clear-sky PAR, Frouin et al. (1989) over the daylight hour angles.
 
     Parameters
@@ -427,7 +441,7 @@ def daily_clear_sky_par(
     return SECONDS_PER_DAY / (2.0 * np.pi) * integral
 
 
-def _month_days(year: int, month: int):
+def _month_days(year: int, month: int) -> tuple[FloatArray, int]:
     """Day-of-year numbers of one month and the length of its year."""
     first = sum(calendar.monthrange(year, m)[1] for m in range(1, month)) + 1
     n = calendar.monthrange(year, month)[1]
@@ -435,13 +449,13 @@ def _month_days(year: int, month: int):
 
 
 def monthly_clear_sky_par(
-    latitude,
+    latitude: ArrayLike,
     year: int,
     month: int,
     *,
     n_nodes: int = 48,
     coefficients: FrouinCoefficients | None = None,
-):
+) -> tuple[FloatArray, FloatArray]:
     """Mean daily clear-sky PAR of one month and the PAR-weighted noon solar elevation.
 
     Parameters
@@ -481,14 +495,14 @@ def monthly_clear_sky_par(
 
 
 def clear_sky_par_table(
-    years,
-    months,
+    years: ArrayLike,
+    months: ArrayLike,
     *,
     latitude_step: float = 0.05,
-    latitude_range=(-90.0, 90.0),
+    latitude_range: tuple[float, float] = (-90.0, 90.0),
     n_nodes: int = 48,
     coefficients: FrouinCoefficients | None = None,
-):
+) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Monthly clear-sky PAR and effective noon elevation on a latitude table.
 
     Clear-sky PAR depends on latitude and date only, so a grid's monthly fields are
@@ -527,7 +541,7 @@ def clear_sky_par_table(
     months = np.atleast_1d(np.asarray(months, dtype=int))
     par = np.empty((years.size, lats.size))
     alpha = np.empty_like(par)
-    cache: dict[tuple[int, bool], tuple[np.ndarray, np.ndarray]] = {}
+    cache: dict[tuple[int, bool], tuple[FloatArray, FloatArray]] = {}
     for i, (y, m) in enumerate(zip(years, months, strict=True)):
         key = (int(m), calendar.isleap(int(y)))
         if key not in cache:
@@ -543,7 +557,10 @@ def clear_sky_par_table(
 # ---------------------------------------------------------------------------------------------
 
 
-def antoine_morel_cloud_factor(cloud_fraction, noon_elevation, *, f_vis=0.46, ceiling=0.95):
+def antoine_morel_cloud_factor(cloud_fraction: ArrayLike | xr.DataArray,
+                               noon_elevation: ArrayLike | xr.DataArray, *,
+                               f_vis: float = 0.46,
+                               ceiling: float = 0.95) -> FloatArray | xr.DataArray:
     """Cloud transmission factor of PAR (Antoine & Morel 1996, Eq A12; thesis Eq 4.86-4.87).
 
     Parameters
@@ -577,7 +594,9 @@ def antoine_morel_cloud_factor(cloud_fraction, noon_elevation, *, f_vis=0.46, ce
 cloud_factor = antoine_morel_cloud_factor
 
 
-def par_to_einstein(par, einstein_per_joule=EINSTEIN_PER_JOULE):
+def par_to_einstein(par: ArrayLike | xr.DataArray,
+                    einstein_per_joule: float = EINSTEIN_PER_JOULE
+                    ) -> FloatArray | xr.DataArray | float:
     """Convert PAR from energy to quanta.
 
     Parameters

@@ -14,9 +14,12 @@ Every function works on NumPy arrays and on xarray DataArrays (lazy dask arrays 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 import xarray as xr
 
+from .._typing import ArrayLike, BoolArray, FloatArray
 from .light import (
     EINSTEIN_PER_JOULE,
     FrouinCoefficients,
@@ -50,7 +53,7 @@ ICE_CHLOROPHYLL = {
 _NPP_STANDARD_NAME = "net_primary_productivity_of_biomass_expressed_as_carbon"
 
 
-def _provenance(what: str, inputs=()) -> str:
+def _provenance(what: str, inputs: Sequence[str] = ()) -> str:
     from .. import __version__
     from .grid import provenance
 
@@ -59,7 +62,9 @@ def _provenance(what: str, inputs=()) -> str:
                       processing=text)
 
 
-def antoine_morel_chl_tot(chl_sat, *, valid_range=CHL_SAT_VALID_RANGE, clip: bool = True):
+def antoine_morel_chl_tot(chl_sat: ArrayLike | xr.DataArray, *,
+                          valid_range: tuple[float, float] = CHL_SAT_VALID_RANGE,
+                          clip: bool = True) -> FloatArray | xr.DataArray:
     """Column-integrated chlorophyll from surface chlorophyll (Antoine & Morel 1996; Eq 4.90).
 
     Parameters
@@ -94,7 +99,9 @@ def antoine_morel_chl_tot(chl_sat, *, valid_range=CHL_SAT_VALID_RANGE, clip: boo
     return 10.0**y
 
 
-def chl_sat_out_of_range(chl_sat, *, valid_range=CHL_SAT_VALID_RANGE):
+def chl_sat_out_of_range(chl_sat: ArrayLike | xr.DataArray, *,
+                         valid_range: tuple[float, float] = CHL_SAT_VALID_RANGE
+                         ) -> BoolArray | xr.DataArray | bool:
     """Flag surface chlorophyll outside the validity range of Eq 4.90.
 
     Parameters
@@ -112,7 +119,8 @@ def chl_sat_out_of_range(chl_sat, *, valid_range=CHL_SAT_VALID_RANGE):
     return (chl_sat < valid_range[0]) | (chl_sat > valid_range[1])
 
 
-def ice_chlorophyll_climatology(month, source: str = "saenz_arrigo"):
+def ice_chlorophyll_climatology(month: ArrayLike | xr.DataArray,
+                                source: str = "saenz_arrigo") -> FloatArray | xr.DataArray:
     """Monthly sea-ice chlorophyll of Tab 4.6.
 
     Parameters
@@ -148,7 +156,8 @@ def ice_chlorophyll_climatology(month, source: str = "saenz_arrigo"):
     return table[np.asarray(month, dtype=int) - 1]
 
 
-def little_relative_light(ice_thickness):
+def little_relative_light(ice_thickness: ArrayLike | xr.DataArray
+                          ) -> FloatArray | xr.DataArray | float:
     """Relative light left under sea ice, I_rel = 0.04/(h + 0.04) (Eq 4.91).
 
     Parameters
@@ -168,8 +177,9 @@ def little_relative_light(ice_thickness):
     return 0.04 / (ice_thickness + 0.04)
 
 
-def ice_chlorophyll(ice_thickness, month, *, source: str = "saenz_arrigo",
-                    min_thickness: float = 0.05):
+def ice_chlorophyll(ice_thickness: ArrayLike | xr.DataArray, month: ArrayLike | xr.DataArray,
+                    *, source: str = "saenz_arrigo",
+                    min_thickness: float = 0.05) -> FloatArray | xr.DataArray:
     """Photosynthetically effective ice-algae chlorophyll, Tab 4.6 × I_rel(h) (Eq 4.91).
 
     Parameters
@@ -215,7 +225,8 @@ def light_utilisation_index(a_star: float = 16.0, phi_u: float = 0.010) -> float
     return 12.0 / 4.6 * a_star * phi_u
 
 
-def morel_npp(par, chl_tot, psi=None):
+def morel_npp(par: ArrayLike | xr.DataArray, chl_tot: ArrayLike | xr.DataArray,
+              psi: float | None = None) -> FloatArray | xr.DataArray | float:
     """Net primary production P = PAR · Chl_tot · Ψ_l (Morel 1991; Eq 4.85).
 
     Parameters
@@ -241,7 +252,8 @@ def morel_npp(par, chl_tot, psi=None):
     return par * (chl_tot * 1e-3) * psi
 
 
-def _interp_rows(table, lat, *, table_lat, ndim):
+def _interp_rows(table: np.ndarray, lat: np.ndarray, *, table_lat: FloatArray,
+                 ndim: int) -> FloatArray:
     """Interpolate each time row of ``table`` (T, [1, ...,] L) at the cells ``lat``."""
     tab = np.asarray(table).reshape(table.shape[0], table.shape[-1])
     lat = np.asarray(lat)
@@ -254,7 +266,8 @@ def _interp_rows(table, lat, *, table_lat, ndim):
 
 def clear_sky_fields(latitude: xr.DataArray, time: xr.DataArray, *, latitude_step: float = 0.05,
                      n_nodes: int = 48, coefficients: FrouinCoefficients | None = None,
-                     time_chunks=None):
+                     time_chunks: int | tuple[int, ...] | None = None
+                     ) -> tuple[xr.DataArray, xr.DataArray]:
     """Monthly-mean clear-sky PAR and effective noon elevation on a grid.
 
     Parameters
@@ -328,7 +341,8 @@ def clear_sky_fields(latitude: xr.DataArray, time: xr.DataArray, *, latitude_ste
     return par_clear, noon
 
 
-def _attrs(long_name, units, what, inputs=(), standard_name=None):
+def _attrs(long_name: str, units: str, what: str, inputs: Sequence[str] = (),
+           standard_name: str | None = None) -> dict[str, str]:
     attrs = {"long_name": long_name, "units": units, "provenance": _provenance(what, inputs)}
     if standard_name:
         attrs["standard_name"] = standard_name
@@ -347,7 +361,7 @@ def monthly_npp(
     phi_u: float = 0.010,
     f_vis: float = 0.46,
     einstein_per_joule: float = EINSTEIN_PER_JOULE,
-    chl_valid_range=CHL_SAT_VALID_RANGE,
+    chl_valid_range: tuple[float, float] = CHL_SAT_VALID_RANGE,
     latitude_step: float = 0.05,
     coefficients: FrouinCoefficients | None = None,
 ) -> xr.Dataset:
