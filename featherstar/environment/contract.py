@@ -18,12 +18,14 @@ writes them) or ``seabed_energy`` with a ``year`` dimension.
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
+from .._typing import BoolArray, FloatArray, PathLike
 from ..errors import InputError
 from .food import habitability_threshold
 from .grid import GRID_CRS, check_grid
@@ -122,7 +124,7 @@ VALUE_RANGES = {v.name: (v.low, v.high, v.units, v.where) for v in VARIABLES
 # ---------------------------------------------------------------------------------------------
 # Open
 # ---------------------------------------------------------------------------------------------
-def open_environment(path, *, load: bool = False) -> xr.Dataset:
+def open_environment(path: PathLike, *, load: bool = False) -> xr.Dataset:
     """Open ENV.nc (lazy, or into memory with *load*), or one :class:`InputError` naming it.
 
     Raises
@@ -144,7 +146,7 @@ def open_environment(path, *, load: bool = False) -> xr.Dataset:
                          fix=_FIX + " (partial outputs are never written)") from None
 
 
-def load_environment(path, *, productivity: str = "max") -> xr.Dataset:
+def load_environment(path: PathLike, *, productivity: str = "max") -> xr.Dataset:
     """Open ENV.nc into memory and validate it for a run (:func:`validate_environment`).
 
     Parameters
@@ -167,9 +169,12 @@ def load_environment(path, *, productivity: str = "max") -> xr.Dataset:
 # ---------------------------------------------------------------------------------------------
 # Validate
 # ---------------------------------------------------------------------------------------------
-def require_variables(ds: xr.Dataset, names=None, source=None) -> None:
-    """Raise one :class:`InputError` naming the missing variables (default: the required
-    ones and the coordinates ``x``, ``y``, ``lat``).
+def require_variables(ds: xr.Dataset, names: Iterable[str] | None = None,
+                      source: PathLike | None = None) -> None:
+    """Raise one :class:`InputError` naming the missing variables.
+
+    The variables checked are *names*, by default the required ones and the coordinates
+    ``x``, ``y``, ``lat``.
     """
     names = (*ENV_REQUIRED_VARIABLES, "x", "y", "lat") if names is None else names
     missing = [v for v in names if v not in ds.variables]
@@ -187,7 +192,8 @@ def annual_energy(env: xr.Dataset) -> xr.DataArray | None:
     return None
 
 
-def validate_environment(env: xr.Dataset, source=None, *, productivity: str = "max") -> None:
+def validate_environment(env: xr.Dataset, source: PathLike | None = None, *,
+                         productivity: str = "max") -> None:
     """Check that *env* satisfies the ENV.nc contract for a dispersal run.
 
     Parameters
@@ -229,12 +235,12 @@ def validate_environment(env: xr.Dataset, source=None, *, productivity: str = "m
     validate_values(env, source)
 
 
-def _first_cell(mask: np.ndarray, dims) -> str:
+def _first_cell(mask: BoolArray, dims: Sequence[str]) -> str:
     index = np.unravel_index(int(np.flatnonzero(mask)[0]), mask.shape)
     return ", ".join(f"{d}={i}" for d, i in zip(dims, index, strict=True))
 
 
-def validate_values(env: xr.Dataset, source=None) -> None:
+def validate_values(env: xr.Dataset, source: PathLike | None = None) -> None:
     """Check the values of the variables: finite and physically possible.
 
     Every variable of :data:`VALUE_RANGES` present in *env* must be finite and within its
@@ -287,16 +293,19 @@ def validate_values(env: xr.Dataset, source=None) -> None:
 # ---------------------------------------------------------------------------------------------
 # Describe
 # ---------------------------------------------------------------------------------------------
-def _percentile(values: np.ndarray, q: float):
+def _percentile(values: FloatArray, q: float) -> float | None:
     values = values[np.isfinite(values)]
     return float(np.percentile(values, q)) if values.size else None
 
 
-def _mean(values: np.ndarray):
+def _mean(values: FloatArray) -> float | None:
     values = values[np.isfinite(values)]
     return float(values.mean()) if values.size else None
+
+
 def environment_info(ds: xr.Dataset, *, arm_length: float | None = None,
-                     cost_of_living: float | None = None, source=None) -> dict:
+                     cost_of_living: float | None = None,
+                     source: PathLike | None = None) -> dict:
     """Summary of an environment (the keys of ``featherstar env info --json``).
 
     Parameters
@@ -333,14 +342,14 @@ def environment_info(ds: xr.Dataset, *, arm_length: float | None = None,
     south = ocean & (lat <= -60.0)
     threshold = habitability_threshold(arm_length, cost_of_living)
 
-    def share(name, mask):
+    def share(name: str, mask: BoolArray) -> float | None:
         energy = np.asarray(ds[name].values, dtype=float)
         n = int(mask.sum())
         if n == 0:
             return None
         return float(((energy >= threshold) & mask).sum() / n)
 
-    def values(name, mask=ocean):
+    def values(name: str, mask: BoolArray = ocean) -> FloatArray:
         return np.asarray(ds[name].values, dtype=float)[mask]
 
     speed = np.hypot(values("current_x"), values("current_y"))
@@ -387,8 +396,10 @@ def environment_info(ds: xr.Dataset, *, arm_length: float | None = None,
 # Write
 # ---------------------------------------------------------------------------------------------
 def environment_encoding(ds: xr.Dataset) -> dict:
-    """NetCDF encoding of ENV.nc: zlib level 1 everywhere; the required variables float64,
-    every other floating variable float32 (to keep the file small).
+    """NetCDF encoding of ENV.nc, variable by variable (for :meth:`xarray.Dataset.to_netcdf`).
+
+    zlib level 1 everywhere; the required variables float64, every other floating variable
+    float32 (to keep the file small).
     """
     enc = {}
     for name, var in ds.data_vars.items():
@@ -401,7 +412,7 @@ def environment_encoding(ds: xr.Dataset) -> dict:
     return enc
 
 
-def write_environment(ds: xr.Dataset, path, *, check: bool = True) -> Path:
+def write_environment(ds: xr.Dataset, path: PathLike, *, check: bool = True) -> Path:
     """Write ENV.nc atomically (:func:`.grid.write_netcdf`) with :func:`environment_encoding`.
 
     Parameters

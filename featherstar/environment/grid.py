@@ -26,6 +26,7 @@ Snyder, J. P. (1987). Map Projections — A Working Manual. USGS Professional Pa
 from __future__ import annotations
 
 import datetime as _dt
+from collections.abc import Iterable
 from pathlib import Path
 
 import numpy as np
@@ -33,6 +34,7 @@ import pyproj
 import rioxarray  # noqa: F401  (registers the .rio accessor)
 import xarray as xr
 
+from .._typing import ArrayLike, FloatArray, PathLike
 from ..errors import InputError
 from ..io import atomic_path
 
@@ -107,7 +109,7 @@ def _cell_count(resolution: float, half_width: float) -> int:
     return n
 
 
-def convergence_angle(crs, x, y) -> np.ndarray:
+def convergence_angle(crs: object, x: ArrayLike, y: ArrayLike) -> FloatArray:
     """Grid convergence γ (rad) of a projected CRS at projected points (x, y).
 
     γ is the counter-clockwise angle from the grid +x axis to local east, found by stepping
@@ -247,7 +249,7 @@ def grid_template(grid: xr.Dataset) -> xr.DataArray:
     return template.rio.write_crs(grid.rio.crs)
 
 
-def _angle(grid) -> xr.DataArray | np.ndarray:
+def _angle(grid: xr.Dataset | xr.DataArray | ArrayLike) -> xr.DataArray | ArrayLike:
     if isinstance(grid, xr.Dataset):
         if "grid_convergence" not in grid:
             raise InputError(
@@ -259,7 +261,9 @@ def _angle(grid) -> xr.DataArray | np.ndarray:
     return grid
 
 
-def rotate_to_grid(u_east, v_north, grid):
+def rotate_to_grid(u_east: ArrayLike | xr.DataArray, v_north: ArrayLike | xr.DataArray,
+                   grid: xr.Dataset | xr.DataArray | ArrayLike
+                   ) -> tuple[FloatArray | xr.DataArray, FloatArray | xr.DataArray]:
     """Rotate east/north vector components into grid x/y axes.
 
     Parameters
@@ -281,14 +285,16 @@ def rotate_to_grid(u_east, v_north, grid):
     return u_east * c - v_north * s, u_east * s + v_north * c
 
 
-def rotate_from_grid(u_x, u_y, grid):
+def rotate_from_grid(u_x: ArrayLike | xr.DataArray, u_y: ArrayLike | xr.DataArray,
+                     grid: xr.Dataset | xr.DataArray | ArrayLike
+                     ) -> tuple[FloatArray | xr.DataArray, FloatArray | xr.DataArray]:
     """Inverse of :func:`rotate_to_grid`: grid x/y components to east/north."""
     gamma = _angle(grid)
     c, s = np.cos(gamma), np.sin(gamma)
     return u_x * c + u_y * s, -u_x * s + u_y * c
 
 
-def _regular(values: np.ndarray, name: str, source) -> float:
+def _regular(values: FloatArray, name: str, source: PathLike | None) -> float:
     if values.ndim != 1 or values.size < 1:
         raise InputError(f"coordinate {name} must be 1-D", source=source, variable=name)
     if not np.all(np.isfinite(values)):
@@ -309,7 +315,9 @@ def _regular(values: np.ndarray, name: str, source) -> float:
     return float(steps.mean())
 
 
-def check_grid(ds, source=None, *, crs=GRID_CRS, like=None, require=()) -> None:
+def check_grid(ds: xr.Dataset | xr.DataArray, source: PathLike | None = None, *,
+               crs: str | None = GRID_CRS, like: xr.Dataset | xr.DataArray | None = None,
+               require: Iterable[str] = ()) -> None:
     """Validate that *ds* is on a regular grid in *crs* (and, optionally, the same as *like*).
 
     Parameters
@@ -374,7 +382,8 @@ def check_grid(ds, source=None, *, crs=GRID_CRS, like=None, require=()) -> None:
         )
 
 
-def write_netcdf(ds: xr.Dataset, path, *, check: bool = True, encoding=None) -> Path:
+def write_netcdf(ds: xr.Dataset, path: PathLike, *, check: bool = True,
+                 encoding: dict[str, dict] | None = None) -> Path:
     """Write *ds* to NetCDF-4 atomically: into a temporary file next to *path*, then renamed.
 
     A failed write leaves neither a partial *path* nor the temporary file behind.
