@@ -101,9 +101,24 @@ for the Antarctic ice shelves and seas. Ann. Glaciol. 34, 247–254 (magnitudes 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import NDArray
+
+from .._typing import ArrayLike, FloatArray
+
+if TYPE_CHECKING:
+    from typing import TypeAlias
+
+    from dask.array import Array as DaskArray
+
+    #: An argument of the formulas: a NumPy or dask array or a Python number (broadcastable).
+    FieldLike: TypeAlias = ArrayLike | DaskArray
+    #: A result of the formulas: a NumPy array, or a lazy dask array for dask arguments.
+    Field: TypeAlias = FloatArray | DaskArray
 
 __all__ = [
     "SYNTHETIC_TAG",
@@ -119,17 +134,17 @@ __all__ = [
 SYNTHETIC_TAG = "synthetic"
 
 
-def _gauss(x, centre, width):
+def _gauss(x: FieldLike, centre: float, width: float) -> Field:
     return np.exp(-0.5 * ((x - centre) / width) ** 2)
 
 
-def _lon_gauss(lon, centre, width):
+def _lon_gauss(lon: FieldLike, centre: float, width: float) -> Field:
     """Gaussian bump in longitude (degrees) with the circular distance."""
     d = (lon - centre + 180.0) % 360.0 - 180.0
     return np.exp(-0.5 * (d / width) ** 2)
 
 
-def month_distance(t, t_peak):
+def month_distance(t: FieldLike, t_peak: FieldLike) -> Field:
     """Circular distance in months between month-of-year times (period 12).
 
     Parameters
@@ -146,7 +161,7 @@ def month_distance(t, t_peak):
     return np.minimum(d, 12.0 - d)
 
 
-def seasonal_ice_cycle(t, t_min: float = 1.7, t_max: float = 8.7):
+def seasonal_ice_cycle(t: FieldLike, t_min: float = 1.7, t_max: float = 8.7) -> Field:
     """Asymmetric seasonal cycle w(t) of the sea-ice extent, 0 at the minimum, 1 at the maximum.
 
     Parameters
@@ -195,16 +210,16 @@ class InterannualVariation:
     chlorophyll_amplitude: float = 0.15
     ice_edge_amplitude: float = 1.0
 
-    def phase(self, lon, year, t=0.0):
+    def phase(self, lon: FieldLike, year: FieldLike, t: FieldLike = 0.0) -> Field:
         """cos(k·λ − 2π·(year + t/12 − year0)/P), dimensionless in [−1, 1]."""
         time = year + t / 12.0 - self.year0
         return np.cos(self.wavenumber * np.deg2rad(lon) - 2.0 * np.pi * time / self.period)
 
-    def chlorophyll_factor(self, lon, year, t=0.0):
+    def chlorophyll_factor(self, lon: FieldLike, year: FieldLike, t: FieldLike = 0.0) -> Field:
         """Multiplicative chlorophyll anomaly A = 1 + amp·a (dimensionless)."""
         return 1.0 + self.chlorophyll_amplitude * self.phase(lon, year, t)
 
-    def ice_edge_shift(self, lon, year, t=0.0):
+    def ice_edge_shift(self, lon: FieldLike, year: FieldLike, t: FieldLike = 0.0) -> Field:
         """Ice-edge shift δφ (degrees latitude; negative = further south, less ice)."""
         return -self.ice_edge_amplitude * self.phase(lon, year, t)
 
@@ -242,14 +257,15 @@ class ChlorophyllClimatology:
     shelf_depth: float = 1000.0
     shelf_transition: float = 150.0
 
-    def shelf_weight(self, depth):
+    def shelf_weight(self, depth: FieldLike) -> Field:
         """W(h) = 1/(1 + exp((h − h_shelf)/Δh)); 0 on land (NaN depth)."""
         arg = np.clip((depth - self.shelf_depth) / self.shelf_transition, -50.0, 50.0)
         weight = 1.0 / (1.0 + np.exp(arg))
         return np.where(np.isnan(depth), 0.0, weight)
 
-    def __call__(self, t, depth, lon=None, year=None,
-                 variation: InterannualVariation | None = None):
+    def __call__(self, t: FieldLike, depth: FieldLike, lon: FieldLike | None = None,
+                 year: FieldLike | None = None,
+                 variation: InterannualVariation | None = None) -> Field:
         """Chl_sat (mg m-3) at month-of-year time ``t``; no masking (see :meth:`masked`)."""
         pulse_open = np.exp(-0.5 * (month_distance(t, self.peak) / self.open_width) ** 2)
         pulse_bloom = np.exp(-0.5 * (month_distance(t, self.peak) / self.bloom_width) ** 2)
@@ -308,17 +324,19 @@ class SeaIceClimatology:
     polynya_peak: float = 0.0
     polynya_duration: float = 1.5
 
-    def _edge(self, base, bumps, lon):
+    def _edge(self, base: float, bumps: Sequence[tuple[float, float, float]],
+              lon: FieldLike) -> Field:
         out = base + 0.0 * lon
         for amp, centre, width in bumps:
             out = out + amp * _lon_gauss(lon, centre, width)
         return out
 
-    def cycle(self, t):
+    def cycle(self, t: FieldLike) -> Field:
         """Seasonal cycle w(t) in [0, 1] (:func:`seasonal_ice_cycle`)."""
         return seasonal_ice_cycle(t, self.t_min, self.t_max)
 
-    def edge_latitude(self, t, lon, year=None, variation: InterannualVariation | None = None):
+    def edge_latitude(self, t: FieldLike, lon: FieldLike, year: FieldLike | None = None,
+                      variation: InterannualVariation | None = None) -> Field:
         """Ice-edge latitude φ_edge (degrees) at time ``t`` and longitude ``lon``."""
         w = self.cycle(t)
         summer = self._edge(self.summer_edge, self.summer_bumps, lon)
@@ -328,7 +346,7 @@ class SeaIceClimatology:
             edge = edge + variation.ice_edge_shift(lon, year, t)
         return edge
 
-    def polynya_factor(self, t, coast_distance):
+    def polynya_factor(self, t: FieldLike, coast_distance: FieldLike) -> Field:
         """Share of the ice left by coastal polynyas, 1 − o·exp(−d/L_p)·S(t; σ_p).
 
         Parameters
@@ -342,10 +360,13 @@ class SeaIceClimatology:
                                / self.polynya_duration) ** 2)
         return 1.0 - self.polynya_opening * np.exp(-coast_distance / self.polynya_width) * pulse
 
-    def cover(self, t, lon, lat, year=None, variation: InterannualVariation | None = None,
-              coast_distance=None):
-        """Ice concentration in [0, 1]: clip(½ + (φ_edge − φ)/Δφ, 0, 1), opened by coastal
-        polynyas when ``coast_distance`` (m) is given.
+    def cover(self, t: FieldLike, lon: FieldLike, lat: FieldLike, year: FieldLike | None = None,
+              variation: InterannualVariation | None = None,
+              coast_distance: FieldLike | None = None) -> Field:
+        """Ice concentration in [0, 1]: clip(½ + (φ_edge − φ)/Δφ, 0, 1).
+
+        Opened by coastal polynyas (:meth:`polynya_factor`) when ``coast_distance`` (m) is
+        given.
         """
         edge = self.edge_latitude(t, lon, year, variation)
         cover = np.clip(0.5 + (edge - lat) / self.edge_width, 0.0, 1.0)
@@ -353,29 +374,32 @@ class SeaIceClimatology:
             cover = cover * self.polynya_factor(t, coast_distance)
         return cover
 
-    def weddell_weight(self, lon, lat):
+    def weddell_weight(self, lon: FieldLike, lat: FieldLike) -> Field:
         """Gaussian G(λ, φ) of the western Weddell Sea, 1 at its centre."""
         (lc, pc), (lw, pw) = self.weddell_centre, self.weddell_width
         return _lon_gauss(lon, lc, lw) * _gauss(lat, pc, pw)
 
     @property
     def weddell_amplitude(self) -> float:
-        """h_weddell (m): makes the 12-month mean at the Weddell centre equal
-        ``weddell_mean_thickness`` (ice cover there is 1 all year).
+        """h_weddell (m), the amplitude of the Weddell Sea's thick perennial ice.
+
+        It makes the 12-month mean at the Weddell centre equal ``weddell_mean_thickness``
+        (ice cover there is 1 all year).
         """
         months = np.arange(12) + 0.5
         pack = self.thickness_min + (self.thickness_max - self.thickness_min) * self.cycle(
             months)
         return float(self.weddell_mean_thickness - pack.mean())
 
-    def thickness(self, t, lon, lat):
+    def thickness(self, t: FieldLike, lon: FieldLike, lat: FieldLike) -> Field:
         """Thickness of the ice itself h_ice (m), not weighted by the cover."""
         w = self.cycle(t)
         pack = self.thickness_min + (self.thickness_max - self.thickness_min) * w
         return pack + self.weddell_amplitude * self.weddell_weight(lon, lat)
 
-    def effective_thickness(self, t, lon, lat, year=None,
-                            variation: InterannualVariation | None = None):
+    def effective_thickness(self, t: FieldLike, lon: FieldLike, lat: FieldLike,
+                            year: FieldLike | None = None,
+                            variation: InterannualVariation | None = None) -> Field:
         """Effective (cell-mean) thickness h_eff = cover·h_ice (m), as GIOMAS ``heff``."""
         return self.cover(t, lon, lat, year, variation) * self.thickness(t, lon, lat)
 
@@ -409,11 +433,11 @@ class TidalClimatology:
     slope_scale: float = 0.01
     wavenumber: int = 1
 
-    def speed_scale(self, depth):
+    def speed_scale(self, depth: FieldLike) -> Field | float:
         """Sum over constituents of the major-axis amplitude, Q0/(h + h_c) (m s-1)."""
         return self.transport_scale / (depth + self.shallow_depth)
 
-    def axis(self, depth, dx: float, east_angle):
+    def axis(self, depth: ArrayLike, dx: float, east_angle: ArrayLike) -> FloatArray:
         """Principal axis β (rad from grid x) on a grid with square cells of ``dx`` m.
 
         Parameters
@@ -435,7 +459,8 @@ class TidalClimatology:
         zy = (1.0 - s) * np.sin(2.0 * east_angle) + s * np.sin(2.0 * iso)
         return 0.5 * np.arctan2(zy, zx)
 
-    def grid_transports(self, depth, lon, axis):
+    def grid_transports(self, depth: ArrayLike, lon: ArrayLike, axis: ArrayLike
+                        ) -> dict[str, tuple[NDArray[np.complex128], NDArray[np.complex128]]]:
         """Complex transports (U_x, U_y) per constituent in grid axes, m² s-1.
 
         Returns

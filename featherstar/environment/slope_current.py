@@ -52,13 +52,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._typing import ArrayLike, BoolArray, FloatArray
 from ..errors import InputError
 
 __all__ = ["AntarcticSlopeCurrent", "antarctic_margin", "raised_cosine_step",
            "shelf_band_weight"]
 
 
-def raised_cosine_step(value, start: float, end: float):
+def raised_cosine_step(value: ArrayLike, start: float, end: float) -> FloatArray:
     """Smooth step from 0 at ``start`` to 1 at ``end`` (either order), ½(1 − cos πt).
 
     Parameters
@@ -80,9 +81,12 @@ def raised_cosine_step(value, start: float, end: float):
     return 0.5 * (1.0 - np.cos(np.pi * t))
 
 
-def shelf_band_weight(isobath_distance, inner: float = 60e3, outer: float = 120e3):
-    """Weight of the Antarctic shelf-and-slope band: 1 on the shelf and to ``inner`` offshore
-    of the isobath, falling (raised cosine) to 0 at ``outer``.
+def shelf_band_weight(isobath_distance: ArrayLike, inner: float = 60e3,
+                      outer: float = 120e3) -> FloatArray:
+    """Weight of the Antarctic shelf-and-slope band, from 1 on the shelf to 0 offshore.
+
+    1 on the shelf and to ``inner`` offshore of the isobath, falling (raised cosine) to 0 at
+    ``outer``.
 
     Parameters
     ----------
@@ -101,12 +105,13 @@ def shelf_band_weight(isobath_distance, inner: float = 60e3, outer: float = 120e
     return raised_cosine_step(isobath_distance, outer, inner)
 
 
-def _pole_index(x, y):
+def _pole_index(x: ArrayLike, y: ArrayLike) -> tuple[int, int]:
     return int(np.argmin(np.abs(np.asarray(y, float)))), int(np.argmin(np.abs(np.asarray(x,
                                                                                       float))))
 
 
-def antarctic_margin(depth, x, y, isobath: float = 1000.0):
+def antarctic_margin(depth: ArrayLike, x: ArrayLike, y: ArrayLike,
+                     isobath: float = 1000.0) -> tuple[BoolArray, BoolArray]:
     """The Antarctic continent and its shelf on an EPSG:3031 grid.
 
     Parameters
@@ -138,9 +143,12 @@ def antarctic_margin(depth, x, y, isobath: float = 1000.0):
     return continent, shelf
 
 
-def _along_contour(distance, x, y, smooth: float):
-    """Unit vector along the contours of ``distance`` with its increase to the right, i.e.
-    the lower values (the coast) on the left: t = (−n_y, n_x), n = ∇distance/|∇distance|.
+def _along_contour(distance: FloatArray, x: FloatArray, y: FloatArray,
+                   smooth: float) -> tuple[FloatArray, FloatArray]:
+    """Unit vector along the contours of ``distance`` with its increase to the right.
+
+    That is, the lower values (the coast) on the left: t = (−n_y, n_x),
+    n = ∇distance/|∇distance|, after a Gaussian smoothing of width *smooth* [m] (none at 0).
     """
     from scipy.ndimage import gaussian_filter
 
@@ -191,7 +199,7 @@ class AntarcticSlopeCurrent:
     wap_south: float = -69.0
     wap_lat_ramp: float = 1.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("slope_speed", "coastal_speed"):
             if not getattr(self, name) >= 0:
                 raise InputError(f"{name} must be >= 0, got {getattr(self, name)}",
@@ -201,7 +209,7 @@ class AntarcticSlopeCurrent:
                 raise InputError(f"{name} must be > 0, got {getattr(self, name)}",
                                  variable=name, fix="pass a jet width in m")
 
-    def wap_weight(self, lon, lat):
+    def wap_weight(self, lon: ArrayLike, lat: ArrayLike) -> FloatArray:
         """Factor of the slope jet, 0 at the WAP shelf break, 1 elsewhere.
 
         Parameters
@@ -223,7 +231,8 @@ class AntarcticSlopeCurrent:
         north = raised_cosine_step(lat, self.wap_south - half, self.wap_south + half)
         return 1.0 - inside_lon * north
 
-    def jets(self, depth, x, y, lon, lat):
+    def jets(self, depth: ArrayLike, x: ArrayLike, y: ArrayLike, lon: ArrayLike,
+             lat: ArrayLike) -> dict[str, FloatArray]:
         """Speeds and directions of the two jets on a grid.
 
         Parameters
@@ -274,7 +283,8 @@ class AntarcticSlopeCurrent:
                 "slope_tx": s_tx, "slope_ty": s_ty, "coastal_tx": c_tx, "coastal_ty": c_ty,
                 "isobath_distance": s, "coast_distance": d}
 
-    def grid_velocity(self, depth, x, y, lon, lat):
+    def grid_velocity(self, depth: ArrayLike, x: ArrayLike, y: ArrayLike, lon: ArrayLike,
+                      lat: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """The overlay current in grid axes.
 
         Parameters
