@@ -18,6 +18,7 @@ from pathlib import Path
 
 import pooch
 
+from .._typing import PathLike
 from ..errors import InputError
 
 __all__ = [
@@ -218,15 +219,16 @@ def default_data_dir() -> Path:
     return Path(env) if env else Path(pooch.os_cache("featherstar"))
 
 
-def _folder(source: DataSource, data_dir) -> Path:
+def _folder(source: DataSource, data_dir: PathLike | None) -> Path:
     if source.access == "apt":
         return Path(source.folder)
     return Path(data_dir or default_data_dir()) / (source.folder or source.name)
 
 
-def require_data_file(name: str, filename: str, data_dir=None) -> Path:
-    """Path of *filename* of dataset *name* in the data directory, or :class:`InputError`
-    naming the missing file and how to get it.
+def require_data_file(name: str, filename: str, data_dir: PathLike | None = None) -> Path:
+    """Path of *filename* of dataset *name* in the data directory.
+
+    Raises :class:`InputError` naming the missing file and how to get it when it is absent.
     """
     path = _folder(get_source(name), data_dir) / filename
     if not path.exists():
@@ -242,12 +244,14 @@ class ResumingDownloader:
     complete, after which pooch checks the hash and moves the file into place.
     """
 
-    def __init__(self, destination: Path, timeout: float = 60.0, chunk: int = 1 << 20):
+    def __init__(self, destination: PathLike, timeout: float = 60.0,
+                 chunk: int = 1 << 20) -> None:
         self.destination = Path(destination)
         self.timeout = timeout
         self.chunk = chunk
 
-    def __call__(self, url, output_file, pooch_obj=None):
+    def __call__(self, url: str, output_file: PathLike,
+                 pooch_obj: pooch.Pooch | None = None) -> None:
         import requests
 
         part = self.destination.with_name(self.destination.name + ".part")
@@ -269,7 +273,8 @@ class ResumingDownloader:
         part.unlink()
 
 
-def fetch(name: str | DataSource, data_dir=None, progress: bool = False) -> list[Path]:
+def fetch(name: str | DataSource, data_dir: PathLike | None = None,
+          progress: bool = False) -> list[Path]:
     """Download every file of dataset *name* into ``DATA_DIR/NAME`` (skips files present).
 
     Parameters

@@ -125,7 +125,7 @@ class DemoSettings:
     coastal_width: float = 25e3
 
 
-def parse_years(text) -> tuple[int, int]:
+def parse_years(text: str | int | tuple[int | str, ...] | list[int | str]) -> tuple[int, int]:
     """``"2003-2018"`` (or ``"2010"``, or a pair) → (first, last) year.
 
     Raises

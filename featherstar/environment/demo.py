@@ -7,6 +7,8 @@ fields :mod:`.default_fields`, the real ones :mod:`.real_fields`, the ferret-dat
 :mod:`.readers.ferret` and the geostrophy and Ekman physics :mod:`.currents`.
 """
 
+from __future__ import annotations
+
 from .builder import assemble_environment, build_environment, demo_environment, real_environment
 from .currents import (
     ekman_depth,

@@ -26,6 +26,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from .._typing import PathLike
 from ..errors import InputError
 
 __all__ = ["FIELDS", "REAL_NAMES", "EnvironmentSources", "load_sources"]
@@ -45,7 +46,7 @@ REAL_NAMES = {
 PRESETS = {"demo": "default", "real": "real", "mixed": "default"}
 
 
-def _choice(field: str, value, source=None) -> str:
+def _choice(field: str, value: object, source: PathLike | None = None) -> str:
     text = str(value).strip().lower()
     allowed = ("default", "real", *REAL_NAMES[field])
     if text not in allowed:
@@ -80,14 +81,16 @@ class EnvironmentSources:
     data_dir: str | Path | None = None
     ferret_dir: str | Path | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for f in FIELDS:
             object.__setattr__(self, f, _choice(f, getattr(self, f)))
 
     @classmethod
-    def preset(cls, source: str = "demo", **changes) -> EnvironmentSources:
-        """Every field from ``"demo"`` (offline default) or ``"real"``, then *changes*
-        (``"mixed"`` is the default preset with the per-field choices of *changes*).
+    def preset(cls, source: str = "demo", **changes: str | Path | None) -> EnvironmentSources:
+        """Every field from ``"demo"`` (offline default) or ``"real"``, then *changes*.
+
+        ``"mixed"`` is the default preset with the per-field choices of *changes*; changes
+        that are None are ignored.
         """
         kind = str(source).strip().lower()
         if kind not in PRESETS:
@@ -102,10 +105,12 @@ class EnvironmentSources:
 
     @property
     def real_fields(self) -> tuple[str, ...]:
+        """The fields taken from a real dataset, in the order of :data:`FIELDS`."""
         return tuple(f for f in FIELDS if self.is_real(f))
 
     @property
     def default_fields(self) -> tuple[str, ...]:
+        """The fields taken from the offline default, in the order of :data:`FIELDS`."""
         return tuple(f for f in FIELDS if not self.is_real(f))
 
     @property
@@ -119,7 +124,7 @@ class EnvironmentSources:
         return " ".join(f"{f}={getattr(self, f)}" for f in FIELDS)
 
 
-def load_sources(path, base: EnvironmentSources | None = None) -> EnvironmentSources:
+def load_sources(path: PathLike, base: EnvironmentSources | None = None) -> EnvironmentSources:
     """:class:`EnvironmentSources` from a TOML file (layout in the module docstring).
 
     Parameters

@@ -33,7 +33,8 @@ SYNTHETIC_HALF_WIDTH = 500_000.0
 SYNTHETIC_NPP = 0.19
 
 
-def _finite(value, name, *, positive=False, nonnegative=False):
+def _finite(value: object, name: str, *, positive: bool = False,
+            nonnegative: bool = False) -> float:
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -121,11 +122,11 @@ def synthetic_environment(
     shape = (ds.sizes["y"], ds.sizes["x"])
     dims = ("y", "x")
 
-    def prov(what):
+    def prov(what: str) -> str:
         return provenance("synthetic (featherstar.environment.synthetic)",
                           processing=f"synthetic idealised world: {what}")
 
-    def field(value, attrs, dtype=float):
+    def field(value: float | bool, attrs: dict[str, str], dtype: type = float) -> xr.DataArray:
         return xr.DataArray(np.full(shape, value, dtype=dtype), dims=dims, attrs=attrs)
 
     ds["depth"] = field(depth, {
