@@ -21,13 +21,19 @@ from __future__ import annotations
 import dataclasses
 import functools
 import os
+from collections.abc import Callable, Mapping, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 import xarray as xr
 
 from .. import __version__
+from .._typing import BoolArray, PathLike
 from .defaults import DemoSettings, parse_years
 from .sources import EnvironmentSources
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = ["assemble_environment", "build_environment", "demo_environment",
            "real_environment"]
@@ -109,7 +115,8 @@ def build_environment(sources: EnvironmentSources | None = None,
     return env
 
 
-def _input_files(sources, years):
+def _input_files(sources: EnvironmentSources,
+                 years: tuple[int, int]) -> tuple[dict, PathLike | None]:
     """The files of the real fields and the data directory, after checking every input.
 
     Raises one :class:`InputError` for the missing real files of the fields asked for, then
@@ -134,7 +141,10 @@ def _input_files(sources, years):
     return files, data_dir
 
 
-def _monthly_fields(sources, files, inputs, settings, grid, time):
+def _monthly_fields(sources: EnvironmentSources, files: dict, inputs: xr.Dataset | None,
+                    settings: DemoSettings, grid: xr.Dataset, time: pd.DatetimeIndex
+                    ) -> tuple[xr.DataArray | None, xr.DataArray | None,
+                               xr.DataArray | None, xr.DataArray | None]:
     """Monthly chlorophyll, cloud fraction, ice thickness and ice cover, each from its source.
 
     The ice cover exists only with the default ice (None otherwise).
@@ -154,7 +164,9 @@ def _monthly_fields(sources, files, inputs, settings, grid, time):
     return chl, cloud, thickness, cover
 
 
-def _surface_currents(sources, files, inputs, settings, grid):
+def _surface_currents(sources: EnvironmentSources, files: dict, inputs: xr.Dataset | None,
+                      settings: DemoSettings, grid: xr.Dataset
+                      ) -> tuple[xr.Dataset, xr.Dataset | None]:
     """Monthly surface currents and, with the real currents, the ice drift of their gaps."""
     from .default_fields import default_currents
     from .real_fields import real_currents
@@ -165,7 +177,8 @@ def _surface_currents(sources, files, inputs, settings, grid):
                             settings.pop_file), None
 
 
-def _tides(sources, files, inputs, settings, grid, depth):
+def _tides(sources: EnvironmentSources, files: dict, inputs: xr.Dataset | None,
+           settings: DemoSettings, grid: xr.Dataset, depth: xr.DataArray) -> xr.Dataset:
     """Tidal fields over the prediction window of *settings*, real or parametric."""
     from .default_fields import default_tide_transports
     from .real_fields import real_tides
@@ -180,7 +193,8 @@ def _tides(sources, files, inputs, settings, grid, depth):
                         workers=settings.workers, min_depth=settings.tide_min_depth)
 
 
-def _build_attrs(sources, years, data_dir):
+def _build_attrs(sources: EnvironmentSources, years: tuple[int, int],
+                 data_dir: PathLike | None) -> dict[str, str | int]:
     """Global attributes of a build: its sources, years and what the default fields are."""
     first, last = years
     real, default = sources.real_fields, sources.default_fields
@@ -199,7 +213,8 @@ def _build_attrs(sources, years, data_dir):
     return attrs
 
 
-def demo_environment(settings: DemoSettings | None = None, folder=None) -> xr.Dataset:
+def demo_environment(settings: DemoSettings | None = None,
+                     folder: PathLike | None = None) -> xr.Dataset:
     """The default environment from ferret-datasets (:mod:`.default_fields`; docs/decisions.md).
 
     Parameters
@@ -223,10 +238,11 @@ def demo_environment(settings: DemoSettings | None = None, folder=None) -> xr.Da
     return build_environment(EnvironmentSources(ferret_dir=folder), settings)
 
 
-def real_environment(data_dir, years=(2003, 2018), resolution: float | None = None,
+def real_environment(data_dir: PathLike, years: str | tuple[int, int] = (2003, 2018),
+                     resolution: float | None = None,
                      half_width: float | None = None, *, arm_length: float | None = None,
                      cost_of_living: float | None = None, suess_cap: bool = True,
-                     workers=None) -> xr.Dataset:
+                     workers: int | None = None) -> xr.Dataset:
     """ENV.nc from the thesis's real datasets (Sec 4.7) with the readers of :mod:`.readers`.
 
     Bathymetry (IBCSO, cubic), NEO chlorophyll and cloud fraction (bilinear), GIOMAS ice
@@ -254,7 +270,7 @@ def real_environment(data_dir, years=(2003, 2018), resolution: float | None = No
 # ---------------------------------------------------------------------------------------------
 # The chain and the ENV.nc contract
 # ---------------------------------------------------------------------------------------------
-def _compute(objs, workers):
+def _compute(objs: Sequence[xr.DataArray], workers: int | None) -> tuple[xr.DataArray, ...]:
     import dask
 
     with dask.config.set(scheduler="threads", num_workers=workers or os.cpu_count() or 1):
@@ -264,10 +280,12 @@ def _compute(objs, workers):
 def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.DataArray,
                          cloud_fraction: xr.DataArray, ice_thickness: xr.DataArray,
                          currents: xr.Dataset, tides: xr.Dataset, *,
-                         ice_drift: xr.Dataset | None = None, ice_cover=None,
+                         ice_drift: xr.Dataset | None = None,
+                         ice_cover: xr.DataArray | None = None,
                          arm_length: float | None = None,
                          cost_of_living: float | None = None,
-                         suess_cap: bool = True, min_months: int = 12, workers=None,
+                         suess_cap: bool = True, min_months: int = 12,
+                         workers: int | None = None,
                          coastal_boundary: bool = True, coastal_width: float = 25e3,
                          attrs: dict | None = None) -> xr.Dataset:
     """Run light → NPP → seabed energy → statistics → currents and assemble ENV.nc.
@@ -347,8 +365,11 @@ def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.Data
     return _with_grid_mapping_and_attrs(env, grid, stats, tides, attrs)
 
 
-def _monthly_maps(grid, depth, ocean, chl_sat, cloud_fraction, ice_thickness, ice_cover, *,
-                  suess_cap, workers):
+def _monthly_maps(grid: xr.Dataset, depth: xr.DataArray, ocean: xr.DataArray,
+                  chl_sat: xr.DataArray, cloud_fraction: xr.DataArray,
+                  ice_thickness: xr.DataArray, ice_cover: xr.DataArray | None, *,
+                  suess_cap: bool, workers: int | None
+                  ) -> tuple[xr.Dataset, dict[str, xr.DataArray]]:
     """The monthly NPP chain and its maps (time means, annual energy), computed in one pass.
 
     Returns the (lazy) output of :func:`.production.monthly_npp`, for the provenance, and
@@ -387,8 +408,9 @@ def _monthly_maps(grid, depth, ocean, chl_sat, cloud_fraction, ice_thickness, ic
     return prod, dict(zip(keys, _compute([lazy[k] for k in keys], workers), strict=True))
 
 
-def _mean_currents(currents, ice_drift, grid, ocean_np, *, min_months, coastal_boundary,
-                   coastal_width):
+def _mean_currents(currents: xr.Dataset, ice_drift: xr.Dataset | None, grid: xr.Dataset,
+                   ocean_np: BoolArray, *, min_months: int, coastal_boundary: bool,
+                   coastal_width: float) -> xr.Dataset:
     """Long-term mean current in grid axes, with the coastal boundary when asked."""
     from .currents import coast_distance_of, mean_grid_currents, with_coastal_boundary
 
@@ -400,14 +422,17 @@ def _mean_currents(currents, ice_drift, grid, ocean_np, *, min_months, coastal_b
     return cur
 
 
-def _put(env, coords, name, da_, /, **attrs):
+def _put(env: xr.Dataset, coords: Mapping[str, xr.DataArray], name: str, da_: xr.DataArray,
+         /, **attrs: object) -> None:
     """``env[name] = da_`` on the grid's coordinates (other coordinates dropped), with *attrs*."""
     da_ = da_.drop_vars([c for c in da_.coords if c not in da_.dims], errors="ignore")
     env[name] = da_.assign_coords({k: v for k, v in coords.items() if k in da_.dims})
     env[name].attrs = attrs
 
 
-def _put_production_maps(put, prod, done, cloud_fraction, ice_thickness, ice_cover):
+def _put_production_maps(put: Callable[..., None], prod: xr.Dataset,
+                         done: Mapping[str, xr.DataArray], cloud_fraction: xr.DataArray,
+                         ice_thickness: xr.DataArray, ice_cover: xr.DataArray | None) -> None:
     """The NPP, chlorophyll, PAR, cloud and ice maps (means of the months) of ENV.nc."""
     npp_prov = prod["npp"].attrs["provenance"]
     put("npp", done["npp"], long_name="net primary production (combined ocean and sea ice), "
@@ -438,7 +463,9 @@ def _put_production_maps(put, prod, done, cloud_fraction, ice_thickness, ice_cov
             provenance=ice_cover.attrs.get("provenance", "") + "; mean")
 
 
-def _put_energy_maps(env, put, prod, done, stats, suess_cap):
+def _put_energy_maps(env: xr.Dataset, put: Callable[..., None], prod: xr.Dataset,
+                     done: Mapping[str, xr.DataArray], stats: xr.Dataset,
+                     suess_cap: bool) -> None:
     """Seabed energy (mean, std, max / mean / min year, annual) and habitability of ENV.nc."""
     from .food import seabed_energy
 
@@ -468,7 +495,8 @@ def _put_energy_maps(env, put, prod, done, stats, suess_cap):
     env["year"].attrs = {"long_name": "calendar year", "units": "1"}
 
 
-def _with_grid_mapping_and_attrs(env, grid, stats, tides, attrs):
+def _with_grid_mapping_and_attrs(env: xr.Dataset, grid: xr.Dataset, stats: xr.Dataset,
+                                 tides: xr.Dataset, attrs: dict | None) -> xr.Dataset:
     """*env* with the grid mapping on its (y, x) maps, ``lon``/``lat`` and the global attributes."""
     for name in env.data_vars:
         if env[name].dims[-2:] == ("y", "x"):

@@ -33,11 +33,16 @@ ice_edge_amplitude=0)`` gives climatological months repeated.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from pathlib import Path
+from typing import TYPE_CHECKING
+
 import numpy as np
 import pandas as pd
 import xarray as xr
 
 from .. import __version__
+from .._typing import FloatArray, PathLike
 from ..errors import InputError
 from .currents import ekman_layer_mean_drift, geostrophic_surface_current
 from .defaults import COADS_BLEND, SHELF_CURRENTS, DemoSettings
@@ -54,6 +59,9 @@ from .readers.ferret import (
     read_ferret,
 )
 from .slope_current import AntarcticSlopeCurrent
+
+if TYPE_CHECKING:
+    from dask.array import Array as DaskArray
 
 __all__ = [
     "DEFAULT_FIELD_FILES",
@@ -85,14 +93,14 @@ _FERRET = "ferret-datasets"
 _MONTH = np.arange(1, 13)
 
 
-def _prov(source, processing, synthetic=False):
+def _prov(source: str, processing: str, synthetic: bool = False) -> str:
     what = f"{SYNTHETIC_TAG} parametric climatology: " if synthetic else ""
     return provenance(source, f"featherstar {__version__}", what + processing)
 
 
-def demo_inputs(settings: DemoSettings | None = None, folder=None, *,
-                fields=tuple(DEFAULT_FIELD_FILES), depth: xr.DataArray | None = None
-                ) -> xr.Dataset:
+def demo_inputs(settings: DemoSettings | None = None, folder: PathLike | None = None, *,
+                fields: Iterable[str] = tuple(DEFAULT_FIELD_FILES),
+                depth: xr.DataArray | None = None) -> xr.Dataset:
     """The ferret climatologies on the model grid (no monthly × yearly expansion yet).
 
     Parameters
@@ -156,7 +164,7 @@ def demo_inputs(settings: DemoSettings | None = None, folder=None, *,
     return ds
 
 
-def default_bathymetry(grid: xr.Dataset, path) -> xr.Dataset:
+def default_bathymetry(grid: xr.Dataset, path: Path) -> xr.Dataset:
     """``depth`` [m, NaN on land] and ``ocean`` on *grid* from ETOPO5 (``etopo5.cdf``).
 
     Block mean to about the cell size, then bilinear (GDAL's "average" kernel mixes the whole
@@ -188,7 +196,7 @@ def default_bathymetry(grid: xr.Dataset, path) -> xr.Dataset:
                                 "provenance": eprov})}, coords=coords)
 
 
-def default_geostrophy_ekman(grid: xr.Dataset, levitus_path, winds_path,
+def default_geostrophy_ekman(grid: xr.Dataset, levitus_path: Path, winds_path: Path,
                              settings: DemoSettings) -> xr.Dataset:
     """Levitus geostrophy (y, x) and the 0–30 m Ekman drift of the FNOC winds (month, y, x)."""
     from .readers import regrid_to
@@ -240,7 +248,7 @@ def default_geostrophy_ekman(grid: xr.Dataset, levitus_path, winds_path,
     return ds
 
 
-def default_clouds(grid: xr.Dataset, path) -> xr.Dataset:
+def default_clouds(grid: xr.Dataset, path: Path) -> xr.Dataset:
     """Monthly ``cloud_fraction`` (month, y, x) of Esbensen & Kushnir (1981) on *grid*."""
     from .readers import regrid_to
 
@@ -257,9 +265,10 @@ def default_clouds(grid: xr.Dataset, path) -> xr.Dataset:
         coords={"y": grid["y"].values, "x": grid["x"].values, "month": _MONTH})
 
 
-def default_coads_cover(grid: xr.Dataset, path, settings: DemoSettings) -> xr.Dataset:
-    """``coads_ice_cover`` where COADS has freezing SST, smoothed, and its weight
-    ``coads_weight`` against the parametric cover (month, y, x).
+def default_coads_cover(grid: xr.Dataset, path: Path, settings: DemoSettings) -> xr.Dataset:
+    """``coads_ice_cover`` (month, y, x) where COADS has freezing SST, smoothed.
+
+    With its weight ``coads_weight`` (month, y, x) against the parametric cover.
     """
     from .readers import regrid_to
 
@@ -288,7 +297,7 @@ def default_coads_cover(grid: xr.Dataset, path, settings: DemoSettings) -> xr.Da
         coords={"y": grid["y"].values, "x": grid["x"].values, "month": _MONTH})
 
 
-def _blend_weights(values: np.ndarray, sigma_cells: float):
+def _blend_weights(values: FloatArray, sigma_cells: float) -> tuple[FloatArray, FloatArray]:
     """Normalised convolution of a field with gaps, per month (axis 0).
 
     Returns the smoothed field G(v·m)/G(m) (NaN where G(m) < 1e-3) and the weight G(m), with
@@ -315,6 +324,7 @@ def _gsw_version() -> str:
 # Monthly fields of the synthetic years (lazy, dask)
 # ---------------------------------------------------------------------------------------------
 def monthly_time(first: int, last: int) -> pd.DatetimeIndex:
+    """First day of every month from January of *first* to December of *last*."""
     return pd.date_range(f"{first}-01-01", f"{last}-12-01", freq="MS")
 
 
@@ -330,9 +340,12 @@ def coast_distance(inputs: xr.Dataset) -> np.ndarray:
     return coast_distance_of(inputs["ocean"].values, abs(x[1] - x[0]))
 
 
-def default_monthly(inputs: xr.Dataset, settings: DemoSettings):
-    """Lazy (time, y, x) chlorophyll, cloud fraction, ice thickness and ice cover of the
-    synthetic years.
+def default_monthly(inputs: xr.Dataset, settings: DemoSettings
+                    ) -> tuple[xr.DataArray | None, xr.DataArray | None,
+                               xr.DataArray | None, xr.DataArray | None]:
+    """Lazy (time, y, x) chlorophyll, cloud fraction, ice thickness and ice cover.
+
+    The months are those of the synthetic years of *settings*.
 
     Returns
     -------
@@ -362,7 +375,7 @@ def default_monthly(inputs: xr.Dataset, settings: DemoSettings):
     coords = {"time": time, "y": inputs["y"].values, "x": inputs["x"].values}
     dims = ("time", "y", "x")
 
-    def arr(a, name, attrs):
+    def arr(a: DaskArray, name: str, attrs: dict[str, str]) -> xr.DataArray:
         return xr.DataArray(a.rechunk(chunks3), dims=dims, coords=coords, name=name,
                             attrs=attrs)
 
@@ -439,9 +452,8 @@ def slope_current_overlay(inputs: xr.Dataset,
                                                attrs=attrs)}, attrs={"provenance": prov})
 
 
-
 def pop_shelf_band(inputs: xr.Dataset, slope_current: AntarcticSlopeCurrent | None = None,
-                   path=None) -> xr.Dataset:
+                   path: PathLike | None = None) -> xr.Dataset:
     """The POP 5 m velocity on the demo grid and its weight in the Antarctic shelf band.
 
     Parameters
@@ -479,7 +491,7 @@ def pop_shelf_band(inputs: xr.Dataset, slope_current: AntarcticSlopeCurrent | No
         f"of the {asc.isobath:g} m isobath)")
     coords = {"y": inputs["y"].values, "x": inputs["x"].values}
 
-    def da(a):
+    def da(a: FloatArray) -> xr.DataArray:
         return xr.DataArray(a, dims=("y", "x"), coords=coords,
                             attrs={"units": "m s-1", "provenance": prov})
 
@@ -491,10 +503,13 @@ def pop_shelf_band(inputs: xr.Dataset, slope_current: AntarcticSlopeCurrent | No
 
 
 def default_currents(inputs: xr.Dataset,
-                   slope_current: AntarcticSlopeCurrent | None = None,
-                   shelf_currents: str = "parametric", pop_file=None) -> xr.Dataset:
-    """12 monthly OSCAR-like currents: geostrophic + Ekman (0-30 m) + the parametric slope /
-    coastal current, or POP in the shelf band (east/north, m s-1).
+                     slope_current: AntarcticSlopeCurrent | None = None,
+                     shelf_currents: str = "parametric",
+                     pop_file: PathLike | None = None) -> xr.Dataset:
+    """12 monthly OSCAR-like currents (east/north, m s-1).
+
+    Geostrophic + Ekman (0-30 m) + the parametric slope / coastal current, or POP in the
+    shelf band.
     """
     kind = str(shelf_currents).strip().lower()
     if kind not in SHELF_CURRENTS:
@@ -523,7 +538,8 @@ def default_currents(inputs: xr.Dataset,
     return ds.drop_vars([c for c in ("lon", "lat", "month") if c in ds.coords])
 
 
-def default_tide_transports(inputs: xr.Dataset, settings: DemoSettings):
+def default_tide_transports(inputs: xr.Dataset, settings: DemoSettings
+                            ) -> tuple[xr.Dataset, xr.Dataset, str]:
     """Parametric transports (east/north, pyTMD layout) of :class:`TidalClimatology`."""
     tc = settings.tides
     depth = np.asarray(inputs["depth"].values, float)

@@ -1,5 +1,7 @@
-"""The fields of the environment from the thesis's real datasets (Sec 4.7), one function per
-field on the model grid, with the readers of :mod:`.readers` (regridding happens here).
+"""The fields of the environment from the thesis's real datasets (Sec 4.7).
+
+One function per field on the model grid, with the readers of :mod:`.readers` (regridding
+happens here).
 
 Layout (``DATA_DIR/<dataset>/…``, as ``featherstar data fetch`` writes it) — each field needs
 only its own files (:data:`REAL_FIELD_DATASETS`):
@@ -17,13 +19,19 @@ only its own files (:data:`REAL_FIELD_DATASETS`):
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, NoReturn
 
 import xarray as xr
 
+from .._typing import PathLike
 from ..errors import InputError
 from .catalog import how_to_get
 from .defaults import parse_years
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "BATHYMETRY_PRODUCTS",
@@ -51,14 +59,14 @@ BATHYMETRY_PRODUCTS = (("ibcso_v2", ("IBCSO_v2_bed.tif",), "ibcso"),
                        ("gebco_2024", ("GEBCO_2024.nc",), "gebco"))
 
 
-def _dataset_dir(data_dir, name) -> Path:
+def _dataset_dir(data_dir: PathLike, name: str) -> Path:
     from .catalog import get_source
 
     source = get_source(name)
     return Path(data_dir) / (source.folder or source.name)
 
 
-def _first_existing(folder: Path, names) -> Path | None:
+def _first_existing(folder: Path, names: Iterable[str]) -> Path | None:
     for n in names:
         for candidate in (folder / n, folder / f"{n}.gz"):
             if candidate.exists():
@@ -66,7 +74,8 @@ def _first_existing(folder: Path, names) -> Path | None:
     return None
 
 
-def real_input_files(data_dir, years=(2003, 2018), fields=tuple(REAL_FIELD_DATASETS), *,
+def real_input_files(data_dir: PathLike, years: str | tuple[int, int] = (2003, 2018),
+                     fields: Iterable[str] = tuple(REAL_FIELD_DATASETS), *,
                      bathymetry: str | None = None) -> dict:
     """The files of the real fields, or one :class:`InputError` naming every missing file.
 
@@ -101,10 +110,10 @@ def real_input_files(data_dir, years=(2003, 2018), fields=tuple(REAL_FIELD_DATAS
     missing: dict[str, list[str]] = {}
     out: dict = {}
 
-    def need(name, filenames):
+    def need(name: str, filenames: Iterable[str]) -> list[Path | None]:
         return _need_files(data_dir, name, filenames, missing)
 
-    def months(prefix):
+    def months(prefix: str) -> list[str]:
         return [f"{prefix}_{y}-{m:02d}.FLOAT.TIFF" for y in yrs for m in range(1, 13)]
 
     if "bathymetry" in fields:
@@ -127,7 +136,8 @@ def real_input_files(data_dir, years=(2003, 2018), fields=tuple(REAL_FIELD_DATAS
     return out
 
 
-def _need_files(data_dir, name, filenames, missing):
+def _need_files(data_dir: Path, name: str, filenames: Iterable[str],
+                missing: dict[str, list[str]]) -> list[Path | None]:
     """The files *filenames* of dataset *name* (None where absent, added to *missing*)."""
     folder = _dataset_dir(data_dir, name)
     found = []
@@ -139,7 +149,8 @@ def _need_files(data_dir, name, filenames, missing):
     return found
 
 
-def _bathymetry_files(data_dir, bathymetry, missing):
+def _bathymetry_files(data_dir: Path, bathymetry: str | None, missing: dict[str, list[str]]
+                      ) -> dict[str, tuple[Path, str] | Path | None]:
     """``bathymetry`` (the first product found, with its reader) and ``bedmachine``."""
     products = [p for p in BATHYMETRY_PRODUCTS if bathymetry in (None, p[2])]
     bathy = None
@@ -157,7 +168,7 @@ def _bathymetry_files(data_dir, bathymetry, missing):
     return {"bathymetry": bathy, "bedmachine": bedmachine}
 
 
-def _cats2008_folder(data_dir, missing):
+def _cats2008_folder(data_dir: Path, missing: dict[str, list[str]]) -> dict[str, Path]:
     """``cats2008`` (the model folder) when pyTMD's files are there, else added to *missing*."""
     from .readers import find_cats2008
 
@@ -171,7 +182,7 @@ def _cats2008_folder(data_dir, missing):
     return {"cats2008": cats}
 
 
-def _raise_missing(missing, data_dir):
+def _raise_missing(missing: Mapping[str, list[str]], data_dir: Path) -> NoReturn:
     """One :class:`InputError` listing the *missing* files by dataset, with how to get each."""
     lines = []
     for name, files in missing.items():
@@ -186,13 +197,14 @@ def _raise_missing(missing, data_dir):
                          "--chlorophyll default)")
 
 
-def _grid_only(da, keep=("time", "y", "x")):
+def _grid_only(da: xr.DataArray, keep: Sequence[str] = ("time", "y", "x")) -> xr.DataArray:
     return da.drop_vars([c for c in da.coords if c not in keep])
 
 
 def real_bathymetry(files: dict, grid: xr.Dataset) -> xr.DataArray:
-    """Depth [m, NaN on land] on *grid*: IBCSO or GEBCO (cubic), BedMachine ice shelves not
-    ocean (when present).
+    """Depth [m, NaN on land] on *grid*: IBCSO or GEBCO (cubic).
+
+    The ice shelves of BedMachine (when present) are not ocean.
     """
     from .readers import (
         depth_from_elevation,
@@ -215,9 +227,11 @@ def real_bathymetry(files: dict, grid: xr.Dataset) -> xr.DataArray:
     return _grid_only(depth, ("y", "x"))
 
 
-def real_monthly(paths, product: str, grid: xr.Dataset, time) -> xr.DataArray:
-    """NEO monthly ``chlorophyll`` or ``cloud_fraction`` (time, y, x) on *grid* (bilinear),
-    labelled with *time* (one per month).
+def real_monthly(paths: Sequence[Path], product: str, grid: xr.Dataset,
+                 time: pd.DatetimeIndex) -> xr.DataArray:
+    """NEO monthly ``chlorophyll`` or ``cloud_fraction`` (time, y, x) on *grid* (bilinear).
+
+    The months are labelled with *time* (one per month).
     """
     from .readers import pad_longitudes, read_neo_series, regrid_to
 
@@ -226,14 +240,14 @@ def real_monthly(paths, product: str, grid: xr.Dataset, time) -> xr.DataArray:
     return _months(_grid_only(xr.concat(parts, "time")), time, paths)
 
 
-def _months(da: xr.DataArray, time, paths) -> xr.DataArray:
+def _months(da: xr.DataArray, time: pd.DatetimeIndex, paths: Sequence[PathLike]) -> xr.DataArray:
     if da.sizes["time"] != time.size:
         raise InputError(f"{da.name}: {da.sizes['time']} months, expected {time.size}",
                          source=Path(paths[0]).parent, variable=str(da.name))
     return da.assign_coords(time=time)
 
 
-def real_ice_thickness(files: dict, grid: xr.Dataset, time) -> xr.DataArray:
+def real_ice_thickness(files: dict, grid: xr.Dataset, time: pd.DatetimeIndex) -> xr.DataArray:
     """GIOMAS monthly effective ice thickness [m] (time, y, x) on *grid*, 0 where none."""
     from .readers import read_giomas, regrid_to
 
@@ -261,10 +275,11 @@ def real_currents(files: dict, grid: xr.Dataset) -> tuple[xr.Dataset, xr.Dataset
                                                                                     ice))
 
 
-def real_tides(files: dict, grid: xr.Dataset, depth: xr.DataArray, *, workers=None,
-               **kwargs) -> xr.Dataset:
-    """CATS2008 tides through pyTMD on *grid* (transport ÷ bounded depth,
-    :func:`.tides.tidal_fields_from_model`; *kwargs* go to it).
+def real_tides(files: dict, grid: xr.Dataset, depth: xr.DataArray, *,
+               workers: int | None = None, **kwargs: object) -> xr.Dataset:
+    """CATS2008 tides through pyTMD on *grid* (transport ÷ bounded depth).
+
+    The fields are those of :func:`.tides.tidal_fields_from_model`; *kwargs* go to it.
     """
     from .readers import cats2008_model
     from .tides import tidal_fields_from_model
