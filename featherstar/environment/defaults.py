@@ -1,4 +1,4 @@
-"""Settings of the environment build and of its offline default fields (issue 3 §10).
+"""Settings of the environment build and of its offline default fields.
 
 :class:`DemoSettings` holds every parameter of a build — grid, years, the physics of the
 default fields (geostrophy, Ekman layer, COADS ice cover, the parametric climatologies of
@@ -35,7 +35,7 @@ SHELF_CURRENTS = ("parametric", "pop")
 
 @dataclass(frozen=True)
 class DemoSettings:
-    """Parameters of the demo build (all have the documented defaults of issue 3 §10).
+    """Parameters of the demo build (all have the documented defaults of docs/decisions.md).
 
     Attributes
     ----------
@@ -125,7 +125,7 @@ class DemoSettings:
     coastal_width: float = 25e3
 
 
-def parse_years(text) -> tuple[int, int]:
+def parse_years(text: str | int | tuple[int | str, ...] | list[int | str]) -> tuple[int, int]:
     """``"2003-2018"`` (or ``"2010"``, or a pair) → (first, last) year.
 
     Raises

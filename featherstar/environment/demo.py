@@ -1,4 +1,4 @@
-"""Old import path of the environment build (issue 10 split it; kept for existing notebooks).
+"""Old import path of the environment build (split into the modules below; kept for notebooks).
 
 The build is now :mod:`.builder` (:func:`~.builder.build_environment`,
 :func:`~.builder.demo_environment`, :func:`~.builder.real_environment`,
@@ -6,6 +6,8 @@ The build is now :mod:`.builder` (:func:`~.builder.build_environment`,
 fields :mod:`.default_fields`, the real ones :mod:`.real_fields`, the ferret-datasets readers
 :mod:`.readers.ferret` and the geostrophy and Ekman physics :mod:`.currents`.
 """
+
+from __future__ import annotations
 
 from .builder import assemble_environment, build_environment, demo_environment, real_environment
 from .currents import (

@@ -2,7 +2,7 @@
 
 :func:`synthetic_environment` builds a world centred on the South Pole (x = y = 0) on
 EPSG:3031 with a flat seabed, constant NPP and uniform currents in grid axes, satisfying the
-ENV.nc contract of the dispersal engine (issue 3 item 8):
+ENV.nc contract of the dispersal engine:
 
 dims ``(y, x)``; coordinates ``x``, ``y`` (m), ``lon``, ``lat``; variables ``depth`` (m,
 positive down, NaN on land), ``ocean`` (bool), ``npp`` (g_C m-2 d-1), ``seabed_energy`` with
@@ -33,7 +33,8 @@ SYNTHETIC_HALF_WIDTH = 500_000.0
 SYNTHETIC_NPP = 0.19
 
 
-def _finite(value, name, *, positive=False, nonnegative=False):
+def _finite(value: object, name: str, *, positive: bool = False,
+            nonnegative: bool = False) -> float:
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -57,7 +58,7 @@ def synthetic_environment(
     tidal_axis: float = 0.0,
     suess_cap: bool = True,
 ) -> xr.Dataset:
-    """Idealised environment centred on the South Pole (ENV.nc contract, issue 3 item 8).
+    """Idealised environment centred on the South Pole (the ENV.nc contract).
 
     Parameters
     ----------
@@ -121,11 +122,11 @@ def synthetic_environment(
     shape = (ds.sizes["y"], ds.sizes["x"])
     dims = ("y", "x")
 
-    def prov(what):
+    def prov(what: str) -> str:
         return provenance("synthetic (featherstar.environment.synthetic)",
                           processing=f"synthetic idealised world: {what}")
 
-    def field(value, attrs, dtype=float):
+    def field(value: float | bool, attrs: dict[str, str], dtype: type = float) -> xr.DataArray:
         return xr.DataArray(np.full(shape, value, dtype=dtype), dims=dims, attrs=attrs)
 
     ds["depth"] = field(depth, {
