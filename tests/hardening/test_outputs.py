@@ -346,6 +346,15 @@ def test_markup_in_names_is_printed_verbatim(env_file, tmp_path):
     assert "[deg]" in helped.stdout
 
 
+def test_a_long_path_is_printed_on_one_line(env_file, tmp_path):
+    """Paths wider than a console are not broken across lines (they stay copyable)."""
+    out = tmp_path / ("a_rather_long_folder_name_" * 5) / "run.nc"
+    res = _in_process(["disperse", "--env", env_file, "--origin", "-90,0", "--years", "2",
+                       "--out", out])
+    assert res.exit_code == 0, res.output
+    assert any(str(out) in line for line in res.stdout.splitlines()), res.stdout
+
+
 def test_truncated_and_foreign_checkpoints_are_still_ignored_with_a_warning(env_file, tmp_path):
     from featherstar.cli.main import app
 
