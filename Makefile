@@ -29,9 +29,10 @@ install: $(STAMP) $(FERRET)
 demo: install
 	$(BIN)/featherstar demo --out $(OUT)
 
+# The suite runs on every core, one test file per worker (module fixtures are built once).
 test: install
 	$(BIN)/ruff check .
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto --dist loadfile
 
 bench: install
 	$(BIN)/python -m pytest -q benchmarks --benchmark-only

@@ -155,6 +155,7 @@ def test_second_run_on_the_same_output_is_refused_and_a_killed_lock_is_stale(env
     finally:
         holder.send_signal(signal.SIGKILL)
         holder.wait()
+        holder.stdout.close()
     assert lock_path(out).exists()              # left behind by the killed holder ...
     res = _in_process(args)                     # ... but not locked any more
     assert res.exit_code == 0, res.output
