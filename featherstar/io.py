@@ -262,6 +262,7 @@ class Outputs:
         self._inputs = {opt: _key(p) for opt, p in (inputs or {}).items() if p is not None}
         self._files: dict[Path, str] = {}
         self._locks: dict[Path, str] = {}
+        self._deferred_folders: list[Path] = []
         self._staged: list[tuple[Path, Path]] = []
         self._stack: contextlib.ExitStack | None = None
         self._token = None
@@ -310,8 +311,20 @@ class Outputs:
             self._stack.enter_context(output_lock(key, option=option))
         return path
 
-    def folder(self, path: PathLike, option: str) -> Path:
-        """Check the output folder *path* and lock it inside the block; returns it."""
+    def folder(self, path: PathLike, option: str, *, defer: bool = False) -> Path:
+        """Check the output folder *path* and lock it inside the block; returns it.
+
+        Parameters
+        ----------
+        path : str or Path
+            Output folder.
+        option : str
+            Option or argument that named it (for messages).
+        defer : bool, optional
+            Hold back every file written into the folder (through :func:`atomic_path`) until
+            the block succeeds, so that a failure half-way replaces none of them (True); or
+            let each file land as soon as it is written (False: resumable runs).
+        """
         path = Path(path)
         key = _key(path)
         _check_writable_target(key, option, "folder")
@@ -320,13 +333,20 @@ class Outputs:
                 raise InputError(f"{path} is also the input {opt}", source=option,
                                  fix=f"write {option} to another folder")
         self._locks[key] = option
+        if defer:
+            self._deferred_folders.append(key)
         if self._stack is not None:
             self._stack.enter_context(output_lock(key, option=option))
         return path
 
     def defers(self, path: PathLike) -> bool:
-        """Whether the rename of *path* waits for the end of the block (``file(defer=True)``)."""
-        return _key(path) in self._files
+        """Whether the rename of *path* waits for the end of the block.
+
+        True for a file declared with ``file(defer=True)`` and for any file inside a folder
+        declared with ``folder(defer=True)``.
+        """
+        key = _key(path)
+        return key in self._files or any(key.is_relative_to(f) for f in self._deferred_folders)
 
     def _stage(self, tmp: Path, path: Path) -> None:
         key = _key(path)

@@ -233,7 +233,7 @@ def plot(
 
     folder = out or path.with_name(path.stem + "_maps")
     outs = Outputs({"PATH": path})
-    outs.folder(folder, "--out")
+    outs.folder(folder, "--out", defer=True)  # all maps or none: a failure replaces nothing
     ds = open_environment(path)
     with ds, outs:
         require_variables(ds, source=path)

@@ -197,6 +197,24 @@ def test_a_failing_map_replaces_nothing_and_keeps_the_checkpoint(env_file, tmp_p
     assert not list(tmp_path.glob(".*part-*"))
 
 
+def test_a_failing_env_plot_replaces_no_map(env_file, tmp_path, monkeypatch):
+    """``env plot`` writes all its maps or none: a failure after some maps keeps the old set."""
+    import featherstar.report.environment_maps as environment_maps
+
+    maps = tmp_path / "maps"
+    assert _in_process(["env", "plot", env_file, "--out", maps]).exit_code == 0
+    before = {p.name: p.stat().st_ino for p in maps.iterdir()}
+    assert len(before) > 3
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("matplotlib fell over")
+
+    monkeypatch.setattr(environment_maps, "_tide_maps", broken)  # after the first maps
+    res = _in_process(["env", "plot", env_file, "--out", maps])
+    assert res.exit_code != 0 and "matplotlib fell over" in res.stderr
+    assert {p.name: p.stat().st_ino for p in maps.iterdir()} == before  # none replaced
+
+
 def test_outputs_block_swaps_in_only_on_success(tmp_path):
     a, b = tmp_path / "a.txt", tmp_path / "b.txt"
     a.write_text("old a")
