@@ -34,7 +34,7 @@ import xarray as xr
 
 from .._typing import PathLike
 from ..errors import InputError
-from ..io import atomic_path, write_text_atomic
+from ..io import atomic_path, output_lock, write_text_atomic
 from .checkpoint import environment_fingerprint, is_checkpoint_file, run_key
 from .comparison import SUMMARY_VARIABLES, comparison_markdown, comparison_table
 from .graph import EdgeGeometry
@@ -190,6 +190,26 @@ def _footprints(env: xr.Dataset, env_path: PathLike | None, groups: Iterable[_Fo
             for g in groups}
 
 
+def _lock_and_connect(out_dir: Path | None, connect: bool, workers: int | None,
+                      scheduler: str | Client | None
+                      ) -> tuple[contextlib.ExitStack, Client | None]:
+    """Lock *out_dir* (one run per folder) and, if *connect*, connect to the cluster.
+
+    Both are held by the returned stack and both happen before anything is written, so a
+    folder in use or an unreachable scheduler fails cleanly. The lock is re-entrant: the CLI,
+    which already holds it, is not refused.
+    """
+    stack = contextlib.ExitStack()
+    try:
+        if out_dir is not None:
+            stack.enter_context(output_lock(out_dir, option="out_dir"))
+        client = stack.enter_context(_client(workers, scheduler)) if connect else None
+    except BaseException:
+        stack.close()
+        raise
+    return stack, client
+
+
 def run_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scenario], *,
                  out_dir: PathLike | None = None, workers: int | None = None,
                  scheduler: str | Client | None = None, progress: bool = True,
@@ -273,9 +293,7 @@ def run_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scen
             return (None, 10.0)
         return (str(paths[i].with_suffix(".ckpt.npz")), float(checkpoint_every_years))
 
-    stack = contextlib.ExitStack()
-    # connect first: an unreachable scheduler fails before anything is written
-    client = stack.enter_context(_client(workers, scheduler)) if todo and not serial else None
+    stack, client = _lock_and_connect(out_dir, bool(todo) and not serial, workers, scheduler)
     with stack, _progress_bar(progress, len(scenarios)) as bar:
         if out_dir is not None:
             runs_dir.mkdir(parents=True, exist_ok=True)

@@ -264,3 +264,23 @@ def test_in_memory_ensemble_writes_nothing_and_equals_the_files(env, serial, tmp
     np.testing.assert_array_equal(mem.colonised_share.values, ens.colonised_share.values)
     with pytest.raises(InputError, match="output folder"):
         run_ensemble(env, SMALL, serial=True, progress=False, checkpoint_every_years=5)
+
+
+def test_a_folder_in_use_by_another_process_is_refused(env, tmp_path):
+    """The library call locks its output folder too, not only the CLI."""
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    code = ("import sys, time\nfrom featherstar.io import output_lock\n"
+            "with output_lock(sys.argv[1]):\n    print('locked', flush=True)\n    time.sleep(60)")
+    with subprocess.Popen([sys.executable, "-c", code, str(tmp_path)], stdout=subprocess.PIPE,
+                          text=True) as holder:
+        try:
+            assert holder.stdout.readline().strip() == "locked"
+            with pytest.raises(InputError, match=f"pid {holder.pid}"):
+                run_ensemble(env, SMALL[:1], out_dir=tmp_path, serial=True, progress=False)
+        finally:
+            os.kill(holder.pid, signal.SIGKILL)
+    assert not (tmp_path / "runs").exists()
