@@ -118,17 +118,22 @@ def test_disperse_sigkill_then_resume_is_bit_identical(env_file, tmp_path):
 
 
 @pytest.mark.slow
-def test_scenarios_sigkill_mid_write_then_resume(env_file, tmp_path):
+@pytest.mark.parametrize("mode", [["--serial"], ["--workers", "2"]], ids=["serial", "cluster"])
+def test_scenarios_sigkill_mid_write_then_resume(env_file, tmp_path, mode):
+    """Killed while writing its second run file, serially or on the local dask cluster."""
     config = tmp_path / "set.toml"
     config.write_text(SCENARIOS, encoding="utf-8")
-    base = ["scenarios", config, "--env", env_file, "--serial", "--no-panel", "--no-progress"]
-    ref = _in_process([*base, "--out", tmp_path / "ref"])
+    base = ["scenarios", config, "--env", env_file, *mode, "--no-panel", "--no-progress"]
+    ref = _in_process(["scenarios", config, "--env", env_file, "--serial", "--no-panel",
+                       "--no-progress", "--out", tmp_path / "ref"])
     assert ref.exit_code == 0, ref.output
     out = tmp_path / "out"
     killed = run_cli([*base, "--out", out], tmp_path, code=KILL_WHILE_STORING, KILL_AT="2")
     assert killed.returncode == -signal.SIGKILL
     runs = out / "runs"
-    assert [p.name for p in runs.glob("[!.]*.nc")] == ["pole.nc"]  # the first run was kept
+    kept = [p.name for p in runs.glob("[!.]*.nc")]
+    assert len(kept) == 1                       # the first run stored was kept ...
+    assert mode != ["--serial"] or kept == ["pole.nc"]  # ... in file order when serial
     assert any(".part-" in p.name for p in runs.iterdir())     # the half-written file
     resumed = run_cli([*base, "--out", out, "--json"], tmp_path)
     assert resumed.returncode == 0, resumed.stderr
