@@ -115,10 +115,11 @@ if TYPE_CHECKING:
 
     from dask.array import Array as DaskArray
 
-    #: An argument of the formulas: a NumPy or dask array or a Python number (broadcastable).
-    FieldLike: TypeAlias = ArrayLike | DaskArray
+    #: An argument of the formulas: a NumPy or dask array of floats or a Python number
+    #: (broadcastable; not a list, the formulas compute on it as it is).
+    FieldLike: TypeAlias = float | NDArray[np.floating] | DaskArray
     #: A result of the formulas: a NumPy array, or a lazy dask array for dask arguments.
-    Field: TypeAlias = FloatArray | DaskArray
+    Field: TypeAlias = NDArray[np.floating] | DaskArray
 
 __all__ = [
     "SYNTHETIC_TAG",
@@ -149,12 +150,12 @@ def month_distance(t: FieldLike, t_peak: FieldLike) -> Field:
 
     Parameters
     ----------
-    t, t_peak : array_like
+    t, t_peak : float, ndarray or dask array
         Months since 1 January (mid-January = 0.5).
 
     Returns
     -------
-    numpy.ndarray
+    numpy.ndarray or dask array
         |t − t_peak| folded into [0, 6] months.
     """
     d = (t - t_peak) % 12.0
@@ -166,14 +167,14 @@ def seasonal_ice_cycle(t: FieldLike, t_min: float = 1.7, t_max: float = 8.7) -> 
 
     Parameters
     ----------
-    t : array_like
+    t : float, ndarray or dask array
         Months since 1 January (mid-January = 0.5).
     t_min, t_max : float
         Times of the minimum (late February) and maximum (late September) extent, months.
 
     Returns
     -------
-    numpy.ndarray
+    numpy.ndarray or dask array
         w in [0, 1]: a half cosine rising over the advance (t_min → t_max, 7 months) and
         falling over the faster retreat (5 months), as the observed Antarctic cycle
         (e.g. Parkinson & Cavalieri 2012).
@@ -325,7 +326,7 @@ class SeaIceClimatology:
     polynya_duration: float = 1.5
 
     def _edge(self, base: float, bumps: Sequence[tuple[float, float, float]],
-              lon: FieldLike) -> Field:
+              lon: FieldLike) -> Field | float:
         out = base + 0.0 * lon
         for amp, centre, width in bumps:
             out = out + amp * _lon_gauss(lon, centre, width)
@@ -351,9 +352,9 @@ class SeaIceClimatology:
 
         Parameters
         ----------
-        t : array_like
+        t : float, ndarray or dask array
             Month-of-year time, months since 1 January.
-        coast_distance : array_like
+        coast_distance : float, ndarray or dask array
             Distance of the cell from land or ice shelf, m.
         """
         pulse = np.exp(-0.5 * (month_distance(t, self.polynya_peak)
@@ -437,7 +438,7 @@ class TidalClimatology:
         """Sum over constituents of the major-axis amplitude, Q0/(h + h_c) (m s-1)."""
         return self.transport_scale / (depth + self.shallow_depth)
 
-    def axis(self, depth: ArrayLike, dx: float, east_angle: ArrayLike) -> FloatArray:
+    def axis(self, depth: ArrayLike, dx: float, east_angle: float | FloatArray) -> FloatArray:
         """Principal axis β (rad from grid x) on a grid with square cells of ``dx`` m.
 
         Parameters
@@ -446,7 +447,7 @@ class TidalClimatology:
             Depth, m, NaN on land (rows with y decreasing, as the model grid).
         dx : float
             Cell size, m.
-        east_angle : array_like (y, x)
+        east_angle : float or ndarray (y, x)
             Angle of local east from grid x (the grid convergence γ), rad.
         """
         h = np.nan_to_num(np.asarray(depth, float), nan=0.0)
