@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from .._typing import ArrayLike, BoolArray, FloatArray
+from .._typing import ArrayLike, BoolArray, Numeric
 from ..errors import InputError
 
 __all__ = [
@@ -55,13 +55,12 @@ def _check_depth(depth: ArrayLike | xr.DataArray, name: str = "depth") -> None:
             )
 
 
-def suess_flux_ratio(depth: ArrayLike | xr.DataArray, *,
-                     suess_cap: bool = True) -> FloatArray | xr.DataArray | float:
+def suess_flux_ratio(depth: Numeric, *, suess_cap: bool = True) -> Numeric:
     """Fraction of surface production reaching depth z, 1/(0.0238 z + 0.212) (Suess 1980).
 
     Parameters
     ----------
-    depth : array_like or xarray.DataArray
+    depth : float, ndarray or DataArray
         Water depth z, m, positive down (NaN on land).
     suess_cap : bool, optional
         Cap the ratio at 1 (default, SPEC §8). Uncapped, the formula exceeds 1 (more flux than
@@ -69,7 +68,7 @@ def suess_flux_ratio(depth: ArrayLike | xr.DataArray, *,
 
     Returns
     -------
-    numpy.ndarray or xarray.DataArray
+    float, numpy.ndarray or xarray.DataArray
         C_flux(z)/C_prod, dimensionless.
 
     References
@@ -84,37 +83,35 @@ def suess_flux_ratio(depth: ArrayLike | xr.DataArray, *,
     return ratio
 
 
-def suess_carbon_flux(npp: ArrayLike | xr.DataArray, depth: ArrayLike | xr.DataArray, *,
-                      suess_cap: bool = True) -> FloatArray | xr.DataArray | float:
+def suess_carbon_flux(npp: Numeric, depth: Numeric, *, suess_cap: bool = True) -> Numeric:
     """Carbon flux to the seabed, C_flux(z) = C_prod/(0.0238 z + 0.212) (Eq 4.93).
 
     Parameters
     ----------
-    npp : array_like or xarray.DataArray
+    npp : float, ndarray or DataArray
         Surface production C_prod, g_C m-2 d-1.
-    depth : array_like or xarray.DataArray
+    depth : float, ndarray or DataArray
         Water depth, m, positive down.
     suess_cap : bool, optional
         Cap the ratio at 1 (see :func:`suess_flux_ratio`).
 
     Returns
     -------
-    numpy.ndarray or xarray.DataArray
+    float, numpy.ndarray or xarray.DataArray
         Carbon flux at the seabed, g_C m-2 d-1.
     """
     return npp * suess_flux_ratio(depth, suess_cap=suess_cap)
 
 
-def seabed_energy(npp: ArrayLike | xr.DataArray, depth: ArrayLike | xr.DataArray, *,
-                  suess_cap: bool = True, energy_per_carbon: float = ENERGY_PER_CARBON
-                  ) -> FloatArray | xr.DataArray | float:
+def seabed_energy(npp: Numeric, depth: Numeric, *, suess_cap: bool = True,
+                  energy_per_carbon: float = ENERGY_PER_CARBON) -> Numeric:
     """Energy reaching the seabed, cal m-2 d-1 (Suess 1980 flux × Platt & Irwin 1973).
 
     Parameters
     ----------
-    npp : array_like or xarray.DataArray
+    npp : float, ndarray or DataArray
         Net primary production, g_C m-2 d-1.
-    depth : array_like or xarray.DataArray
+    depth : float, ndarray or DataArray
         Water depth, m, positive down.
     suess_cap : bool, optional
         Cap the Suess ratio at 1.
@@ -123,7 +120,7 @@ def seabed_energy(npp: ArrayLike | xr.DataArray, depth: ArrayLike | xr.DataArray
 
     Returns
     -------
-    numpy.ndarray or xarray.DataArray
+    float, numpy.ndarray or xarray.DataArray
         Seabed energy E_avl, cal m-2 d-1. DataArrays get CF attributes and provenance.
     """
     out = suess_carbon_flux(npp, depth, suess_cap=suess_cap) * 1e3 * energy_per_carbon
@@ -174,29 +171,29 @@ def habitability_threshold(arm_length: float | None = None,
     return cost_of_living / (np.pi * arm_length**2)
 
 
-def is_habitable(energy: ArrayLike | xr.DataArray, *, arm_length: float | None = None,
+def is_habitable(energy: Numeric, *, arm_length: float | None = None,
                  cost_of_living: float | None = None,
-                 depth: ArrayLike | xr.DataArray | None = None,
+                 depth: Numeric | None = None,
                  depth_range: tuple[float | None, float | None] | None = None
                  ) -> BoolArray | xr.DataArray | bool:
     """Cells where the food on the seabed covers the cost of living, π·l²·E_avl ≥ C.
 
     Parameters
     ----------
-    energy : array_like or xarray.DataArray
+    energy : float, ndarray or DataArray
         Seabed energy E_avl, cal m-2 d-1 (NaN: not habitable).
     arm_length : float, optional
         Arm length, m.
     cost_of_living : float, optional
         Cost of living, cal d-1.
-    depth : array_like or xarray.DataArray, optional
+    depth : float, ndarray or DataArray, optional
         Water depth, m positive down; needed with ``depth_range``.
     depth_range : tuple of float, optional
         (shallowest, deepest) habitable depth, m; None for no limit on either side.
 
     Returns
     -------
-    numpy.ndarray or xarray.DataArray of bool
+    bool, numpy.ndarray or xarray.DataArray of bool
     """
     arm_length, cost_of_living = _species_defaults(arm_length, cost_of_living)
     ok = np.pi * arm_length**2 * energy >= cost_of_living
