@@ -19,7 +19,7 @@ from collections.abc import Sequence
 import numpy as np
 import xarray as xr
 
-from .._typing import ArrayLike, BoolArray, FloatArray
+from .._typing import ArrayLike, BoolArray, FloatArray, Numeric
 from .light import (
     EINSTEIN_PER_JOULE,
     FrouinCoefficients,
@@ -99,21 +99,21 @@ def antoine_morel_chl_tot(chl_sat: ArrayLike | xr.DataArray, *,
     return 10.0**y
 
 
-def chl_sat_out_of_range(chl_sat: ArrayLike | xr.DataArray, *,
+def chl_sat_out_of_range(chl_sat: Numeric, *,
                          valid_range: tuple[float, float] = CHL_SAT_VALID_RANGE
                          ) -> BoolArray | xr.DataArray | bool:
     """Flag surface chlorophyll outside the validity range of Eq 4.90.
 
     Parameters
     ----------
-    chl_sat : array_like or xarray.DataArray
+    chl_sat : float, ndarray or DataArray
         Surface chlorophyll, mg m-3.
     valid_range : tuple of float, optional
         Valid range, mg m-3.
 
     Returns
     -------
-    numpy.ndarray or xarray.DataArray of bool
+    bool, numpy.ndarray or xarray.DataArray of bool
         True where ``chl_sat`` is finite and outside the range (NaN is not flagged).
     """
     return (chl_sat < valid_range[0]) | (chl_sat > valid_range[1])
@@ -156,18 +156,17 @@ def ice_chlorophyll_climatology(month: ArrayLike | xr.DataArray,
     return table[np.asarray(month, dtype=int) - 1]
 
 
-def little_relative_light(ice_thickness: ArrayLike | xr.DataArray
-                          ) -> FloatArray | xr.DataArray | float:
+def little_relative_light(ice_thickness: Numeric) -> Numeric:
     """Relative light left under sea ice, I_rel = 0.04/(h + 0.04) (Eq 4.91).
 
     Parameters
     ----------
-    ice_thickness : array_like or xarray.DataArray
+    ice_thickness : float, ndarray or DataArray
         Effective ice thickness h_eff, m (≥ 0).
 
     Returns
     -------
-    numpy.ndarray or xarray.DataArray
+    float, numpy.ndarray or xarray.DataArray
         I_rel, dimensionless in (0, 1].
 
     References
@@ -177,14 +176,14 @@ def little_relative_light(ice_thickness: ArrayLike | xr.DataArray
     return 0.04 / (ice_thickness + 0.04)
 
 
-def ice_chlorophyll(ice_thickness: ArrayLike | xr.DataArray, month: ArrayLike | xr.DataArray,
+def ice_chlorophyll(ice_thickness: Numeric, month: ArrayLike | xr.DataArray,
                     *, source: str = "saenz_arrigo",
                     min_thickness: float = 0.05) -> FloatArray | xr.DataArray:
     """Photosynthetically effective ice-algae chlorophyll, Tab 4.6 × I_rel(h) (Eq 4.91).
 
     Parameters
     ----------
-    ice_thickness : array_like or xarray.DataArray
+    ice_thickness : float, ndarray or DataArray
         Sea-ice thickness, m. NaN is treated as no ice.
     month : int, array_like or xarray.DataArray
         Month, 1-12 (broadcast against ``ice_thickness``; a DataArray aligns by dims).
@@ -225,22 +224,21 @@ def light_utilisation_index(a_star: float = 16.0, phi_u: float = 0.010) -> float
     return 12.0 / 4.6 * a_star * phi_u
 
 
-def morel_npp(par: ArrayLike | xr.DataArray, chl_tot: ArrayLike | xr.DataArray,
-              psi: float | None = None) -> FloatArray | xr.DataArray | float:
+def morel_npp(par: Numeric, chl_tot: Numeric, psi: float | None = None) -> Numeric:
     """Net primary production P = PAR · Chl_tot · Ψ_l (Morel 1991; Eq 4.85).
 
     Parameters
     ----------
-    par : array_like or xarray.DataArray
+    par : float, ndarray or DataArray
         Daily PAR at the surface (under the ice for ice algae, via I_rel in Chl), E m-2 d-1.
-    chl_tot : array_like or xarray.DataArray
+    chl_tot : float, ndarray or DataArray
         Column chlorophyll, mg m-2 (converted to g m-2 here).
     psi : float, optional
         Light utilisation index, g_C g_Chl-1 (E m-2)-1; default :func:`light_utilisation_index`.
 
     Returns
     -------
-    numpy.ndarray or xarray.DataArray
+    float, numpy.ndarray or xarray.DataArray
         NPP, g_C m-2 d-1.
 
     References
