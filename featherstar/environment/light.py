@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .._typing import ArrayLike, FloatArray
+from .._typing import ArrayLike, FloatArray, Numeric
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -557,17 +557,16 @@ def clear_sky_par_table(
 # ---------------------------------------------------------------------------------------------
 
 
-def antoine_morel_cloud_factor(cloud_fraction: ArrayLike | xr.DataArray,
-                               noon_elevation: ArrayLike | xr.DataArray, *,
+def antoine_morel_cloud_factor(cloud_fraction: Numeric, noon_elevation: Numeric, *,
                                f_vis: float = 0.46,
                                ceiling: float = 0.95) -> FloatArray | xr.DataArray:
     """Cloud transmission factor of PAR (Antoine & Morel 1996, Eq A12; thesis Eq 4.86-4.87).
 
     Parameters
     ----------
-    cloud_fraction : array_like or xarray.DataArray
+    cloud_fraction : float, ndarray or DataArray
         Cloud fraction c, dimensionless 0-1.
-    noon_elevation : array_like or xarray.DataArray
+    noon_elevation : float, ndarray or DataArray
         Solar elevation at noon α_noon, degrees.
     f_vis : float, optional
         Fraction of visible light in the total, F_vis (Pinker & Laszlo 1992).
@@ -594,21 +593,19 @@ def antoine_morel_cloud_factor(cloud_fraction: ArrayLike | xr.DataArray,
 cloud_factor = antoine_morel_cloud_factor
 
 
-def par_to_einstein(par: ArrayLike | xr.DataArray,
-                    einstein_per_joule: float = EINSTEIN_PER_JOULE
-                    ) -> FloatArray | xr.DataArray | float:
+def par_to_einstein(par: Numeric, einstein_per_joule: float = EINSTEIN_PER_JOULE) -> Numeric:
     """Convert PAR from energy to quanta.
 
     Parameters
     ----------
-    par : array_like or xarray.DataArray
+    par : float, ndarray or DataArray
         PAR, J m-2 (or J m-2 d-1).
     einstein_per_joule : float, optional
         mol photons J-1 for 400-700 nm (4.57e-6, McCree 1981).
 
     Returns
     -------
-    numpy.ndarray or xarray.DataArray
+    float, numpy.ndarray or xarray.DataArray
         PAR, E m-2 (mol photons m-2), per the same time unit.
     """
     return par * einstein_per_joule
