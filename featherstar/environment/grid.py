@@ -33,8 +33,9 @@ import numpy as np
 import pyproj
 import rioxarray  # noqa: F401  (registers the .rio accessor)
 import xarray as xr
+from numpy.typing import NDArray
 
-from .._typing import ArrayLike, FloatArray, PathLike
+from .._typing import ArrayLike, FloatArray, Numeric, PathLike
 from ..errors import InputError
 from ..io import atomic_path
 
@@ -261,33 +262,36 @@ def _angle(grid: xr.Dataset | xr.DataArray | ArrayLike) -> xr.DataArray | ArrayL
     return grid
 
 
-def rotate_to_grid(u_east: ArrayLike | xr.DataArray, v_north: ArrayLike | xr.DataArray,
+def rotate_to_grid(u_east: Numeric | NDArray[np.complexfloating],
+                   v_north: Numeric | NDArray[np.complexfloating],
                    grid: xr.Dataset | xr.DataArray | ArrayLike
-                   ) -> tuple[FloatArray | xr.DataArray, FloatArray | xr.DataArray]:
+                   ) -> tuple[np.ndarray | xr.DataArray, np.ndarray | xr.DataArray]:
     """Rotate east/north vector components into grid x/y axes.
 
     Parameters
     ----------
-    u_east, v_north : array_like or xarray.DataArray
-        Eastward and northward components (any unit, e.g. m s⁻¹).
+    u_east, v_north : float, ndarray or DataArray
+        Eastward and northward components (any unit, e.g. m s⁻¹; real, or complex harmonic
+        constants).
     grid : xarray.Dataset or array_like
         A grid from :func:`polar_stereographic_grid` (its ``grid_convergence``) or the
         convergence angle γ itself (rad).
 
     Returns
     -------
-    (u_x, u_y)
-        Components along grid +x and +y, same unit: u_x = u cos γ − v sin γ,
-        u_y = u sin γ + v cos γ.
+    (u_x, u_y) : ndarray or DataArray
+        Components along grid +x and +y, same unit and kind (real or complex):
+        u_x = u cos γ − v sin γ, u_y = u sin γ + v cos γ.
     """
     gamma = _angle(grid)
     c, s = np.cos(gamma), np.sin(gamma)
     return u_east * c - v_north * s, u_east * s + v_north * c
 
 
-def rotate_from_grid(u_x: ArrayLike | xr.DataArray, u_y: ArrayLike | xr.DataArray,
+def rotate_from_grid(u_x: Numeric | NDArray[np.complexfloating],
+                     u_y: Numeric | NDArray[np.complexfloating],
                      grid: xr.Dataset | xr.DataArray | ArrayLike
-                     ) -> tuple[FloatArray | xr.DataArray, FloatArray | xr.DataArray]:
+                     ) -> tuple[np.ndarray | xr.DataArray, np.ndarray | xr.DataArray]:
     """Inverse of :func:`rotate_to_grid`: grid x/y components to east/north."""
     gamma = _angle(grid)
     c, s = np.cos(gamma), np.sin(gamma)
