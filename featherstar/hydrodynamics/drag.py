@@ -16,7 +16,7 @@ from .._typing import ArrayLike, FloatArray
 RE_LAMINAR_MAX = 2000.0
 
 
-def reynolds_number(speed: ArrayLike, length: ArrayLike,
+def reynolds_number(speed: ArrayLike, length: float | FloatArray,
                     kinematic_viscosity: float) -> FloatArray:
     """Reynolds number Re = |u| L / nu (Eq 3.1).
 
@@ -24,7 +24,7 @@ def reynolds_number(speed: ArrayLike, length: ArrayLike,
     ----------
     speed : array_like
         Flow speed [m s-1] (sign ignored).
-    length : array_like
+    length : float or ndarray
         Characteristic length [m]: diameter for cross flow, length for axial flow.
     kinematic_viscosity : float
         [m2 s-1].
@@ -76,8 +76,9 @@ def flat_plate_drag_coefficient(re: ArrayLike) -> FloatArray:
     return 1.328 / np.sqrt(np.asarray(re, dtype=float))
 
 
-def cylinder_cross_flow_force(u_normal: ArrayLike, diameter: ArrayLike, length: ArrayLike,
-                              density: float, kinematic_viscosity: float) -> FloatArray:
+def cylinder_cross_flow_force(u_normal: ArrayLike, diameter: float | FloatArray,
+                              length: float | FloatArray, density: float,
+                              kinematic_viscosity: float) -> FloatArray:
     """Signed drag [N] on a cylinder from the velocity component normal to its axis.
 
     ``F = -1/2 rho c_d (l d) |u| u`` with Re = |u| d / nu and c_d from Lamb (Re < 1) or
@@ -88,7 +89,7 @@ def cylinder_cross_flow_force(u_normal: ArrayLike, diameter: ArrayLike, length: 
     ----------
     u_normal : array_like
         Signed velocity of the cylinder relative to the fluid, normal to its axis [m s-1].
-    diameter, length : array_like
+    diameter, length : float or ndarray
         Cylinder diameter and length [m].
     density : float
         Fluid density [kg m-3].
@@ -105,8 +106,9 @@ def cylinder_cross_flow_force(u_normal: ArrayLike, diameter: ArrayLike, length: 
     return -0.5 * density * length * kinematic_viscosity * cd_re * u
 
 
-def cylinder_axial_force(u_axial: ArrayLike, diameter: ArrayLike, length: ArrayLike,
-                         density: float, kinematic_viscosity: float) -> FloatArray:
+def cylinder_axial_force(u_axial: ArrayLike, diameter: float | FloatArray,
+                         length: float | FloatArray, density: float,
+                         kinematic_viscosity: float) -> FloatArray:
     """Signed skin-friction drag [N] on a cylinder from the velocity along its axis.
 
     Flat-plate law (Eq 4.47) on the wetted area pi d l with Re = |u| l / nu:
@@ -116,7 +118,7 @@ def cylinder_axial_force(u_axial: ArrayLike, diameter: ArrayLike, length: ArrayL
     ----------
     u_axial : array_like
         Signed velocity relative to the fluid along the cylinder axis [m s-1].
-    diameter, length : array_like
+    diameter, length : float or ndarray
         [m].
     density : float
         [kg m-3].
