@@ -14,7 +14,7 @@ import numpy as np
 import xarray as xr
 from numpy.typing import NDArray
 
-from ..._typing import ArrayLike, FloatArray
+from ..._typing import ArrayLike, FloatArray, Numeric
 from ...errors import InputError
 
 #: Time factor of the semi-diurnal cycle c = 2 pi / 43 200 s [rad s-1] (Eq 4.98).
@@ -175,7 +175,8 @@ def bounded_depth(depth: ArrayLike | xr.DataArray, min_depth: float = MIN_TIDAL_
         return np.where(d > 0, np.maximum(d, float(min_depth)), np.nan)
 
 
-def transports_to_velocity(transport: ArrayLike | xr.DataArray, depth: ArrayLike | xr.DataArray,
+def transports_to_velocity(transport: Numeric | NDArray[np.complexfloating],
+                           depth: ArrayLike | xr.DataArray,
                            min_depth: float = MIN_TIDAL_DEPTH) -> np.ndarray | xr.DataArray:
     """Depth-mean velocity from transport and the grid's own depth, bounded below (Eq 4.96-4.97).
 
@@ -189,7 +190,7 @@ def transports_to_velocity(transport: ArrayLike | xr.DataArray, depth: ArrayLike
 
     Parameters
     ----------
-    transport : array_like or xarray.DataArray (complex or real)
+    transport : float, ndarray or DataArray (complex or real)
         Depth-integrated transport U or V [m^2 s-1].
     depth : array_like or xarray.DataArray
         Water depth of the grid [m], positive down.
