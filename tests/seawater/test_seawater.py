@@ -226,5 +226,21 @@ def test_shapes_that_do_not_broadcast():
         seawater_properties(np.zeros(3), 0.1, np.zeros(4) + 0.03)
 
 
-def test_boundaries_are_inclusive():
-    seawater_properties([-2.0, 40.0], 0.0, [0.0, 0.26])
+@pytest.mark.parametrize("method", ["kuder2011", "teos10"])
+def test_boundaries_are_inclusive(method):
+    """The ends of each valid range give finite, physical values; a step beyond is refused."""
+    from featherstar.seawater.properties import (
+        PRESSURE_RANGE,
+        SALINITY_RANGE,
+        TEMPERATURE_RANGE,
+    )
+
+    t, p, s = TEMPERATURE_RANGE, PRESSURE_RANGE[method], SALINITY_RANGE[method]
+    corners = np.array(np.meshgrid(t, p, s)).reshape(3, -1)
+    props = seawater_properties(*corners, method=method)
+    assert np.all(np.isfinite(props.density)) and np.all(np.isfinite(props.dynamic_viscosity))
+    assert np.all((props.density > 950) & (props.density < 1250))
+    assert np.all((props.dynamic_viscosity > 2e-4) & (props.dynamic_viscosity < 1e-2))
+    for bad in ((t[0] - 1e-6, p[0], s[0]), (t[1], p[1] + 1e-6, s[0]), (t[0], p[0], s[1] + 1e-6)):
+        with pytest.raises(InputError):
+            seawater_properties(*bad, method=method)
