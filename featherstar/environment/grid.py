@@ -234,9 +234,26 @@ def polar_stereographic_grid(
     )
     ds = ds.rio.write_crs(GRID_CRS)
     ds["spatial_ref"].attrs["provenance"] = prov
-    for name in ds.data_vars:
+    for name in ds.data_vars:  # the CF attribute, once (rioxarray also puts it in encoding)
+        ds[name].encoding.pop("grid_mapping", None)
         ds[name].attrs["grid_mapping"] = "spatial_ref"
     return ds
+
+
+def _without_encoding_clashes(ds: xr.Dataset) -> xr.Dataset:
+    """A shallow copy of *ds* whose variables' encodings repeat none of their attributes.
+
+    xarray refuses to write a variable that has e.g. ``grid_mapping`` both as an attribute
+    and in its encoding (rioxarray's ``write_crs`` puts it in the encoding); the attribute is
+    kept.
+    """
+    out = ds.copy(deep=False)
+    for name in out.variables:
+        var = out.variables[name]
+        clashes = set(var.encoding) & set(var.attrs)
+        if clashes:
+            var.encoding = {k: v for k, v in var.encoding.items() if k not in clashes}
+    return out
 
 
 def grid_template(grid: xr.Dataset) -> xr.DataArray:
@@ -411,5 +428,5 @@ def write_netcdf(ds: xr.Dataset, path: PathLike, *, check: bool = True,
     if check:
         check_grid(ds, source=path)
     with atomic_path(path, suffix=".nc") as tmp:
-        ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
+        _without_encoding_clashes(ds).to_netcdf(tmp, engine="netcdf4", encoding=encoding)
     return path

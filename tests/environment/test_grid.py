@@ -159,3 +159,21 @@ def test_write_netcdf_round_trip_and_atomic(coarse, tmp_path):
     assert list((tmp_path / "out").iterdir()) == []  # no partial file, no temporary
     with pytest.raises(InputError, match="wrong CRS"):
         write_netcdf(coarse.rio.write_crs("EPSG:4326"), tmp_path / "out" / "env.nc")
+
+
+def test_a_fresh_grid_writes_and_writes_again(tmp_path):
+    """Straight from the constructor (no earlier test touching it), and with rioxarray's
+    ``grid_mapping`` also in a variable's encoding: written, the CRS read back, input intact."""
+    import xarray as xr
+
+    from featherstar.environment.grid import write_netcdf
+
+    grid = polar_stereographic_grid(resolution=400_000.0, half_width=DEFAULT_HALF_WIDTH)
+    grid["cell_area"].encoding["grid_mapping"] = "spatial_ref"
+    for name in ("a.nc", "b.nc"):
+        write_netcdf(grid, tmp_path / name)
+        with xr.open_dataset(tmp_path / name, decode_coords="all") as back:
+            assert back.rio.crs == grid.rio.crs
+            assert back["cell_area"].attrs.get("grid_mapping", back["cell_area"].encoding.get(
+                "grid_mapping")) == "spatial_ref"
+    assert grid["cell_area"].encoding["grid_mapping"] == "spatial_ref"  # the input unchanged
