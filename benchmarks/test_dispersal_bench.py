@@ -9,7 +9,12 @@ exact earliest-arrival search with yearly larval drift). Two worlds on the defau
 * ``ring``: a habitable annulus (1.2-1.6 Mm from the pole, a "shelf") in an uninhabitable
   ocean, with a 0.03 m s-1 circumpolar current along it — the circum-Antarctic case.
 
-Both use the full Tab 5.9 preset (swim + 75 pelagic days, tides zigzag).
+Both use the full Tab 5.9 preset (swim + 75 pelagic days, tides zigzag) with the grid drift
+rule (``drift="grid"``, the engine this target is for). The particle-tracking drift, the
+library default, is timed by ``test_connectivity_bench.py``: on the ``uniform`` world every
+one of the 641 601 cells is a habitable source, and building its footprints in memory takes
+about six minutes on two cores (measured 367 s), so a user of such a world builds them once
+with ``featherstar connectivity`` and reuses the cache.
 """
 
 import time
@@ -30,10 +35,10 @@ def _uniform():
 
 
 @pytest.mark.parametrize("world, origin", [("uniform", (-70.0, 0.0)),
-                                           ("ring", (-74.0, -106.6))])
+                                           ("ring", (-77.0, -106.6))])  # 1.42 Mm: on the ring
 def test_single_scenario_801(benchmark, ring_world, world, origin):
     env = _uniform() if world == "uniform" else ring_world()
-    scenario = Scenario(origins=(origin,), years=1000)
+    scenario = Scenario(origins=(origin,), years=1000, drift="grid")
 
     def run():
         with warnings.catch_warnings():

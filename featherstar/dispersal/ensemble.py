@@ -89,7 +89,10 @@ def _store(run: xr.Dataset, path: Path, key: str, fingerprint: str) -> xr.Datase
     run = run.copy()
     run.attrs.update({"run_key": key, "environment_fingerprint": fingerprint})
     write_run(run, path, summary=summarize(run))
-    return _read_run(path)
+    stored = _read_run(path, key)
+    if stored is None:  # written but not readable as this run: never hand on a missing result
+        raise OSError(f"{path}: the run file just written cannot be read back")
+    return stored
 
 
 @contextlib.contextmanager
