@@ -31,7 +31,6 @@ __all__ = [
 
 #: Energy content of organic carbon, cal mg_C-1 (Platt & Irwin 1973).
 ENERGY_PER_CARBON = 11.4
-#: Oxycalorific equivalent, cal mg-1 O2 (SPEC §7).
 
 
 def _provenance(what: str) -> str:

@@ -4,7 +4,7 @@
 ferret-datasets``) holds the inputs of the offline default environment:
 
 * ETOPO5 5′ relief (NGDC 1988) — :func:`read_etopo5`;
-* Levitus (1982) 1° annual T/S — :func:`read_levitus` (geostrophy in
+* Levitus (1982) 1° annual T/S — ``read_ferret(path, "levitus")`` (geostrophy in
   :func:`featherstar.environment.currents.geostrophic_surface_current`);
 * FNOC monthly winds 1982–1992 — :func:`monthly_winds` (12 calendar months);
 * Esbensen & Kushnir (1981) monthly cloudiness — :func:`cloud_climatology` (filled by
