@@ -8,7 +8,10 @@ worker processes × 1 thread, the environment and its edge geometry scattered on
 
 World: the ``ring`` world of ``benchmarks/conftest.py`` — a habitable annulus 1.2-1.6 Mm from
 the pole (a "shelf") in an uninhabitable ocean with a 0.03 m s-1 circumpolar current and
-0.05 m s-1 tides; the five named origins snap onto the ring (warnings silenced).
+0.05 m s-1 tides. The five Tab 5.10 origins lie 80-1 700 km off this idealised ring (beyond
+SPEC §9's 50 km snap, so in place they would be seeded and spread nowhere): each scenario
+starts instead at its origin's longitude on the middle of the ring (77.1°S, 1.41 Mm from the
+pole), so the benchmark times real spreading round the ring. Warnings are silenced.
 
 Not part of the default test run (``benchmarks/`` is outside ``testpaths``); run with
 ``make bench`` or ``pytest benchmarks/test_scenarios_bench.py -s``. Set
@@ -41,10 +44,18 @@ def _timed_ensemble(benchmark, env, scenarios, out_dir):
     return ens, time.perf_counter() - start
 
 
+def _on_the_ring(scenario):
+    """The scenario with each origin moved to its longitude on the ring's middle (77.1°S)."""
+    from featherstar.dispersal import NAMED_ORIGINS
+
+    lons = [NAMED_ORIGINS[o][1] if isinstance(o, str) else o[1] for o in scenario.origins]
+    return scenario.replace(origins=tuple((-77.1, lon) for lon in lons))
+
+
 @pytest.mark.slow
 def test_thesis_scenarios_ensemble_801(benchmark, ring_world, tmp_path):
     env = ring_world(RESOLUTION)
-    scenarios = load_scenarios(thesis_scenarios_path())
+    scenarios = [_on_the_ring(s) for s in load_scenarios(thesis_scenarios_path())]
     assert len(scenarios) == 15
 
     ens, elapsed = _timed_ensemble(benchmark, env, scenarios, tmp_path / "ens")
