@@ -11,7 +11,7 @@ import numpy as np
 import xarray as xr
 from scipy.sparse.csgraph import dijkstra
 
-from .._typing import ArrayLike
+from .._typing import ArrayLike, FloatArray
 from ..environment.contract import validate_environment
 from ..errors import InputError
 from .environment import energy_maps
@@ -23,8 +23,7 @@ from .graph import (
 )
 from .scenario import Scenario
 
-__all__ = ["drift_reachable", "drift_times"]
-
+__all__ = ["drift_reachable", "drift_times", "drift_times_from_each"]
 
 
 def drift_times(env: xr.Dataset, sources: ArrayLike, scenario: Scenario | None = None, *,
@@ -58,19 +57,59 @@ def drift_times(env: xr.Dataset, sources: ArrayLike, scenario: Scenario | None =
     if src.shape != geom.shape:
         raise InputError(f"source mask has shape {src.shape}, grid is {geom.shape}",
                          variable="sources")
-    tau = np.full(geom.n_nodes, np.inf)
-    tau[src.ravel()] = 0.0
-    if scenario.pelagic_days > 0 and scenario.currents and src.any():
-        graph = drift_graph(geom, currents=scenario.currents, tides=scenario.tides)
-        if graph.nnz:
-            tau = dijkstra(graph, indices=np.flatnonzero(src), min_only=True,
-                           limit=scenario.pelagic_days)
+    tau = _earliest_drift(geom, np.flatnonzero(src), scenario, min_only=True)
     tau = np.where(np.isfinite(tau), tau, np.nan).reshape(geom.shape)
     out = _empty_like_grid(env)
     out["drift_time"] = (("y", "x"), tau, {
         "long_name": "earliest passive drift time from the sources", "units": "d",
         "grid_mapping": "spatial_ref"})
     return out["drift_time"]
+
+
+def drift_times_from_each(env: xr.Dataset, rows: ArrayLike, cols: ArrayLike,
+                          scenario: Scenario | None = None, *,
+                          geometry: EdgeGeometry | None = None) -> FloatArray:
+    """Passive drift time from each source cell on its own, within the pelagic budget.
+
+    :func:`drift_times` of one cell at a time, with the drift graph built once and one
+    multi-source Dijkstra: the grid side of a per-origin comparison with Lagrangian runs.
+
+    Parameters
+    ----------
+    env : xarray.Dataset
+        Environment (ENV.nc contract).
+    rows, cols : array_like of int
+        Grid indices of the source cells (one release each).
+    scenario : Scenario, optional
+        Pelagic days, tides and currents (default preset).
+    geometry : EdgeGeometry, optional
+        Pre-built edges of *env*.
+
+    Returns
+    -------
+    numpy.ndarray
+        (n_sources, ny, nx) drift times, d (0 at the source, NaN beyond ``pelagic_days``).
+    """
+    scenario = scenario or Scenario()
+    validate_environment(env, productivity=scenario.productivity)
+    geom = geometry or edge_geometry(env)
+    nodes = np.ravel_multi_index((np.asarray(rows, dtype=int), np.asarray(cols, dtype=int)),
+                                 geom.shape)
+    tau = _earliest_drift(geom, nodes, scenario, min_only=False).reshape(-1, *geom.shape)
+    return np.where(np.isfinite(tau), tau, np.nan)
+
+
+def _earliest_drift(geom: EdgeGeometry, nodes: np.ndarray, scenario: Scenario, *,
+                    min_only: bool) -> FloatArray:
+    """Dijkstra drift times [d] from *nodes*: (n_nodes,) over all (min_only) or one row each."""
+    tau = np.full((1 if min_only else nodes.size, geom.n_nodes), np.inf)
+    tau[0 if min_only else np.arange(nodes.size), nodes] = 0.0
+    if scenario.pelagic_days > 0 and scenario.currents and nodes.size:
+        graph = drift_graph(geom, currents=scenario.currents, tides=scenario.tides)
+        if graph.nnz:
+            tau = dijkstra(graph, indices=nodes, min_only=min_only,
+                           limit=scenario.pelagic_days)
+    return tau.ravel() if min_only else tau
 
 
 def drift_reachable(env: xr.Dataset, scenario: Scenario | None = None, *,

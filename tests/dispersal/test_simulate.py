@@ -299,6 +299,22 @@ def test_drift_times_from_a_source_mask(pole):
         drift_times(env, src[:3], Scenario())
 
 
+def test_drift_times_from_each_cell_equal_one_release_per_cell():
+    """One graph and one multi-source search give each cell's own drift_times."""
+    from featherstar.dispersal.reach import drift_times_from_each
+
+    env = random_world(np.random.default_rng(3), current=0.06, tide=0.2)
+    rows, cols = [5, 20, 33, 20], [3, 20, 30, 20]            # a repeated cell too
+    scenario = Scenario(pelagic_days=40.0)
+    each = drift_times_from_each(env, rows, cols, scenario)
+    assert each.shape == (4, 41, 41)
+    for k, (r, c) in enumerate(zip(rows, cols, strict=True)):
+        src = np.zeros((41, 41), bool)
+        src[r, c] = True
+        np.testing.assert_array_equal(each[k], drift_times(env, src, scenario).values)
+    assert drift_times_from_each(env, [], [], scenario).shape == (0, 41, 41)
+
+
 def test_cycle_mode_larvae_settle_when_the_target_turns_habitable(pole):
     env = world(current=(0.05, 0.0))
     barren = np.zeros((41, 41))

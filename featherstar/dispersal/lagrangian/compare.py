@@ -18,7 +18,7 @@ from ...errors import InputError
 from ..environment import energy_maps, validate_environment
 from ..graph import edge_geometry, habitable_cells
 from ..origins import resolve_origins
-from ..reach import drift_times
+from ..reach import drift_times_from_each
 from ..scenario import Scenario
 from .engines import ENGINES, _import_parcels, parcels_version
 from .field import _SECONDS_PER_DAY
@@ -121,17 +121,13 @@ def compare_drift(env: xr.Dataset, origins: Sequence[str | Sequence[float]] = DE
     validate_environment(env, productivity=scenario.productivity)
     hab = _habitable(env, scenario)
     cells = resolve_origins(env, scenario.origins, hab, snap_radius=scenario.snap_radius)
-    shape = hab.shape
 
     start = time.perf_counter()
     geom = edge_geometry(env)
     geometry_seconds = time.perf_counter() - start
-    grid = []
-    for cell in cells:
-        src = np.zeros(shape, dtype=bool)
-        src[cell.row, cell.col] = True
-        tau = drift_times(env, src, scenario, geometry=geom).values
-        grid.append(hab & np.isfinite(tau) & (tau <= scenario.pelagic_days))
+    taus = drift_times_from_each(env, [c.row for c in cells], [c.col for c in cells], scenario,
+                                 geometry=geom)
+    grid = [hab & np.isfinite(tau) & (tau <= scenario.pelagic_days) for tau in taus]
     grid_seconds = time.perf_counter() - start
 
     start = time.perf_counter()
