@@ -81,9 +81,9 @@ def drift_times_from_each(env: xr.Dataset, rows: ArrayLike, cols: ArrayLike,
     rows, cols : array_like of int
         Grid indices of the source cells (one release each).
     scenario : Scenario, optional
-        Pelagic days, tides and currents (default preset).
+        Pelagic days, tides and currents of every release (default preset).
     geometry : EdgeGeometry, optional
-        Pre-built edges of *env*.
+        Pre-built edges of *env*, shared by all the releases.
 
     Returns
     -------
