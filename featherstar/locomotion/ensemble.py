@@ -17,6 +17,7 @@ import numpy as np
 
 from ..kinematics import TrackedArm
 from ..morphology import Species
+from ._pool import map_jobs
 from .chain import SWEEP_FPS, AnalysisOptions, analyse, build_model, frequency_sweep
 from .strokes import StrokeEnsemble, load_stroke_ensemble
 
@@ -124,15 +125,7 @@ def ensemble_mrv(ensemble: StrokeEnsemble | None = None,
     """
     ens = ensemble or load_stroke_ensemble()
     jobs = [(a, species, options, tuple(fps_values)) for a in ens.arms()]
-    if workers > 1 and len(jobs) > 1:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
-
-        ctx = multiprocessing.get_context("fork")
-        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-            rows = list(pool.map(_member_mrv, jobs))
-    else:
-        rows = [_member_mrv(j) for j in jobs]
+    rows = map_jobs(_member_mrv, jobs, workers)
     out = summarise(rows)
     out["sweep"] = [out["sweep"][k] for k in sorted(out.get("sweep", {}), key=float)]
     return out | {"members": len(rows)}

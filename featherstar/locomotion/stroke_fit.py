@@ -51,6 +51,7 @@ from ..kinematics.reference import (
     stroke_descriptors,
 )
 from ..morphology import VirtualCrinoid
+from ._pool import map_jobs
 
 #: Published vertical speed at 15 fps (Tab 5.3, 5.7) [m s-1], the ``calibrate_speed`` target.
 SPEED_TARGET = REFERENCE_SPEED
@@ -349,15 +350,7 @@ def fit_reference_stroke(crinoid: VirtualCrinoid,
     flags = {"calibrate_thrust": calibrate_thrust, "calibrate_speed": calibrate_speed}
     points = start_points(initial or StrokeParameters(), starts, seed, spread)
     jobs = [(i, p0, crinoid, flags, max_nfev, refine_nfev) for i, p0 in enumerate(points)]
-    if workers > 1 and len(jobs) > 1:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
-
-        ctx = multiprocessing.get_context("fork")
-        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-            results = list(pool.map(_run_start, jobs))
-    else:
-        results = [_run_start(job) for job in jobs]
+    results = map_jobs(_run_start, jobs, workers)
     labels = assign_basins(results)
     results = tuple(StartResult(**{**r.__dict__, "basin": b}) for r, b in zip(results, labels,
                                                                               strict=True))

@@ -68,3 +68,15 @@ def test_summarise_gives_median_and_range_ignoring_nan():
     assert out["a"] == {"median": 2.0, "min": 1.0, "max": 3.0, "n": 3}
     assert out["b"]["c"] == {"median": 3.0, "min": 2.0, "max": 4.0, "n": 2}
     assert "s" not in out
+
+
+def test_ensemble_mrv_does_not_depend_on_the_worker_count():
+    """Members swept in two forked processes give the serial result, member for member."""
+    from featherstar.locomotion import StrokeEnsemble, ensemble_mrv, load_stroke_ensemble
+
+    ens = load_stroke_ensemble()
+    pair = StrokeEnsemble(members=ens.members[:2], info=ens.info[:2], criterion=ens.criterion)
+    serial = ensemble_mrv(pair, fps_values=(10.0, 15.0), workers=1)
+    forked = ensemble_mrv(pair, fps_values=(10.0, 15.0), workers=2)
+    assert serial["members"] == forked["members"] == 2
+    assert forked == serial
