@@ -25,6 +25,16 @@ def _f(x: float | None, digits: int = 3) -> str:
     return f"{x:.{digits}g}"
 
 
+#: Row labels of the MRV quantities (keys of ``SweepResult.as_dict`` and ``thesis_values.MRV``).
+_MRV_LABELS = {
+    "v_mrv_mm_s": "MRV vertical speed [mm s⁻¹]",
+    "u_mrv_mm_s": "MRV horizontal speed [mm s⁻¹]",
+    "energy_mrv_cal_h": "MRV energy [cal h⁻¹]",
+    "cot_vertical_cal_g_km": "MRV COT, vertical [cal g⁻¹ km⁻¹]",
+    "cot_horizontal_cal_g_km": "MRV COT, horizontal [cal g⁻¹ km⁻¹]",
+}
+
+
 def locomotion_report(analysis: SwimAnalysis, sweep: SweepResult, study: list[dict],
                       figures: dict, out: Path) -> str:
     """Markdown section: the locomotion numbers next to the thesis values, and the figures."""
@@ -51,7 +61,7 @@ def locomotion_report(analysis: SwimAnalysis, sweep: SweepResult, study: list[di
         ("max Re", T.REYNOLDS["max"], d["reynolds"]["max"]),
     ]
     s = sweep.as_dict()
-    rows += [(f"MRV {k}", v, s.get(k)) for k, v in T.MRV.items()]
+    rows += [(f"{_MRV_LABELS[k]} (Tab 5.7)", v, s.get(k)) for k, v in T.MRV.items()]
     lines = ["## Locomotion (reference stroke, 15 fps)", "",
              "| quantity | thesis | ours |", "|---|---|---|"]
     lines += [f"| {name} | {_f(t)} | {_f(o)} |" for name, t, o in rows]
@@ -110,8 +120,6 @@ def dispersal_report(table: pd.DataFrame, panel: Path, habitat: Path, out: Path,
 
     return "\n".join(["## Dispersal (the 15 thesis scenarios on the default environment, "
                       "Sec 5.8)", "",
-                      "Times in years; in brackets × 16 for the one-in-sixteen rich year "
-                      "(thesis convention).", "",
                       comparison_markdown(table).replace("# ", "### ", 1), "", outcomes,
                       f"![scenario panel]({panel.relative_to(out).as_posix()})",
                       f"![habitable and drift-reachable]({habitat.relative_to(out).as_posix()})",

@@ -27,6 +27,10 @@ def test_demo_locomotion_report(tmp_path):
     assert np.all(np.diff(v) > 0)                         # faster strokes swim faster
     rows = re.findall(r"^\| (\d+) \| [\d.]+ \| ([-\d.]+) \|", text, flags=re.M)
     assert [(int(f), x) for f, x in rows] == [(r["fps"], _f(r["v_mm_s"])) for r in sweep]
+    mrv = next(line for line in text.splitlines() if line.startswith("| MRV vertical speed"))
+    assert mrv.split("|")[2].strip() == "17.6"                  # Tab 5.7, a readable label
+    assert mrv.split("|")[3].strip() == _f(res["locomotion"]["mrv"]["v_mrv_mm_s"])
+    assert "_mm_s" not in text and "_cal_" not in text           # no raw keys as row names
     for name in ("fig5_7_arm_poses", "fig5_13_thrust", "fig5_19_cot"):
         assert (tmp_path / "figures" / f"{name}.png").stat().st_size > 0
         assert f"figures/{name}.png" in text
@@ -51,6 +55,7 @@ def test_demo_with_environment_and_dispersal(tmp_path):
     text = path.read_text()
     assert "## Environment" in text and "## Dispersal" in text
     assert "Thesis statements (Sec 5.8)" in text and text.count("| (") >= 6
+    assert text.count("in brackets") == 1                 # the ×16 convention is said once
     res = json.loads((tmp_path / "results.json").read_text())
     assert 0 < res["environment"]["habitable_share"] < 1
     with xr.open_dataset(tmp_path / "env.nc") as env:
