@@ -10,6 +10,7 @@ each other (directly or round a loop). Imports inside functions count too.
 from __future__ import annotations
 
 import ast
+import functools
 from graphlib import CycleError, TopologicalSorter
 from pathlib import Path
 
@@ -31,6 +32,7 @@ RANK = {name: rank for rank, names in enumerate(LAYERS.values()) for name in nam
 MAX_LINES = 650
 
 
+@functools.cache
 def _modules() -> dict[str, Path]:
     out = {}
     for path in sorted(PACKAGE.rglob("*.py")):
@@ -39,7 +41,8 @@ def _modules() -> dict[str, Path]:
     return out
 
 
-def _imported(module: str, path: Path) -> set[str]:
+@functools.cache
+def _imported(module: str, path: Path) -> frozenset[str]:
     """Absolute names of the featherstar modules and objects that ``module`` imports."""
     package = module.split(".")[:-1]
     names = set()
@@ -50,7 +53,7 @@ def _imported(module: str, path: Path) -> set[str]:
             base = package[: len(package) - node.level + 1] if node.level else []
             stem = ".".join(base + ([node.module] if node.module else []))
             names.update(f"{stem}.{alias.name}" for alias in node.names)
-    return {name for name in names if name.split(".")[0] == "featherstar"}
+    return frozenset(name for name in names if name.split(".")[0] == "featherstar")
 
 
 def _top(name: str) -> str:
