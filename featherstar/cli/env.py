@@ -80,6 +80,10 @@ def info(
         emit_json(summary)
         return
     for key, value in summary.items():
+        if key == "field_provenance":
+            for field, text in value.items():
+                console.print(f"{'provenance ' + field:>28}: {text}", highlight=False)
+            continue
         if key == "variables":
             value = ", ".join(value)
         elif isinstance(value, float):
@@ -109,8 +113,13 @@ def _check_build_size(resolution: float, first_last: tuple[int, int]) -> None:
 
 
 def _field_option(field: str, examples: str) -> OptionInfo:
-    return typer.Option(f"--{field}", help=f"Source of the {field}: default (offline) or "
-                        f"real ({examples}); overrides --source and --config.")
+    from ..environment.sources import PARAMETRIC_FIELDS
+
+    observed = field in PARAMETRIC_FIELDS
+    default = "default (offline, observed), parametric (the project's climatology)" \
+        if observed else "default (offline)"
+    return typer.Option(f"--{field}", help=f"Source of the {field}: {default} or real "
+                        f"({examples}); overrides --source and --config.")
 
 
 @app.command("build")
@@ -207,9 +216,9 @@ def build(
 
 
 def _check_choice(field: str, value: str) -> None:
-    from ..environment.sources import REAL_NAMES
+    from ..environment.sources import source_choices
 
-    allowed = ("default", "real", *REAL_NAMES[field])
+    allowed = source_choices(field)
     if str(value).strip().lower() not in allowed:
         raise InputError(f"unknown source {value!r}", source=f"--{field}",
                          fix=f"use one of {', '.join(allowed)}")

@@ -38,19 +38,31 @@ if TYPE_CHECKING:
 __all__ = ["assemble_environment", "build_environment", "demo_environment",
            "real_environment"]
 
-#: What the offline default of each field is made of (global attribute ``default_inputs``).
-DEFAULT_INPUTS = {
-    "bathymetry": "ETOPO5 (ferret-datasets)",
-    "chlorophyll": "featherstar.environment.parametric (synthetic chlorophyll)",
-    "clouds": "Esbensen-Kushnir (ferret-datasets)",
-    "ice": "COADS (ferret-datasets) + featherstar.environment.parametric (synthetic sea ice)",
-    "currents": "Levitus, FNOC winds (ferret-datasets) + parametric slope current",
-    "tides": "featherstar.environment.parametric (synthetic tides)",
+#: What each offline source of a field is made of, and whether it is observed or parametric
+#: (global attributes ``default_inputs`` and ``provenance_<field>``).
+OFFLINE_INPUTS = {
+    ("bathymetry", "default"): "observed: ETOPO5 5-minute elevation (NGDC 1988; ferret-datasets)",
+    ("chlorophyll", "default"): "observed: NASA NEO MODIS-Aqua monthly chlorophyll-a "
+                                "MY1DMM_CHLORA 2015-01 ... 2016-07 (packaged), one year "
+                                "repeated, masked by the ice of each year",
+    ("chlorophyll", "parametric"): "parametric: featherstar.environment.parametric "
+                                   "ChlorophyllClimatology (synthetic)",
+    ("clouds", "default"): "observed climatology: Esbensen & Kushnir (1981) monthly "
+                           "cloudiness (ferret-datasets)",
+    ("ice", "default"): "observed: NSIDC-0051 15 % sea-ice edge of each year (packaged, "
+                        "sospatial) + ASPeCt thickness by region and season (Worby et al. "
+                        "2008, packaged)",
+    ("ice", "parametric"): "parametric: COADS freezing SST (ferret-datasets) + "
+                           "featherstar.environment.parametric SeaIceClimatology (synthetic)",
+    ("currents", "default"): "observed climatologies + parametric: Levitus (1982) geostrophy, "
+                             "FNOC-wind Ekman drift (ferret-datasets) + the parametric "
+                             "Antarctic Slope / Coastal Current (synthetic)",
+    ("tides", "default"): "parametric: featherstar.environment.parametric TidalClimatology "
+                          "(synthetic)",
 }
-_DEMO_INPUTS = ("ferret-datasets (ETOPO5, Levitus, FNOC winds, Esbensen-Kushnir, COADS) + "
-                "featherstar.environment.parametric (synthetic chlorophyll, sea ice, tides)")
-_YEARS_NOTE = ("synthetic years: climatological months modulated by the Antarctic "
-               "Circumpolar Wave (featherstar.environment.parametric)")
+_YEARS_NOTE = ("years: the observed sea ice of each year (NSIDC-0051); the chlorophyll is "
+               "the one observed year repeated; parametric fields (if any) are synthetic "
+               "years modulated by the Antarctic Circumpolar Wave")
 
 
 def build_environment(sources: EnvironmentSources | None = None,
@@ -94,10 +106,12 @@ def build_environment(sources: EnvironmentSources | None = None,
     depth = real_bathymetry(files, grid) if sources.is_real("bathymetry") else None
     inputs = None
     if default:
-        inputs = demo_inputs(settings, sources.ferret_dir, fields=default, depth=depth)
+        inputs = demo_inputs(settings, sources.ferret_dir, fields=default, depth=depth,
+                             parametric=sources.parametric_fields)
         if depth is None:
             depth = inputs["depth"]
-    chl, cloud, thickness, cover = _monthly_fields(sources, files, inputs, settings, grid, time)
+    chl, cloud, thickness, cover = _monthly_fields(sources, files, inputs, settings, grid, time,
+                                                   depth)
     currents, ice_drift = _surface_currents(sources, files, inputs, settings, grid)
     tides = _tides(sources, files, inputs, settings, grid, depth)
 
@@ -122,7 +136,7 @@ def _input_files(sources: EnvironmentSources,
     Raises one :class:`InputError` for the missing real files of the fields asked for, then
     one for the missing ferret files of the default ones, before any work is done.
     """
-    from .default_fields import DEFAULT_FIELD_FILES
+    from .default_fields import offline_files
     from .readers.ferret import ferret_paths
     from .real_fields import real_input_files
 
@@ -137,24 +151,42 @@ def _input_files(sources: EnvironmentSources,
         bathy = sources.bathymetry if sources.bathymetry in ("ibcso", "gebco") else None
         files = real_input_files(data_dir, years, real, bathymetry=bathy)
     if default:
-        ferret_paths(sources.ferret_dir, {k for f in default for k in DEFAULT_FIELD_FILES[f]})
+        ferret_paths(sources.ferret_dir, offline_files(default, sources.parametric_fields))
     return files, data_dir
 
 
 def _monthly_fields(sources: EnvironmentSources, files: dict, inputs: xr.Dataset | None,
-                    settings: DemoSettings, grid: xr.Dataset, time: pd.DatetimeIndex
+                    settings: DemoSettings, grid: xr.Dataset, time: pd.DatetimeIndex,
+                    depth: xr.DataArray
                     ) -> tuple[xr.DataArray | None, xr.DataArray | None,
                                xr.DataArray | None, xr.DataArray | None]:
     """Monthly chlorophyll, cloud fraction, ice thickness and ice cover, each from its source.
 
-    The ice cover exists only with the default ice (None otherwise).
+    The default chlorophyll and ice are the packaged observations (:mod:`.observed`), the
+    parametric ones those of :func:`.default_fields.default_monthly`. The ice cover exists
+    with the default and the parametric ice (None with a real one).
     """
     from .default_fields import default_monthly
+    from .observed import observed_monthly
     from .real_fields import real_ice_thickness, real_monthly
 
     chl = cloud = thickness = cover = None
     if inputs is not None:
-        chl, cloud, thickness, cover = default_monthly(inputs, settings)
+        p_chl, cloud, p_thick, p_cover = default_monthly(inputs, settings)
+        if sources.is_parametric("ice"):
+            thickness, cover = p_thick, p_cover
+        if sources.is_parametric("chlorophyll"):
+            chl = p_chl
+    observed = [f for f in ("chlorophyll", "ice") if getattr(sources, f) == "default"]
+    if observed:
+        ocean = depth.notnull() & (depth > 0)
+        obs = observed_monthly(grid, ocean, time, chunk_x=settings.chunk_x,
+                               ice="ice" in observed, chlorophyll="chlorophyll" in observed,
+                               ice_cover=cover)
+        if "ice" in observed:
+            thickness, cover = obs["ice_thickness"], obs["ice_cover"]
+        if "chlorophyll" in observed:
+            chl = obs["chl_sat"]
     if sources.is_real("chlorophyll"):
         chl = real_monthly(files["chlorophyll"], "chlorophyll", grid, time)
     if sources.is_real("clouds"):
@@ -195,19 +227,26 @@ def _tides(sources: EnvironmentSources, files: dict, inputs: xr.Dataset | None,
 
 def _build_attrs(sources: EnvironmentSources, years: tuple[int, int],
                  data_dir: PathLike | None) -> dict[str, str | int]:
-    """Global attributes of a build: its sources, years and what the default fields are."""
+    """Global attributes of a build: its sources, years and the provenance of every field.
+
+    ``provenance_<field>`` says for each field whether it is observed (which product, which
+    years) or parametric (:data:`OFFLINE_INPUTS`; the real datasets are observed).
+    """
     first, last = years
     real, default = sources.real_fields, sources.default_fields
     kind = sources.kind
-    attrs = {"source": kind, "synthetic": 0, "field_sources": sources.describe(),
-             "years": f"{first}-{last}"}
-    if kind == "demo":
-        attrs.update(demo_inputs=_DEMO_INPUTS)
-    elif default:
-        attrs.update(default_inputs="; ".join(f"{f}: {DEFAULT_INPUTS[f]}" for f in default))
+    attrs: dict[str, str | int] = {"source": kind, "synthetic": 0,
+                                   "field_sources": sources.describe(),
+                                   "years": f"{first}-{last}"}
     if default:
-        attrs["years_note"] = _YEARS_NOTE if kind == "demo" else (
-            "the default fields have " + _YEARS_NOTE + "; the real ones observed years")
+        attrs["default_inputs"] = "; ".join(
+            f"{f}: {OFFLINE_INPUTS[(f, getattr(sources, f))]}" for f in default)
+        attrs["years_note"] = _YEARS_NOTE
+    for f in default:
+        attrs[f"provenance_{f}"] = OFFLINE_INPUTS[(f, getattr(sources, f))]
+    for f in real:
+        attrs[f"provenance_{f}"] = f"observed: {getattr(sources, f)} dataset, years " \
+            f"{first}-{last} ({data_dir})"
     if real:
         attrs["data_dir"] = str(data_dir)
     return attrs
@@ -215,7 +254,7 @@ def _build_attrs(sources: EnvironmentSources, years: tuple[int, int],
 
 def demo_environment(settings: DemoSettings | None = None,
                      folder: PathLike | None = None) -> xr.Dataset:
-    """The default environment from ferret-datasets (:mod:`.default_fields`; docs/decisions.md).
+    """The default environment (:mod:`.observed`, :mod:`.default_fields`; docs/decisions.md).
 
     Parameters
     ----------
@@ -227,8 +266,9 @@ def demo_environment(settings: DemoSettings | None = None,
     Returns
     -------
     xarray.Dataset
-        ENV.nc, ``source = "demo"``; the parametric fields (chlorophyll, ice, tides) carry
-        ``synthetic`` in their provenance.
+        ENV.nc, ``source = "demo"``: observed chlorophyll and sea ice (the packaged MODIS
+        months, NSIDC ice edge, ASPeCt thickness), ferret-datasets climatologies; the
+        parametric fields (tides, the slope current) carry ``synthetic`` in their provenance.
 
     Raises
     ------

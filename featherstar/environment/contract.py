@@ -329,7 +329,9 @@ def environment_info(ds: xr.Dataset, *, arm_length: float | None = None,
         ``mean_npp`` and ``mean_npp_south_of_60`` (g_C m-2 d-1), ``mean_seabed_energy``
         (cal m-2 d-1), ``current_speed_p50`` / ``current_speed_p95`` / ``current_speed_max``
         (m s-1), ``tidal_speed_p50`` / ``tidal_speed_p95`` (m s-1), ``depth_min`` /
-        ``depth_median`` / ``depth_max`` (m), ``synthetic`` (bool), ``variables``.
+        ``depth_median`` / ``depth_max`` (m), ``synthetic`` (bool), ``synthetic_fields``,
+        ``field_provenance`` (field → "observed: …" or "parametric: …", from the build's
+        ``provenance_<field>`` attributes), ``variables``.
 
     Raises
     ------
@@ -388,6 +390,8 @@ def environment_info(ds: xr.Dataset, *, arm_length: float | None = None,
         "source": str(ds.attrs.get("source", "")) or None,
         "synthetic": synthetic,
         "synthetic_fields": synthetic_fields,
+        "field_provenance": {k.removeprefix("provenance_"): str(v)
+                             for k, v in ds.attrs.items() if k.startswith("provenance_")},
         "variables": sorted(str(v) for v in ds.data_vars),
     }
 

@@ -14,21 +14,26 @@ take any of them beside real datasets (:mod:`.builder`):
   the 1° geostrophy cannot resolve (or CCSM POP in the shelf band) — :func:`default_currents`;
 * **cloud fraction** from Esbensen & Kushnir (1981), filled south of 70°S by latitude —
   :func:`default_clouds`;
-* **sea-ice cover** from freezing COADS SST where it has data, blended into the parametric
-  :class:`.parametric.SeaIceClimatology` elsewhere; the thickness from the parametric one —
-  :func:`default_coads_cover`, :func:`default_monthly`;
-* **chlorophyll** (:class:`.parametric.ChlorophyllClimatology`, not seen where the default ice
-  cover is ≥ 0.5) and **tidal transports** (:class:`.parametric.TidalClimatology`) — marked
-  ``synthetic`` in their provenance.
+* **tidal transports** (:class:`.parametric.TidalClimatology`) — marked ``synthetic`` in
+  their provenance.
+
+The default **chlorophyll and sea ice** are observed (:mod:`.observed`: the packaged MODIS
+months, the NSIDC ice edge of each year, the ASPeCt thickness). Their parametric
+climatologies stay selectable for sensitivity runs (``--chlorophyll parametric``, ``--ice
+parametric``; :data:`PARAMETRIC_FIELD_FILES`): the **sea-ice cover** from freezing COADS SST
+where it has data, blended into :class:`.parametric.SeaIceClimatology` elsewhere, its
+thickness from the parametric one, and the **chlorophyll** of
+:class:`.parametric.ChlorophyllClimatology` (not seen where that ice cover is ≥ 0.5) —
+:func:`default_coads_cover`, :func:`default_monthly`; marked ``synthetic``.
 
 Years
 -----
-The ferret climatologies have one year (the winds 11, averaged to one). The default fields
-span *synthetic years* (default 2003–2018, as the thesis): every year repeats the
-climatological months, modulated by the Antarctic Circumpolar Wave of
-:class:`.parametric.InterannualVariation` (±15 % chlorophyll, ±1° ice edge, wavenumber 2,
-4-year period, White & Peterson 1996); ``InterannualVariation(chlorophyll_amplitude=0,
-ice_edge_amplitude=0)`` gives climatological months repeated.
+The ferret climatologies have one year (the winds 11, averaged to one). The parametric
+fields span *synthetic years*: every year repeats the climatological months, modulated by
+the Antarctic Circumpolar Wave of :class:`.parametric.InterannualVariation` (±15 %
+chlorophyll, ±1° ice edge, wavenumber 2, 4-year period, White & Peterson 1996);
+``InterannualVariation(chlorophyll_amplitude=0, ice_edge_amplitude=0)`` gives climatological
+months repeated. The observed ice has the real years (:mod:`.observed`).
 """
 
 from __future__ import annotations
@@ -65,6 +70,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DEFAULT_FIELD_FILES",
+    "PARAMETRIC_FIELD_FILES",
     "coast_distance",
     "default_bathymetry",
     "default_clouds",
@@ -75,20 +81,24 @@ __all__ = [
     "default_tide_transports",
     "demo_inputs",
     "monthly_time",
+    "offline_files",
     "pop_shelf_band",
     "slope_current_overlay",
 ]
 
-#: The ferret-datasets files each default field reads (the chlorophyll is masked by the
-#: default ice cover, so it reads COADS too; the tides read none).
+#: The ferret-datasets files each default field reads (the observed chlorophyll and ice and
+#: the parametric tides read none).
 DEFAULT_FIELD_FILES = {
     "bathymetry": ("etopo5",),
-    "chlorophyll": ("coads",),
+    "chlorophyll": (),
     "clouds": ("clouds",),
-    "ice": ("coads",),
+    "ice": (),
     "currents": ("levitus", "winds"),
     "tides": (),
 }
+#: The ferret-datasets files of the parametric chlorophyll and ice (the chlorophyll is masked
+#: by the parametric ice cover, which blends in freezing COADS SST).
+PARAMETRIC_FIELD_FILES = {"chlorophyll": ("coads",), "ice": ("coads",)}
 _FERRET = "ferret-datasets"
 _MONTH = np.arange(1, 13)
 
@@ -100,7 +110,8 @@ def _prov(source: str, processing: str, synthetic: bool = False) -> str:
 
 def demo_inputs(settings: DemoSettings | None = None, folder: PathLike | None = None, *,
                 fields: Iterable[str] = tuple(DEFAULT_FIELD_FILES),
-                depth: xr.DataArray | None = None) -> xr.Dataset:
+                depth: xr.DataArray | None = None,
+                parametric: Iterable[str] = ()) -> xr.Dataset:
     """The ferret climatologies on the model grid (no monthly × yearly expansion yet).
 
     Parameters
@@ -115,6 +126,9 @@ def demo_inputs(settings: DemoSettings | None = None, folder: PathLike | None = 
     depth : xarray.DataArray (y, x), optional
         Depth [m, positive down, NaN on land] of another source (a real bathymetry) on the
         same grid; required when ``"bathymetry"`` is not in *fields*.
+    parametric : iterable of str, optional
+        The fields of *fields* wanted as parametric climatologies (some of
+        :data:`PARAMETRIC_FIELD_FILES`): their COADS cover is read too.
 
     Returns
     -------
@@ -137,8 +151,9 @@ def demo_inputs(settings: DemoSettings | None = None, folder: PathLike | None = 
     if unknown:
         raise InputError(f"unknown default field(s) {', '.join(unknown)}", variable="fields",
                          fix=f"use some of {', '.join(DEFAULT_FIELD_FILES)}")
+    parametric = tuple(parametric)
     grid = polar_stereographic_grid(settings.resolution, settings.half_width)
-    keys = {k for f in fields for k in DEFAULT_FIELD_FILES[f]}
+    keys = offline_files(fields, parametric)
     paths = ferret_paths(folder, keys)
     ds = grid.copy()
     ds = ds.assign_coords(month=("month", _MONTH, {"long_name": "calendar month"}))
@@ -158,10 +173,16 @@ def demo_inputs(settings: DemoSettings | None = None, folder: PathLike | None = 
                                                settings))
     if "clouds" in fields:
         ds = ds.merge(default_clouds(grid, paths["clouds"]))
-    if "ice" in fields or "chlorophyll" in fields:
+    if parametric:
         ds = ds.merge(default_coads_cover(grid, paths["coads"], settings))
     ds.attrs = dict(grid.attrs)
     return ds
+
+
+def offline_files(fields: Iterable[str], parametric: Iterable[str] = ()) -> set[str]:
+    """The ferret-datasets keys the offline *fields* read (*parametric* ones included)."""
+    keys = {k for f in fields for k in DEFAULT_FIELD_FILES[f]}
+    return keys | {k for f in parametric for k in PARAMETRIC_FIELD_FILES[f]}
 
 
 def default_bathymetry(grid: xr.Dataset, path: Path) -> xr.Dataset:

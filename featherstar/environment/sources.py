@@ -1,8 +1,11 @@
 """Which source each field of an environment build takes.
 
 Six fields — ``bathymetry``, ``chlorophyll``, ``clouds``, ``ice``, ``currents``, ``tides`` —
-each from the offline default (``"default"``: ferret-datasets and the parametric climatologies,
-:mod:`.default_fields`) or from the thesis's dataset in a data directory (``"real"``, or the
+each from the offline default (``"default"``: the observations packaged with FeatherStar for
+the chlorophyll and the sea ice, :mod:`.observed`; ferret-datasets and the parametric
+climatologies for the rest, :mod:`.default_fields`), from the parametric climatology of the
+project (``"parametric"``, chlorophyll and ice only: :data:`PARAMETRIC_FIELDS`, for
+sensitivity runs) or from the thesis's dataset in a data directory (``"real"``, or the
 dataset's own name: :data:`REAL_NAMES`; :mod:`.real_fields`). A user who has downloaded only
 IBCSO and MODIS builds ``EnvironmentSources(bathymetry="ibcso", chlorophyll="modis")``; every
 field keeps its provenance and the ENV.nc records the choice (global ``field_sources``).
@@ -14,9 +17,9 @@ A TOML file says the same (:func:`load_sources`)::
 
     [sources]                                 # every key optional (default "default")
     bathymetry = "ibcso"                      # default | real | ibcso | gebco
-    chlorophyll = "modis"                     # default | real | modis
+    chlorophyll = "modis"                     # default | parametric | real | modis
     clouds = "default"                        # default | real | modis
-    ice = "default"                           # default | real | giomas
+    ice = "default"                           # default | parametric | real | giomas
     currents = "default"                      # default | real | oscar
     tides = "default"                         # default | real | cats2008
 """
@@ -29,7 +32,8 @@ from pathlib import Path
 from .._typing import PathLike
 from ..errors import InputError
 
-__all__ = ["FIELDS", "REAL_NAMES", "EnvironmentSources", "load_sources"]
+__all__ = ["FIELDS", "PARAMETRIC_FIELDS", "REAL_NAMES", "EnvironmentSources", "load_sources",
+           "source_choices"]
 
 #: The fields of a build whose source is chosen, in the order of the chain.
 FIELDS = ("bathymetry", "chlorophyll", "clouds", "ice", "currents", "tides")
@@ -42,13 +46,21 @@ REAL_NAMES = {
     "currents": ("oscar",),
     "tides": ("cats2008",),
 }
+#: The fields whose offline default is observed and which also have a parametric climatology.
+PARAMETRIC_FIELDS = ("chlorophyll", "ice")
 #: The whole-build presets of ``--source``.
 PRESETS = {"demo": "default", "real": "real", "mixed": "default"}
 
 
+def source_choices(field: str) -> tuple[str, ...]:
+    """The sources *field* accepts: default, parametric (where it has one), real, names."""
+    extra = ("parametric",) if field in PARAMETRIC_FIELDS else ()
+    return ("default", *extra, "real", *REAL_NAMES[field])
+
+
 def _choice(field: str, value: object, source: PathLike | None = None) -> str:
     text = str(value).strip().lower()
-    allowed = ("default", "real", *REAL_NAMES[field])
+    allowed = source_choices(field)
     if text not in allowed:
         raise InputError(f"unknown source {value!r} for {field}", source=source,
                          variable=field, fix=f"use one of {', '.join(allowed)}")
@@ -62,8 +74,9 @@ class EnvironmentSources:
     Attributes
     ----------
     bathymetry, chlorophyll, clouds, ice, currents, tides : str
-        ``"default"`` (offline: ferret-datasets and parametric climatologies), ``"real"``
-        (the thesis dataset, :mod:`.real_fields`) or a dataset name of :data:`REAL_NAMES`
+        ``"default"`` (offline: the packaged observations, ferret-datasets), ``"parametric"``
+        (chlorophyll and ice: the project's parametric climatologies), ``"real"`` (the
+        thesis dataset, :mod:`.real_fields`) or a dataset name of :data:`REAL_NAMES`
         (``"ibcso"`` / ``"gebco"`` restrict the bathymetry to that product).
     data_dir : str or Path, optional
         Data directory of the real datasets (default
@@ -100,8 +113,12 @@ class EnvironmentSources:
         return replace(base, **{k: v for k, v in changes.items() if v is not None})
 
     def is_real(self, field: str) -> bool:
-        """True when *field* comes from a real dataset."""
-        return getattr(self, field) != "default"
+        """True when *field* comes from a real dataset (in the data directory)."""
+        return getattr(self, field) not in ("default", "parametric")
+
+    def is_parametric(self, field: str) -> bool:
+        """True when *field* comes from the project's parametric climatology."""
+        return getattr(self, field) == "parametric"
 
     @property
     def real_fields(self) -> tuple[str, ...]:
@@ -110,8 +127,13 @@ class EnvironmentSources:
 
     @property
     def default_fields(self) -> tuple[str, ...]:
-        """The fields taken from the offline default, in the order of :data:`FIELDS`."""
+        """The fields built offline (default or parametric), in the order of :data:`FIELDS`."""
         return tuple(f for f in FIELDS if not self.is_real(f))
+
+    @property
+    def parametric_fields(self) -> tuple[str, ...]:
+        """The fields taken from the parametric climatologies."""
+        return tuple(f for f in FIELDS if self.is_parametric(f))
 
     @property
     def kind(self) -> str:

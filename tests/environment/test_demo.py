@@ -42,7 +42,8 @@ def env():
 def inputs():
     if not HAVE_FERRET:
         pytest.skip("ferret-datasets not installed")
-    return default_fields.demo_inputs(DemoSettings(resolution=RES))
+    return default_fields.demo_inputs(DemoSettings(resolution=RES),
+                                      parametric=("chlorophyll", "ice"))
 
 
 def _east_north(env):
@@ -89,9 +90,12 @@ def test_demo_satisfies_the_env_contract(env, tmp_path):
     mx, mean, mn = (env[f"seabed_energy_{s}"].values[ocean] for s in ("max", "mean", "min"))
     assert np.all(mx >= mean - 1e-9) and np.all(mean >= mn - 1e-9)
     np.testing.assert_allclose(env["seabed_energy"].values[ocean], mean, rtol=1e-9)
-    # the parametric inputs are marked synthetic, the ferret ones are not
-    for name in ("chl_tot_mean", "ice_thickness_mean", "tidal_speed"):
-        assert "synthetic" in env[name].attrs["provenance"], name
+    # the parametric inputs are marked synthetic; the chlorophyll and ice are observed
+    assert "synthetic" in env["tidal_speed"].attrs["provenance"]
+    for name, product in (("chl_tot_mean", "MY1DMM_CHLORA"), ("ice_thickness_mean", "NSIDC"),
+                          ("ice_thickness_mean", "ASPeCt")):
+        assert "synthetic" not in env[name].attrs["provenance"], name
+        assert product in env[name].attrs["provenance"], name
     assert "synthetic" not in env["depth"].attrs["provenance"]
     assert "ETOPO5" in env["depth"].attrs["provenance"]
     assert "Levitus" in env["current_x"].attrs["provenance"]
@@ -118,7 +122,11 @@ def test_env_info_reports_both_habitable_shares(env):
     assert float(env["habitable_share"].min()) <= info["habitable_share_max"] + 1e-12
     # the demo is built from real climatologies with some parametric fields
     assert info["source"] == "demo" and info["synthetic"] is False
-    assert "npp" in info["synthetic_fields"] and "depth" not in info["synthetic_fields"]
+    assert "tidal_speed" in info["synthetic_fields"]
+    assert "npp" not in info["synthetic_fields"] and "depth" not in info["synthetic_fields"]
+    prov = info["field_provenance"]
+    assert prov["chlorophyll"].startswith("observed") and prov["ice"].startswith("observed")
+    assert prov["tides"].startswith("parametric")
 
 
 # --------------------------------------------------------------------------------------------
@@ -297,8 +305,13 @@ def test_npp_and_seabed_energy_are_plausible(env):
     energy = env["seabed_energy"].values[ocean]
     assert energy.max() < 20_000.0  # thesis: up to 14 kcal m-2 d-1
     assert (energy >= habitability_threshold()).any()
-    # western Weddell Sea sea ice (Fig 5.20a: up to 2.4 m)
-    assert 2.0 < np.nanmax(env["ice_thickness_mean"].values) < 2.6
+    # ASPeCt thickness (at most 2.14 m, Bellingshausen-Amundsen summer) x cover: the
+    # perennial ice of the western Weddell Sea is the thickest mean (Fig 5.20a: 2.4 m)
+    thick = env["ice_thickness_mean"]
+    assert 0.8 < float(thick.max()) <= 2.14
+    lon = env["lon"].values
+    weddell = (lon > -60) & (lon < -45) & (env["lat"].values < -65) & ocean
+    assert np.nanmax(thick.values[weddell]) > 0.9 * float(thick.max())
 
 
 @needs_ferret
@@ -340,9 +353,13 @@ def test_monthly_chlorophyll_is_realistic(inputs):
 
 @needs_ferret
 def test_years_vary_with_the_circumpolar_wave_and_not_without_it():
+    from featherstar.environment.builder import build_environment
+    from featherstar.environment.sources import EnvironmentSources
+
     kw = dict(resolution=200_000.0, years=(2003, 2006), tide_days=2.0)
-    varying = demo_environment(DemoSettings(**kw))
-    flat = demo_environment(DemoSettings(
+    parametric = EnvironmentSources(chlorophyll="parametric", ice="parametric")
+    varying = build_environment(parametric, DemoSettings(**kw))
+    flat = build_environment(parametric, DemoSettings(
         **kw, variation=InterannualVariation(chlorophyll_amplitude=0.0,
                                              ice_edge_amplitude=0.0)))
     a = varying["seabed_energy_annual"].values
