@@ -1,4 +1,4 @@
-"""``featherstar env``: build (demo or real data), idealised worlds, summary and maps of ENV.nc."""
+"""``featherstar env``: build, idealised worlds, summary, maps and occurrence check of ENV.nc."""
 
 from __future__ import annotations
 
@@ -239,3 +239,56 @@ def plot(
         require_variables(ds, source=path)
         files = plot_environment(ds.load(), folder, dpi=dpi)
     console.print(f"wrote {len(files)} maps to {folder}", highlight=False)
+
+
+# --------------------------------------------------------------------------------------------
+# env check-occurrences (issue 16 item 4)
+# --------------------------------------------------------------------------------------------
+@app.command("check-occurrences")
+@cli_errors
+def check_occurrences(
+    path: Annotated[Path, typer.Argument(help="ENV.nc file.")],
+    records: Annotated[Path, typer.Option(
+        "--records", help="Occurrence table: OBIS CSV, GBIF simple download (TAB) or "
+        "lat,lon columns.")],
+    absences: Annotated[Path | None, typer.Option(
+        "--absences", help="Absence records (same formats): a third AUC background.")] = None,
+    out: Annotated[Path | None, typer.Option(
+        "--out", help="Folder for occurrences.json and occurrences.png.")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the report as JSON.")] = False,
+    productivity: Annotated[str, typer.Option(
+        "--productivity", help="Seabed-energy map of the habitat: max (best year, the "
+        "dispersal default), mean, min or cycle (habitable in any year).")] = "max",
+    dpi: Annotated[int, typer.Option("--dpi", help="Image resolution.")] = 150,
+) -> None:
+    """Check the dispersal habitat against occurrence records: shares, chance rates, AUC."""
+    from ..dispersal.habitat_check import check_occurrences as check
+    from ..dispersal.habitat_check import summary_lines
+    from ..dispersal.scenario import Scenario
+    from ..environment.contract import open_environment
+    from ..environment.occurrences import read_occurrences
+    from ..io import Outputs, write_json_atomic
+
+    outs = Outputs({"PATH": path, "--records": records, "--absences": absences})
+    if out is not None:
+        outs.folder(out, "--out", defer=True)  # the JSON and the map, or neither
+    scenario = Scenario(productivity=productivity)
+    presences = read_occurrences(records)
+    missing = None if absences is None else read_occurrences(absences)
+    ds = open_environment(path)
+    with ds, outs:
+        env = ds.load()
+        result = check(env, presences, absences=missing, scenario=scenario)
+        if out is not None:
+            from ..report.occurrence_map import plot_occurrence_map
+
+            write_json_atomic(out / "occurrences.json", result.summary)
+            plot_occurrence_map(result, env, out / "occurrences.png", dpi=dpi)
+    if as_json:
+        emit_json(result.summary)
+        return
+    for line in summary_lines(result.summary):
+        console.print(line, highlight=False, emoji=False)  # record ids such as urn:x:1
+    if out is not None:
+        console.print(f"wrote {out / 'occurrences.json'} and {out / 'occurrences.png'}",
+                      highlight=False)
