@@ -386,7 +386,8 @@ def summary_lines(summary: Mapping) -> list[str]:
     ]
     for name, s in summary["sectors"].items():
         auc = s["auc_ocean"]["auc"]
-        lines.append(f"  {name}: {s['n_records']} records, habitable "
+        plural = "" if s["n_records"] == 1 else "s"
+        lines.append(f"  {name}: {s['n_records']} record{plural}, habitable "
                      f"{_pct(s['share_habitable'])} (chance {_pct(s['chance_habitable_ocean'])}"
                      f"), within 1 {_pct(s['share_within_1'])}, AUC vs ocean "
                      f"{'n/a' if auc is None else f'{auc:.3f}'}")
