@@ -6,12 +6,16 @@ import importlib
 import logging
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from ..errors import InputError
 from . import locomotion
 from .common import ErrorHandlingGroup, plain_help
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 app = typer.Typer(
     name="featherstar",
@@ -75,18 +79,25 @@ def reproduction(
         "file's current dispersal block is kept."),
     no_compare: bool = typer.Option(False, "--no-compare",
                                     help="Skip the grid-vs-Parcels drift check."),
+    compare_env: Annotated[list[str] | None, typer.Option(
+        "--compare-env", help="Another ENV.nc (e.g. built with --chlorophyll parametric "
+        "--ice parametric) for one comparison column of the Sec 5.7 and 5.8 tables; "
+        "repeatable.")] = None,
 ) -> None:
     """Regenerate docs/reproduction.md (and its figures/): thesis numbers next to ours."""
     from ..io import Outputs
     from ..report.dispersal_outcomes import existing_block
     from ..report.reproduction import write_reproduction
 
-    outs = Outputs({"--dispersal-env": dispersal_env} if dispersal_env else None)
+    inputs = {"--dispersal-env": dispersal_env} if dispersal_env else {}
+    inputs.update({f"--compare-env {i + 1}": p for i, p in enumerate(compare_env or [])})
+    outs = Outputs(inputs or None)
     outs.file(out, "--out", suffixes=(".md",))
     with outs:
         block = None
         if dispersal_env is not None:
-            block = _dispersal_block(dispersal_env, compare=not no_compare)
+            block = _dispersal_block(dispersal_env, compare=not no_compare,
+                                     others=compare_env or [])
         if block is None:
             old = Path(out).read_text(encoding="utf-8") if Path(out).is_file() else ""
             block = existing_block(old)
@@ -94,13 +105,24 @@ def reproduction(
     typer.echo(f"wrote {path}")
 
 
-def _dispersal_block(env_path: str, *, compare: bool) -> str:
+def _env_label(env: xr.Dataset) -> str:
+    """``chlorophyll=parametric ice=parametric``: the fields not from the default source."""
+    changed = [f for f in str(env.attrs.get("field_sources", "")).split()
+               if not f.endswith("=default")]
+    return " ".join(changed) or "default"
+
+
+def _dispersal_block(env_path: str, *, compare: bool, others: list[str]) -> str:
     import warnings
 
     from ..dispersal import load_environment
     from ..report.dispersal_outcomes import dispersal_section
 
     env = load_environment(env_path)
+    other_envs = {}
+    for path in others:
+        other = load_environment(path)
+        other_envs[_env_label(other)] = other
     note = (f"Environment `{Path(env_path).name}`: {env.attrs.get('title', 'ENV.nc')}, "
             f"source {env.attrs.get('source', '?')}, {env.sizes['x']} x {env.sizes['y']} "
             f"cells of {float(env.attrs.get('resolution', 0)):.1f} m. Every number below "
@@ -114,6 +136,7 @@ def _dispersal_block(env_path: str, *, compare: bool) -> str:
             warnings.simplefilter("ignore", UserWarning)
             result = compare_drift(env, engine="parcels")
     return dispersal_section(env, env_note=note, compare=result, env_path=env_path,
+                             other_envs=other_envs,
                              progress=lambda name: typer.echo(f"  ran {name}", err=True))
 
 

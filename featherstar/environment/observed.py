@@ -50,6 +50,7 @@ __all__ = [
     "chlorophyll_climatology",
     "edge_at_longitudes",
     "ice_cover_from_edge",
+    "january_difference",
     "observed_monthly",
     "polynya_mask",
     "read_aspect_table",
@@ -457,3 +458,26 @@ def observed_monthly(grid: xr.Dataset, ocean: xr.DataArray, time: pd.DatetimeInd
                                 f" {masked_by} >= {ICE_MASK_COVER}; years {years}: "
                                 + CHLOROPHYLL_YEARS_RULE)})
     return {k: v.chunk({"time": 12}) for k, v in out.items()}
+
+
+def january_difference(folder: PathLike | None = None, south_of: float = -60.0) -> float:
+    """Median relative difference per pixel between the two packaged Januaries (2015, 2016).
+
+    The evidence on the chlorophyll's own year-to-year variation at hand: the share
+    ``|chl_2016 / chl_2015 − 1|``, median over the pixels south of *south_of* seen in both.
+
+    Parameters
+    ----------
+    folder : str or Path, optional
+        Folder of the packed files (default the package's).
+    south_of : float
+        Northern limit, degrees north (−60).
+    """
+    chl = read_packed_chlorophyll(folder)
+    jan = chl.sel(time=chl["time"].dt.month == 1).sel(lat=slice(None, south_of))
+    if jan.sizes["time"] < 2:
+        raise InputError("fewer than two Januaries in the packaged chlorophyll",
+                         source=chl.attrs.get("file"))
+    a, b = (np.asarray(jan.isel(time=i).values, float) for i in (0, 1))
+    both = np.isfinite(a) & np.isfinite(b)
+    return float(np.median(np.abs(b[both] / a[both] - 1.0)))

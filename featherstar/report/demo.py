@@ -92,22 +92,24 @@ def locomotion_report(analysis: SwimAnalysis, sweep: SweepResult, study: list[di
 
 def environment_report(info: dict, maps: list, out: Path) -> str:
     """Markdown section of the default environment (Sec 5.7)."""
-    rows = [("habitable share, all ocean cells", "6-9 % (Fig 5.30)", info.get("habitable_share")),
-            ("habitable share, ocean south of 60°S", "–", info.get("habitable_share_south_of_60")),
-            ("mean NPP [g_C m⁻² d⁻¹]", "≈ 0.19", info.get("mean_npp")),
+    rows = [("habitable share, all ocean cells", "–", info.get("habitable_share")),
+            ("habitable share, ocean south of 60°S (mean map)", "6-9 % by year (Fig 5.30)",
+             info.get("habitable_share_south_of_60")),
+            ("mean NPP [g_C m⁻² d⁻¹]", "0.0016-0.6 (range, Fig 5.27)", info.get("mean_npp")),
             ("current speed median [m s⁻¹]", "–", info.get("current_speed_p50")),
             ("current speed 95th percentile [m s⁻¹]", "–", info.get("current_speed_p95")),
             ("tidal speed median [m s⁻¹]", "mm s⁻¹ to m s⁻¹", info.get("tidal_speed_p50"))]
-    lines = ["## Environment (default: built from Debian's ferret-datasets, Sec 4.7)", "",
+    lines = ["## Environment (default: observed chlorophyll and sea ice, ferret-datasets "
+             "climatologies, Sec 4.7)", "",
              "| quantity | thesis | ours |", "|---|---|---|"]
     for name, thesis, ours in rows:
         shown = f"{ours:.3g}" if isinstance(ours, float) else "–"
         if "share" in name and isinstance(ours, float):
             shown = f"{100 * ours:.1f} %"
         lines.append(f"| {name} | {thesis} | {shown} |")
-    lines += ["", "Chlorophyll, sea-ice thickness and tidal constants of the default environment "
-              "are parametric climatologies (provenance `synthetic`); see `docs/decisions.md`.",
-              ""]
+    lines += ["", "What each field rests on (`featherstar env info`; `docs/decisions.md`):", ""]
+    lines += [f"- {field}: {text}" for field, text in info.get("field_provenance", {}).items()]
+    lines.append("")
     for path in maps:
         lines.append(f"![{Path(path).stem}]({Path(path).relative_to(out).as_posix()})")
     return "\n".join(lines) + "\n"

@@ -33,7 +33,7 @@ from __future__ import annotations
 
 import json
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -469,11 +469,14 @@ def splice(document: str, block: str | None) -> str:
 
 def dispersal_section(env: xr.Dataset, *, env_note: str, compare: dict | None = None,
                       progress: Callable[[str], None] | None = None,
-                      env_path: PathLike | None = None) -> str:
-    """The generated dispersal block: the thesis outcomes of Sec 5.8 and the drift check.
+                      env_path: PathLike | None = None,
+                      other_envs: Mapping[str, xr.Dataset] | None = None) -> str:
+    """The generated environment and dispersal block: Sec 5.7 numbers, Sec 5.8 outcomes.
 
-    The thesis outcomes with zigzag and slack tides and with Lagrangian drift, the scenarios
-    rerun with our own MRV, and (with *compare*) the grid-vs-Parcels drift check.
+    The environment's numbers beside Fig 5.27 and 5.30, the thesis outcomes with zigzag
+    and slack tides and with Lagrangian drift (and, for each of *other_envs*, one zigzag
+    column), the scenarios rerun with our own MRV, and (with *compare*) the
+    grid-vs-Parcels drift check.
 
     Parameters
     ----------
@@ -487,9 +490,16 @@ def dispersal_section(env: xr.Dataset, *, env_note: str, compare: dict | None = 
         Called with each scenario name.
     env_path : str or path, optional
         The ENV.nc *env* was read from: the Lagrangian footprints are cached next to it.
+    other_envs : mapping, optional
+        Label → another environment (e.g. the parametric chlorophyll and ice) for one
+        comparison column of the Sec 5.8 table and of the Sec 5.7 numbers.
     """
     from ..dispersal.lagrangian import cached_footprints
+    from .environment_numbers import environment_markdown, environment_why
 
+    other_envs = dict(other_envs or {})
+    head = environment_markdown({"default": env, **other_envs},
+                                why=environment_why(env)) + "\n"
     res = thesis_outcomes(env, ("zigzag", "slack"), progress=progress)
 
     def footprints(s: Scenario) -> Footprints:
@@ -500,6 +510,9 @@ def dispersal_section(env: xr.Dataset, *, env_note: str, compare: dict | None = 
     lag = thesis_outcomes(env, ("zigzag",), progress=progress, drift="lagrangian",
                           footprints=footprints)
     res["zigzag, drift=lagrangian"] = lag["zigzag"]
+    for label, other in other_envs.items():
+        res[f"zigzag, env={label}"] = thesis_outcomes(other, ("zigzag",),
+                                                      progress=progress)["zigzag"]
     text = outcomes_markdown(res, title="Sec 5.8 — colonisation of the shelf (thesis "
                              "statements)", env_note=env_note)
     text += ("\n`tides=zigzag` (default) widens every swim and drift edge by the tidal "
@@ -510,7 +523,10 @@ def dispersal_section(env: xr.Dataset, *, env_note: str, compare: dict | None = 
              "`featherstar/data/thesis_scenarios.toml` pins it); `drift=lagrangian` replaces "
              "the yearly larval drift by particle-tracking footprints (K = 4 particles per "
              "habitable cell, hourly RK4, the tide as the excursion band A/c), the library's "
-             "default engine (`docs/decisions.md`).\n")
+             "default engine (`docs/decisions.md`)."
+             + (" The `env=` columns run the grid rule on another environment: "
+                + "; ".join(f"`{lab}`: {o.attrs.get('field_sources', '')}"
+                            for lab, o in other_envs.items()) if other_envs else "") + "\n")
     perf = our_performances()
     shares = performance_rows(env, perf, progress=progress)
     text += ("\n### With our own MRV instead of Tab 5.9's\n\nThe 15 thesis scenarios "
@@ -533,7 +549,7 @@ def dispersal_section(env: xr.Dataset, *, env_note: str, compare: dict | None = 
         text += (f"\nMean Jaccard {compare['mean_jaccard']:.2f}; the grid engine took "
                  f"{compare['grid_seconds']:.1f} s, the Lagrangian one "
                  f"{compare['lagrangian_seconds']:.1f} s.\n")
-    return text
+    return head + text
 
 
 def performance_rows(env: xr.Dataset, performances: dict, *, tides: str = "zigzag",
