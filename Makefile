@@ -10,7 +10,7 @@ OUT    ?= out/demo
 FERRET := /usr/share/ferret-vis/data/etopo5.cdf
 APT    := apt-get install -y -q --no-install-recommends ferret-datasets
 
-.PHONY: install demo test bench lint reference reproduction clean
+.PHONY: install demo test bench lint reference reproduction pack-data clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -45,6 +45,11 @@ reference: install
 
 reproduction: install
 	$(BIN)/featherstar reproduction --out docs/reproduction.md
+
+# Remake the packaged observations (featherstar/data/observed) from the raw ones.
+RAW ?= ../shared/data
+pack-data: install
+	$(BIN)/python -m featherstar.environment.packing $(RAW)
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .ruff_cache
