@@ -175,10 +175,14 @@ def geographic(da: xr.DataArray | xr.Dataset, lat: str = "lat", lon: str = "lon"
                ) -> xr.DataArray | xr.Dataset:
     """Put a regular lat/lon field into the layout GDAL expects, with CRS EPSG:4326.
 
-    Longitudes wrapped to [−180, 180) and sorted, latitudes decreasing, duplicate longitudes
-    (OSCAR's 20–420°E overlap) dropped.
+    Longitudes wrapped to [−180, 180) and sorted, latitudes decreasing. A grid spanning more
+    than 360° (OSCAR v1's 20–420°E, the first 20° repeated) loses its repeated overlap by
+    position: every column at or beyond ``west + 360° − step/2`` is dropped before wrapping,
+    so no equality of floats is needed (at 1/3°, 380 + k/3 − 360 and 20 + k/3 differ in the
+    last bits). Longitudes are then rounded to 1e-9° so that the wrapped values sort cleanly.
     """
-    lon_values = ((da[lon].values + 180.0) % 360.0) - 180.0
+    da = da.isel({lon: _within_one_turn(np.asarray(da[lon].values, float))})
+    lon_values = np.round(((da[lon].values + 180.0) % 360.0) - 180.0, 9)
     da = da.assign_coords({lon: lon_values})
     _, keep = np.unique(lon_values, return_index=True)
     da = da.isel({lon: np.sort(keep)}).sortby(lon)
@@ -189,12 +193,42 @@ def geographic(da: xr.DataArray | xr.Dataset, lat: str = "lat", lon: str = "lon"
     return da.rio.write_crs("EPSG:4326")
 
 
-def pad_longitudes(da: xr.DataArray, pad: int = 2) -> xr.DataArray:
-    """Repeat ``pad`` columns of a global [−180, 180) lon/lat field beyond each side.
+def _within_one_turn(lon: np.ndarray) -> np.ndarray:
+    """Indices of the columns of *lon* (degrees) inside one turn from the westernmost.
+
+    Columns at or beyond ``west + 360° − step/2`` repeat columns already present (OSCAR v1's
+    380–420°E) and are left out; a grid of less than one turn keeps every column.
+    """
+    if lon.size < 2:
+        return np.arange(lon.size)
+    step = float(np.median(np.abs(np.diff(np.sort(lon)))))
+    west = float(np.nanmin(lon))
+    return np.flatnonzero(lon < west + 360.0 - 0.5 * step)
+
+
+def pad_longitudes(da: xr.DataArray, pad: int | None = None, degrees: float = 10.0
+                   ) -> xr.DataArray:
+    """Repeat columns of a global [−180, 180) lon/lat field beyond each side.
 
     GDAL's warping then has source pixels on both sides of the antimeridian; without them the
-    grid column on 180° gets NaN or edge values.
+    grid column on 180° gets NaN or edge values. When downsampling, GDAL widens its bilinear
+    and cubic kernels to the footprint of the destination cell (a 250 km cell at 78°S spans
+    ≈ 10° of longitude), so a pad of a few source columns biases the cells along 180°: the
+    default pad covers *degrees* of longitude.
+
+    Parameters
+    ----------
+    da : xarray.DataArray
+        Global field with a sorted ``lon`` dim (output of :func:`geographic`).
+    pad : int, optional
+        Columns repeated on each side; default enough for *degrees* (at least 2).
+    degrees : float, default 10
+        Longitude span of the default pad.
     """
+    if pad is None:
+        step = float(np.median(np.diff(da["lon"].values))) if da.sizes["lon"] > 1 else 1.0
+        pad = max(2, int(np.ceil(degrees / step)))
+    pad = min(pad, da.sizes["lon"])
     attrs, name = dict(da.attrs), da.name
     lon_sorted = da["lon"].values
     left = da.isel(lon=slice(-pad, None)).assign_coords(lon=lon_sorted[-pad:] - 360.0)

@@ -157,7 +157,8 @@ def ferret_geographic(values: ArrayLike, lat: ArrayLike, lon: ArrayLike, name: s
     da = xr.DataArray(np.asarray(values, "float32"), dims=dims, coords=coords)
     # rows whose cells reach beyond the pole (a row at exactly 90 S) make PROJ fail
     half = 0.5 * abs(float(np.median(np.diff(lat)))) if lat.size > 1 else 0.0
-    da = pad_longitudes(geographic(da.isel(lat=np.flatnonzero(lat - half >= -90.0 - 1e-9))))
+    da = pad_longitudes(geographic(da.isel(lat=np.flatnonzero(lat - half >= -90.0 - 1e-9))),
+                        pad=2)
     da.name = name
     da.attrs = dict(attrs)
     return da

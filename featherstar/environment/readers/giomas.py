@@ -7,7 +7,8 @@ reprojected to EPSG:3031 with GDAL (Sec 4.7.1). The Polar Science Center distrib
   little-endian, 12 months × ny × nx (nx = 360 fastest, ny = 276), effective thickness in m;
 * a text grid file (``grid.dat``) with the 2-D longitudes followed by the 2-D latitudes of the
   scalar points, whitespace-separated, ``nx`` fastest;
-* or NetCDF with ``heff`` (time, y, x) and 2-D ``lon``/``lat`` (``lon_scaler``/``lat_scaler``).
+* or NetCDF (``heff.HYYYY.nc``, optionally gzipped): ``heff(n, j, i)`` with no time variable,
+  1-D ``year(n)`` and ``month(n)`` giving the dates, and 2-D ``lon_scaler``/``lat_scaler``.
 
 The readers return ``sea_ice_thickness`` with dims ``(time, j, i)`` and 2-D ``lon``/``lat``
 coordinates; :func:`..regrid_to` interpolates it to the model grid.
@@ -20,6 +21,8 @@ distribution model in generalized curvilinear coordinates. Mon. Wea. Rev. 131, 8
 
 from __future__ import annotations
 
+import re
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -80,6 +83,73 @@ def _finish(heff: np.ndarray, lon: np.ndarray, lat: np.ndarray, times: np.ndarra
     return da
 
 
+def _is_netcdf(path: Path) -> bool:
+    name = path.name.lower().removesuffix(".gz")
+    return name.endswith((".nc", ".nc4"))
+
+
+def _year_from_name(path: Path) -> int | None:
+    """Year of ``heff.HYYYY[.nc][.gz]`` (None when the name has none)."""
+    match = re.search(r"\.H((?:19|20)\d\d)(?!\d)", path.name)
+    return int(match.group(1)) if match else None
+
+
+def _netcdf_times(ds: xr.Dataset, name: str, n: int, path: Path, year: int | None
+                  ) -> np.ndarray:
+    """Month dates of the *n* steps of GIOMAS ``heff``.
+
+    The PSC NetCDF files (``heff.HYYYY.nc``) carry ``heff(n, j, i)`` with no time variable
+    but 1-D ``year`` and ``month`` along ``n``; those give the dates. Failing them, a decoded
+    ``time`` coordinate, else the year of the argument or of the file name with months 1…n.
+    """
+    step = ds[name].dims[0]
+    if "year" in ds.variables and "month" in ds.variables:
+        years = np.asarray(ds["year"].values).astype(int).ravel()
+        months = np.asarray(ds["month"].values).astype(int).ravel()
+        if years.size == n and months.size == n and ((months >= 1) & (months <= 12)).all():
+            return np.array([np.datetime64(f"{y:04d}-{m:02d}-01") for y, m in
+                             zip(years, months, strict=True)])
+    if step in ds.coords and np.issubdtype(ds[step].dtype, np.datetime64):
+        return ds[step].values
+    year = year if year is not None else _year_from_name(path)
+    if year is None:
+        raise InputError(f"no dates: no year/month variables along '{step}' and no year in "
+                         "the file name", source=path, variable="year",
+                         fix="pass year=YYYY or keep the name heff.HYYYY.nc")
+    if n > 12:
+        raise InputError(f"{n} steps along '{step}' for one year", source=path,
+                         variable=name, fix="expected 12 months (or pass year/month vars)")
+    return np.array([np.datetime64(f"{year}-{m + 1:02d}-01") for m in range(n)])
+
+
+def _read_giomas_netcdf(path: Path, year: int | None) -> xr.DataArray:
+    """GIOMAS NetCDF (``heff.HYYYY.nc``, or gzip'd ``.nc.gz``) as ``sea_ice_thickness``."""
+    if path.suffix == ".gz":
+        with tempfile.TemporaryDirectory() as tmp:
+            plain = Path(tmp) / path.name.removesuffix(".gz")
+            plain.write_bytes(read_bytes(path, "GIOMAS"))
+            with open_netcdf(plain, "giomas") as ds:
+                return _giomas_from_dataset(ds.load(), path, year)
+    with open_netcdf(path, "giomas") as ds:
+        return _giomas_from_dataset(ds.load(), path, year)
+
+
+def _giomas_from_dataset(ds: xr.Dataset, path: Path, year: int | None) -> xr.DataArray:
+    name = next((v for v in ("heff", "sea_ice_thickness", "hi") if v in ds), None)
+    lon = next((v for v in ("lon_scaler", "lon", "longitude") if v in ds.variables), None)
+    lat = next((v for v in ("lat_scaler", "lat", "latitude") if v in ds.variables), None)
+    if name is None or lon is None or lat is None:
+        missing = "heff" if name is None else "lon_scaler" if lon is None else "lat_scaler"
+        raise InputError("variable missing", source=path, variable=missing,
+                         fix="expected GIOMAS heff with 2-D lon_scaler/lat_scaler")
+    da = ds[name]
+    if da.ndim == 2:
+        da = da.expand_dims("n")
+    times = _netcdf_times(ds, name, da.shape[0], path, year)
+    return _finish(da.values.astype(float), ds[lon].values, ds[lat].values, times, path,
+                   f"NetCDF variable {name}")
+
+
 def read_giomas(path: PathLike, grid_file: PathLike | None = None, year: int | None = None,
                 shape: tuple[int, int] = GIOMAS_SHAPE) -> xr.DataArray:
     """Read a year of GIOMAS monthly ice thickness (binary ``heff.HYYYY[.gz]`` or NetCDF).
@@ -87,11 +157,12 @@ def read_giomas(path: PathLike, grid_file: PathLike | None = None, year: int | N
     Parameters
     ----------
     path : str or Path
-        Binary or NetCDF file.
+        Binary (``heff.HYYYY[.gz]``) or NetCDF (``heff.HYYYY.nc[.gz]``) file.
     grid_file : str or Path, optional
         Text grid file, required for the binary format.
     year : int, optional
-        Year of the binary file; parsed from ``heff.HYYYY`` when omitted.
+        Year of the file; parsed from ``heff.HYYYY`` when omitted (a NetCDF file with
+        ``year``/``month`` variables takes its dates from them).
     shape : (int, int)
         (ny, nx) of the grid.
 
@@ -101,22 +172,8 @@ def read_giomas(path: PathLike, grid_file: PathLike | None = None, year: int | N
         ``sea_ice_thickness`` (m), dims ``(time, j, i)``, 2-D ``lon``/``lat``.
     """
     path = require_file(Path(path), "giomas")
-    if path.suffix in (".nc", ".nc4"):
-        ds = open_netcdf(path, "giomas")
-        name = next((v for v in ("heff", "sea_ice_thickness", "hi") if v in ds), None)
-        lon = next((v for v in ("lon", "lon_scaler", "longitude") if v in ds), None)
-        lat = next((v for v in ("lat", "lat_scaler", "latitude") if v in ds), None)
-        if name is None or lon is None or lat is None:
-            missing = "heff" if name is None else "lon" if lon is None else "lat"
-            raise InputError("variable missing", source=path, variable=missing,
-                             fix="expected GIOMAS heff with 2-D lon/lat")
-        da = ds[name]
-        if da.ndim == 2:
-            da = da.expand_dims(time=[np.datetime64("NaT")])
-        times = (da["time"].values if "time" in da.coords
-                 else np.arange(da.shape[0]).astype("datetime64[M]"))
-        return _finish(da.values.astype(float), ds[lon].values, ds[lat].values, times, path,
-                       f"NetCDF variable {name}")
+    if _is_netcdf(path):
+        return _read_giomas_netcdf(path, year)
     if grid_file is None:
         raise InputError("the binary GIOMAS format needs its grid file", source=path,
                          variable="grid_file", fix="pass grid_file='grid.dat'")
@@ -132,8 +189,9 @@ def read_giomas(path: PathLike, grid_file: PathLike | None = None, year: int | N
     finite = heff[np.isfinite(heff)]
     if finite.size and np.nanmax(np.abs(finite)) > 1e6:  # not little-endian: try big-endian
         heff = np.frombuffer(raw, dtype=">f4").reshape(months, *shape).astype(float)
+    year = year if year is not None else _year_from_name(path)
     if year is None:
-        digits = "".join(c for c in path.name.split(".H")[-1][:4] if c.isdigit())
-        year = int(digits) if len(digits) == 4 else 1970
+        raise InputError("no year in the file name", source=path, variable="year",
+                         fix="pass year=YYYY or keep the name heff.HYYYY")
     times = np.array([np.datetime64(f"{year}-{m + 1:02d}-01") for m in range(months)])
     return _finish(heff, lon, lat, times, path, "binary float32, 12 months x ny x nx")
