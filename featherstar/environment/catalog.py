@@ -38,11 +38,16 @@ YEARS = range(2003, 2019)
 
 @dataclass(frozen=True)
 class DataFile:
-    """One file of a dataset: its name in the data directory, URL and SHA-256 (or None)."""
+    """One file of a dataset: its name in the data directory, URL and SHA-256 (or None).
+
+    ``unpack`` names the members of an archive (zip) that the build reads; the fetch
+    extracts them into the dataset folder and removes the archive.
+    """
 
     name: str
     url: str
     sha256: str | None = None
+    unpack: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -91,15 +96,18 @@ CATALOG: dict[str, DataSource] = {s.name: s for s in (
         "Arndt, J. E. et al. (2013) The International Bathymetric Chart of the Southern Ocean "
         "(IBCSO) Version 1.0. Geophys. Res. Lett. 40, 3111–3117. doi:10.1594/PANGAEA.805736",
         "https://doi.pangaea.de/10.1594/PANGAEA.805736", access="registration",
-        notes="download the bed GeoTIFF by hand from PANGAEA into the data directory",
+        notes="download ibcso_v1_is.grd (ice surface, GMT grid, PS71) into ibcso_v1/",
     ),
     DataSource(
-        "ibcso_v2", "IBCSO v2 bathymetry (bed), 500 m, EPSG:9354", "CC-BY 4.0", "≈ 1.5 GB",
+        "ibcso_v2", "IBCSO v2 ice-surface elevation, 500 m GeoTIFF, EPSG:9354 (grounded ice "
+        "and ice shelves above sea level)", "CC-BY 4.0", "≈ 1.5 GB",
         "Dorschel, B. et al. (2022) The International Bathymetric Chart of the Southern Ocean "
         "Version 2. Sci. Data 9, 275. doi:10.1594/PANGAEA.937574",
         "https://doi.pangaea.de/10.1594/PANGAEA.937574",
-        files=(DataFile("IBCSO_v2_bed.tif",
-                        "https://download.pangaea.de/dataset/937574/files/IBCSO_v2_bed.tif"),),
+        files=(DataFile("IBCSO_v2_ice-surface.tif",
+                        "https://download.pangaea.de/dataset/937574/files/"
+                        "IBCSO_v2_ice-surface.tif"),),
+        notes="the bed grid (IBCSO_v2_bed.tif) is used only with BedMachine's mask",
     ),
     DataSource(
         "gebco_2024", "GEBCO 2024 global bathymetry, 15 arc-second NetCDF (zip)",
@@ -108,8 +116,9 @@ CATALOG: dict[str, DataSource] = {s.name: s for s in (
         "doi:10.5285/1c44ce99-0a0d-5f4f-e063-7086abc0ea0f",
         "https://www.gebco.net/data-products/gridded-bathymetry-data",
         files=(DataFile("gebco_2024.zip",
-                        "https://www.bodc.ac.uk/data/open_download/gebco/gebco_2024/zip/"),),
-        notes="south of 50°S GEBCO 2024 is IBCSO v2",
+                        "https://www.bodc.ac.uk/data/open_download/gebco/gebco_2024/zip/",
+                        unpack=("GEBCO_2024.nc",)),),
+        notes="south of 50°S GEBCO 2024 is IBCSO v2; the fetch unzips GEBCO_2024.nc",
     ),
     DataSource(
         "bedmachine_antarctica", "BedMachine Antarctica v3 (NSIDC-0756): ice thickness, "
@@ -307,6 +316,9 @@ def fetch(name: str | DataSource, data_dir: PathLike | None = None,
     paths = []
     for f in source.files:
         dest = folder / f.name
+        if f.unpack and all((folder / m).exists() for m in f.unpack):
+            paths.extend(folder / m for m in f.unpack)  # unpacked before: nothing to fetch
+            continue
         try:
             path = pooch.retrieve(
                 f.url, known_hash=f"sha256:{f.sha256}" if f.sha256 else None, fname=f.name,
@@ -319,5 +331,38 @@ def fetch(name: str | DataSource, data_dir: PathLike | None = None,
             raise InputError(f"download failed: {exc}", source=f.url, variable=source.name,
                              fix="check the network and run the fetch again (it resumes)"
                              ) from None
-        paths.append(Path(path))
+        if f.unpack:
+            paths.extend(_unpack(Path(path), f.unpack, folder))
+        else:
+            paths.append(Path(path))
     return paths
+
+
+def _unpack(archive: Path, members: tuple[str, ...], folder: Path) -> list[Path]:
+    """Extract *members* (matched by base name) of zip *archive* into *folder*, then delete it.
+
+    Each member is written to a temporary name and renamed when complete.
+    """
+    import shutil
+    import zipfile
+
+    out = []
+    try:
+        with zipfile.ZipFile(archive) as zf:
+            names = {Path(n).name: n for n in zf.namelist() if not n.endswith("/")}
+            for member in members:
+                if member not in names:
+                    raise InputError(f"archive lacks {member} (has: {', '.join(sorted(names))})",
+                                     source=archive, fix="is this the right product?")
+                target = folder / member
+                tmp = target.with_name(target.name + ".unpacking")
+                with zf.open(names[member]) as src, open(tmp, "wb") as dst:
+                    shutil.copyfileobj(src, dst, 1 << 20)
+                tmp.replace(target)
+                out.append(target)
+    except zipfile.BadZipFile as exc:
+        archive.unlink(missing_ok=True)
+        raise InputError(f"not a valid zip archive ({exc})", source=archive,
+                         fix="the download is corrupt; run the fetch again") from None
+    archive.unlink()
+    return out

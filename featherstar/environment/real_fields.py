@@ -6,9 +6,12 @@ happens here).
 Layout (``DATA_DIR/<dataset>/…``, as ``featherstar data fetch`` writes it) — each field needs
 only its own files (:data:`REAL_FIELD_DATASETS`):
 
-* bathymetry: ``ibcso_v2/IBCSO_v2_bed.tif`` (or ``ibcso_v1/ibcso_v1_bed.grd``/``.tif``, or
-  ``gebco_2024/GEBCO_2024.nc``); optional ``bedmachine_antarctica/BedMachineAntarctica-v3.nc``
-  (ice shelves);
+* bathymetry: an ice-surface product — ``ibcso_v2/IBCSO_v2_ice-surface.tif`` (or
+  ``ibcso_v1/ibcso_v1_is.grd``, or ``gebco_2024/GEBCO_2024.nc``), where grounded ice and ice
+  shelves stand above sea level — or a bed product (``IBCSO_v2_bed.tif``,
+  ``ibcso_v1_bed.grd``) together with ``bedmachine_antarctica/BedMachineAntarctica-v3.nc``,
+  whose full mask keeps only its open ocean (the bed under grounded and floating ice is not
+  seabed habitat); BedMachine, when present, masks every product the same way;
 * chlorophyll: ``neo_chlorophyll/MY1DMM_CHLORA_YYYY-MM.FLOAT.TIFF`` for every month;
 * clouds: ``neo_cloud_fraction/MODAL2_M_CLD_FR_YYYY-MM.FLOAT.TIFF`` for every month;
 * ice: ``giomas/heff.HYYYY`` (or ``.gz``) for every year and ``giomas/grid.dat``;
@@ -53,11 +56,16 @@ REAL_FIELD_DATASETS = {
     "currents": ("oscar_v1", "nsidc_icemotion"),
     "tides": ("cats2008",),
 }
-#: Bathymetry products in the order they are looked for: (dataset, file names, reader).
-BATHYMETRY_PRODUCTS = (("ibcso_v2", ("IBCSO_v2_bed.tif",), "ibcso"),
-                       ("ibcso_v1", ("ibcso_v1_bed.grd", "ibcso_v1_bed.tif"), "ibcso"),
-                       ("gebco_2024", ("GEBCO_2024.nc",), "gebco"))
-
+#: Bathymetry products in the order they are looked for: (dataset, file names, reader,
+#: surface). ``surface`` products (ice surface over the ice sheet and the ice shelves) make
+#: ocean only where the elevation is below 0; bed products need BedMachine's mask.
+BATHYMETRY_PRODUCTS = (("ibcso_v2", ("IBCSO_v2_ice-surface.tif",), "ibcso", True),
+                       ("ibcso_v1", ("ibcso_v1_is.grd",), "ibcso", True),
+                       ("gebco_2024", ("GEBCO_2024.nc",), "gebco", True),
+                       ("ibcso_v2", ("IBCSO_v2_bed.tif",), "ibcso", False),
+                       ("ibcso_v1", ("ibcso_v1_bed.grd",), "ibcso", False))
+#: BedMachine file names looked for (v3, then v2).
+BEDMACHINE_FILES = ("BedMachineAntarctica-v3.nc", "BedMachineAntarctica_2020-07-15_v02.nc")
 
 def _dataset_dir(data_dir: PathLike, name: str) -> Path:
     from .catalog import get_source
@@ -151,20 +159,31 @@ def _need_files(data_dir: Path, name: str, filenames: Iterable[str],
 
 def _bathymetry_files(data_dir: Path, bathymetry: str | None, missing: dict[str, list[str]]
                       ) -> dict[str, tuple[Path, str] | Path | None]:
-    """``bathymetry`` (the first product found, with its reader) and ``bedmachine``."""
+    """``bathymetry`` (the first product found, with its reader) and ``bedmachine``.
+
+    A bed product counts only with BedMachine beside it (its mask removes the grounded and
+    floating ice); without BedMachine the missing ice-surface file is reported.
+    """
     products = [p for p in BATHYMETRY_PRODUCTS if bathymetry in (None, p[2])]
+    bedmachine = _first_existing(_dataset_dir(data_dir, "bedmachine_antarctica"),
+                                 BEDMACHINE_FILES)
     bathy = None
-    for name, fns, reader in products:
+    for name, fns, reader, surface in products:
+        if not surface and bedmachine is None:
+            continue
         p = _first_existing(_dataset_dir(data_dir, name), fns)
         if p is not None:
             bathy = (p, reader)
             break
     if bathy is None:
-        name, fns, _ = products[0]
+        name, fns, _, _ = products[0]
         missing[name] = [str(_dataset_dir(data_dir, name) / fns[0])]
-    bedmachine = _first_existing(_dataset_dir(data_dir, "bedmachine_antarctica"),
-                                 ["BedMachineAntarctica-v3.nc",
-                                  "BedMachineAntarctica_2020-07-15_v02.nc"])
+        beds = [p for p in products if not p[3]]
+        if bedmachine is None and any(_first_existing(_dataset_dir(data_dir, b[0]), b[1])
+                                      for b in beds):
+            missing[name][0] += (" (a bed grid alone is not enough: grounded ice and ice "
+                                 "shelves lie over it; add BedMachine's mask or take the "
+                                 "ice-surface grid)")
     return {"bathymetry": bathy, "bedmachine": bedmachine}
 
 
@@ -204,27 +223,45 @@ def _grid_only(da: xr.DataArray, keep: Sequence[str] = ("time", "y", "x")) -> xr
 def real_bathymetry(files: dict, grid: xr.Dataset) -> xr.DataArray:
     """Depth [m, NaN on land] on *grid*: IBCSO or GEBCO (cubic).
 
-    The ice shelves of BedMachine (when present) are not ocean.
+    Ocean is where the elevation is below 0 and, when BedMachine is present, where its mask
+    says open ocean (mask 0; land, grounded ice, floating ice and Lake Vostok are not seabed
+    habitat). GEBCO's global NetCDF is read in windows (:func:`.readers.gebco_on_grid`).
     """
-    from .readers import (
-        depth_from_elevation,
-        ice_shelf_mask,
-        read_bedmachine,
-        read_gebco,
-        read_ibcso,
-        regrid_to,
-    )
+    from .readers import depth_from_elevation, gebco_on_grid, read_gebco, read_ibcso, regrid_to
 
     path, reader = files["bathymetry"]
-    elev = (read_ibcso if reader == "ibcso" else read_gebco)(path)
-    depth = depth_from_elevation(regrid_to(elev, grid, "cubic"))
+    if reader == "gebco" and Path(path).suffix.lower() == ".nc":
+        elev = gebco_on_grid(path, grid, "cubic")
+    else:
+        elev = regrid_to((read_ibcso if reader == "ibcso" else read_gebco)(path), grid, "cubic")
+    depth = depth_from_elevation(elev)
     if files.get("bedmachine") is not None:
-        bm = regrid_to(read_bedmachine(files["bedmachine"], ("thickness", "surface")), grid,
-                       "bilinear")
-        shelf = ice_shelf_mask(bm)
-        depth = depth.where(~shelf.values)
-        depth.attrs["provenance"] += "; ice shelves (BedMachine) are not ocean"
+        ocean, how = _bedmachine_ocean(files["bedmachine"], grid)
+        depth = depth.where(ocean)
+        depth.attrs["provenance"] += f"; {how}"
     return _grid_only(depth, ("y", "x"))
+
+
+def _bedmachine_ocean(path: Path, grid: xr.Dataset) -> tuple[xr.DataArray, str]:
+    """Cells of *grid* that BedMachine calls open ocean (≥ half their area mask 0).
+
+    Outside BedMachine's extent every cell passes. A file without ``mask`` falls back to the
+    flotation criterion (ice shelves only).
+    """
+    from .readers import ice_shelf_mask, read_bedmachine, regrid_to
+    from .readers._common import open_netcdf
+
+    with open_netcdf(path, "bedmachine_antarctica") as ds:
+        has_mask = "mask" in ds.variables
+    if not has_mask:
+        bm = regrid_to(read_bedmachine(path, ("thickness", "surface")), grid, "bilinear")
+        return ~ice_shelf_mask(bm), "ice shelves (BedMachine flotation) are not ocean"
+    mask = read_bedmachine(path, ("mask",))["mask"]
+    frac = regrid_to((mask == 0).astype("float32").rio.write_crs(mask.rio.crs), grid,
+                     "average")
+    ocean = frac.isnull() | (frac >= 0.5)
+    return ocean, ("BedMachine mask: only open ocean (mask 0) is ocean; land, grounded ice, "
+                   "floating ice and Lake Vostok are not")
 
 
 def real_monthly(paths: Sequence[Path], product: str, grid: xr.Dataset,

@@ -465,7 +465,7 @@ def test_real_build_names_every_missing_file(tmp_path):
     with pytest.raises(InputError) as err:
         real_fields.real_input_files(tmp_path, (2003, 2004))
     text = str(err.value)
-    for piece in ("IBCSO_v2_bed.tif", "MY1DMM_CHLORA_2003-01.FLOAT.TIFF",
+    for piece in ("IBCSO_v2_ice-surface.tif", "MY1DMM_CHLORA_2003-01.FLOAT.TIFF",
                   "MODAL2_M_CLD_FR_2004-12.FLOAT.TIFF", "heff.H2003", "grid.dat",
                   "oscar_vel2004.nc", "icemotion_daily_sh_25km_2003", "CATS2008",
                   "featherstar data fetch neo_chlorophyll", "needs a registration"):
@@ -494,7 +494,7 @@ def _real_files(root, year=2003):
     xx, yy = np.meshgrid(x, x[::-1])
     r = np.hypot(xx, yy)
     elev = np.where(r < 1_500_000, 500.0, np.where(r < 1_800_000, -400.0, -3000.0))
-    tif(root / "ibcso_v2" / "IBCSO_v2_bed.tif", elev.astype("float32"), "EPSG:9354",
+    tif(root / "ibcso_v2" / "IBCSO_v2_ice-surface.tif", elev.astype("float32"), "EPSG:9354",
         from_origin(-half, half, res, res))
     # NEO chlorophyll and cloud fraction, 1 degree float GeoTIFFs
     for m in range(1, 13):

@@ -112,7 +112,7 @@ def test_ibcso_v1_netcdf_without_crs_uses_v1_projection(tmp_path):
     ds.to_netcdf(path)
     elev = read_ibcso(path)
     crs = elev.rio.crs
-    assert pyproj.CRS(crs).to_cf()["standard_parallel"] == -65
+    assert pyproj.CRS(crs).to_cf()["standard_parallel"] == -71  # PS71 (Arndt et al. 2013)
     assert "v1" in elev.attrs["provenance"]
 
 

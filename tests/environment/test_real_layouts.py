@@ -148,9 +148,9 @@ def test_giomas_netcdf_dates_from_year_and_month(tmp_path, grid):
     assert da.dims == ("time", "j", "i") and da.sizes["time"] == 12
     assert [str(t)[:7] for t in da.time.values[[0, 3, 11]]] == ["2005-01", "2005-04",
                                                                  "2005-12"]
-    out = regrid_to(da, grid, "bilinear")
+    out = regrid_to(da.isel(time=[2]), grid, "bilinear")
     inner = grid.lat.values < -70
-    np.testing.assert_allclose(out.isel(time=2).values[inner], 0.7, atol=1e-5)
+    np.testing.assert_allclose(out.isel(time=0).values[inner], 0.7, atol=1e-5)
 
 
 def test_giomas_netcdf_gzip_is_read_as_netcdf(tmp_path):
@@ -169,3 +169,218 @@ def test_giomas_netcdf_without_dates_takes_the_file_name_year(tmp_path):
     ds.drop_vars(["year", "month"]).to_netcdf(tmp_path / "giomas.nc")
     with pytest.raises(InputError, match="no dates"):
         read_giomas(tmp_path / "giomas.nc")
+
+
+# ---------------------------------------------------------------- bathymetry
+
+HALF_IBCSO = 4_800_000.0  # IBCSO v1 and v2 grids: 19 200 cells of 500 m, ±4 800 km
+
+
+def _ps_cells(res, half=HALF_IBCSO):
+    n = int(round(2 * half / res))
+    x = -half + res * (np.arange(n) + 0.5)
+    return x, x[::-1]
+
+
+def _antarctica(xx, yy):
+    """Elevation of a toy Antarctica: grounded ice (r < 1.2 Mm, 100–2000 m surface over a bed
+    at −800 m), an ice shelf (1.2–1.5 Mm, +60 m surface over water 500 m deep), a shelf sea
+    (−500 m) to 1.8 Mm, the deep sea (−3000 m). Returns (ice surface, bed, BedMachine mask)."""
+    r = np.hypot(xx, yy)
+    grounded, shelf, sea = r < 1.2e6, (r >= 1.2e6) & (r < 1.5e6), r < 1.8e6
+    dome = 100.0 + 1900.0 * np.clip(1.0 - r / 1.2e6, 0.0, 1.0)  # no 2 km ice cliff
+    surface = np.where(grounded, dome, np.where(shelf, 60.0, np.where(sea, -500.0, -3000.0)))
+    bed = np.where(grounded, -800.0, np.where(shelf | sea, -500.0, -3000.0))
+    mask = np.where(grounded, 2, np.where(shelf, 3, 0)).astype("int8")
+    return surface.astype("float32"), bed.astype("float32"), mask
+
+
+def _ibcso_v2_tif(path, values, res=100_000.0):
+    """IBCSO v2 GeoTIFF (``IBCSO_v2_ice-surface.tif`` / ``IBCSO_v2_bed.tif``, PANGAEA.937574).
+
+    After Dorschel et al. (2022), Sci. Data 9, 275: EPSG:9354 (WGS 84 / IBCSO Polar
+    Stereographic, true scale 65°S), 500 m pixels, 19 200 × 19 200 over ±4 800 km, north up.
+    Here the same extent and CRS at *res* (subsampled).
+    """
+    import rasterio
+    from rasterio.transform import from_origin
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with rasterio.open(path, "w", driver="GTiff", width=values.shape[1],
+                       height=values.shape[0], count=1, dtype="float32", crs="EPSG:9354",
+                       transform=from_origin(-HALF_IBCSO, HALF_IBCSO, res, res)) as dst:
+        dst.write(values, 1)
+    return path
+
+
+def _bedmachine_v3(path, res=100_000.0):
+    """``BedMachineAntarctica-v3.nc`` (NSIDC-0756): 1-D ``x``, ``y`` (y decreasing) on
+    EPSG:3031 over ±3 333 km (500 m: 13 333²; here *res*), ``mask`` byte (0 ocean, 1 ice-free
+    land, 2 grounded ice, 3 floating ice, 4 Lake Vostok), ``surface``, ``thickness``, ``bed``
+    float32 in m."""
+    x, y = _ps_cells(res, 3_333_000.0)
+    xx, yy = np.meshgrid(x, y)
+    surface, bed, mask = _antarctica(xx, yy)
+    thickness = np.where(mask > 0, surface - bed, 0.0).astype("float32")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    xr.Dataset({"mask": (("y", "x"), mask, {"flag_values": np.arange(5, dtype="int8"),
+                                            "flag_meanings": "ocean ice_free_land "
+                                            "grounded_ice floating_ice lake_vostok"}),
+                "surface": (("y", "x"), np.maximum(surface, 0.0).astype("float32")),
+                "thickness": (("y", "x"), thickness),
+                "bed": (("y", "x"), bed)},
+               coords={"x": x, "y": y},
+               attrs={"Title": "BedMachine Antarctica", "version": "v3"}).to_netcdf(path)
+    return path
+
+
+def _ice_world(tmp_path, products):
+    from featherstar.environment.real_fields import real_bathymetry, real_input_files
+
+    x, y = _ps_cells(50_000.0)
+    xx, yy = np.meshgrid(x, y)
+    surface, bed, _ = _antarctica(xx, yy)
+    if "surface" in products:
+        _ibcso_v2_tif(tmp_path / "ibcso_v2" / "IBCSO_v2_ice-surface.tif", surface, 50_000.0)
+    if "bed" in products:
+        _ibcso_v2_tif(tmp_path / "ibcso_v2" / "IBCSO_v2_bed.tif", bed, 50_000.0)
+    if "bedmachine" in products:
+        _bedmachine_v3(tmp_path / "bedmachine_antarctica" / "BedMachineAntarctica-v3.nc")
+    files = real_input_files(tmp_path, (2003, 2003), ("bathymetry",))
+    grid = polar_stereographic_grid(resolution=100_000.0)
+    gx, gy = np.meshgrid(grid.x.values, grid.y.values)
+    return files, real_bathymetry(files, grid), np.hypot(gx, gy)
+
+
+@pytest.mark.parametrize("products", [("surface",), ("bed", "bedmachine"),
+                                      ("surface", "bedmachine")])
+def test_grounded_ice_and_ice_shelves_are_not_ocean(tmp_path, products):
+    files, depth, r = _ice_world(tmp_path, products)
+    ocean = np.isfinite(depth.values)
+    # grounded ice (bed −800 m) and the ice shelf (water beneath) are not ocean; the last
+    # shelf cells blend with the sea in the cubic resampling
+    assert not ocean[r < 1.35e6].any()
+    assert ocean[(r > 1.6e6) & (r < 1.7e6)].all()
+    np.testing.assert_allclose(depth.values[(r > 2.2e6) & (r < 3.0e6)], 3000.0, rtol=0.02)
+    if "bedmachine" in products:
+        assert "mask 0" in depth.attrs["provenance"]
+
+
+def test_a_bed_grid_alone_is_refused(tmp_path):
+    with pytest.raises(InputError) as err:
+        _ice_world(tmp_path, ("bed",))
+    assert "IBCSO_v2_ice-surface.tif" in str(err.value)
+    assert "bed grid alone" in str(err.value)
+
+
+def _ibcso_v1_grd(path, res=100_000.0, half=HALF_IBCSO):
+    """IBCSO v1 ``ibcso_v1_is.grd`` (PANGAEA.805734): GMT's old native netCDF (classic).
+
+    Dims ``side`` = 2 and ``xysize``; variables ``x_range``, ``y_range``, ``z_range``,
+    ``spacing`` (double, 2), ``dimension`` (int, nx, ny) and 1-D ``z`` (float, row by row from
+    the top) with ``scale_factor`` 1, ``add_offset`` 0, ``node_offset`` 0 (gridline
+    registration); no CRS: polar stereographic true scale 71°S on WGS 84 (PS71, EPSG:3031
+    parameters; Arndt et al. 2013), 500 m cells, no data +inf. Here the same layout at *res*.
+    """
+    n = int(round(2 * half / res)) + 1  # gridline registration: nodes on both edges
+    x = -half + res * np.arange(n)
+    y = half - res * np.arange(n)
+    xx, yy = np.meshgrid(x, y)
+    z = (-3000.0 + 1e-4 * xx + 2e-4 * yy).astype("float32")
+    z[0, :5] = np.inf  # no data
+    ds = xr.Dataset({
+        "x_range": (("side",), [-half, half], {"units": "user_x_unit"}),
+        "y_range": (("side",), [-half, half], {"units": "user_y_unit"}),
+        "z_range": (("side",), [float(z[np.isfinite(z)].min()), float(z[np.isfinite(z)].max())],
+                    {"units": "user_z_unit"}),
+        "spacing": (("side",), [res, res]),
+        "dimension": (("side",), np.array([n, n], "int32")),
+        "z": (("xysize",), z.ravel(), {"scale_factor": 1.0, "add_offset": 0.0,
+                                       "node_offset": np.int32(0)}),
+    }, attrs={"title": "", "source": "xyz2grd ibcso_v1_is.xyz -Gibcso_v1_is.grd"})
+    ds.to_netcdf(path, format="NETCDF3_CLASSIC",
+                 encoding={k: {"_FillValue": None} for k in ds.data_vars})
+    return path, xx, yy, z
+
+
+def test_ibcso_v1_gmt_native_grd_read_with_ps71(tmp_path):
+    from featherstar.environment.readers import read_ibcso
+
+    path, xx, yy, z = _ibcso_v1_grd(tmp_path / "ibcso_v1_is.grd")
+    elev = read_ibcso(path)
+    assert elev.rio.crs.to_epsg() == 3031  # PS71, not IBCSO v2's PS65
+    assert elev.dims == ("y", "x") and elev.sizes["x"] == xx.shape[1]
+    np.testing.assert_allclose(elev.x.values[[0, -1]], [-HALF_IBCSO, HALF_IBCSO])
+    assert elev.y.values[0] == HALF_IBCSO  # first row of z is the top
+    assert np.isnan(elev.values[0, :5]).all()  # +inf is no data
+    point = elev.sel(x=1_000_000.0, y=-2_000_000.0).item()
+    assert point == pytest.approx(-3000.0 + 1e-4 * 1e6 - 2e-4 * 2e6)
+
+
+def test_crs_less_polar_grid_of_unknown_version_is_not_silently_ps65(tmp_path):
+    from featherstar.environment.readers import read_ibcso
+
+    path, *_ = _ibcso_v1_grd(tmp_path / "bathy.grd", res=400_000.0)
+    with pytest.raises(InputError, match="no CRS") as err:
+        read_ibcso(path)
+    assert "EPSG:3031" in err.value.fix
+    assert read_ibcso(path, version="1").rio.crs.to_epsg() == 3031
+
+
+def _gebco_2024(path, step=0.25):
+    """``GEBCO_2024.nc`` (GEBCO Compilation Group 2024, the netCDF of ``gebco_2024.zip``).
+
+    Header after the GEBCO 2024 grid documentation: CF-1.6, dims ``lat`` = 43 200 and
+    ``lon`` = 86 400 (15 arc-seconds, pixel-registered: centres from ±179.997917° and
+    ±89.997917°, latitude increasing), double ``lat``/``lon``, int16 ``elevation(lat, lon)``
+    in m relative to mean sea level, no fill. Here every 60th cell (0.25°), same ranges.
+    Elevation: a smooth sea −3000 + 500 sin λ cos φ north of 75°S, land (+1000) south.
+    """
+    lon = -180.0 + step * (np.arange(int(360 / step)) + 0.5)
+    lat = -90.0 + step * (np.arange(int(180 / step)) + 0.5)
+    sea = -3000.0 + 500.0 * np.sin(np.deg2rad(lon))[None, :] * np.cos(np.deg2rad(lat))[:, None]
+    z = np.where(lat[:, None] < -75.0, 1000.0, sea).astype("int16")
+    xr.Dataset(
+        {"elevation": (("lat", "lon"), z, {"standard_name": "height_above_mean_sea_level",
+                                            "long_name": "Elevation relative to sea level",
+                                            "units": "m"})},
+        coords={"lat": ("lat", lat, {"standard_name": "latitude", "units": "degrees_north"}),
+                "lon": ("lon", lon, {"standard_name": "longitude", "units": "degrees_east"})},
+        attrs={"Conventions": "CF-1.6", "title": "The GEBCO_2024 Grid - a continuous terrain "
+               "model for oceans and land at 15 arc-second intervals", "node_offset": 1},
+    ).to_netcdf(path, encoding={"elevation": {"_FillValue": None}})
+    return path
+
+
+def test_gebco_read_in_windows_without_a_wall_along_180(tmp_path):
+    from featherstar.environment.readers import depth_from_elevation, gebco_on_grid
+
+    grid = polar_stereographic_grid(resolution=100_000.0)
+    elev = gebco_on_grid(_gebco_2024(tmp_path / "GEBCO_2024.nc"), grid, "cubic")
+    assert elev.dims == ("y", "x") and "sectors" in elev.attrs["provenance"]
+    north = float(grid["lat"].max())
+    assert f"south of {north + 1:.2f}" in elev.attrs["provenance"]
+    lon, lat = grid["lon"].values, grid["lat"].values
+    sea = (lat > -72) & (lat < -58)
+    expected = -3000.0 + 500.0 * np.sin(np.deg2rad(lon)) * np.cos(np.deg2rad(lat))
+    np.testing.assert_allclose(elev.values[sea], expected[sea], atol=25.0)  # no seams
+    near_180 = sea & (np.abs(np.abs(lon) - 180.0) < 3.0)
+    assert near_180.sum() >= 5
+    depth = depth_from_elevation(elev)
+    assert np.isfinite(depth.values[near_180]).all()  # ocean across the antimeridian
+
+
+def test_gebco_fetch_unzips_into_the_build_layout(tmp_path):
+    import zipfile
+
+    from featherstar.environment.catalog import CATALOG, _unpack
+
+    assert CATALOG["gebco_2024"].files[0].unpack == ("GEBCO_2024.nc",)
+    folder = tmp_path / "gebco_2024"
+    folder.mkdir()
+    with zipfile.ZipFile(folder / "gebco_2024.zip", "w") as zf:
+        zf.writestr("GEBCO_2024.nc", b"CDF\x01rest")
+        zf.writestr("GEBCO_Grid_documentation.pdf", b"%PDF")
+    [out] = _unpack(folder / "gebco_2024.zip", ("GEBCO_2024.nc",), folder)
+    assert out == folder / "GEBCO_2024.nc" and out.read_bytes().startswith(b"CDF")
+    assert not (folder / "gebco_2024.zip").exists()

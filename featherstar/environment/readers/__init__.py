@@ -3,7 +3,8 @@
 Each reader returns xarray objects on the native grid with CF attributes, a CRS and a
 ``provenance`` attribute; :func:`regrid_to` brings them onto the model grid.
 
-One module per family: :mod:`.bathymetry` (IBCSO v1/v2, GEBCO), :mod:`.bedmachine`,
+One module per family: :mod:`.bathymetry` (IBCSO v1/v2, GEBCO), :mod:`.gebco` (GEBCO's global grid
+in windows), :mod:`.bedmachine`,
 :mod:`.neo` (NEO chlorophyll and cloud fraction), :mod:`.oceancolor` (L3m chlorophyll),
 :mod:`.giomas` (sea-ice thickness), :mod:`.oscar` (surface currents), :mod:`.icedrift`
 (NSIDC sea-ice motion), :mod:`.cats2008` (tide model files for pyTMD), :mod:`.pop`
@@ -39,6 +40,7 @@ from .ferret import (
     read_etopo5,
     read_ferret,
 )
+from .gebco import gebco_on_grid
 from .giomas import read_giomas, read_giomas_grid
 from .icedrift import read_nsidc_icemotion
 from .neo import (
@@ -71,6 +73,7 @@ __all__ = [
     "depth_from_elevation",
     "ferret_paths",
     "find_cats2008",
+    "gebco_on_grid",
     "ice_shelf_mask",
     "open_netcdf",
     "monthly_winds",

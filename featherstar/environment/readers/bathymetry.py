@@ -29,7 +29,15 @@ import xarray as xr
 from ..._typing import PathLike
 from ...errors import InputError
 from ..grid import provenance
-from ._common import finish, first_variable, geographic, open_netcdf, open_raster, require_file
+from ._common import (
+    finish,
+    first_variable,
+    geographic,
+    open_netcdf,
+    open_raster,
+    require_file,
+    require_variables,
+)
 
 __all__ = [
     "IBCSO_V1_CRS",
@@ -40,8 +48,9 @@ __all__ = [
     "read_ibcso",
 ]
 
-#: IBCSO v1 polar stereographic projection (true scale at 65°S), as in its GeoTIFF.
-IBCSO_V1_CRS = "+proj=stere +lat_0=-90 +lat_ts=-65 +lon_0=0 +x_0=0 +y_0=0 +datum=WGS84 +units=m"
+#: IBCSO v1 polar stereographic projection: true scale at 71°S on WGS 84 ("PS71", the
+#: parameters of EPSG:3031; Arndt et al. 2013). Its GMT ``.grd`` files carry no CRS.
+IBCSO_V1_CRS = "EPSG:3031"
 #: IBCSO v2: WGS 84 / IBCSO Polar Stereographic (true scale at 65°S).
 IBCSO_V2_CRS = "EPSG:9354"
 
@@ -69,9 +78,42 @@ def _raster_elevation(path: PathLike, dataset: str, product: str, version: str,
     return _elevation(da, path, product, version)
 
 
+def _gmt_native(ds: xr.Dataset, path: PathLike, crs: str | pyproj.CRS | None
+                ) -> xr.DataArray:
+    """2-D ``(y, x)`` grid of a GMT native netCDF ``.grd`` (1-D ``z``, ``x_range``, …).
+
+    GMT's old native format stores ``z`` row by row from the top (``y_max``) down, with
+    ``dimension`` = (nx, ny), ``x_range``/``y_range`` the outer nodes (gridline registration,
+    ``node_offset`` 0) or cell edges (pixel registration, 1) and ``spacing`` = (dx, dy). It
+    has no CRS: *crs* is required. +inf and NaN are no data.
+    """
+    require_variables(ds, ["z", "x_range", "y_range", "dimension", "spacing"], source=path)
+    if crs is None:
+        raise InputError("GMT grid has no CRS", source=path, variable="z",
+                         fix="pass crs=... (IBCSO v1: IBCSO_V1_CRS = EPSG:3031, PS71)")
+    nx, ny = (int(n) for n in np.asarray(ds["dimension"].values).ravel()[:2])
+    z = np.asarray(ds["z"].values, "float32").ravel()
+    if z.size != nx * ny:
+        raise InputError(f"z has {z.size} values, dimension says {nx} x {ny}", source=path,
+                         variable="z", fix="truncated file: download it again")
+    x0, y1 = float(ds["x_range"].values[0]), float(ds["y_range"].values[1])
+    dx, dy = (float(d) for d in np.asarray(ds["spacing"].values).ravel()[:2])
+    pixel = int(ds["z"].attrs.get("node_offset", 0)) == 1
+    half = 0.5 if pixel else 0.0
+    x = x0 + dx * (np.arange(nx) + half)
+    y = y1 - dy * (np.arange(ny) + half)
+    z = np.where(np.isfinite(z), z, np.nan).reshape(ny, nx)
+    da = xr.DataArray(z, dims=("y", "x"), coords={"y": y, "x": x})
+    da["x"].attrs = {"standard_name": "projection_x_coordinate", "units": "m"}
+    da["y"].attrs = {"standard_name": "projection_y_coordinate", "units": "m"}
+    return da.rio.write_crs(crs)
+
+
 def _netcdf_elevation(path: PathLike, dataset: str, product: str, version: str,
                       crs: str | pyproj.CRS | None) -> xr.DataArray:
     ds = open_netcdf(path, dataset)
+    if "x_range" in ds.variables and "z" in ds.variables and ds["z"].ndim == 1:
+        return _elevation(_gmt_native(ds, path, crs), path, product, version)
     name = first_variable(ds, _Z_NAMES, source=path)
     da = ds[name]
     if {"lat", "lon"} <= set(da.dims):
@@ -112,11 +154,12 @@ def read_ibcso(path: PathLike, version: str | None = None, crs: str | pyproj.CRS
     Parameters
     ----------
     path : str or Path
-        ``.tif`` or ``.nc``/``.grd`` file (e.g. IBCSO v1 ``ibcso_v1_bed.grd``, IBCSO v2
-        ``IBCSO_v2_bed.tif``, ``IBCSO_v2_ice-surface_WGS84.nc``).
+        ``.tif`` or ``.nc``/``.grd`` file (e.g. IBCSO v1 ``ibcso_v1_is.grd`` (GMT native
+        netCDF), IBCSO v2 ``IBCSO_v2_ice-surface.tif``, ``IBCSO_v2_ice-surface_WGS84.nc``).
     version : {"1", "2"}, optional
-        Guessed from the file name (``v1``/``v2``); sets the default CRS when the file has
-        none (v1: :data:`IBCSO_V1_CRS`, v2: EPSG:9354).
+        Guessed from the file name (``v1``/``v2``); sets the CRS of a file that has none
+        (v1: :data:`IBCSO_V1_CRS`, PS71 = EPSG:3031; v2: EPSG:9354, PS65). A CRS-less file
+        of unknown version is an error, not silently PS65.
     crs : optional
         Overrides the default CRS for files that carry none.
 
@@ -126,14 +169,18 @@ def read_ibcso(path: PathLike, version: str | None = None, crs: str | pyproj.CRS
         ``elevation`` on the native grid with its CRS and a provenance attribute.
     """
     path = Path(path)
+    known = version is not None
     if version is None:
         low = path.name.lower()
+        known = "v1" in low or "v2" in low
         version = "2" if "v2" in low else "1" if "v1" in low else "2"
     version = str(version).lstrip("v")
     if version not in ("1", "2"):
         raise InputError(f"unknown IBCSO version {version!r}", source=path, variable="version",
                          fix="use version='1' or '2'")
-    default = IBCSO_V1_CRS if version == "1" else IBCSO_V2_CRS
+    # a CRS-less file gets its product's projection only when the product is known: PS71
+    # (v1) and PS65 (v2) differ by ~60 km at 60°S
+    default = (IBCSO_V1_CRS if version == "1" else IBCSO_V2_CRS) if known else None
     dataset = f"ibcso_v{version}"
     reader = _netcdf_elevation if _is_netcdf(path) else _raster_elevation
     return reader(path, dataset, "IBCSO", f"v{version}", crs or default)
