@@ -1,10 +1,12 @@
 """Catalogue of the real datasets of thesis Sec 4.7 and their download.
 
-Every dataset has its licence, approximate size, citation and download URL. Datasets that are
-openly downloadable are fetched with pooch (``featherstar data fetch NAME``): files are checked
-against a known SHA-256 where one exists, and an interrupted download resumes from its
-``.part`` file (HTTP range request). Datasets behind a registration (NASA Earthdata, USAP-DC)
-cannot be fetched automatically; the error for a missing file then gives their URL.
+Every dataset has its licence, approximate size, citation and download URL. Datasets with
+fixed download URLs are fetched with ``featherstar data fetch NAME`` (:mod:`.download`): every
+file has an expected size range and its format is checked by its first bytes (HTML pages are
+refused); none of the providers publishes a SHA-256 for these files, so none is claimed. An
+interrupted download resumes from its ``.part`` file (HTTP range request); a refused one is
+deleted. Datasets behind a login (NASA Earthdata, USAP-DC) or without fixed file URLs cannot
+be fetched automatically; the error for a missing file then gives their URL.
 
 The data directory is ``--data-dir``, else ``$FEATHERSTAR_DATA``, else the user cache
 (``pooch.os_cache("featherstar")``).
@@ -38,16 +40,36 @@ YEARS = range(2003, 2019)
 
 @dataclass(frozen=True)
 class DataFile:
-    """One file of a dataset: its name in the data directory, URL and SHA-256 (or None).
+    """One file of a dataset: its name in the data directory, URL and what it must be.
 
-    ``unpack`` names the members of an archive (zip) that the build reads; the fetch
-    extracts them into the dataset folder and removes the archive.
+    ``size`` is the expected size range in bytes (min, max); ``sha256`` the checksum where the
+    provider publishes one or the file is fixed (else None: the fetch then relies on the size
+    range and the format's first bytes); ``kind`` the format (``tiff``, ``netcdf``, ``zip``,
+    ``gzip``; default from the name). ``unpack`` names the members of a zip archive that the
+    build reads; the fetch extracts them into the dataset folder and removes the archive.
     """
 
     name: str
     url: str
     sha256: str | None = None
     unpack: tuple[str, ...] = ()
+    size: tuple[int, int] | None = None
+    kind: str | None = None
+
+    @property
+    def format(self) -> str | None:
+        """Expected format of the downloaded file (``kind`` or from the file name)."""
+        from .download import kind_of
+
+        return self.kind or kind_of(self.name)
+
+    @property
+    def targets(self) -> tuple[str, ...]:
+        """Names the build reads: the unpacked members, or the file itself."""
+        return self.unpack or (self.name,)
+
+
+MB, GB = 1_000_000, 1_000_000_000
 
 
 @dataclass(frozen=True)
@@ -80,9 +102,11 @@ class DataSource:
         }
 
 
-def _monthly(code: str, base: str, suffix: str) -> tuple[DataFile, ...]:
+def _monthly(code: str, base: str, suffix: str, size: tuple[int, int]
+             ) -> tuple[DataFile, ...]:
     return tuple(
-        DataFile(f"{code}_{y}-{m:02d}{suffix}", f"{base}/{code}_{y}-{m:02d}{suffix}")
+        DataFile(f"{code}_{y}-{m:02d}{suffix}", f"{base}/{code}_{y}-{m:02d}{suffix}",
+                 size=size)
         for y in YEARS for m in range(1, 13)
     )
 
@@ -106,7 +130,7 @@ CATALOG: dict[str, DataSource] = {s.name: s for s in (
         "https://doi.pangaea.de/10.1594/PANGAEA.937574",
         files=(DataFile("IBCSO_v2_ice-surface.tif",
                         "https://download.pangaea.de/dataset/937574/files/"
-                        "IBCSO_v2_ice-surface.tif"),),
+                        "IBCSO_v2_ice-surface.tif", size=(300 * MB, 3 * GB)),),
         notes="the bed grid (IBCSO_v2_bed.tif) is used only with BedMachine's mask",
     ),
     DataSource(
@@ -117,7 +141,7 @@ CATALOG: dict[str, DataSource] = {s.name: s for s in (
         "https://www.gebco.net/data-products/gridded-bathymetry-data",
         files=(DataFile("gebco_2024.zip",
                         "https://www.bodc.ac.uk/data/open_download/gebco/gebco_2024/zip/",
-                        unpack=("GEBCO_2024.nc",)),),
+                        unpack=("GEBCO_2024.nc",), size=(3 * GB, 6 * GB)),),
         notes="south of 50°S GEBCO 2024 is IBCSO v2; the fetch unzips GEBCO_2024.nc",
     ),
     DataSource(
@@ -134,7 +158,8 @@ CATALOG: dict[str, DataSource] = {s.name: s for s in (
         "NASA Earth Observations, MODIS Aqua chlorophyll concentration; Hu, C. et al. (2012) "
         "J. Geophys. Res. 117, C01011",
         "https://neo.gsfc.nasa.gov/view.php?datasetId=MY1DMM_CHLORA",
-        files=_monthly("MY1DMM_CHLORA", f"{_NEO}/MY1DMM_CHLORA", ".FLOAT.TIFF"),
+        files=_monthly("MY1DMM_CHLORA", f"{_NEO}/MY1DMM_CHLORA", ".FLOAT.TIFF",
+                       (500_000, 60 * MB)),
     ),
     DataSource(
         "neo_cloud_fraction", "NASA NEO MODIS monthly cloud fraction (MODAL2_M_CLD_FR), 0.1° "
@@ -142,7 +167,8 @@ CATALOG: dict[str, DataSource] = {s.name: s for s in (
         "≈ 10 MB a month, ≈ 2 GB for 192 months",
         "NASA Earth Observations, MODIS cloud fraction (MOD06 derived)",
         "https://neo.gsfc.nasa.gov/view.php?datasetId=MODAL2_M_CLD_FR",
-        files=_monthly("MODAL2_M_CLD_FR", f"{_NEO}/MODAL2_M_CLD_FR", ".FLOAT.TIFF"),
+        files=_monthly("MODAL2_M_CLD_FR", f"{_NEO}/MODAL2_M_CLD_FR", ".FLOAT.TIFF",
+                       (500_000, 60 * MB)),
     ),
     DataSource(
         "oceancolor_l3m_chl", "NASA OceanColor MODIS-Aqua L3m monthly chlorophyll (chlor_a, "
@@ -245,46 +271,32 @@ def require_data_file(name: str, filename: str, data_dir: PathLike | None = None
     return path
 
 
-class ResumingDownloader:
-    """pooch downloader that keeps a ``.part`` file and resumes it with an HTTP Range request.
+def _present(folder: Path, f: DataFile) -> bool:
+    """Whether the files the build reads from *f* are in *folder* and look right.
 
-    pooch calls it with the URL and a temporary output file; the bytes are accumulated in
-    ``<destination>.part`` (kept when the transfer breaks) and copied to the output file when
-    complete, after which pooch checks the hash and moves the file into place.
+    A present file of the wrong format (an HTML page saved by an older fetch) is deleted so
+    that it is fetched again.
     """
+    from .download import content_kind
 
-    def __init__(self, destination: PathLike, timeout: float = 60.0,
-                 chunk: int = 1 << 20) -> None:
-        self.destination = Path(destination)
-        self.timeout = timeout
-        self.chunk = chunk
-
-    def __call__(self, url: str, output_file: PathLike,
-                 pooch_obj: pooch.Pooch | None = None) -> None:
-        import requests
-
-        part = self.destination.with_name(self.destination.name + ".part")
-        part.parent.mkdir(parents=True, exist_ok=True)
-        start = part.stat().st_size if part.exists() else 0
-        headers = {"Range": f"bytes={start}-"} if start else {}
-        with requests.get(url, headers=headers, stream=True, timeout=self.timeout) as resp:
-            if resp.status_code == 416:  # already complete
-                pass
-            else:
-                resp.raise_for_status()
-                mode = "ab" if start and resp.status_code == 206 else "wb"
-                with open(part, mode) as fh:
-                    for block in resp.iter_content(self.chunk):
-                        fh.write(block)
-        with open(part, "rb") as src, open(output_file, "wb") as dst:
-            while block := src.read(self.chunk):
-                dst.write(block)
-        part.unlink()
+    paths = [folder / t for t in f.targets]
+    if not all(p.exists() for p in paths):
+        return False
+    if not f.unpack and f.format is not None:
+        with open(paths[0], "rb") as fh:
+            if content_kind(fh.read(512)) != f.format:
+                paths[0].unlink()
+                return False
+    return True
 
 
 def fetch(name: str | DataSource, data_dir: PathLike | None = None,
           progress: bool = False) -> list[Path]:
     """Download every file of dataset *name* into ``DATA_DIR/NAME`` (skips files present).
+
+    Each file is verified (not HTML, size range, format's first bytes, SHA-256 where known:
+    :mod:`.download`) before it gets its name; archives are unpacked into the layout the
+    build reads.
 
     Parameters
     ----------
@@ -298,71 +310,29 @@ def fetch(name: str | DataSource, data_dir: PathLike | None = None,
     Returns
     -------
     list of Path
-        Local paths of the files.
+        Local paths of the files the build reads.
 
     Raises
     ------
     InputError
-        For datasets that need a registration or a package, a failed download or a file
-        whose SHA-256 does not match.
+        For datasets that are retired or need a registration or a package, a failed
+        download, or a refused file (HTML, wrong format, size or SHA-256).
     """
-    import requests
+    from .download import download, unpack_zip
 
     source = name if isinstance(name, DataSource) else get_source(name)
     if source.access != "direct" or not source.files:
         raise InputError("this dataset cannot be downloaded automatically",
                          variable=source.name, fix=how_to_get(source.name))
     folder = _folder(source, data_dir)
-    paths = []
+    paths: list[Path] = []
     for f in source.files:
-        dest = folder / f.name
-        if f.unpack and all((folder / m).exists() for m in f.unpack):
-            paths.extend(folder / m for m in f.unpack)  # unpacked before: nothing to fetch
+        if _present(folder, f):
+            paths.extend(folder / t for t in f.targets)  # nothing to fetch
             continue
-        try:
-            path = pooch.retrieve(
-                f.url, known_hash=f"sha256:{f.sha256}" if f.sha256 else None, fname=f.name,
-                path=folder, downloader=ResumingDownloader(dest), progressbar=False,
-            )
-        except ValueError as exc:  # pooch: hash mismatch
-            raise InputError(f"checksum mismatch: {exc}", source=dest, variable=source.name,
-                             fix="the download is corrupt; run the fetch again") from None
-        except (requests.RequestException, OSError) as exc:
-            raise InputError(f"download failed: {exc}", source=f.url, variable=source.name,
-                             fix="check the network and run the fetch again (it resumes)"
-                             ) from None
-        if f.unpack:
-            paths.extend(_unpack(Path(path), f.unpack, folder))
-        else:
-            paths.append(Path(path))
+        path = download(f.url, folder / f.name, kind=f.format, size=f.size, sha256=f.sha256,
+                        variable=source.name)
+        paths.extend(unpack_zip(path, f.unpack, folder) if f.unpack else [path])
     return paths
 
 
-def _unpack(archive: Path, members: tuple[str, ...], folder: Path) -> list[Path]:
-    """Extract *members* (matched by base name) of zip *archive* into *folder*, then delete it.
-
-    Each member is written to a temporary name and renamed when complete.
-    """
-    import shutil
-    import zipfile
-
-    out = []
-    try:
-        with zipfile.ZipFile(archive) as zf:
-            names = {Path(n).name: n for n in zf.namelist() if not n.endswith("/")}
-            for member in members:
-                if member not in names:
-                    raise InputError(f"archive lacks {member} (has: {', '.join(sorted(names))})",
-                                     source=archive, fix="is this the right product?")
-                target = folder / member
-                tmp = target.with_name(target.name + ".unpacking")
-                with zf.open(names[member]) as src, open(tmp, "wb") as dst:
-                    shutil.copyfileobj(src, dst, 1 << 20)
-                tmp.replace(target)
-                out.append(target)
-    except zipfile.BadZipFile as exc:
-        archive.unlink(missing_ok=True)
-        raise InputError(f"not a valid zip archive ({exc})", source=archive,
-                         fix="the download is corrupt; run the fetch again") from None
-    archive.unlink()
-    return out
