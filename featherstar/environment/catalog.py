@@ -76,9 +76,11 @@ MB, GB = 1_000_000, 1_000_000_000
 class DataSource:
     """A real dataset used by the environment build.
 
-    ``access`` is ``"direct"`` (downloadable with ``featherstar data fetch``),
-    ``"registration"`` (free but behind a login: download by hand from ``url``) or ``"apt"``
-    (a Debian package).
+    ``access`` is ``"direct"`` (downloadable with ``featherstar data fetch``), ``"open"``
+    (open, no login, but no fixed file URLs: download by hand from ``url``),
+    ``"registration"`` (free but behind a login: download by hand from ``url``), ``"apt"``
+    (a Debian package) or ``"retired"`` (the provider is gone: ``retired`` says since when
+    and what replaces it; files already downloaded are still read).
     """
 
     name: str
@@ -91,14 +93,22 @@ class DataSource:
     files: tuple[DataFile, ...] = field(default_factory=tuple)
     folder: str = ""
     notes: str = ""
+    retired: str = ""
+
+    @property
+    def needs(self) -> str:
+        """What getting the data takes: ``retired``, ``login``, ``open`` or ``package``."""
+        return {"direct": "open", "open": "open", "registration": "login", "apt": "package",
+                "retired": "retired"}[self.access]
 
     def to_dict(self) -> dict:
         """Plain dict (for ``featherstar data list --json``)."""
         return {
             "name": self.name, "title": self.title, "licence": self.licence,
             "size": self.size, "citation": self.citation, "url": self.url,
-            "access": self.access, "folder": self.folder or self.name,
+            "access": self.access, "needs": self.needs, "folder": self.folder or self.name,
             "files": [f.name for f in self.files], "notes": self.notes,
+            "retired": self.retired,
         }
 
 
@@ -112,6 +122,8 @@ def _monthly(code: str, base: str, suffix: str, size: tuple[int, int]
 
 
 _NEO = "https://neo.gsfc.nasa.gov/archive/geotiff.float"
+_NEO_RETIRED = ("NASA decommissioned NEO in September 2026 (its URLs answer with an HTML "
+                "notice); files downloaded before are still read")
 
 CATALOG: dict[str, DataSource] = {s.name: s for s in (
     DataSource(
@@ -157,7 +169,8 @@ CATALOG: dict[str, DataSource] = {s.name: s for s in (
         "≈ 5 MB a month, ≈ 1 GB for 192 months",
         "NASA Earth Observations, MODIS Aqua chlorophyll concentration; Hu, C. et al. (2012) "
         "J. Geophys. Res. 117, C01011",
-        "https://neo.gsfc.nasa.gov/view.php?datasetId=MY1DMM_CHLORA",
+        "https://neo.gsfc.nasa.gov/view.php?datasetId=MY1DMM_CHLORA", access="retired",
+        retired=_NEO_RETIRED + "; real builds take oceancolor_l3m_chl",
         files=_monthly("MY1DMM_CHLORA", f"{_NEO}/MY1DMM_CHLORA", ".FLOAT.TIFF",
                        (500_000, 60 * MB)),
     ),
@@ -166,7 +179,8 @@ CATALOG: dict[str, DataSource] = {s.name: s for s in (
         "float GeoTIFF, 2003–2018", "NASA open data (no restriction)",
         "≈ 10 MB a month, ≈ 2 GB for 192 months",
         "NASA Earth Observations, MODIS cloud fraction (MOD06 derived)",
-        "https://neo.gsfc.nasa.gov/view.php?datasetId=MODAL2_M_CLD_FR",
+        "https://neo.gsfc.nasa.gov/view.php?datasetId=MODAL2_M_CLD_FR", access="retired",
+        retired=_NEO_RETIRED + "; real builds take ncep_cloud_cover",
         files=_monthly("MODAL2_M_CLD_FR", f"{_NEO}/MODAL2_M_CLD_FR", ".FLOAT.TIFF",
                        (500_000, 60 * MB)),
     ),
@@ -176,7 +190,22 @@ CATALOG: dict[str, DataSource] = {s.name: s for s in (
         "NASA OBPG (2022) MODIS-Aqua Level-3 Mapped Chlorophyll Data, R2022.0. "
         "doi:10.5067/AQUA/MODIS/L3M/CHL/2022",
         "https://oceandata.sci.gsfc.nasa.gov/l3/", access="registration",
-        notes="files AQUA_MODIS.YYYYMMDD_YYYYMMDD.L3m.MO.CHL.chlor_a.9km.nc",
+        notes="the chlorophyll of real builds: one file a month, "
+              "AQUA_MODIS.YYYYMMDD_YYYYMMDD.L3m.MO.CHL.chlor_a.9km.nc (or .4km.nc), first to "
+              "last day of the month, into oceancolor_l3m_chl/ (NASA Earthdata login)",
+    ),
+    DataSource(
+        "ncep_cloud_cover", "NCEP/NCAR Reanalysis 1 monthly total cloud cover (tcdc, entire "
+        "atmosphere), T62 Gaussian grid, 1948–present, one NetCDF",
+        "NOAA PSL open data (public domain; cite)", "≈ 70 MB",
+        "Kalnay, E. et al. (1996) The NCEP/NCAR 40-year reanalysis project. Bull. Amer. "
+        "Meteor. Soc. 77, 437–471. NOAA PSL, Boulder, https://psl.noaa.gov",
+        "https://psl.noaa.gov/data/gridded/data.ncep.reanalysis.derived.html",
+        files=(DataFile("tcdc.eatm.mon.mean.nc",
+                        "https://downloads.psl.noaa.gov/Datasets/ncep.reanalysis/Monthlies/"
+                        "other_gauss/tcdc.eatm.mon.mean.nc", size=(10 * MB, 400 * MB)),),
+        notes="the clouds of real builds since NEO's retirement: a reanalysis diagnostic, "
+              "not the MODIS retrieval the thesis used",
     ),
     DataSource(
         "giomas", "GIOMAS monthly sea-ice thickness (heff), global curvilinear grid",
@@ -244,6 +273,11 @@ def how_to_get(name: str) -> str:
         return f"get it with `featherstar data fetch {name}` ({source.url})"
     if source.access == "apt":
         return f"install it with `{source.notes}`"
+    if source.access == "retired":
+        return f"{source.title} is retired: {source.retired}"
+    if source.access == "open":
+        return (f"download it by hand (open, no login) from {source.url}"
+                + (f"; {source.notes}" if source.notes else ""))
     return (f"{source.title} needs a registration: download it from {source.url}"
             + (f"; {source.notes}" if source.notes else ""))
 
@@ -321,6 +355,9 @@ def fetch(name: str | DataSource, data_dir: PathLike | None = None,
     from .download import download, unpack_zip
 
     source = name if isinstance(name, DataSource) else get_source(name)
+    if source.access == "retired":
+        raise InputError("this dataset is retired", variable=source.name,
+                         fix=source.retired)
     if source.access != "direct" or not source.files:
         raise InputError("this dataset cannot be downloaded automatically",
                          variable=source.name, fix=how_to_get(source.name))

@@ -12,8 +12,11 @@ only its own files (:data:`REAL_FIELD_DATASETS`):
   ``ibcso_v1_bed.grd``) together with ``bedmachine_antarctica/BedMachineAntarctica-v3.nc``,
   whose full mask keeps only its open ocean (the bed under grounded and floating ice is not
   seabed habitat); BedMachine, when present, masks every product the same way;
-* chlorophyll: ``neo_chlorophyll/MY1DMM_CHLORA_YYYY-MM.FLOAT.TIFF`` for every month;
-* clouds: ``neo_cloud_fraction/MODAL2_M_CLD_FR_YYYY-MM.FLOAT.TIFF`` for every month;
+* chlorophyll: ``oceancolor_l3m_chl/AQUA_MODIS.YYYYMMDD_YYYYMMDD.L3m.MO.CHL.chlor_a.9km.nc``
+  (or ``.4km.nc``) for every month; an old archive of the retired NEO
+  (``neo_chlorophyll/MY1DMM_CHLORA_YYYY-MM.FLOAT.TIFF``, every month) is still read;
+* clouds: ``ncep_cloud_cover/tcdc.eatm.mon.mean.nc`` (NCEP/NCAR R1, all years in one file); an
+  old NEO archive (``neo_cloud_fraction/MODAL2_M_CLD_FR_YYYY-MM.FLOAT.TIFF``) is still read;
 * ice: ``giomas/heff.HYYYY`` (or ``.gz``) for every year and ``giomas/grid.dat``;
 * currents: ``oscar_v1/oscar_vel{YYYY}.nc`` and
   ``nsidc_icemotion/icemotion_daily_sh_25km_YYYY0101_YYYY1231_v4.1.nc`` for every year;
@@ -50,8 +53,8 @@ __all__ = [
 #: Datasets of each field of a real build (``featherstar data list``).
 REAL_FIELD_DATASETS = {
     "bathymetry": ("ibcso_v2", "ibcso_v1", "gebco_2024", "bedmachine_antarctica"),
-    "chlorophyll": ("neo_chlorophyll",),
-    "clouds": ("neo_cloud_fraction",),
+    "chlorophyll": ("oceancolor_l3m_chl", "neo_chlorophyll"),
+    "clouds": ("ncep_cloud_cover", "neo_cloud_fraction"),
     "ice": ("giomas",),
     "currents": ("oscar_v1", "nsidc_icemotion"),
     "tides": ("cats2008",),
@@ -121,15 +124,12 @@ def real_input_files(data_dir: PathLike, years: str | tuple[int, int] = (2003, 2
     def need(name: str, filenames: Iterable[str]) -> list[Path | None]:
         return _need_files(data_dir, name, filenames, missing)
 
-    def months(prefix: str) -> list[str]:
-        return [f"{prefix}_{y}-{m:02d}.FLOAT.TIFF" for y in yrs for m in range(1, 13)]
-
     if "bathymetry" in fields:
         out.update(_bathymetry_files(data_dir, bathymetry, missing))
     if "chlorophyll" in fields:
-        out["chlorophyll"] = need("neo_chlorophyll", months("MY1DMM_CHLORA"))
+        out["chlorophyll"] = _chlorophyll_files(data_dir, yrs, missing)
     if "clouds" in fields:
-        out["cloud"] = need("neo_cloud_fraction", months("MODAL2_M_CLD_FR"))
+        out["cloud"] = _cloud_files(data_dir, missing)
     if "ice" in fields:
         out["giomas"] = need("giomas", [f"heff.H{y}" for y in yrs])
         out["giomas_grid"] = need("giomas", ["grid.dat"])[0]
@@ -155,6 +155,56 @@ def _need_files(data_dir: Path, name: str, filenames: Iterable[str],
             missing.setdefault(name, []).append(str(folder / fn))
         found.append(p)
     return found
+
+
+def l3m_monthly_name(year: int, month: int, resolution: str = "9km") -> str:
+    """OceanColor name of a MODIS-Aqua L3m monthly chlorophyll file (first to last day)."""
+    import calendar
+
+    last = calendar.monthrange(year, month)[1]
+    return (f"AQUA_MODIS.{year}{month:02d}01_{year}{month:02d}{last:02d}"
+            f".L3m.MO.CHL.chlor_a.{resolution}.nc")
+
+
+def _old_neo_archive(data_dir: Path, name: str, code: str, yrs: range) -> list[Path] | None:
+    """Every month of a retired NEO product's archive, or None if any is missing."""
+    folder = _dataset_dir(data_dir, name)
+    found = [_first_existing(folder, [f"{code}_{y}-{m:02d}.FLOAT.TIFF"])
+             for y in yrs for m in range(1, 13)]
+    return found if all(p is not None for p in found) else None
+
+
+def _chlorophyll_files(data_dir: Path, yrs: range, missing: dict[str, list[str]]
+                       ) -> list[Path | None]:
+    """Monthly OceanColor L3m files (9 km, else 4 km), else a complete old NEO archive."""
+    folder = _dataset_dir(data_dir, "oceancolor_l3m_chl")
+    found = [_first_existing(folder, [l3m_monthly_name(y, m, r) for r in ("9km", "4km")])
+             for y in yrs for m in range(1, 13)]
+    if all(p is not None for p in found):
+        return found
+    neo = _old_neo_archive(data_dir, "neo_chlorophyll", "MY1DMM_CHLORA", yrs)
+    if neo is not None:
+        return neo
+    names = [l3m_monthly_name(y, m) for y in yrs for m in range(1, 13)]
+    missing["oceancolor_l3m_chl"] = [str(folder / n) for n, p in zip(names, found, strict=True)
+                                     if p is None]
+    return found
+
+
+def _cloud_files(data_dir: Path, missing: dict[str, list[str]]) -> list[Path | None]:
+    """NCEP/NCAR R1 monthly total cloud cover (one file), else a complete old NEO archive."""
+    from .readers import NCEP_CLOUD_FILE
+
+    folder = _dataset_dir(data_dir, "ncep_cloud_cover")
+    path = _first_existing(folder, [NCEP_CLOUD_FILE])
+    if path is not None:
+        return [path]
+    neo_folder = _dataset_dir(data_dir, "neo_cloud_fraction")
+    old = sorted(neo_folder.glob("MODAL2_M_CLD_FR_*.FLOAT.TIFF")) if neo_folder.is_dir() else []
+    if old:
+        return old  # an old archive: the months asked are checked when it is read
+    missing["ncep_cloud_cover"] = [str(folder / NCEP_CLOUD_FILE)]
+    return [None]
 
 
 def _bathymetry_files(data_dir: Path, bathymetry: str | None, missing: dict[str, list[str]]
@@ -266,12 +316,39 @@ def _bedmachine_ocean(path: Path, grid: xr.Dataset) -> tuple[xr.DataArray, str]:
 
 def real_monthly(paths: Sequence[Path], product: str, grid: xr.Dataset,
                  time: pd.DatetimeIndex) -> xr.DataArray:
-    """NEO monthly ``chlorophyll`` or ``cloud_fraction`` (time, y, x) on *grid* (bilinear).
+    """Monthly ``chlorophyll`` or ``cloud_fraction`` (time, y, x) on *grid* (bilinear).
 
-    The months are labelled with *time* (one per month).
+    The files are OceanColor L3m NetCDF (one a month), the NCEP/NCAR R1 cloud cover (one file
+    for all months) or an old archive of NEO GeoTIFFs (one a month). The months are labelled
+    with *time* (one per month).
     """
-    from .readers import pad_longitudes, read_neo_series, regrid_to
+    from .readers import NCEP_CLOUD_FILE, pad_longitudes, read_neo_series, regrid_to
 
+    north = float(grid["lat"].max()) + 1.0
+    if len(paths) == 1 and Path(paths[0]).name.startswith(NCEP_CLOUD_FILE.split(".")[0]):
+        from .readers import read_ncep_cloud_cover
+
+        da = read_ncep_cloud_cover(paths[0], (int(time[0].year), int(time[-1].year)))
+        da = da.where(da["lat"] <= north, drop=True)  # only the window of the grid
+        if da.sizes["time"] != time.size:
+            raise InputError(f"{da.sizes['time']} months of {time[0].year}–{time[-1].year} in "
+                             f"the file, expected {time.size}", source=paths[0],
+                             variable="time", fix="download the current file again")
+        out = regrid_to(pad_longitudes(da), grid, "bilinear")
+        return _months(_grid_only(out), time, paths)
+    if all(Path(p).suffix.lower() == ".nc" for p in paths):
+        from .readers import read_oceancolor_l3m
+
+        parts = []
+        for p in paths:
+            da = read_oceancolor_l3m(p)
+            da = da.where(da["lat"] <= north, drop=True)  # only the window of the grid
+            parts.append(regrid_to(pad_longitudes(da.rename("chlorophyll")), grid,
+                                   "bilinear").expand_dims("time"))
+        return _months(_grid_only(xr.concat(parts, "time")), time, paths)
+    if product == "cloud_fraction" and len(paths) > time.size:  # an old NEO archive
+        wanted = {f"{t.year}-{t.month:02d}" for t in time}
+        paths = [p for p in paths if any(w in Path(p).name for w in wanted)]
     parts = [regrid_to(pad_longitudes(read_neo_series(paths[i:i + 12], product)), grid,
                        "bilinear") for i in range(0, len(paths), 12)]
     return _months(_grid_only(xr.concat(parts, "time")), time, paths)

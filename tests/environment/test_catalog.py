@@ -79,7 +79,9 @@ def test_catalog_entries_are_complete():
         assert s.name == name
         for attr in ("title", "licence", "size", "citation", "url"):
             assert getattr(s, attr), (name, attr)
-        assert s.access in ("direct", "registration", "apt")
+        assert s.access in ("direct", "open", "registration", "apt", "retired")
+        assert s.needs in ("open", "login", "package", "retired")
+        assert bool(s.retired) == (s.access == "retired")
         if s.access == "direct":
             assert s.files and all(f.url.startswith("https://") for f in s.files)
     assert len(CATALOG["neo_chlorophyll"].files) == 192  # 16 years of months (Sec 4.7)
@@ -122,12 +124,32 @@ def test_registration_only_and_missing_file_errors(tmp_path):
         fetch("bedmachine_antarctica", tmp_path)
     assert "https://nsidc.org/data/nsidc-0756" in exc.value.fix
     with pytest.raises(InputError, match="missing input file") as exc:
-        catalog.require_data_file("neo_chlorophyll", "MY1DMM_CHLORA_2003-01.FLOAT.TIFF",
-                                  tmp_path)
-    assert exc.value.source.endswith("MY1DMM_CHLORA_2003-01.FLOAT.TIFF")
-    assert "featherstar data fetch neo_chlorophyll" in exc.value.fix
+        catalog.require_data_file("ncep_cloud_cover", "tcdc.eatm.mon.mean.nc", tmp_path)
+    assert exc.value.source.endswith("tcdc.eatm.mon.mean.nc")
+    assert "featherstar data fetch ncep_cloud_cover" in exc.value.fix
     with pytest.raises(InputError, match="unknown dataset"):
         fetch("nope", tmp_path)
+
+
+def test_retired_neo_fails_in_one_line_and_leaves_nothing(tmp_path):
+    for name in ("neo_chlorophyll", "neo_cloud_fraction"):
+        assert CATALOG[name].needs == "retired"
+        with pytest.raises(InputError, match="retired") as exc:
+            fetch(name, tmp_path)
+        assert "September 2026" in exc.value.fix
+    assert not any(tmp_path.iterdir())
+    result = CliRunner().invoke(app, ["fetch", "neo_chlorophyll", "--data-dir", str(tmp_path)])
+    assert result.exit_code == 2 and "retired" in result.output
+    assert "oceancolor_l3m_chl" in result.output
+
+
+def test_list_says_what_each_source_needs():
+    entries = {e["name"]: e for e in json.loads(CliRunner().invoke(app, ["list", "--json"])
+                                                .stdout)}
+    assert entries["neo_chlorophyll"]["needs"] == "retired"
+    assert entries["oceancolor_l3m_chl"]["needs"] == "login"
+    assert entries["ncep_cloud_cover"]["needs"] == "open"
+    assert entries["ferret_datasets"]["needs"] == "package"
 
 
 def test_default_data_dir_env(monkeypatch, tmp_path):

@@ -465,10 +465,12 @@ def test_real_build_names_every_missing_file(tmp_path):
     with pytest.raises(InputError) as err:
         real_fields.real_input_files(tmp_path, (2003, 2004))
     text = str(err.value)
-    for piece in ("IBCSO_v2_ice-surface.tif", "MY1DMM_CHLORA_2003-01.FLOAT.TIFF",
-                  "MODAL2_M_CLD_FR_2004-12.FLOAT.TIFF", "heff.H2003", "grid.dat",
+    for piece in ("IBCSO_v2_ice-surface.tif",
+                  "AQUA_MODIS.20030101_20030131.L3m.MO.CHL.chlor_a.9km.nc",
+                  "AQUA_MODIS.20041201_20041231.L3m.MO.CHL.chlor_a.9km.nc",
+                  "tcdc.eatm.mon.mean.nc", "heff.H2003", "grid.dat",
                   "oscar_vel2004.nc", "icemotion_daily_sh_25km_2003", "CATS2008",
-                  "featherstar data fetch neo_chlorophyll", "needs a registration"):
+                  "featherstar data fetch ncep_cloud_cover", "needs a registration"):
         assert piece in text, piece
 
 

@@ -123,7 +123,8 @@ def test_build_real_names_the_missing_files(tmp_path):
                                  "--years", "2003-2003", "--out", str(out)])
     assert result.exit_code == 2
     text = " ".join(result.output.split())
-    for piece in ("IBCSO_v2_ice-surface.tif", "MY1DMM_CHLORA_2003-01.FLOAT.TIFF", "heff.H2003",
+    for piece in ("IBCSO_v2_ice-surface.tif",
+                  "AQUA_MODIS.20030101_20030131.L3m.MO.CHL.chlor_a.9km.nc", "heff.H2003",
                   "oscar_vel2003.nc", "CATS2008", "featherstar data fetch"):
         assert piece in text, piece
     assert not out.exists()

@@ -561,7 +561,7 @@ def test_corrupt_cats2008_netcdf(tmp_path):
 def test_missing_file_says_how_to_get_it(tmp_path):
     with pytest.raises(InputError, match="file not found") as exc:
         read_neo_geotiff(tmp_path / "MY1DMM_CHLORA_2003-01.FLOAT.TIFF")
-    assert "featherstar data fetch neo_chlorophyll" in exc.value.fix
+    assert "is retired" in exc.value.fix and "oceancolor_l3m_chl" in exc.value.fix
     with pytest.raises(InputError) as exc:
         read_bedmachine(tmp_path / "BedMachineAntarctica-v3.nc")
     assert "nsidc.org" in exc.value.fix

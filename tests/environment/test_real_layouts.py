@@ -384,3 +384,139 @@ def test_gebco_fetch_unzips_into_the_build_layout(tmp_path):
     [out] = _unpack(folder / "gebco_2024.zip", ("GEBCO_2024.nc",), folder)
     assert out == folder / "GEBCO_2024.nc" and out.read_bytes().startswith(b"CDF")
     assert not (folder / "gebco_2024.zip").exists()
+
+
+# ---------------------------------------------------------------- chlorophyll and clouds
+
+
+def _l3m_month(folder, year, month, step=1.0 / 12.0, resolution="9km", chl=0.3):
+    """OceanColor MODIS-Aqua L3m monthly chlorophyll (``…L3m.MO.CHL.chlor_a.9km.nc``).
+
+    Header after the OBPG Level-3 mapped file description (and its ``ncdump -h``): NetCDF-4,
+    dims ``lat`` = 2160, ``lon`` = 4320 (9 km: 1/12°; 4 km: 4320 × 8640), cell centres from
+    89.958°N down and from 179.958°W; float ``chlor_a(lat, lon)``, units ``mg m^-3``,
+    ``_FillValue`` −32767, standard_name ``mass_concentration_of_chlorophyll_in_sea_water``;
+    global ``platform`` = "Aqua", ``instrument`` = "MODIS", ``processing_version`` = "R2022.0",
+    ``time_coverage_start``/``_end``, ``map_projection`` = "Equidistant Cylindrical",
+    ``latitude_step``/``longitude_step``. *step* subsamples (same ranges).
+    """
+    import calendar
+
+    from featherstar.environment.real_fields import l3m_monthly_name
+
+    lat = 90.0 - step * (np.arange(int(round(180 / step))) + 0.5)
+    lon = -180.0 + step * (np.arange(int(round(360 / step))) + 0.5)
+    values = np.full((lat.size, lon.size), chl, "float32")
+    values[lat < -78.0] = np.nan  # land / ice: fill
+    last = calendar.monthrange(year, month)[1]
+    path = folder / l3m_monthly_name(year, month, resolution)
+    folder.mkdir(parents=True, exist_ok=True)
+    xr.Dataset(
+        {"chlor_a": (("lat", "lon"), values, {
+            "long_name": "Chlorophyll Concentration, OCI Algorithm", "units": "mg m^-3",
+            "standard_name": "mass_concentration_of_chlorophyll_in_sea_water",
+            "valid_min": np.float32(0.001), "valid_max": np.float32(100.0)})},
+        coords={"lat": ("lat", lat.astype("float32"), {"units": "degree_north",
+                                                       "standard_name": "latitude"}),
+                "lon": ("lon", lon.astype("float32"), {"units": "degree_east",
+                                                       "standard_name": "longitude"})},
+        attrs={"title": "MODIS Level-3 Standard Mapped Image", "platform": "Aqua",
+               "instrument": "MODIS", "processing_version": "R2022.0",
+               "product_name": path.name, "map_projection": "Equidistant Cylindrical",
+               "time_coverage_start": f"{year}-{month:02d}-01T00:25:01.000Z",
+               "time_coverage_end": f"{year}-{month:02d}-{last}T23:59:59.000Z",
+               "latitude_step": np.float32(step), "longitude_step": np.float32(step),
+               "northernmost_latitude": np.float32(90.0),
+               "southernmost_latitude": np.float32(-90.0)},
+    ).to_netcdf(path, engine="netcdf4", encoding={"chlor_a": {
+        "_FillValue": np.float32(-32767.0), "zlib": True}})
+    return path
+
+
+def test_oceancolor_l3m_9km_month(tmp_path, grid):
+    from featherstar.environment.readers import read_oceancolor_l3m
+
+    path = _l3m_month(tmp_path, 2010, 2)
+    assert path.name == "AQUA_MODIS.20100201_20100228.L3m.MO.CHL.chlor_a.9km.nc"
+    da = read_oceancolor_l3m(path)
+    assert da.sizes["lat"] == 2160 and da.sizes["lon"] == 4320
+    assert str(da.time.values)[:10] == "2010-02-01"
+    assert np.isnan(da.sel(lat=-80.0, lon=0.0, method="nearest"))  # fill -32767 -> NaN
+    assert "MODIS" in da.attrs["provenance"] and "R2022.0" in da.attrs["provenance"]
+
+
+def _ncep_tcdc(path, first=2002, last=2004):
+    """NOAA PSL ``tcdc.eatm.mon.mean.nc`` (NCEP/NCAR Reanalysis 1, Monthlies/other_gauss).
+
+    Header after the PSL NCEP Reanalysis 1 description: dims ``time`` (monthly, from 1948;
+    here *first*–*last*), ``lat`` = 94 (T62 Gaussian, 88.542°N to 88.542°S), ``lon`` = 192
+    (0–358.125°E every 1.875°); float ``tcdc(time, lat, lon)`` in %, ``valid_range`` 0–100,
+    ``missing_value`` −9.96921e36; ``time`` in ``hours since 1800-01-01 00:00:0.0``.
+    The cloud cover rises with the month (40 % + 2 % × month) so months can be told apart.
+    """
+    path.parent.mkdir(parents=True, exist_ok=True)
+    nodes, _ = np.polynomial.legendre.leggauss(94)
+    lat = np.rad2deg(np.arcsin(nodes))[::-1].astype("float32")
+    lon = (1.875 * np.arange(192)).astype("float32")
+    months = np.array([np.datetime64(f"{y}-{m:02d}-01") for y in range(first, last + 1)
+                       for m in range(1, 13)])
+    hours = (months - np.datetime64("1800-01-01")).astype("timedelta64[h]").astype(float)
+    month_no = np.array([int(str(t)[5:7]) for t in months], float)
+    tcdc = (40.0 + 2.0 * month_no[:, None, None] + 0.0 * lat[:, None]).astype("float32")
+    tcdc = np.broadcast_to(tcdc, (months.size, lat.size, lon.size)).copy()
+    xr.Dataset(
+        {"tcdc": (("time", "lat", "lon"), tcdc, {
+            "long_name": "Monthly Mean of Total Cloud Cover", "units": "%",
+            "valid_range": np.array([0.0, 100.0], "float32"), "dataset": "NCEP Reanalysis",
+            "level_desc": "Entire Atmosphere Considered As a Single Layer"})},
+        coords={"time": ("time", hours, {"units": "hours since 1800-01-01 00:00:0.0",
+                                         "long_name": "Time"}),
+                "lat": ("lat", lat, {"units": "degrees_north", "long_name": "Latitude"}),
+                "lon": ("lon", lon, {"units": "degrees_east", "long_name": "Longitude"})},
+        attrs={"Conventions": "COARDS", "title": "monthly mean tcdc.eatm from the NCEP "
+               "Reanalysis", "dataset_title": "NCEP-NCAR Reanalysis 1"},
+    ).to_netcdf(path, encoding={"tcdc": {"missing_value": np.float32(-9.96921e36),
+                                         "_FillValue": None}})
+    return path
+
+
+def test_ncep_cloud_cover_months_and_fraction(tmp_path, grid):
+    import pandas as pd
+
+    from featherstar.environment.readers import read_ncep_cloud_cover
+    from featherstar.environment.real_fields import real_monthly
+
+    path = _ncep_tcdc(tmp_path / "tcdc.eatm.mon.mean.nc")
+    da = read_ncep_cloud_cover(path, (2003, 2003))
+    assert da.sizes["time"] == 12 and str(da.time.values[0])[:7] == "2003-01"
+    assert da.attrs["units"] == "1" and "reanalysis" in da.attrs["provenance"]
+    np.testing.assert_allclose(da.isel(time=4).values, 0.50, atol=1e-6)  # May: 40 + 10 %
+    time = pd.date_range("2003-01-01", periods=12, freq="MS")
+    on = real_monthly([path], "cloud_fraction", grid, time)
+    assert on.dims == ("time", "y", "x")
+    north_of_885 = grid.lat.values > -88.5  # the Gaussian grid's last row is 88.542°S
+    np.testing.assert_allclose(on.isel(time=11).values[north_of_885], 0.64, atol=1e-4)
+
+
+def test_real_build_takes_oceancolor_and_ncep(tmp_path, grid):
+    import pandas as pd
+
+    from featherstar.environment.real_fields import real_input_files, real_monthly
+
+    for m in range(1, 13):
+        _l3m_month(tmp_path / "oceancolor_l3m_chl", 2003, m, step=1.0,
+                   resolution="4km" if m == 5 else "9km", chl=0.1 * m)
+    _ncep_tcdc(tmp_path / "ncep_cloud_cover" / "tcdc.eatm.mon.mean.nc")
+    files = real_input_files(tmp_path, (2003, 2003), ("chlorophyll", "clouds"))
+    assert len(files["chlorophyll"]) == 12 and files["chlorophyll"][4].name.endswith("4km.nc")
+    assert [p.name for p in files["cloud"]] == ["tcdc.eatm.mon.mean.nc"]
+    time = pd.date_range("2003-01-01", periods=12, freq="MS")
+    chl = real_monthly(files["chlorophyll"], "chlorophyll", grid, time)
+    ocean = grid.lat.values > -75
+    np.testing.assert_allclose(chl.isel(time=2).values[ocean], 0.3, rtol=1e-5)
+    # a month missing: the error names the L3m file, not NEO's
+    files["chlorophyll"][0].unlink()
+    with pytest.raises(InputError) as err:
+        real_input_files(tmp_path, (2003, 2003), ("chlorophyll",))
+    assert "AQUA_MODIS.20030101_20030131.L3m.MO.CHL.chlor_a.9km.nc" in str(err.value)
+    assert "MY1DMM" not in str(err.value)

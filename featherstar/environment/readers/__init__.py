@@ -3,12 +3,12 @@
 Each reader returns xarray objects on the native grid with CF attributes, a CRS and a
 ``provenance`` attribute; :func:`regrid_to` brings them onto the model grid.
 
-One module per family: :mod:`.bathymetry` (IBCSO v1/v2, GEBCO), :mod:`.gebco` (GEBCO's global grid
-in windows), :mod:`.bedmachine`,
-:mod:`.neo` (NEO chlorophyll and cloud fraction), :mod:`.oceancolor` (L3m chlorophyll),
-:mod:`.giomas` (sea-ice thickness), :mod:`.oscar` (surface currents), :mod:`.icedrift`
-(NSIDC sea-ice motion), :mod:`.cats2008` (tide model files for pyTMD), :mod:`.pop`
-(CCSM POP velocity of libncarg-data) and :mod:`.ferret` (the ferret-datasets climatologies of
+One module per family: :mod:`.bathymetry` (IBCSO v1/v2, GEBCO), :mod:`.gebco` (GEBCO's
+global grid in windows), :mod:`.bedmachine`, :mod:`.neo` (NEO chlorophyll and cloud fraction),
+:mod:`.oceancolor` (L3m chlorophyll), :mod:`.ncep` (NCEP/NCAR R1 cloud cover), :mod:`.giomas`
+(sea-ice thickness), :mod:`.oscar` (surface currents), :mod:`.icedrift` (NSIDC sea-ice motion),
+:mod:`.cats2008` (tide model files for pyTMD), :mod:`.pop` (CCSM POP velocity of
+libncarg-data) and :mod:`.ferret` (the ferret-datasets climatologies of
 the offline default environment). Every problem with
 an input raises :class:`featherstar.errors.InputError` naming the file, variable and fix.
 """
@@ -43,6 +43,7 @@ from .ferret import (
 from .gebco import gebco_on_grid
 from .giomas import read_giomas, read_giomas_grid
 from .icedrift import read_nsidc_icemotion
+from .ncep import NCEP_CLOUD_FILE, read_ncep_cloud_cover
 from .neo import (
     NEO_CHL_PALETTE,
     NEO_CLOUD_PALETTE,
@@ -59,6 +60,7 @@ __all__ = [
     "FERRET_DATA",
     "FERRET_FILES",
     "FERRET_INSTALL",
+    "NCEP_CLOUD_FILE",
     "NEO_CHL_PALETTE",
     "NEO_CLOUD_PALETTE",
     "POP_FILE",
@@ -89,6 +91,7 @@ __all__ = [
     "read_ibcso",
     "read_neo_csv",
     "read_neo_geotiff",
+    "read_ncep_cloud_cover",
     "read_neo_series",
     "read_nsidc_icemotion",
     "read_oceancolor_l3m",
