@@ -520,3 +520,40 @@ def test_real_build_takes_oceancolor_and_ncep(tmp_path, grid):
         real_input_files(tmp_path, (2003, 2003), ("chlorophyll",))
     assert "AQUA_MODIS.20030101_20030131.L3m.MO.CHL.chlor_a.9km.nc" in str(err.value)
     assert "MY1DMM" not in str(err.value)
+
+
+def _oscar_2_day(path):
+    """``oscar_currents_final_20030101.nc`` of PO.DAAC OSCAR_L4_OC_FINAL_V2.0.
+
+    Layout after the PO.DAAC OSCAR 2.0 user guide and its data-access notebooks: dims
+    ``time`` = 1, ``latitude`` = 719, ``longitude`` = 1440 without coordinate variables of
+    those names; ``lat(latitude)`` −89.75…89.75 and ``lon(longitude)`` 0…359.75 every 0.25°;
+    float ``u``, ``v``, ``ug``, ``vg`` ``(time, longitude, latitude)`` in m s-1; ``time`` in
+    days since 1990-01-01. u = 0.1 sin λ, v = 0.
+    """
+    lat = np.arange(-89.75, 89.76, 0.25).astype("float32")
+    lon = np.arange(0.0, 360.0, 0.25).astype("float32")
+    u = (0.1 * np.sin(np.deg2rad(lon))[None, :, None] + 0 * lat).astype("float32")
+    dims = ("time", "longitude", "latitude")
+    attrs = {"units": "m s-1"}
+    xr.Dataset(
+        {"u": (dims, u, {**attrs, "long_name": "zonal total surface current"}),
+         "v": (dims, 0 * u, {**attrs, "long_name": "meridional total surface current"}),
+         "ug": (dims, u, {**attrs, "long_name": "zonal geostrophic surface current"}),
+         "vg": (dims, 0 * u, {**attrs, "long_name": "meridional geostrophic surface current"}),
+         "lat": (("latitude",), lat, {"units": "degrees_north", "standard_name": "latitude"}),
+         "lon": (("longitude",), lon, {"units": "degrees_east", "standard_name": "longitude"})},
+        coords={"time": ("time", [4748.0], {"units": "days since 1990-01-01"})},
+        attrs={"title": "OSCAR third degree version 2.0 (final)"},
+    ).to_netcdf(path)
+    return path
+
+
+def test_oscar_2_lon_lat_variables_on_dims_without_coordinates(tmp_path):
+    out = read_oscar(_oscar_2_day(tmp_path / "oscar_currents_final_20030101.nc"))
+    assert out.attrs["oscar_version"] == "2.0"
+    assert out.sizes["lon"] == 1440 and out.sizes["lat"] == 719
+    assert str(out.time.values[0])[:10] == "2003-01-01"
+    np.testing.assert_allclose(out.lat.values[[0, -1]], [89.75, -89.75])
+    u = out.u_east.isel(time=0, lat=100).values
+    np.testing.assert_allclose(u, 0.1 * np.sin(np.deg2rad(out.lon.values)), atol=1e-6)

@@ -7,7 +7,8 @@ The thesis averages monthly OSCAR currents and fills them under sea ice with ice
   ``(time, depth, latitude, longitude)``, latitude decreasing from 80°N, longitude extended
   over 20–420°E (the first 20° repeated), time in days since 1992-10-05;
 * OSCAR 2.0 (``oscar_currents_final_YYYYMMDD.nc``, 0.25°, daily): ``u``, ``v`` (and the
-  geostrophic ``ug``, ``vg``) with dims ``(time, longitude, latitude)``, longitude 0–360.
+  geostrophic ``ug``, ``vg``) with dims ``(time, longitude, latitude)``, the coordinate values
+  in ``lon(longitude)`` (0–359.75) and ``lat(latitude)`` (−89.75…89.75).
 
 Both are returned as a Dataset of ``u_east``, ``v_north`` (m s⁻¹) with dims
 ``(time, lat, lon)``, longitude in [−180, 180), latitude decreasing, CRS EPSG:4326.
@@ -39,6 +40,20 @@ def _units_factor(da: xr.DataArray) -> float:
     return 1.0
 
 
+def _index_coordinates(ds: xr.Dataset) -> xr.Dataset:
+    """Give ``latitude``/``longitude`` dims their values from ``lat``/``lon`` variables.
+
+    OSCAR 2.0 files have the dims ``longitude``/``latitude`` without coordinate variables of
+    those names, and the values in ``lon(longitude)``/``lat(latitude)``; OSCAR v1 has
+    ``longitude(longitude)``/``latitude(latitude)``.
+    """
+    for dim, name in (("longitude", "lon"), ("latitude", "lat")):
+        if dim in ds.dims and dim not in ds.variables and name in ds.variables \
+                and ds[name].dims == (dim,):
+            ds = ds.assign_coords({dim: ds[name].values}).drop_vars(name)
+    return ds
+
+
 def read_oscar(path: PathLike) -> xr.Dataset:
     """Read an OSCAR v1 or 2.0 file as east/north surface currents on EPSG:4326.
 
@@ -56,6 +71,7 @@ def read_oscar(path: PathLike) -> xr.Dataset:
     path = Path(path)
     ds = open_netcdf(path, "oscar_v2", decode_times=True)
     require_variables(ds, ["u", "v"], source=path)
+    ds = _index_coordinates(ds)
     u, v = ds["u"], ds["v"]
     if u.dims != v.dims:
         raise InputError(f"u and v dims differ ({u.dims} vs {v.dims})", source=path,
