@@ -44,7 +44,7 @@ def fetch(
         "--data-dir", help="Data directory (default $FEATHERSTAR_DATA or the user cache).",
     )] = None,
 ) -> None:
-    """Download dataset NAME with checksums and resume (pooch)."""
+    """Download dataset NAME: each file verified (not HTML, size, format) and resumable."""
     from ..environment import catalog
 
     paths = catalog.fetch(name, data_dir)

@@ -127,12 +127,15 @@ _NEO_RETIRED = ("NASA decommissioned NEO in September 2026 (its URLs answer with
 
 CATALOG: dict[str, DataSource] = {s.name: s for s in (
     DataSource(
-        "ibcso_v1", "IBCSO v1.0 bathymetry, 500 m polar stereographic (thesis Sec 4.7)",
+        "ibcso_v1", "IBCSO v1.0 bathymetry, 500 m polar stereographic true scale 71°S "
+        "(thesis Sec 4.7)",
         "CC-BY 3.0", "≈ 0.5 GB",
         "Arndt, J. E. et al. (2013) The International Bathymetric Chart of the Southern Ocean "
-        "(IBCSO) Version 1.0. Geophys. Res. Lett. 40, 3111–3117. doi:10.1594/PANGAEA.805736",
-        "https://doi.pangaea.de/10.1594/PANGAEA.805736", access="registration",
-        notes="download ibcso_v1_is.grd (ice surface, GMT grid, PS71) into ibcso_v1/",
+        "(IBCSO) Version 1.0. Geophys. Res. Lett. 40, 3111–3117. doi:10.1002/grl.50413; "
+        "grids: doi:10.1594/PANGAEA.805734",
+        "https://doi.pangaea.de/10.1594/PANGAEA.805734", access="open",
+        notes="open download from PANGAEA (no login): put ibcso_v1_is.grd (ice surface, GMT "
+              "netCDF grid, PS71 = EPSG:3031) into ibcso_v1/",
     ),
     DataSource(
         "ibcso_v2", "IBCSO v2 ice-surface elevation, 500 m GeoTIFF, EPSG:9354 (grounded ice "
@@ -211,22 +214,26 @@ CATALOG: dict[str, DataSource] = {s.name: s for s in (
         "giomas", "GIOMAS monthly sea-ice thickness (heff), global curvilinear grid",
         "free for research (cite)", "≈ 5 MB a year",
         "Zhang, J. & Rothrock, D. A. (2003) Mon. Wea. Rev. 131, 845–861",
-        "https://psc.apl.washington.edu/zhang/Global_seaice/data.html", access="registration",
-        notes="download heff.HYYYY and the grid file by hand (no stable direct URLs)",
+        "https://psc.apl.washington.edu/zhang/Global_seaice/data.html", access="open",
+        notes="open download from the Polar Science Center (no login; no fixed file URLs "
+              "kept here): heff.HYYYY[.gz] for every year and grid.dat into giomas/",
     ),
     DataSource(
         "oscar_v2", "OSCAR 2.0 daily surface currents, 0.25° NetCDF (PO.DAAC)",
-        "NASA open data (Earthdata login)", "≈ 8 MB a day",
+        "NASA open data (Earthdata login)", "≈ 32 MB a day",
         "ESR (2022) OSCAR third degree / OSCAR 2.0 ocean surface currents. "
         "doi:10.5067/OSCAR-25F20",
         "https://podaac.jpl.nasa.gov/dataset/OSCAR_L4_OC_FINAL_V2.0", access="registration",
     ),
     DataSource(
-        "oscar_v1", "OSCAR v1 third-degree 5-day surface currents (yearly NetCDF)",
+        "oscar_v1", "OSCAR v1 third-degree 5-day surface currents, yearly NetCDF "
+        "(PO.DAAC collection OSCAR_L4_OC_third-deg_YEARLY)",
         "NASA open data (Earthdata login)", "≈ 300 MB a year",
         "Bonjean, F. & Lagerloef, G. S. E. (2002) J. Phys. Oceanogr. 32, 2938–2954. "
         "doi:10.5067/OSCAR-03D01",
-        "https://podaac.jpl.nasa.gov/dataset/OSCAR_L4_OC_third-deg", access="registration",
+        "https://podaac.jpl.nasa.gov/dataset/OSCAR_L4_OC_third-deg_YEARLY",
+        access="registration",
+        notes="files oscar_vel{YYYY}.nc into oscar_v1/ (NASA Earthdata login)",
     ),
     DataSource(
         "nsidc_icemotion", "NSIDC-0116 v4 Polar Pathfinder daily 25 km EASE-grid sea-ice "
@@ -246,7 +253,7 @@ CATALOG: dict[str, DataSource] = {s.name: s for s in (
     ),
     DataSource(
         "ferret_datasets", "NOAA/PMEL climatologies (ETOPO5, Levitus, FNOC winds, COADS) for "
-        "the demo environment", "public domain (NOAA)", "28 MB",
+        "the demo environment", "public domain (NOAA)", "≈ 84 MB",
         "Debian package ferret-datasets (NOAA/PMEL Ferret demonstration data)",
         "https://packages.debian.org/ferret-datasets", access="apt",
         folder="/usr/share/ferret-vis/data",
@@ -278,7 +285,7 @@ def how_to_get(name: str) -> str:
     if source.access == "open":
         return (f"download it by hand (open, no login) from {source.url}"
                 + (f"; {source.notes}" if source.notes else ""))
-    return (f"{source.title} needs a registration: download it from {source.url}"
+    return (f"{source.title} needs a login (free registration): download it from {source.url}"
             + (f"; {source.notes}" if source.notes else ""))
 
 

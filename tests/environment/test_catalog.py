@@ -152,6 +152,19 @@ def test_list_says_what_each_source_needs():
     assert entries["ferret_datasets"]["needs"] == "package"
 
 
+def test_catalogue_facts(tmp_path):
+    # open direct downloads without a login, even if not fetched automatically
+    for name in ("giomas", "ibcso_v1"):
+        assert CATALOG[name].needs == "open" and "no login" in catalog.how_to_get(name)
+    assert "PANGAEA.805734" in CATALOG["ibcso_v1"].url
+    assert CATALOG["oscar_v1"].url.endswith("OSCAR_L4_OC_third-deg_YEARLY")
+    assert "32 MB" in CATALOG["oscar_v2"].size and "84 MB" in CATALOG["ferret_datasets"].size
+    assert "checksum" not in (catalog.__doc__ or "").replace("SHA-256", "")
+    with pytest.raises(InputError, match="cannot be downloaded automatically") as err:
+        fetch("giomas", tmp_path)
+    assert "psc.apl.washington.edu" in err.value.fix
+
+
 def test_default_data_dir_env(monkeypatch, tmp_path):
     monkeypatch.setenv("FEATHERSTAR_DATA", str(tmp_path))
     assert catalog.default_data_dir() == tmp_path

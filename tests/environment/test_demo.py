@@ -470,7 +470,7 @@ def test_real_build_names_every_missing_file(tmp_path):
                   "AQUA_MODIS.20041201_20041231.L3m.MO.CHL.chlor_a.9km.nc",
                   "tcdc.eatm.mon.mean.nc", "heff.H2003", "grid.dat",
                   "oscar_vel2004.nc", "icemotion_daily_sh_25km_2003", "CATS2008",
-                  "featherstar data fetch ncep_cloud_cover", "needs a registration"):
+                  "featherstar data fetch ncep_cloud_cover", "needs a login"):
         assert piece in text, piece
 
 
