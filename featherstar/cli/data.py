@@ -6,7 +6,6 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.table import Table
 
 from .common import cli_errors, console, emit_json
 
@@ -14,26 +13,66 @@ app = typer.Typer(help="Real datasets: list them, fetch the downloadable ones.",
                   no_args_is_help=True)
 
 
+#: Width of ``data list`` blocks (readable in an 80-column terminal).
+LIST_WIDTH = 78
+
+
+def _wrapped(label: str, text: str) -> list[str]:
+    """``label: text`` wrapped to :data:`LIST_WIDTH`, continuation lines indented.
+
+    Words longer than a line (URLs) are kept whole on their own line.
+    """
+    import textwrap
+
+    if not text:
+        return []
+    head = f"  {label}: " if label else "  "
+    lines = textwrap.wrap(text, width=LIST_WIDTH, initial_indent=head,
+                          subsequent_indent="      " if label else "  ",
+                          break_long_words=False, break_on_hyphens=False)
+    return lines
+
+
+def _how(entry: dict) -> str:
+    """What getting a dataset takes, in a few words, for the block's first line."""
+    access, name = entry["access"], entry["name"]
+    if access == "direct":
+        return f"open: featherstar data fetch {name}"
+    if access == "open":
+        return "open: download by hand (no login)"
+    if access == "registration":
+        return "login: free registration, download by hand"
+    if access == "apt":
+        return "package: apt-get install"
+    return entry.get("needs", access)
+
+
+def dataset_block(entry: dict) -> str:
+    """One dataset of ``data list`` as a block of lines of at most 78 characters (URLs aside)."""
+    lines = [f"{entry['name']}  [{_how(entry)}]"]
+    lines += _wrapped("", entry["title"])
+    lines += _wrapped("size", f"{entry['size']}; licence: {entry['licence']}")
+    lines += _wrapped("retired", entry.get("retired", ""))
+    lines += _wrapped("citation", entry["citation"])
+    lines += [f"  url: {entry['url']}"] if len(entry["url"]) <= LIST_WIDTH - 7 else [
+        "  url:", f"    {entry['url']}"]
+    lines += _wrapped("notes", entry.get("notes", ""))
+    return "\n".join(lines)
+
+
 @app.command("list")
 @cli_errors
 def list_datasets(
     as_json: Annotated[bool, typer.Option("--json", help="Print the catalogue as JSON.")] = False,
 ) -> None:
-    """Show every dataset with its licence, size, citation and download URL."""
+    """Show every dataset: what getting it needs, size, licence, citation and URL."""
     from ..environment import catalog
 
     entries = [s.to_dict() for s in catalog.CATALOG.values()]
     if as_json:
         emit_json(entries)
         return
-    table = Table(title="FeatherStar datasets", show_lines=True)
-    table.add_column("name", no_wrap=True, style="bold")
-    for column in ("title", "needs", "licence", "size", "citation", "url"):
-        table.add_column(column, overflow="fold")
-    for e in entries:
-        table.add_row(e["name"], e["title"], e["needs"], e["licence"], e["size"],
-                      e["citation"], e["url"])
-    console.print(table)
+    console.print("\n\n".join(dataset_block(e) for e in entries))
 
 
 @app.command("fetch")

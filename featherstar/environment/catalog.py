@@ -99,7 +99,7 @@ class DataSource:
     def needs(self) -> str:
         """What getting the data takes: ``retired``, ``login``, ``open`` or ``package``."""
         return {"direct": "open", "open": "open", "registration": "login", "apt": "package",
-                "retired": "retired"}[self.access]
+                "retired": "retired"}.get(self.access, self.access)
 
     def to_dict(self) -> dict:
         """Plain dict (for ``featherstar data list --json``)."""

@@ -165,6 +165,20 @@ def test_catalogue_facts(tmp_path):
     assert "psc.apl.washington.edu" in err.value.fix
 
 
+def test_list_is_readable_at_80_columns():
+    result = CliRunner().invoke(app, ["list"], env={"COLUMNS": "80"})
+    assert result.exit_code == 0, result.output
+    blocks = result.stdout.strip().split("\n\n")
+    assert len(blocks) == len(CATALOG)
+    for block, source in zip(blocks, CATALOG.values(), strict=True):
+        first, *rest = block.splitlines()
+        assert first.startswith(source.name) and f"[{source.needs}" in first
+        for line in rest:
+            assert len(line) <= 78 or line.strip().startswith("https://"), line
+    neo = blocks[list(CATALOG).index("neo_chlorophyll")]
+    assert "[retired]" in neo and "retired: NASA decommissioned NEO" in neo
+
+
 def test_default_data_dir_env(monkeypatch, tmp_path):
     monkeypatch.setenv("FEATHERSTAR_DATA", str(tmp_path))
     assert catalog.default_data_dir() == tmp_path
