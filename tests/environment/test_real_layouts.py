@@ -373,7 +373,8 @@ def test_gebco_read_in_windows_without_a_wall_along_180(tmp_path):
 def test_gebco_fetch_unzips_into_the_build_layout(tmp_path):
     import zipfile
 
-    from featherstar.environment.catalog import CATALOG, _unpack
+    from featherstar.environment.catalog import CATALOG
+    from featherstar.environment.download import unpack_zip
 
     assert CATALOG["gebco_2024"].files[0].unpack == ("GEBCO_2024.nc",)
     folder = tmp_path / "gebco_2024"
@@ -381,7 +382,7 @@ def test_gebco_fetch_unzips_into_the_build_layout(tmp_path):
     with zipfile.ZipFile(folder / "gebco_2024.zip", "w") as zf:
         zf.writestr("GEBCO_2024.nc", b"CDF\x01rest")
         zf.writestr("GEBCO_Grid_documentation.pdf", b"%PDF")
-    [out] = _unpack(folder / "gebco_2024.zip", ("GEBCO_2024.nc",), folder)
+    [out] = unpack_zip(folder / "gebco_2024.zip", ("GEBCO_2024.nc",), folder)
     assert out == folder / "GEBCO_2024.nc" and out.read_bytes().startswith(b"CDF")
     assert not (folder / "gebco_2024.zip").exists()
 
