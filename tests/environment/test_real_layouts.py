@@ -558,3 +558,19 @@ def test_oscar_2_lon_lat_variables_on_dims_without_coordinates(tmp_path):
     np.testing.assert_allclose(out.lat.values[[0, -1]], [89.75, -89.75])
     u = out.u_east.isel(time=0, lat=100).values
     np.testing.assert_allclose(u, 0.1 * np.sin(np.deg2rad(out.lon.values)), atol=1e-6)
+
+
+def test_real_bathymetry_from_gebco_has_ocean_across_180(tmp_path):
+    from featherstar.environment.real_fields import real_bathymetry, real_input_files
+
+    (tmp_path / "gebco_2024").mkdir()
+    _gebco_2024(tmp_path / "gebco_2024" / "GEBCO_2024.nc", step=0.5)
+    files = real_input_files(tmp_path, (2003, 2003), ("bathymetry",), bathymetry="gebco")
+    assert files["bathymetry"][1] == "gebco"
+    grid = polar_stereographic_grid(resolution=200_000.0)
+    depth = real_bathymetry(files, grid)
+    lon, lat = grid["lon"].values, grid["lat"].values
+    along_180 = (lat > -72) & (lat < -60) & (np.abs(np.abs(lon) - 180.0) < 5.0)
+    assert along_180.sum() >= 2 and np.isfinite(depth.values[along_180]).all()
+    assert np.isnan(depth.values[lat < -77]).all()  # the continent
+    assert "sectors" in depth.attrs["provenance"]
