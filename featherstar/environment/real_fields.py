@@ -6,11 +6,17 @@ happens here).
 Layout (``DATA_DIR/<dataset>/…``, as ``featherstar data fetch`` writes it) — each field needs
 only its own files (:data:`REAL_FIELD_DATASETS`):
 
-* bathymetry: ``ibcso_v2/IBCSO_v2_bed.tif`` (or ``ibcso_v1/ibcso_v1_bed.grd``/``.tif``, or
-  ``gebco_2024/GEBCO_2024.nc``); optional ``bedmachine_antarctica/BedMachineAntarctica-v3.nc``
-  (ice shelves);
-* chlorophyll: ``neo_chlorophyll/MY1DMM_CHLORA_YYYY-MM.FLOAT.TIFF`` for every month;
-* clouds: ``neo_cloud_fraction/MODAL2_M_CLD_FR_YYYY-MM.FLOAT.TIFF`` for every month;
+* bathymetry: an ice-surface product — ``ibcso_v2/IBCSO_v2_ice-surface.tif`` (or
+  ``ibcso_v1/ibcso_v1_is.grd``, or ``gebco_2024/GEBCO_2024.nc``), where grounded ice and ice
+  shelves stand above sea level — or a bed product (``IBCSO_v2_bed.tif``,
+  ``ibcso_v1_bed.grd``) together with ``bedmachine_antarctica/BedMachineAntarctica-v3.nc``,
+  whose full mask keeps only its open ocean (the bed under grounded and floating ice is not
+  seabed habitat); BedMachine, when present, masks every product the same way;
+* chlorophyll: ``oceancolor_l3m_chl/AQUA_MODIS.YYYYMMDD_YYYYMMDD.L3m.MO.CHL.chlor_a.9km.nc``
+  (or ``.4km.nc``) for every month; an old archive of the retired NEO
+  (``neo_chlorophyll/MY1DMM_CHLORA_YYYY-MM.FLOAT.TIFF``, every month) is still read;
+* clouds: ``ncep_cloud_cover/tcdc.eatm.mon.mean.nc`` (NCEP/NCAR R1, all years in one file); an
+  old NEO archive (``neo_cloud_fraction/MODAL2_M_CLD_FR_YYYY-MM.FLOAT.TIFF``) is still read;
 * ice: ``giomas/heff.HYYYY`` (or ``.gz``) for every year and ``giomas/grid.dat``;
 * currents: ``oscar_v1/oscar_vel{YYYY}.nc`` and
   ``nsidc_icemotion/icemotion_daily_sh_25km_YYYY0101_YYYY1231_v4.1.nc`` for every year;
@@ -47,17 +53,22 @@ __all__ = [
 #: Datasets of each field of a real build (``featherstar data list``).
 REAL_FIELD_DATASETS = {
     "bathymetry": ("ibcso_v2", "ibcso_v1", "gebco_2024", "bedmachine_antarctica"),
-    "chlorophyll": ("neo_chlorophyll",),
-    "clouds": ("neo_cloud_fraction",),
+    "chlorophyll": ("oceancolor_l3m_chl", "neo_chlorophyll"),
+    "clouds": ("ncep_cloud_cover", "neo_cloud_fraction"),
     "ice": ("giomas",),
     "currents": ("oscar_v1", "nsidc_icemotion"),
     "tides": ("cats2008",),
 }
-#: Bathymetry products in the order they are looked for: (dataset, file names, reader).
-BATHYMETRY_PRODUCTS = (("ibcso_v2", ("IBCSO_v2_bed.tif",), "ibcso"),
-                       ("ibcso_v1", ("ibcso_v1_bed.grd", "ibcso_v1_bed.tif"), "ibcso"),
-                       ("gebco_2024", ("GEBCO_2024.nc",), "gebco"))
-
+#: Bathymetry products in the order they are looked for: (dataset, file names, reader,
+#: surface). ``surface`` products (ice surface over the ice sheet and the ice shelves) make
+#: ocean only where the elevation is below 0; bed products need BedMachine's mask.
+BATHYMETRY_PRODUCTS = (("ibcso_v2", ("IBCSO_v2_ice-surface.tif",), "ibcso", True),
+                       ("ibcso_v1", ("ibcso_v1_is.grd",), "ibcso", True),
+                       ("gebco_2024", ("GEBCO_2024.nc",), "gebco", True),
+                       ("ibcso_v2", ("IBCSO_v2_bed.tif",), "ibcso", False),
+                       ("ibcso_v1", ("ibcso_v1_bed.grd",), "ibcso", False))
+#: BedMachine file names looked for (v3, then v2).
+BEDMACHINE_FILES = ("BedMachineAntarctica-v3.nc", "BedMachineAntarctica_2020-07-15_v02.nc")
 
 def _dataset_dir(data_dir: PathLike, name: str) -> Path:
     from .catalog import get_source
@@ -113,15 +124,12 @@ def real_input_files(data_dir: PathLike, years: str | tuple[int, int] = (2003, 2
     def need(name: str, filenames: Iterable[str]) -> list[Path | None]:
         return _need_files(data_dir, name, filenames, missing)
 
-    def months(prefix: str) -> list[str]:
-        return [f"{prefix}_{y}-{m:02d}.FLOAT.TIFF" for y in yrs for m in range(1, 13)]
-
     if "bathymetry" in fields:
         out.update(_bathymetry_files(data_dir, bathymetry, missing))
     if "chlorophyll" in fields:
-        out["chlorophyll"] = need("neo_chlorophyll", months("MY1DMM_CHLORA"))
+        out["chlorophyll"] = _chlorophyll_files(data_dir, yrs, missing)
     if "clouds" in fields:
-        out["cloud"] = need("neo_cloud_fraction", months("MODAL2_M_CLD_FR"))
+        out["cloud"] = _cloud_files(data_dir, missing)
     if "ice" in fields:
         out["giomas"] = need("giomas", [f"heff.H{y}" for y in yrs])
         out["giomas_grid"] = need("giomas", ["grid.dat"])[0]
@@ -149,22 +157,83 @@ def _need_files(data_dir: Path, name: str, filenames: Iterable[str],
     return found
 
 
+def l3m_monthly_name(year: int, month: int, resolution: str = "9km") -> str:
+    """OceanColor name of a MODIS-Aqua L3m monthly chlorophyll file (first to last day)."""
+    import calendar
+
+    last = calendar.monthrange(year, month)[1]
+    return (f"AQUA_MODIS.{year}{month:02d}01_{year}{month:02d}{last:02d}"
+            f".L3m.MO.CHL.chlor_a.{resolution}.nc")
+
+
+def _old_neo_archive(data_dir: Path, name: str, code: str, yrs: range) -> list[Path] | None:
+    """Every month of a retired NEO product's archive, or None if any is missing."""
+    folder = _dataset_dir(data_dir, name)
+    found = [_first_existing(folder, [f"{code}_{y}-{m:02d}.FLOAT.TIFF"])
+             for y in yrs for m in range(1, 13)]
+    return found if all(p is not None for p in found) else None
+
+
+def _chlorophyll_files(data_dir: Path, yrs: range, missing: dict[str, list[str]]
+                       ) -> list[Path | None]:
+    """Monthly OceanColor L3m files (9 km, else 4 km), else a complete old NEO archive."""
+    folder = _dataset_dir(data_dir, "oceancolor_l3m_chl")
+    found = [_first_existing(folder, [l3m_monthly_name(y, m, r) for r in ("9km", "4km")])
+             for y in yrs for m in range(1, 13)]
+    if all(p is not None for p in found):
+        return found
+    neo = _old_neo_archive(data_dir, "neo_chlorophyll", "MY1DMM_CHLORA", yrs)
+    if neo is not None:
+        return neo
+    names = [l3m_monthly_name(y, m) for y in yrs for m in range(1, 13)]
+    missing["oceancolor_l3m_chl"] = [str(folder / n) for n, p in zip(names, found, strict=True)
+                                     if p is None]
+    return found
+
+
+def _cloud_files(data_dir: Path, missing: dict[str, list[str]]) -> list[Path | None]:
+    """NCEP/NCAR R1 monthly total cloud cover (one file), else a complete old NEO archive."""
+    from .readers import NCEP_CLOUD_FILE
+
+    folder = _dataset_dir(data_dir, "ncep_cloud_cover")
+    path = _first_existing(folder, [NCEP_CLOUD_FILE])
+    if path is not None:
+        return [path]
+    neo_folder = _dataset_dir(data_dir, "neo_cloud_fraction")
+    old = sorted(neo_folder.glob("MODAL2_M_CLD_FR_*.FLOAT.TIFF")) if neo_folder.is_dir() else []
+    if old:
+        return old  # an old archive: the months asked are checked when it is read
+    missing["ncep_cloud_cover"] = [str(folder / NCEP_CLOUD_FILE)]
+    return [None]
+
+
 def _bathymetry_files(data_dir: Path, bathymetry: str | None, missing: dict[str, list[str]]
                       ) -> dict[str, tuple[Path, str] | Path | None]:
-    """``bathymetry`` (the first product found, with its reader) and ``bedmachine``."""
+    """``bathymetry`` (the first product found, with its reader) and ``bedmachine``.
+
+    A bed product counts only with BedMachine beside it (its mask removes the grounded and
+    floating ice); without BedMachine the missing ice-surface file is reported.
+    """
     products = [p for p in BATHYMETRY_PRODUCTS if bathymetry in (None, p[2])]
+    bedmachine = _first_existing(_dataset_dir(data_dir, "bedmachine_antarctica"),
+                                 BEDMACHINE_FILES)
     bathy = None
-    for name, fns, reader in products:
+    for name, fns, reader, surface in products:
+        if not surface and bedmachine is None:
+            continue
         p = _first_existing(_dataset_dir(data_dir, name), fns)
         if p is not None:
             bathy = (p, reader)
             break
     if bathy is None:
-        name, fns, _ = products[0]
+        name, fns, _, _ = products[0]
         missing[name] = [str(_dataset_dir(data_dir, name) / fns[0])]
-    bedmachine = _first_existing(_dataset_dir(data_dir, "bedmachine_antarctica"),
-                                 ["BedMachineAntarctica-v3.nc",
-                                  "BedMachineAntarctica_2020-07-15_v02.nc"])
+        beds = [p for p in products if not p[3]]
+        if bedmachine is None and any(_first_existing(_dataset_dir(data_dir, b[0]), b[1])
+                                      for b in beds):
+            missing[name][0] += (" (a bed grid alone is not enough: grounded ice and ice "
+                                 "shelves lie over it; add BedMachine's mask or take the "
+                                 "ice-surface grid)")
     return {"bathymetry": bathy, "bedmachine": bedmachine}
 
 
@@ -204,37 +273,82 @@ def _grid_only(da: xr.DataArray, keep: Sequence[str] = ("time", "y", "x")) -> xr
 def real_bathymetry(files: dict, grid: xr.Dataset) -> xr.DataArray:
     """Depth [m, NaN on land] on *grid*: IBCSO or GEBCO (cubic).
 
-    The ice shelves of BedMachine (when present) are not ocean.
+    Ocean is where the elevation is below 0 and, when BedMachine is present, where its mask
+    says open ocean (mask 0; land, grounded ice, floating ice and Lake Vostok are not seabed
+    habitat). GEBCO's global NetCDF is read in windows (:func:`.readers.gebco_on_grid`).
     """
-    from .readers import (
-        depth_from_elevation,
-        ice_shelf_mask,
-        read_bedmachine,
-        read_gebco,
-        read_ibcso,
-        regrid_to,
-    )
+    from .readers import depth_from_elevation, gebco_on_grid, read_gebco, read_ibcso, regrid_to
 
     path, reader = files["bathymetry"]
-    elev = (read_ibcso if reader == "ibcso" else read_gebco)(path)
-    depth = depth_from_elevation(regrid_to(elev, grid, "cubic"))
+    if reader == "gebco" and Path(path).suffix.lower() == ".nc":
+        elev = gebco_on_grid(path, grid, "cubic")
+    else:
+        elev = regrid_to((read_ibcso if reader == "ibcso" else read_gebco)(path), grid, "cubic")
+    depth = depth_from_elevation(elev)
     if files.get("bedmachine") is not None:
-        bm = regrid_to(read_bedmachine(files["bedmachine"], ("thickness", "surface")), grid,
-                       "bilinear")
-        shelf = ice_shelf_mask(bm)
-        depth = depth.where(~shelf.values)
-        depth.attrs["provenance"] += "; ice shelves (BedMachine) are not ocean"
+        ocean, how = _bedmachine_ocean(files["bedmachine"], grid)
+        depth = depth.where(ocean)
+        depth.attrs["provenance"] += f"; {how}"
     return _grid_only(depth, ("y", "x"))
+
+
+def _bedmachine_ocean(path: Path, grid: xr.Dataset) -> tuple[xr.DataArray, str]:
+    """Cells of *grid* that BedMachine calls open ocean (≥ half their area mask 0).
+
+    Outside BedMachine's extent every cell passes. A file without ``mask`` falls back to the
+    flotation criterion (ice shelves only).
+    """
+    from .readers import ice_shelf_mask, read_bedmachine, regrid_to
+    from .readers._common import open_netcdf
+
+    with open_netcdf(path, "bedmachine_antarctica") as ds:
+        has_mask = "mask" in ds.variables
+    if not has_mask:
+        bm = regrid_to(read_bedmachine(path, ("thickness", "surface")), grid, "bilinear")
+        return ~ice_shelf_mask(bm), "ice shelves (BedMachine flotation) are not ocean"
+    mask = read_bedmachine(path, ("mask",))["mask"]
+    frac = regrid_to((mask == 0).astype("float32").rio.write_crs(mask.rio.crs), grid,
+                     "average")
+    ocean = frac.isnull() | (frac >= 0.5)
+    return ocean, ("BedMachine mask: only open ocean (mask 0) is ocean; land, grounded ice, "
+                   "floating ice and Lake Vostok are not")
 
 
 def real_monthly(paths: Sequence[Path], product: str, grid: xr.Dataset,
                  time: pd.DatetimeIndex) -> xr.DataArray:
-    """NEO monthly ``chlorophyll`` or ``cloud_fraction`` (time, y, x) on *grid* (bilinear).
+    """Monthly ``chlorophyll`` or ``cloud_fraction`` (time, y, x) on *grid* (bilinear).
 
-    The months are labelled with *time* (one per month).
+    The files are OceanColor L3m NetCDF (one a month), the NCEP/NCAR R1 cloud cover (one file
+    for all months) or an old archive of NEO GeoTIFFs (one a month). The months are labelled
+    with *time* (one per month).
     """
-    from .readers import pad_longitudes, read_neo_series, regrid_to
+    from .readers import NCEP_CLOUD_FILE, pad_longitudes, read_neo_series, regrid_to
 
+    north = float(grid["lat"].max()) + 1.0
+    if len(paths) == 1 and Path(paths[0]).name.startswith(NCEP_CLOUD_FILE.split(".")[0]):
+        from .readers import read_ncep_cloud_cover
+
+        da = read_ncep_cloud_cover(paths[0], (int(time[0].year), int(time[-1].year)))
+        da = da.where(da["lat"] <= north, drop=True)  # only the window of the grid
+        if da.sizes["time"] != time.size:
+            raise InputError(f"{da.sizes['time']} months of {time[0].year}–{time[-1].year} in "
+                             f"the file, expected {time.size}", source=paths[0],
+                             variable="time", fix="download the current file again")
+        out = regrid_to(pad_longitudes(da), grid, "bilinear")
+        return _months(_grid_only(out), time, paths)
+    if all(Path(p).suffix.lower() == ".nc" for p in paths):
+        from .readers import read_oceancolor_l3m
+
+        parts = []
+        for p in paths:
+            da = read_oceancolor_l3m(p)
+            da = da.where(da["lat"] <= north, drop=True)  # only the window of the grid
+            parts.append(regrid_to(pad_longitudes(da.rename("chlorophyll")), grid,
+                                   "bilinear").expand_dims("time"))
+        return _months(_grid_only(xr.concat(parts, "time")), time, paths)
+    if product == "cloud_fraction" and len(paths) > time.size:  # an old NEO archive
+        wanted = {f"{t.year}-{t.month:02d}" for t in time}
+        paths = [p for p in paths if any(w in Path(p).name for w in wanted)]
     parts = [regrid_to(pad_longitudes(read_neo_series(paths[i:i + 12], product)), grid,
                        "bilinear") for i in range(0, len(paths), 12)]
     return _months(_grid_only(xr.concat(parts, "time")), time, paths)
