@@ -135,7 +135,7 @@ def build(
         "docs/decisions.md, Environment).")] = None,
     bathymetry: Annotated[str | None, _field_option("bathymetry", "ibcso, gebco")] = None,
     chlorophyll: Annotated[str | None, _field_option("chlorophyll", "modis")] = None,
-    clouds: Annotated[str | None, _field_option("clouds", "modis")] = None,
+    clouds: Annotated[str | None, _field_option("clouds", "ncep")] = None,
     ice: Annotated[str | None, _field_option("ice", "giomas")] = None,
     currents: Annotated[str | None, typer.Option(
         "--currents", help="Source of the currents: default (offline) or real (oscar); "

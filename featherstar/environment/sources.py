@@ -18,7 +18,7 @@ A TOML file says the same (:func:`load_sources`)::
     [sources]                                 # every key optional (default "default")
     bathymetry = "ibcso"                      # default | real | ibcso | gebco
     chlorophyll = "modis"                     # default | parametric | real | modis
-    clouds = "default"                        # default | real | modis
+    clouds = "default"                        # default | real | ncep (modis: same)
     ice = "default"                           # default | parametric | real | giomas
     currents = "default"                      # default | real | oscar
     tides = "default"                         # default | real | cats2008
@@ -41,7 +41,9 @@ FIELDS = ("bathymetry", "chlorophyll", "clouds", "ice", "currents", "tides")
 REAL_NAMES = {
     "bathymetry": ("ibcso", "gebco"),
     "chlorophyll": ("modis",),
-    "clouds": ("modis",),
+    # the real clouds are NCEP/NCAR R1 total cloud cover (or an old NEO MODIS archive):
+    # "modis" is kept as an alias for files and scripts that name it
+    "clouds": ("ncep", "modis"),
     "ice": ("giomas",),
     "currents": ("oscar",),
     "tides": ("cats2008",),

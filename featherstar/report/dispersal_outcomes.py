@@ -153,6 +153,46 @@ def _yr(v: float | None) -> str:
     return "never" if v is None else f"{v:.0f} y"
 
 
+def _explain_a(f: dict) -> list[str]:
+    """(a): why West Antarctic swimmers miss East Antarctica or the Weddell Sea."""
+    parts = []
+    rs = f["RS", "swim75"]
+    if rs["share"] == 0.0:
+        parts.append(
+            "the RS position of Tab 5.10 lies on deep water below the habitability threshold "
+            "(as in every bathymetry at hand: ETOPO5 here, 2 164 m in the 16 km GEBCO 2024 "
+            f"grid) and the nearest habitable cell is {rs['nearest_habitable_km']:.0f} km "
+            "away, beyond the 50 km snap radius; its own cell is seeded (SPEC §9), swims "
+            "nowhere and its larvae reach no habitable cell in 75 d, so every RS run "
+            "colonises nothing")
+    stopped = [o for o in ("AP", "AS") if not (set(EAST_SECTORS) | {"Weddell Sea"})
+               <= set(f[o, "swim75"]["sectors"])]
+    if stopped:
+        parts.append(
+            "the " + " and ".join(stopped) + " colonies stop where the habitable shelf breaks ("
+            + "; ".join(f"{o} reaches {_sect(f[o, 'swim75'])}" for o in stopped)
+            + "): a gap wider than a year's swim and a 75-day drift bridge; the best-year map "
+            "is the per-cell maximum of years that differ by their sea ice only (one observed "
+            "chlorophyll year), so the thesis's nearly closed best-year habitat (Fig 5.35a) "
+            "is not there")
+    return parts
+
+
+def _explain_d(f: dict) -> list[str]:
+    """(d): why 10 pelagic days colonise as much or join West and East Antarctica."""
+    parts = []
+    joined = [o for o in WEST if set(EAST_SECTORS) & set(f[o, "swim10"]["sectors"])]
+    if joined:
+        parts.append("the habitable shelf is contiguous here, so swimming alone links it "
+                     "and a shorter larval drift only slows the spread")
+    same = [o for o in NAMED_ORIGINS if f[o, "swim10"]["share"] >= f[o, "swim75"]["share"]]
+    if same:
+        parts.append(", ".join(same) + " colonise the same with 10 and 75 d because none "
+                     "of them leaves its own patch: their larvae reach no other habitable "
+                     "patch even in 75 d")
+    return parts
+
+
 def _explain(key: str, f: dict) -> str:
     """Why a statement fails on this environment: the mechanism, with the run's numbers."""
     parts = []
@@ -164,18 +204,13 @@ def _explain(key: str, f: dict) -> str:
         if len(ws["sectors"]) > 2:
             bits.append("WS colonises the whole coast (see (b))")
         return " and ".join(bits)
-    if key == "a" and rs["share"] == 0.0:
-        parts.append(
-            "the RS position of Tab 5.10 lies on a cell below the habitability threshold and "
-            f"the nearest habitable cell is {rs['nearest_habitable_km']:.0f} km away, beyond "
-            "the 50 km snap radius; its seeded cell swims nowhere and its larvae reach no "
-            "habitable cell in 75 d, so every RS run colonises nothing (the thesis's IBCSO "
-            "grid resolves shallow banks off Scott Island that ETOPO5's 8 km cells do not)")
+    if key == "a":
+        parts += _explain_a(f)
     if key == "b" and len(ws["sectors"]) > 2:
         parts.append(
-            "the default environment's habitat runs on along the east coast of the Antarctic "
-            "Peninsula (parametric shelf chlorophyll and summer coastal polynyas), so the WS "
-            "colony swims round the Peninsula and along the whole coast; the thesis's barrier "
+            "this environment's habitat runs on along the east coast of the Antarctic "
+            "Peninsula, so the WS colony swims round the Peninsula and along the whole coast; "
+            "the thesis's barrier "
             "between the western Weddell Sea and the Peninsula (perennial thick ice, Fig 5.35a) "
             "is not in this environment, and with it a West-East difference of origins")
     if key == "b" and not kp["shelf"] and kp["nearest_shelf_km"] is not None:
@@ -184,10 +219,7 @@ def _explain(key: str, f: dict) -> str:
             "KP, farther than one 75-day drift carries larvae on the 1° Levitus geostrophy, "
             "and the deep ocean between them cannot be swum (no food)")
     if key == "d":
-        parts.append(
-            "the habitable shelf is contiguous here, so swimming alone links it and a shorter "
-            "larval drift only slows the spread; KP and RS colonise the same with 10 and 75 d "
-            "because neither leaves its own patch")
+        parts += _explain_d(f)
     if key == "e":
         as_, ap = f["AS", "drift75"], f["AP", "drift75"]
         if len(as_["sectors"]) < 4:
