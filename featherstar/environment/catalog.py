@@ -22,6 +22,7 @@ import pooch
 
 from .._typing import PathLike
 from ..errors import InputError
+from . import packing
 
 __all__ = [
     "CATALOG",
@@ -79,8 +80,10 @@ class DataSource:
     ``access`` is ``"direct"`` (downloadable with ``featherstar data fetch``), ``"open"``
     (open, no login, but no fixed file URLs: download by hand from ``url``),
     ``"registration"`` (free but behind a login: download by hand from ``url``), ``"apt"``
-    (a Debian package) or ``"retired"`` (the provider is gone: ``retired`` says since when
-    and what replaces it; files already downloaded are still read).
+    (a Debian package), ``"packaged"`` (a compact subset shipped inside FeatherStar, made by
+    :mod:`.packing`: nothing to download) or ``"retired"`` (the provider is gone:
+    ``retired`` says since when and what replaces it; files already downloaded are still
+    read).
     """
 
     name: str
@@ -97,9 +100,9 @@ class DataSource:
 
     @property
     def needs(self) -> str:
-        """What getting the data takes: ``retired``, ``login``, ``open`` or ``package``."""
+        """What getting the data takes: retired, login, open, package or packaged."""
         return {"direct": "open", "open": "open", "registration": "login", "apt": "package",
-                "retired": "retired"}.get(self.access, self.access)
+                "retired": "retired", "packaged": "packaged"}.get(self.access, self.access)
 
     def to_dict(self) -> dict:
         """Plain dict (for ``featherstar data list --json``)."""
@@ -259,6 +262,27 @@ CATALOG: dict[str, DataSource] = {s.name: s for s in (
         folder="/usr/share/ferret-vis/data",
         notes="apt-get install -y --no-install-recommends ferret-datasets",
     ),
+    DataSource(
+        "packaged_modis_chlorophyll", "NASA NEO MODIS-Aqua monthly chlorophyll-a, 12 months "
+        "of 2015-16 at 0.1 deg south of 47 S: the default chlorophyll", packing.NEO_LICENCE,
+        "3.5 MB", packing.NEO_CITATION, "https://neo.gsfc.nasa.gov (retired 2026)",
+        access="packaged", folder=str(packing.PACKED_DIR), files=(),
+        notes=f"{packing.NEO_FILE}; remade by `make pack-data`",
+    ),
+    DataSource(
+        "packaged_ice_edge", "NSIDC-0051 15 % sea-ice edge latitude, monthly 1979-2018 at "
+        "every whole longitude: the default sea-ice cover", packing.EDGE_LICENCE, "0.13 MB",
+        packing.EDGE_CITATION, "https://github.com/AustralianAntarcticDivision/sospatial",
+        access="packaged", folder=str(packing.PACKED_DIR),
+        notes=f"{packing.EDGE_FILE}; remade by `make pack-data`",
+    ),
+    DataSource(
+        "packaged_aspect_thickness", "ASPeCt mean sea-ice thickness by region and season "
+        "(ship observations 1981-2005): the default ice thickness", packing.ASPECT_LICENCE,
+        "1 kB", packing.ASPECT_CITATION, "https://doi.org/10.1029/2007JC004254",
+        access="packaged", folder=str(packing.PACKED_DIR),
+        notes=f"{packing.ASPECT_FILE}; remade by `make pack-data`",
+    ),
 )}
 
 
@@ -280,6 +304,8 @@ def how_to_get(name: str) -> str:
         return f"get it with `featherstar data fetch {name}` ({source.url})"
     if source.access == "apt":
         return f"install it with `{source.notes}`"
+    if source.access == "packaged":
+        return f"it is packaged with FeatherStar ({source.folder}): reinstall featherstar"
     if source.access == "retired":
         return f"{source.title} is retired: {source.retired}"
     if source.access == "open":
@@ -296,7 +322,7 @@ def default_data_dir() -> Path:
 
 
 def _folder(source: DataSource, data_dir: PathLike | None) -> Path:
-    if source.access == "apt":
+    if source.access in ("apt", "packaged"):
         return Path(source.folder)
     return Path(data_dir or default_data_dir()) / (source.folder or source.name)
 

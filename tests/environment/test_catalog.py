@@ -5,6 +5,7 @@ import http.server
 import json
 import threading
 from functools import partial
+from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
@@ -79,12 +80,21 @@ def test_catalog_entries_are_complete():
         assert s.name == name
         for attr in ("title", "licence", "size", "citation", "url"):
             assert getattr(s, attr), (name, attr)
-        assert s.access in ("direct", "open", "registration", "apt", "retired")
-        assert s.needs in ("open", "login", "package", "retired")
+        assert s.access in ("direct", "open", "registration", "apt", "retired", "packaged")
+        assert s.needs in ("open", "login", "package", "retired", "packaged")
+        if s.access == "packaged":  # shipped inside the package: its file is there
+            assert (Path(s.folder) / s.notes.split(";")[0]).is_file(), name
         assert bool(s.retired) == (s.access == "retired")
         if s.access == "direct":
             assert s.files and all(f.url.startswith("https://") for f in s.files)
     assert len(CATALOG["neo_chlorophyll"].files) == 192  # 16 years of months (Sec 4.7)
+    assert {s.name for s in CATALOG.values() if s.access == "packaged"} == {
+        "packaged_modis_chlorophyll", "packaged_ice_edge", "packaged_aspect_thickness"}
+
+
+def test_a_packaged_dataset_is_not_fetched():
+    with pytest.raises(InputError, match="packaged with FeatherStar"):
+        fetch("packaged_ice_edge")
 
 
 def test_fetch_downloads_checks_hash_and_skips_existing(server, tmp_path):
