@@ -22,7 +22,7 @@ import warnings
 
 import pytest
 
-from featherstar.dispersal import Scenario, simulate, summarize
+from featherstar.dispersal import Scenario, simulate, summarise
 from featherstar.environment.grid import DEFAULT_HALF_WIDTH, DEFAULT_RESOLUTION
 from featherstar.environment.synthetic import synthetic_environment
 
@@ -48,7 +48,7 @@ def test_single_scenario_801(benchmark, ring_world, world, origin):
     start = time.perf_counter()
     result = benchmark.pedantic(run, rounds=1, iterations=1)
     elapsed = time.perf_counter() - start
-    summary = summarize(result)
+    summary = summarise(result)
     benchmark.extra_info.update({
         "seconds": elapsed, "stopped_year": summary["stopped_year"],
         "colonised_share": summary["colonised_share"],

@@ -85,7 +85,7 @@ def default_env():
 @pytest.mark.slow
 def test_one_scenario_on_the_default_environment(benchmark, default_env):
     """Issue 12: one thesis scenario (AS swim + 75 d) at 801 x 801 in at most 10 s."""
-    from featherstar.dispersal import simulate, summarize
+    from featherstar.dispersal import simulate, summarise
 
     scenario = next(s for s in load_scenarios(thesis_scenarios_path())
                     if s.name == "AS-swim75")
@@ -98,7 +98,7 @@ def test_one_scenario_on_the_default_environment(benchmark, default_env):
     start = time.perf_counter()
     run_ds = benchmark.pedantic(run, rounds=1, iterations=1)
     elapsed = time.perf_counter() - start
-    share = summarize(run_ds)["colonised_share"]
+    share = summarise(run_ds)["colonised_share"]
     benchmark.extra_info.update({"seconds": elapsed, "colonised_share": share})
     print(f"\nAS-swim75 on the default environment: {elapsed:.1f} s (target "
           f"{DEFAULT_ENV_ONE_SECONDS:g} s), colonised share {share:.3f}")

@@ -122,8 +122,9 @@ def disperse(
 
     Defaults: the P. kerguelensis preset of Tab 5.9 (swim 0.029 m s-1 at 12.3 cal h-1, 2.7 + 0.8 cal d-1, arm length 0.142 m, 75 pelagic days, currents and tides on, max-productivity year).
     """  # noqa: E501  (one line: typer keeps docstring line breaks in --help)
-    from ..dispersal import load_environment, simulate, summarize, write_geotiff, write_run
+    from ..dispersal import simulate, summarise, write_geotiff, write_run
     from ..dispersal.checkpoint import is_checkpoint_file
+    from ..environment import load_environment
     from ..io import Outputs
 
     scenario = _scenario(origin, pelagic_days, no_swim, tides, years, productivity,
@@ -159,7 +160,7 @@ def disperse(
             run = simulate(ds, scenario, checkpoint=checkpoint,
                            checkpoint_every_years=checkpoint_every, remove_checkpoint=False,
                            footprints=footprints)
-        summary = summarize(run)
+        summary = summarise(run)
         write_run(run, out, summary=summary)
         written = [out]
         if geotiff:
@@ -225,7 +226,7 @@ def scenarios(
     if checkpoint_every is not None and not checkpoint_every > 0:
         raise InputError(f"must be > 0, got {checkpoint_every:g}",
                          source="--checkpoint-every")
-    from ..dispersal import load_environment
+    from ..environment import load_environment
     from ..io import Outputs
 
     scenario_list = load_scenarios(config)
@@ -293,7 +294,7 @@ def connectivity_cmd(
                                                          "JSON.")] = False,
 ) -> None:
     """Larval connectivity of every habitable cell by particle tracking: the sparse cell-to-cell matrix and the region matrix with its heat map (docs/decisions.md)."""  # noqa: E501
-    from ..dispersal import Scenario, load_environment
+    from ..dispersal import Scenario
     from ..dispersal.graph import check_tides
     from ..dispersal.lagrangian import cached_footprints
     from ..dispersal.lagrangian.connectivity import check_footprint_parameters
@@ -303,6 +304,7 @@ def connectivity_cmd(
         sector_regions,
         write_connectivity,
     )
+    from ..environment import load_environment
 
     if out.suffix.lower() not in (".nc", ".nc4", ".netcdf"):
         raise InputError("output must be a NetCDF file (.nc)", source="--out",
@@ -354,8 +356,8 @@ def compare_drift_cmd(
                        ] = False,
 ) -> None:
     """Grid drift versus a Lagrangian (Parcels) run: Jaccard index of the settlement footprints per origin and wall-clock times."""  # noqa: E501
-    from ..dispersal import load_environment
     from ..dispersal.lagrangian import DEFAULT_ORIGINS, compare_drift
+    from ..environment import load_environment
 
     ds = load_environment(env)
     with relay_warnings():

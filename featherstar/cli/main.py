@@ -97,7 +97,7 @@ def reproduction(
 def _dispersal_block(env_path: str, *, compare: bool) -> str:
     import warnings
 
-    from ..dispersal import load_environment
+    from ..environment import load_environment
     from ..report.dispersal_outcomes import dispersal_section
 
     env = load_environment(env_path)

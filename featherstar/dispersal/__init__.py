@@ -10,52 +10,32 @@
 * :mod:`.scenario_files` — scenario files (TOML, sweeps); :mod:`.ensemble` — ensembles on
   dask.distributed; :mod:`.comparison` — the comparison table; :mod:`.checkpoint` — run keys
   and resumable checkpoints;
-* :mod:`.lagrangian` — Lagrangian larval drift (field, engines, footprints, grid cross-check);
+* :mod:`.lagrangian` — Lagrangian larval drift (field, engines, footprints, grid cross-check).
+
+The face (``__all__``) is what a run needs: the scenario, :func:`simulate` and its outputs,
+ensembles and their comparison, the drift-reachable habitat. The graphs, origins and run
+keys are the engine's parts: import them from their modules (``featherstar.dispersal.graph``).
 """
 
-from ..environment.contract import load_environment, validate_environment
-from .checkpoint import environment_fingerprint, run_key
 from .comparison import comparison_markdown, comparison_table
-from .ensemble import ensemble_dataset, run_ensemble, write_ensemble
-from .graph import EdgeGeometry, drift_graph, edge_geometry, swim_graph
-from .origins import resolve_origins
-from .outputs import (
-    NAMED_SECTORS,
-    RING_SECTORS,
-    summarize,
-    write_geotiff,
-    write_run,
-)
-from .reach import drift_reachable, drift_times
-from .scenario import DAYS_PER_YEAR, NAMED_ORIGINS, Scenario
+from .ensemble import run_ensemble, write_ensemble
+from .outputs import summarise, write_geotiff, write_run
+from .reach import drift_reachable
+from .scenario import NAMED_ORIGINS, Scenario
 from .scenario_files import load_scenarios, thesis_scenarios_path
 from .simulate import simulate
 
 __all__ = [
-    "DAYS_PER_YEAR",
     "NAMED_ORIGINS",
-    "NAMED_SECTORS",
-    "RING_SECTORS",
-    "EdgeGeometry",
     "Scenario",
     "comparison_markdown",
     "comparison_table",
-    "drift_graph",
     "drift_reachable",
-    "drift_times",
-    "edge_geometry",
-    "ensemble_dataset",
-    "environment_fingerprint",
-    "load_environment",
     "load_scenarios",
-    "resolve_origins",
     "run_ensemble",
-    "run_key",
     "simulate",
-    "summarize",
-    "swim_graph",
+    "summarise",
     "thesis_scenarios_path",
-    "validate_environment",
     "write_ensemble",
     "write_geotiff",
     "write_run",

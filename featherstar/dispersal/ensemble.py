@@ -38,7 +38,7 @@ from ..io import atomic_path, output_lock, write_text_atomic
 from .checkpoint import environment_fingerprint, is_checkpoint_file, run_key
 from .comparison import SUMMARY_VARIABLES, comparison_markdown, comparison_table
 from .graph import EdgeGeometry
-from .outputs import NAMED_SECTORS, summarize, write_run
+from .outputs import NAMED_SECTORS, summarise, write_run
 from .scenario import Scenario
 from .scenario_files import _check_names, run_file_name
 
@@ -88,7 +88,7 @@ def _read_run(path: Path, key: str | None = None) -> xr.Dataset | None:
 def _store(run: xr.Dataset, path: Path, key: str, fingerprint: str) -> xr.Dataset:
     run = run.copy()
     run.attrs.update({"run_key": key, "environment_fingerprint": fingerprint})
-    write_run(run, path, summary=summarize(run))
+    write_run(run, path, summary=summarise(run))
     stored = _read_run(path, key)
     if stored is None:  # written but not readable as this run: never hand on a missing result
         raise OSError(f"{path}: the run file just written cannot be read back")
@@ -420,7 +420,7 @@ def ensemble_dataset(runs: list[xr.Dataset], scenarios: list[Scenario]) -> xr.Da
     """
     if len(runs) != len(scenarios):
         raise InputError(f"{len(runs)} runs for {len(scenarios)} scenarios", variable="runs")
-    summaries = [summarize(r) for r in runs]
+    summaries = [summarise(r) for r in runs]
     names = [s.name for s in scenarios]
     first = runs[0]
     maps = xr.concat([r[["arrival_time", "mechanism", "habitable"]] for r in runs],

@@ -3,7 +3,7 @@
 * :func:`write_run` — RUN.nc (``arrival_time`` in years, NaN never; ``mechanism`` 0 origin,
   1 swim, 2 drift, −1 never; ``habitable``), CF attributes and provenance, written atomically;
 * :func:`write_geotiff` — one GeoTIFF per map (EPSG:3031), atomically;
-* :func:`summarize` — the ``--json`` summary;
+* :func:`summarise` — the ``--json`` summary;
 * the maps of Fig 5.35-5.38 are drawn by :mod:`featherstar.report.dispersal_maps`.
 
 Sectors (documented choices)
@@ -42,7 +42,7 @@ from ..io import atomic_path, jsonable
 __all__ = [
     "NAMED_SECTORS",
     "RING_SECTORS",
-    "summarize",
+    "summarise",
     "write_geotiff",
     "write_run",
 ]
@@ -77,7 +77,7 @@ def _scenario(run: xr.Dataset) -> dict:
         return {}
 
 
-def summarize(run: xr.Dataset, *, ring_sectors: int = RING_SECTORS,
+def summarise(run: xr.Dataset, *, ring_sectors: int = RING_SECTORS,
               time_scale: float | None = None, max_points: int = 1000) -> dict:
     """The summary of a run (the ``disperse --json`` keys; SPEC §9 "Outputs").
 

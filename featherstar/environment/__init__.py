@@ -4,10 +4,12 @@ The public face: the builders (:func:`build_environment` with a per-field
 :class:`EnvironmentSources`, :func:`demo_environment`, :func:`real_environment`; settings
 :class:`DemoSettings`, TOML :func:`load_sources`) and the ENV.nc contract
 (:func:`open_environment`, :func:`load_environment`, :func:`validate_environment`,
-:func:`environment_info`, :func:`write_environment`). Behind it: the grid (:mod:`.grid`), one
-reader per dataset (:mod:`.readers`) and their catalogue (:mod:`.catalog`), the models in
-their topic modules (light, production, food, currents, tides), the offline default fields
-(:mod:`.default_fields`), the real ones (:mod:`.real_fields`) and the chain (:mod:`.builder`).
+:func:`environment_info`, :func:`write_environment`) and the model grid
+(:func:`polar_stereographic_grid`, :data:`GRID_CRS`). Behind it: the grid helpers
+(:mod:`.grid`), one reader per dataset (:mod:`.readers`) and their catalogue
+(:mod:`.catalog`), the models in their topic modules (light, production, food, currents,
+tides), the offline default fields (:mod:`.default_fields`), the real ones
+(:mod:`.real_fields`) and the chain (:mod:`.builder`).
 """
 
 from .builder import build_environment, demo_environment, real_environment
@@ -20,41 +22,22 @@ from .contract import (
     write_environment,
 )
 from .defaults import DemoSettings
-from .grid import (
-    DEFAULT_HALF_WIDTH,
-    DEFAULT_RESOLUTION,
-    GRID_CRS,
-    check_grid,
-    convergence_angle,
-    polar_stereographic_grid,
-    provenance,
-    rotate_from_grid,
-    rotate_to_grid,
-    write_netcdf,
-)
+from .grid import GRID_CRS, polar_stereographic_grid
 from .sources import EnvironmentSources, load_sources
 
 __all__ = [
-    "DEFAULT_HALF_WIDTH",
-    "DEFAULT_RESOLUTION",
     "ENV_REQUIRED_VARIABLES",
     "GRID_CRS",
     "DemoSettings",
     "EnvironmentSources",
     "build_environment",
-    "check_grid",
-    "convergence_angle",
     "demo_environment",
     "environment_info",
     "load_environment",
     "load_sources",
     "open_environment",
     "polar_stereographic_grid",
-    "provenance",
     "real_environment",
-    "rotate_from_grid",
-    "rotate_to_grid",
     "validate_environment",
     "write_environment",
-    "write_netcdf",
 ]

@@ -26,7 +26,7 @@ from .chain import (
     pinnule_angle_study,
 )
 from .cycles import cycle_performance
-from .ensemble import ensemble_mrv, ensemble_swim, summarise
+from .ensemble import ensemble_mrv, ensemble_swim
 from .species_performance import swim_performance_from_mrv, write_performance
 from .strokes import (
     STROKES,
@@ -61,7 +61,6 @@ __all__ = [
     "pinnule_angle_study",
     "read_sweep_table",
     "stroke_label",
-    "summarise",
     "swim_performance_from_mrv",
     "write_performance",
 ]

@@ -45,7 +45,7 @@ def _nest(flat: dict) -> dict:
     return out
 
 
-def summarise(rows: list[dict]) -> dict:
+def summarise_members(rows: list[dict]) -> dict:
     """Median, min and max over the ensemble of every scalar output (NaN ignored).
 
     Returns the nested layout of the rows with ``{"median", "min", "max", "n"}`` in place of
@@ -83,7 +83,7 @@ def ensemble_swim(ensemble: StrokeEnsemble | None = None,
     rows = []
     for a in ensemble_analyses(ensemble, species, options):
         rows.append(a.as_dict() | {"peak_base_moment_mNm": a.peak_base_moment * 1e3})
-    return summarise(rows) | {"members": len(rows)}
+    return summarise_members(rows) | {"members": len(rows)}
 
 
 def ensemble_sweeps(ensemble: StrokeEnsemble | None = None,
@@ -126,6 +126,6 @@ def ensemble_mrv(ensemble: StrokeEnsemble | None = None,
     ens = ensemble or load_stroke_ensemble()
     jobs = [(a, species, options, tuple(fps_values)) for a in ens.arms()]
     rows = map_jobs(_member_mrv, jobs, workers)
-    out = summarise(rows)
+    out = summarise_members(rows)
     out["sweep"] = [out["sweep"][k] for k in sorted(out.get("sweep", {}), key=float)]
     return out | {"members": len(rows)}

@@ -41,7 +41,7 @@ import pyproj
 import xarray as xr
 
 from .._typing import ArrayLike, FloatArray, PathLike
-from ..dispersal.outputs import NAMED_SECTORS, summarize
+from ..dispersal.outputs import NAMED_SECTORS, summarise
 from ..dispersal.scenario import NAMED_ORIGINS, Scenario
 
 if TYPE_CHECKING:
@@ -95,7 +95,7 @@ def _wrap(dlon: ArrayLike) -> FloatArray:
 
 def _facts(run: xr.Dataset) -> dict:
     """What the statements need of one run: share, sectors reached, directions, shelf."""
-    s = summarize(run)
+    s = summarise(run)
     t = np.asarray(run["arrival_time"].values, dtype=float)
     hab = np.asarray(run["habitable"].values).astype(bool)
     lon = np.asarray(run["lon"].values, dtype=float)
@@ -576,7 +576,7 @@ def performance_rows(env: xr.Dataset, performances: dict, *, tides: str = "zigza
                                           swim_cost=cost), geometry=geom)
         if progress is not None:
             progress(s.name)
-        return summarize(run)["colonised_share"] or 0.0
+        return summarise(run)["colonised_share"] or 0.0
 
     for s in base:
         key = tuple(s.name.split("-"))

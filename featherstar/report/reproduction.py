@@ -100,7 +100,7 @@ def _angle_key(angle: float | None) -> str:
 
 
 def _ensemble_results(ensemble: StrokeEnsemble) -> dict:
-    from ..locomotion import summarise
+    from ..locomotion.ensemble import summarise_members
 
     rows = []
     for arm in ensemble.arms():
@@ -108,7 +108,7 @@ def _ensemble_results(ensemble: StrokeEnsemble) -> dict:
         r["sweep"]["sweep"] = {f"{x['fps']:g}": x for x in r["sweep"]["sweep"]}
         r["pinnule_study"] = {_angle_key(x["pinnule_angle_deg"]): x for x in r["pinnule_study"]}
         rows.append(r)
-    out = summarise(rows)
+    out = summarise_members(rows)
     out["members"] = len(rows)
     out["criterion"] = ensemble.criterion
     return out

@@ -9,8 +9,13 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from featherstar.dispersal import Scenario, environment_fingerprint, run_key, simulate
-from featherstar.dispersal.checkpoint import load_checkpoint, save_checkpoint
+from featherstar.dispersal import Scenario, simulate
+from featherstar.dispersal.checkpoint import (
+    environment_fingerprint,
+    load_checkpoint,
+    run_key,
+    save_checkpoint,
+)
 from featherstar.errors import InputError
 
 from .conftest import world

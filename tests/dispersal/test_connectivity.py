@@ -12,7 +12,7 @@ import typer
 from typer.testing import CliRunner
 
 from featherstar.cli import dispersal as cli_dispersal
-from featherstar.dispersal import DAYS_PER_YEAR, Scenario, run_ensemble, simulate
+from featherstar.dispersal import Scenario, run_ensemble, simulate
 from featherstar.dispersal.graph import TIDAL_FREQUENCY
 from featherstar.dispersal.lagrangian import (
     cached_footprints,
@@ -26,6 +26,7 @@ from featherstar.dispersal.lagrangian.regions import (
     geojson_regions,
     sector_regions,
 )
+from featherstar.dispersal.scenario import DAYS_PER_YEAR
 from featherstar.errors import InputError
 
 from .conftest import CENTRE, HALF, RES, world

@@ -19,7 +19,7 @@ from featherstar.dispersal import (
     load_scenarios,
     run_ensemble,
     simulate,
-    summarize,
+    summarise,
     thesis_scenarios_path,
 )
 from featherstar.errors import InputError
@@ -155,7 +155,7 @@ def test_serial_ensemble_equals_single_runs(env, serial):
             run = simulate(env, s)
         np.testing.assert_array_equal(ens.arrival_time.values[k], run.arrival_time.values)
         np.testing.assert_array_equal(ens.mechanism.values[k], run.mechanism.values)
-        summary = summarize(run)
+        summary = summarise(run)
         for var in ("colonised_share", "years_to_50", "years_to_90", "years_to_all"):
             assert ens[var].values[k] == pytest.approx(summary[var], nan_ok=True)
         assert (out / "runs" / f"{s.name}.nc").is_file()

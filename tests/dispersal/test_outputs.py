@@ -9,14 +9,14 @@ import rioxarray  # noqa: F401
 import xarray as xr
 
 from featherstar.dispersal import (
-    NAMED_SECTORS,
     Scenario,
     drift_reachable,
     simulate,
-    summarize,
+    summarise,
     write_geotiff,
     write_run,
 )
+from featherstar.dispersal.outputs import NAMED_SECTORS
 from featherstar.report.dispersal_maps import plot_arrival_map, plot_habitat_map
 
 from .conftest import world
@@ -33,7 +33,7 @@ def run_env():
 
 def test_summary_definitions(run_env):
     run, _ = run_env
-    s = summarize(run)
+    s = summarise(run)
     t = run.arrival_time.values
     times = np.sort(t[np.isfinite(t)])
     assert s["colonised_share"] == pytest.approx(times.size / t.size)
@@ -60,7 +60,7 @@ def test_summary_of_a_run_that_never_closes_the_ring():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         run = simulate(env, Scenario(origins=[(-88.0, 45.0)], years=1, swim=False))
-    s = summarize(run)
+    s = summarise(run)
     assert s["ring_closed_years"] is None and s["years_to_all"] == 0.0
     assert s["sectors"]["Ross Sea"] is None
 
@@ -68,7 +68,7 @@ def test_summary_of_a_run_that_never_closes_the_ring():
 @pytest.mark.filterwarnings("ignore::PendingDeprecationWarning")
 def test_write_run_roundtrip_and_geotiff(run_env, tmp_path):
     run, _ = run_env
-    path = write_run(run, tmp_path / "RUN.nc", summary=summarize(run))
+    path = write_run(run, tmp_path / "RUN.nc", summary=summarise(run))
     assert not list(tmp_path.glob(".RUN.nc*"))      # atomic: no temporary left
     with xr.open_dataset(path) as back:
         np.testing.assert_array_equal(back.arrival_time.values, run.arrival_time.values)

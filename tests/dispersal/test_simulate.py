@@ -11,7 +11,9 @@ import xarray as xr
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from featherstar.dispersal import DAYS_PER_YEAR, Scenario, drift_reachable, drift_times, simulate
+from featherstar.dispersal import Scenario, drift_reachable, simulate
+from featherstar.dispersal.reach import drift_times
+from featherstar.dispersal.scenario import DAYS_PER_YEAR
 from featherstar.dispersal.simulate import (
     MECHANISM_DRIFT,
     MECHANISM_NEVER,

@@ -18,6 +18,18 @@ def _blocks():
     return BLOCK.findall(DOC.read_text(encoding="utf-8"))
 
 
+def test_the_tutorial_uses_the_package_face_only():
+    """``import featherstar as fs`` and the face names: no other featherstar import, and every
+    ``fs.name`` is in ``featherstar.__all__``."""
+    import featherstar
+
+    code = "\n".join(_blocks())
+    imports = re.findall(r"^\s*(?:from|import) (featherstar[\w.]*)(.*)$", code, re.M)
+    assert imports == [("featherstar", " as fs")], imports
+    used = set(re.findall(r"\bfs\.(\w+)", code))
+    assert used and used <= set(featherstar.__all__), sorted(used - set(featherstar.__all__))
+
+
 def test_the_tutorial_has_the_three_jobs():
     text = DOC.read_text(encoding="utf-8")
     assert len(_blocks()) >= 3

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from featherstar.dynamics import cross2, inverse_dynamics
+from featherstar.dynamics import inverse_dynamics
+from featherstar.dynamics.inverse import cross2
 from featherstar.energetics import work_balance
 from featherstar.hydrodynamics import arm_forces
 from featherstar.kinematics import kinematics_from_angles
@@ -70,7 +71,8 @@ def test_work_balance_holds_to_1_percent(crinoid, pose_value):
 
 def test_thesis_moment_is_not_invariant_under_a_rotation_of_the_axes():
     """Eq 4.71 as printed (R_x y + R_y x) changes with the axes; r x R does not."""
-    from featherstar.dynamics import cross2, thesis_moment
+    from featherstar.dynamics import thesis_moment
+    from featherstar.dynamics.inverse import cross2
 
     rng = np.random.default_rng(0)
     r, f = rng.normal(size=(50, 2)), rng.normal(size=(50, 2))

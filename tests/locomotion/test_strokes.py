@@ -11,8 +11,8 @@ from featherstar.locomotion import (
     load_stroke,
     load_stroke_ensemble,
     stroke_label,
-    summarise,
 )
+from featherstar.locomotion.ensemble import summarise_members
 from featherstar.locomotion.strokes import stroke_parameters_path
 
 
@@ -64,7 +64,7 @@ def test_bad_ensemble_file(tmp_path):
 def test_summarise_gives_median_and_range_ignoring_nan():
     rows = [{"a": 1.0, "b": {"c": np.nan}, "s": "x"}, {"a": 3.0, "b": {"c": 2.0}, "s": "y"},
             {"a": 2.0, "b": {"c": 4.0}, "s": "z"}]
-    out = summarise(rows)
+    out = summarise_members(rows)
     assert out["a"] == {"median": 2.0, "min": 1.0, "max": 3.0, "n": 3}
     assert out["b"]["c"] == {"median": 3.0, "min": 2.0, "max": 4.0, "n": 2}
     assert "s" not in out

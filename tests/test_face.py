@@ -1,0 +1,83 @@
+"""The package face: ``import featherstar as fs`` is instant and gives the names a notebook
+needs; each sub-package's ``__all__`` is exactly its public namespace, with one spelling per
+name."""
+
+from __future__ import annotations
+
+import __future__
+import importlib
+import re
+import subprocess
+import sys
+import types
+from pathlib import Path
+
+import pytest
+
+import featherstar
+
+PACKAGE = Path(featherstar.__file__).parent
+#: Every sub-package with a face (the CLI is a program, not an API).
+SUBPACKAGES = sorted(
+    ".".join(p.parent.relative_to(PACKAGE.parent).parts)
+    for p in PACKAGE.rglob("__init__.py") if p.parent != PACKAGE and p.parent.name != "cli")
+
+
+def test_import_featherstar_loads_no_science_stack():
+    code = ("import sys, featherstar; "
+            "print(sorted(m for m in ('numpy', 'xarray', 'scipy', 'featherstar.dispersal') "
+            "if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.strip() == "[]"
+
+
+def test_the_face_names_resolve_to_their_sub_package_objects():
+    from featherstar.dispersal import simulate
+    from featherstar.locomotion import LocomotionChain
+
+    assert featherstar.LocomotionChain is LocomotionChain
+    assert featherstar.simulate is simulate
+    assert set(featherstar.__all__) <= set(dir(featherstar))
+    assert sorted(featherstar.__all__) == featherstar.__all__
+    for name in featherstar.__all__:
+        assert getattr(featherstar, name) is not None
+    with pytest.raises(AttributeError, match="no attribute 'disperse'"):
+        featherstar.disperse  # noqa: B018  (named by issue 18, not written yet)
+
+
+def _public_namespace(module: types.ModuleType) -> set[str]:
+    """Public names bound in a package's namespace, without its sub-modules and
+    ``from __future__`` features."""
+    return {name for name, value in vars(module).items()
+            if not name.startswith("_") and not isinstance(value, types.ModuleType)
+            and not isinstance(value, __future__._Feature)}
+
+
+@pytest.mark.parametrize("name", SUBPACKAGES)
+def test_each_sub_package_exports_exactly_its_all(name):
+    module = importlib.import_module(name)
+    assert hasattr(module, "__all__"), f"{name} has no __all__"
+    assert not [n for n in module.__all__ if n.startswith("_")]
+    assert _public_namespace(module) == set(module.__all__), (
+        f"{name}: bound but not in __all__ "
+        f"{sorted(_public_namespace(module) - set(module.__all__))}, in __all__ but not "
+        f"bound {sorted(set(module.__all__) - _public_namespace(module))}")
+
+
+def _spelling(name: str) -> str:
+    return re.sub(r"yz|iz(?=e|ing|ation)", lambda m: m.group(0).replace("z", "s"), name.lower())
+
+
+def test_one_spelling_per_public_name():
+    names = set(featherstar.__all__)
+    for name in SUBPACKAGES:
+        names |= set(importlib.import_module(name).__all__)
+    seen: dict[str, str] = {}
+    twins = []
+    for name in sorted(names):
+        other = seen.setdefault(_spelling(name), name)
+        if other != name:
+            twins.append((other, name))
+    assert not twins, twins
+    assert _spelling("summarize") == _spelling("summarise")  # the check can see a pair
