@@ -3,8 +3,8 @@ needs; each sub-package's ``__all__`` is exactly its public namespace, with one 
 name."""
 
 from __future__ import annotations
-
 import __future__
+
 import importlib
 import re
 import subprocess

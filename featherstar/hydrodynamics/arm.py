@@ -16,7 +16,14 @@ from .._typing import ArrayLike, BoolArray, FloatArray
 from ..errors import InputError
 from ..kinematics import ArmKinematics
 from ..morphology import VirtualCrinoid
-from .drag import RE_LAMINAR_MAX, cylinder_axial_force, cylinder_cross_flow_force
+from .drag import (
+    RE_LAMINAR_MAX,
+    cylinder_axial_force,
+    cylinder_cross_flow_force,
+    kummel_cd_re_terms,
+    lamb_cd_re,
+    lamb_cd_re_of_log,
+)
 
 PINNULE_Z = ("drop", "thesis")
 PINNULE_NORMAL = ("separate", "combined")
@@ -241,8 +248,10 @@ class PinnularCrossFlowSum:
     brachial's centre, so only their diameters and lengths differ.
 
     With each segment's pinnulars sorted by diameter, those at Re >= 1 (Kuemmel) are a prefix
-    and their sum is closed-form from prefix sums of l d and l d^(1/3); only the Lamb ones
-    (Re < 1) are evaluated one by one. Equals
+    and their sum is closed-form: each term of Kuemmel's ``c_d Re``
+    (:func:`~featherstar.hydrodynamics.drag.kummel_cd_re_terms`) is a power of Re, so the sum
+    is the terms at ``|u|/nu`` times prefix sums of ``l`` times the terms at d (divided by the
+    terms at 1). Only the Lamb ones (Re < 1) are evaluated one by one. Equals
     ``cylinder_cross_flow_force(u[:, None], d[seg], l, rho, nu).sum(axis=1)`` to rounding.
 
     Parameters
@@ -266,9 +275,11 @@ class PinnularCrossFlowSum:
             self.d = np.take_along_axis(d, order, axis=1)
             self.length = np.take_along_axis(lengths, order, axis=1)
             zero = np.zeros((d.shape[0], 1))
-            self.p1 = np.concatenate([zero, np.cumsum(self.length * self.d, axis=1)], axis=1)
-            self.p2 = np.concatenate([zero, np.cumsum(self.length * np.cbrt(self.d), axis=1)],
-                                     axis=1)
+            # a power term t(Re) = c Re^p has t(x d) = t(x) t(d) / t(1)
+            self.p1, self.p2 = (
+                np.concatenate([zero, np.cumsum(self.length * term / unit, axis=1)], axis=1)
+                for term, unit in zip(kummel_cd_re_terms(self.d), kummel_cd_re_terms(1.0),
+                                      strict=True))
             # the pinnular diameters are a brachial's diameter times one shape (Eq 5.2): then
             # the Kuemmel count is a search in that shape
             self.scale, self.shape = self.d[:, 0], self.d[0] / self.d[0, 0]
@@ -277,6 +288,7 @@ class PinnularCrossFlowSum:
                                          atol=0.0))
             if not separable:
                 self.scale = self.shape = None
+        self.log_shape = None if self.shape is None else np.log(self.shape)
         self.rho, self.nu = rho, nu
         self.index = np.arange(self.d.shape[0])
         self.columns = np.arange(self.d.shape[1])
@@ -302,9 +314,8 @@ class PinnularCrossFlowSum:
             if rows.size:
                 low = self.columns >= k[rows, None]
                 with np.errstate(divide="ignore", invalid="ignore"):
-                    # 2 - ln Re = (2 - ln xs) - ln(shape); Re = 0 gives +inf, c_d Re = 0
-                    lamb = 8.0 * np.pi / ((2.0 - np.log(xs[rows]))[:, None]
-                                          - np.log(self.shape))
+                    # ln Re = ln xs + ln(shape); Re = 0 gives -inf and c_d Re = 0
+                    lamb = lamb_cd_re_of_log(np.log(xs[rows])[:, None] + self.log_shape)
         else:
             re = x[:, None] * self.d
             kummel = re >= 1.0
@@ -312,9 +323,9 @@ class PinnularCrossFlowSum:
             rows = np.flatnonzero(k < n_p)
             if rows.size:
                 low = ~kummel[rows]
-                with np.errstate(divide="ignore"):  # Re = 0: log 0 = -inf, c_d Re = 0
-                    lamb = 8.0 * np.pi / (2.0 - np.log(np.where(low, re[rows], 1.0)))
-        cd_re = 0.94 * x * self.p1[self.index, k] + 10.0 * np.cbrt(x) * self.p2[self.index, k]
+                lamb = lamb_cd_re(np.where(low, re[rows], 1.0))
+        linear, cube_root = kummel_cd_re_terms(x)
+        cd_re = linear * self.p1[self.index, k] + cube_root * self.p2[self.index, k]
         if rows.size:  # rows with Lamb pinnulars (Re < 1)
             cd_re[rows] += np.where(low, self.length[rows] * lamb, 0.0).sum(axis=1)
         return -0.5 * self.rho * self.nu * cd_re * u
@@ -371,7 +382,8 @@ class ArmThrust:
             if pinnule_sums is None:
                 pinnule_sums = PinnularCrossFlowSum(crinoid.pinnular_diameter,
                                                     crinoid.pinnular_length, self.rho, self.nu)
-            # sum over the pinnulars of the flat-plate law's geometry, d sqrt(l) (Eq 4.47)
+            # the flat-plate force is linear in d sqrt(l) (Eq 4.47): one cylinder of
+            # "diameter" sum(d sqrt(l)) and unit length carries the pinnulars' sum
             axial = (crinoid.pinnular_diameter * np.sqrt(crinoid.pinnular_length)).sum(axis=1)
             self.axial_geometry = axial[s]
             self.cross_flow = pinnule_sums.rows(s)
@@ -402,8 +414,7 @@ class ArmThrust:
             u_pa = pua * self.cos
             u_pr = pua * self.sin
             urr = pur
-            f_pa = (-0.664 * np.pi * rho * np.sqrt(nu) * self.axial_geometry
-                    * np.sqrt(np.abs(u_pa)) * u_pa)
+            f_pa = cylinder_axial_force(u_pa, self.axial_geometry, 1.0, rho, nu)
             if self.combined:
                 q = np.hypot(u_pr, urr)
                 f_q = self.cross_flow(q)  # signed against +q

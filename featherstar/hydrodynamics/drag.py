@@ -32,6 +32,84 @@ def reynolds_number(speed: ArrayLike, length: float | FloatArray,
     return np.abs(speed) * length / kinematic_viscosity
 
 
+def lamb_cd_re_of_log(log_re: ArrayLike) -> FloatArray:
+    """Lamb's law (Eq 4.45) as ``c_d Re = 8 pi / (2 - ln Re)``, from ``ln Re``.
+
+    The one copy of the law: :func:`lamb_cd_re` and the pinnular sums
+    (:class:`~featherstar.hydrodynamics.arm.PinnularCrossFlowSum`, which adds the logarithms
+    of a speed and of a shape) call it. ``ln Re = -inf`` (Re = 0) gives 0.
+
+    Parameters
+    ----------
+    log_re : array_like
+        Natural logarithm of the Reynolds number based on the diameter (Re < 1).
+
+    Returns
+    -------
+    ndarray
+        ``c_d Re``.
+    """
+    return 8.0 * np.pi / (2.0 - np.asarray(log_re, dtype=float))
+
+
+def lamb_cd_re(re: ArrayLike) -> FloatArray:
+    """Lamb (1932) drag coefficient times Re, ``c_d Re = 8 pi / (2 - ln Re)`` (Eq 4.45).
+
+    Finite at Re = 0 (where it is 0), unlike c_d itself; natural logarithm (SPEC §4).
+
+    Parameters
+    ----------
+    re : array_like
+        Reynolds number based on the diameter (0 <= Re < 1).
+
+    Returns
+    -------
+    ndarray
+        ``c_d Re``.
+    """
+    with np.errstate(divide="ignore"):  # Re = 0: log 0 = -inf and c_d Re = 0
+        return lamb_cd_re_of_log(np.log(np.asarray(re, dtype=float)))
+
+
+def kummel_cd_re_terms(re: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """Kuemmel's law (2007, p. 233; Eq 4.46) times Re, as its two power-law terms.
+
+    ``c_d = 0.94 + 10 Re^(-2/3)``, so ``c_d Re = 0.94 Re + 10 Re^(1/3)``. The one copy of the
+    law: :func:`kummel_cd_re` adds the terms; because each term is a power of Re, a sum over
+    cylinders that share one speed is the terms at the speed times sums over the geometry
+    (:class:`~featherstar.hydrodynamics.arm.PinnularCrossFlowSum`).
+
+    Parameters
+    ----------
+    re : array_like
+        Reynolds number based on the diameter (1 <= Re <= 2000).
+
+    Returns
+    -------
+    linear, cube_root : ndarray
+        ``0.94 Re`` and ``10 Re^(1/3)``.
+    """
+    re = np.asarray(re, dtype=float)
+    return 0.94 * re, 10.0 * np.cbrt(re)
+
+
+def kummel_cd_re(re: ArrayLike) -> FloatArray:
+    """Kuemmel (2007) drag coefficient times Re, ``c_d Re = 0.94 Re + 10 Re^(1/3)`` (Eq 4.46).
+
+    Parameters
+    ----------
+    re : array_like
+        Reynolds number based on the diameter (1 <= Re <= 2000).
+
+    Returns
+    -------
+    ndarray
+        ``c_d Re``.
+    """
+    linear, cube_root = kummel_cd_re_terms(re)
+    return linear + cube_root
+
+
 def lamb_drag_coefficient(re: ArrayLike) -> FloatArray:
     """Lamb (1932) drag coefficient of a cylinder in cross flow, Re < 1 (Eq 4.45).
 
@@ -41,9 +119,14 @@ def lamb_drag_coefficient(re: ArrayLike) -> FloatArray:
     ----------
     re : array_like
         Reynolds number based on the diameter (> 0).
+
+    Returns
+    -------
+    ndarray
+        ``c_d``.
     """
     re = np.asarray(re, dtype=float)
-    return 8.0 * np.pi / (re * (2.0 - np.log(re)))
+    return lamb_cd_re(re) / re
 
 
 def kummel_drag_coefficient(re: ArrayLike) -> FloatArray:
@@ -55,25 +138,75 @@ def kummel_drag_coefficient(re: ArrayLike) -> FloatArray:
     ----------
     re : array_like
         Reynolds number based on the diameter (> 0).
+
+    Returns
+    -------
+    ndarray
+        ``c_d``.
     """
     re = np.asarray(re, dtype=float)
-    return 0.94 + 10.0 * re ** (-2.0 / 3.0)
+    return kummel_cd_re(re) / re
+
+
+def cylinder_cross_flow_cd_re(re: ArrayLike) -> FloatArray:
+    """Cross-flow ``c_d Re``: Lamb below Re = 1, Kuemmel from Re = 1 (Eq 4.45-4.46).
+
+    Parameters
+    ----------
+    re : array_like
+        Reynolds number based on the diameter (>= 0).
+
+    Returns
+    -------
+    ndarray
+        ``c_d Re`` (0 at Re = 0).
+    """
+    re = np.asarray(re, dtype=float)
+    cd_re = kummel_cd_re(re)
+    low = re < 1.0
+    if np.any(low):
+        cd_re = np.where(low, lamb_cd_re(np.where(low, re, 1.0)), cd_re)
+    return cd_re
 
 
 def cylinder_cross_flow_drag_coefficient(re: ArrayLike) -> FloatArray:
-    """Cross-flow drag coefficient: Lamb below Re = 1, Kuemmel above (Eq 4.45-4.46)."""
+    """Cross-flow drag coefficient: Lamb below Re = 1, Kuemmel above (Eq 4.45-4.46).
+
+    Parameters
+    ----------
+    re : array_like
+        Reynolds number based on the diameter; Re <= 0 gives the value at Re = 1.
+
+    Returns
+    -------
+    ndarray
+        ``c_d``.
+    """
     re = np.asarray(re, dtype=float)
     safe = np.where(re > 0, re, 1.0)
-    return np.where(safe < 1.0, lamb_drag_coefficient(np.minimum(safe, 0.999999)),
-                    kummel_drag_coefficient(safe))
+    return cylinder_cross_flow_cd_re(safe) / safe
+
+
+#: Laminar flat-plate law ``c_d sqrt(Re) = 1.328`` (Schlichting et al. 2006, Eq 6.59).
+FLAT_PLATE_CD_SQRT_RE = 1.328
 
 
 def flat_plate_drag_coefficient(re: ArrayLike) -> FloatArray:
     """Laminar flat-plate skin-friction coefficient ``c_d = 1.328 / sqrt(Re)``.
 
     Eq 4.47 (Schlichting et al. 2006, Eq 6.59), with Re based on the length along the flow.
+
+    Parameters
+    ----------
+    re : array_like
+        Reynolds number based on the length along the flow (> 0).
+
+    Returns
+    -------
+    ndarray
+        ``c_d``.
     """
-    return 1.328 / np.sqrt(np.asarray(re, dtype=float))
+    return FLAT_PLATE_CD_SQRT_RE / np.sqrt(np.asarray(re, dtype=float))
 
 
 def cylinder_cross_flow_force(u_normal: ArrayLike, diameter: float | FloatArray,
@@ -83,7 +216,8 @@ def cylinder_cross_flow_force(u_normal: ArrayLike, diameter: float | FloatArray,
 
     ``F = -1/2 rho c_d (l d) |u| u`` with Re = |u| d / nu and c_d from Lamb (Re < 1) or
     Kuemmel (Re >= 1) (Eq 4.45, 4.46, 4.48; SPEC §4). Written as
-    ``c_d u^2 = (c_d Re) u nu / d`` so that it is exact and finite at u = 0.
+    ``c_d u^2 = (c_d Re) u nu / d`` (:func:`cylinder_cross_flow_cd_re`) so that it is exact
+    and finite at u = 0.
 
     Parameters
     ----------
@@ -95,15 +229,15 @@ def cylinder_cross_flow_force(u_normal: ArrayLike, diameter: float | FloatArray,
         Fluid density [kg m-3].
     kinematic_viscosity : float
         [m2 s-1].
+
+    Returns
+    -------
+    ndarray
+        Force along the velocity component [N], opposing it.
     """
     u = np.asarray(u_normal, dtype=float)
     re = np.abs(u) * diameter / kinematic_viscosity
-    cd_re = 0.94 * re + 10.0 * np.cbrt(re)  # Kuemmel: c_d * Re for Re >= 1
-    low = re < 1.0
-    if np.any(low):
-        with np.errstate(divide="ignore"):  # Re = 0 gives log 0 = -inf and c_d * Re = 0
-            cd_re = np.where(low, 8.0 * np.pi / (2.0 - np.log(np.where(low, re, 1.0))), cd_re)
-    return -0.5 * density * length * kinematic_viscosity * cd_re * u
+    return -0.5 * density * length * kinematic_viscosity * cylinder_cross_flow_cd_re(re) * u
 
 
 def cylinder_axial_force(u_axial: ArrayLike, diameter: float | FloatArray,
@@ -113,6 +247,8 @@ def cylinder_axial_force(u_axial: ArrayLike, diameter: float | FloatArray,
 
     Flat-plate law (Eq 4.47) on the wetted area pi d l with Re = |u| l / nu:
     ``F = -1/2 rho (1.328 / sqrt(Re)) (pi d l) |u| u = -0.664 pi rho d sqrt(l nu) |u|^(1/2) u``.
+    The force is linear in ``d sqrt(l)``: the sum over cylinders that share one velocity is
+    the force on one of "diameter" ``sum d sqrt(l)`` and unit length.
 
     Parameters
     ----------
@@ -126,8 +262,8 @@ def cylinder_axial_force(u_axial: ArrayLike, diameter: float | FloatArray,
         [m2 s-1].
     """
     u = np.asarray(u_axial, dtype=float)
-    return -0.664 * np.pi * density * diameter * np.sqrt(length * kinematic_viscosity) * np.sqrt(
-        np.abs(u)) * u
+    return (-0.5 * FLAT_PLATE_CD_SQRT_RE * np.pi * density * diameter
+            * np.sqrt(length * kinematic_viscosity) * np.sqrt(np.abs(u)) * u)
 
 
 def stokes_sphere_drag(speed: ArrayLike, diameter: float,

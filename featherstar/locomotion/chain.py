@@ -115,7 +115,7 @@ class AnalysisOptions:
             raise InputError("must be a non-negative number", variable="spline_smoothing")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class LocomotionModel(SwimmingModel):
     """A :class:`~featherstar.performance.SwimmingModel` that remembers the chain's options.
 

@@ -9,8 +9,9 @@ fixed-point iteration whose inner step is a bracketing root finder (``scipy.opti
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import brentq
@@ -25,8 +26,9 @@ from ..units import GRAVITY
 
 #: Upper bracket of the speed search [m s-1] (two orders above crinoid swimming speeds).
 SPEED_MAX = 2.0
-#: Pinnule poses whose speed-independent force terms a model keeps (:class:`ArmThrust`).
-POSE_CACHE = 8
+#: Pinnule poses whose speed-independent force terms are kept (:class:`ArmThrust`), over all
+#: models: a sweep solves one model after the other, each at a few poses.
+POSE_CACHE = 16
 
 
 def _bracket(f: Callable[[float], float], start: float,
@@ -57,14 +59,18 @@ def _bracket(f: Callable[[float], float], start: float,
     return lo, hi
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class SwimmingModel:
-    """A crinoid with one arm's kinematics, replicated ``crinoid.arms`` times."""
+    """A crinoid with one arm's kinematics, replicated ``crinoid.arms`` times.
+
+    An immutable value that carries no cache: the speed-independent force terms of a pose
+    are kept by :func:`_arm_thrust`, keyed on the model (equal and hashed by identity, as
+    its arrays cannot be compared) and the pose.
+    """
 
     crinoid: VirtualCrinoid
     kinematics: ArmKinematics
     options: HydroOptions = HydroOptions()
-    _thrust: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def pose(self, speed: float) -> np.ndarray:
         """Pinnule pose at swimming speed [m s-1] (Sec 4.2.3)."""
@@ -77,24 +83,12 @@ class SwimmingModel:
     def arm_force(self, speed: float, pose: BoolArray | None = None) -> float:
         """Net cycle-mean y-force of all arms [N] (Eq 4.57-4.59, 4.62).
 
-        Evaluated by an :class:`~featherstar.hydrodynamics.arm.ArmThrust` kept per pose (the
+        Evaluated by the :class:`~featherstar.hydrodynamics.arm.ArmThrust` of the pose (the
         speed solvers call this many times at few poses).
         """
         if pose is None:
             pose = self.pose(speed)
-        key = np.asarray(pose, dtype=bool).tobytes()
-        thrust = self._thrust.get(key)
-        if thrust is None:
-            sums = self._thrust.get("pinnules")
-            if sums is None and self.crinoid.pinnules_per_brachial:
-                c = self.crinoid
-                sums = self._thrust["pinnules"] = PinnularCrossFlowSum(
-                    c.pinnular_diameter, c.pinnular_length, c.water_density,
-                    c.kinematic_viscosity)
-            if len(self._thrust) > POSE_CACHE:
-                self._thrust.pop(next(k for k in self._thrust if k != "pinnules"))
-            thrust = self._thrust[key] = ArmThrust(self.kinematics, self.crinoid, pose,
-                                                   self.options, sums)
+        thrust = _arm_thrust(self, np.asarray(pose, dtype=bool).tobytes())
         return self.crinoid.arms * thrust(speed)
 
     def body_drag(self, speed: float) -> float:
@@ -186,6 +180,25 @@ class SwimmingModel:
     def max_payload(self) -> float:
         """Maximum lift-off mass in water [kg] = T0 / g (Sec 4.3.9, Tab 5.4-5.5)."""
         return self.total_thrust() / GRAVITY
+
+
+@functools.lru_cache(maxsize=4)
+def _pinnule_sums(model: SwimmingModel) -> PinnularCrossFlowSum | None:
+    """The sorted pinnular geometry of the model's crinoid, shared by its poses."""
+    c = model.crinoid
+    if not c.pinnules_per_brachial:
+        return None
+    return PinnularCrossFlowSum(c.pinnular_diameter, c.pinnular_length, c.water_density,
+                                c.kinematic_viscosity)
+
+
+@functools.lru_cache(maxsize=POSE_CACHE)
+def _arm_thrust(model: SwimmingModel, pose: bytes) -> ArmThrust:
+    """The speed-independent force terms of *model* at a pose (its bool array's bytes)."""
+    shape = model.kinematics.velocity.shape[:2]
+    return ArmThrust(model.kinematics, model.crinoid,
+                     np.frombuffer(pose, dtype=bool).reshape(shape), model.options,
+                     _pinnule_sums(model))
 
 
 @dataclass(frozen=True)

@@ -179,3 +179,37 @@ def test_pinnular_cross_flow_sum_equals_the_elementwise_law(separable):
     u[:5] = 0.0
     ref = cylinder_cross_flow_force(u[:, None], d[seg], lengths, 1027.0, 1.8e-6).sum(axis=1)
     np.testing.assert_allclose(sums.rows(seg)(u), ref, rtol=1e-12, atol=1e-20)
+
+
+def test_each_drag_law_is_written_once():
+    """Lamb's, Kuemmel's and the flat-plate law have one copy each (in drag.py); the fast
+    arm paths (PinnularCrossFlowSum, ArmThrust) call the named functions."""
+    import re
+    from pathlib import Path
+
+    import featherstar
+
+    laws = {"Lamb": r"8\.0 \* np\.pi", "Kuemmel": r"0\.94 \*", "flat plate": r"1\.328"}
+    for law, pattern in laws.items():
+        found = [f"{p.name}:{k}" for p in Path(featherstar.__file__).parent.rglob("*.py")
+                 for k, line in enumerate(p.read_text(encoding="utf-8").splitlines(), 1)
+                 if re.search(pattern, line.split("#")[0]) and '"' not in line.split("#")[0]
+                 and "``" not in line]
+        assert len(found) == 1 and found[0].startswith("drag.py"), (law, found)
+
+
+@pytest.mark.parametrize("re_value", [0.0, 1e-6, 0.3, 0.999, 1.0, 37.0, 2000.0])
+def test_named_laws_give_the_printed_coefficients(re_value):
+    from featherstar.hydrodynamics.drag import (
+        cylinder_cross_flow_cd_re,
+        kummel_drag_coefficient,
+        lamb_drag_coefficient,
+    )
+
+    if re_value == 0.0:
+        assert cylinder_cross_flow_cd_re(0.0) == 0.0
+        return
+    assert cylinder_cross_flow_cd_re(re_value) / re_value == pytest.approx(
+        cd_closed_form(re_value), rel=1e-13)
+    law = lamb_drag_coefficient if re_value < 1 else kummel_drag_coefficient
+    assert law(re_value) == pytest.approx(cd_closed_form(re_value), rel=1e-13)

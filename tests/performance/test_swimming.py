@@ -124,3 +124,17 @@ def test_joint_energy_is_at_least_the_net_work_on_the_water(analysis):
     assert analysis.fluid_work_energy_cal_h > 0
     assert analysis.energy_cal_h >= 0.98 * analysis.fluid_work_energy_cal_h
     assert analysis.energy_alt_cal_h >= 0.98 * analysis.fluid_work_energy_cal_h
+
+
+def test_the_frozen_model_carries_no_cache(model):
+    """Solving leaves the model as it was: its attributes are its inputs only, and the
+    per-pose force terms are kept outside it (the model is hashed by identity)."""
+    import dataclasses
+
+    fields = {f.name for f in dataclasses.fields(model)}
+    assert fields <= {"crinoid", "kinematics", "options", "analysis_options"}
+    before = {k: id(v) for k, v in vars(model).items()}
+    model.vertical_speed()
+    assert {k: id(v) for k, v in vars(model).items()} == before
+    assert set(before) == fields
+    assert hash(model) != hash(dataclasses.replace(model))
