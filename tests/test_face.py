@@ -81,3 +81,24 @@ def test_one_spelling_per_public_name():
             twins.append((other, name))
     assert not twins, twins
     assert _spelling("summarize") == _spelling("summarise")  # the check can see a pair
+
+
+def test_no_library_function_switches_the_matplotlib_backend():
+    """A notebook keeps its inline backend: no ``matplotlib.use`` and no pyplot (whose first
+    import picks a backend) anywhere in the package; figures are plain ``Figure`` objects."""
+    import ast
+
+    found = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = []
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.module:
+                names = [f"{node.module}.{a.name}" for a in node.names]
+            elif (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
+                  and node.func.attr in ("use", "switch_backend")):
+                names = [ast.unparse(node.func)]
+            found += [f"{path.relative_to(PACKAGE)}:{node.lineno} {n}" for n in names
+                      if "pyplot" in n or n.endswith(("matplotlib.use", "switch_backend"))]
+    assert not found, found

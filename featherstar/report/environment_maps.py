@@ -112,10 +112,6 @@ def plot_environment(ds: xr.Dataset, out_dir: Path, *, dpi: int = 110) -> list[P
     list of Path
         The files written.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-
     from ..environment.food import habitability_threshold
     from ..validation import check_memory, check_number
 
@@ -163,15 +159,12 @@ class _MapWriter:
         return mcolors.LogNorm(lo, hi)
 
     def save(self, fig: Figure, name: str) -> None:
-        import matplotlib.pyplot as plt
-
         self.written.append(save_figure(fig, self.out_dir / name, dpi=self.dpi))
-        plt.close(fig)
 
     def maps(self, name: str, panels: list[dict], suptitle: str) -> None:
-        import matplotlib.pyplot as plt
+        from matplotlib.figure import Figure
 
-        fig = plt.figure(figsize=(5.2 * len(panels), 4.6))
+        fig = Figure(figsize=(5.2 * len(panels), 4.6))
         for i, p in enumerate(panels, start=1):
             _panel(fig, len(panels), i, self.ds, **p)
         fig.suptitle(suptitle, fontsize=11)
@@ -244,13 +237,14 @@ def _food_maps(w: _MapWriter) -> None:
 
 def _habitability_maps(w: _MapWriter, threshold: float) -> None:
     """Fig 5.30 (habitable share per year) and Fig 5.31 (years habitable)."""
-    import matplotlib.pyplot as plt
     import numpy as np
+    from matplotlib.figure import Figure
 
     ds = w.ds
     if w.has("habitable_share", "habitable_share_south_of_60") and "year" in ds.dims:
         years = ds["year"].values
-        fig, ax = plt.subplots(figsize=(7, 3.6))
+        fig = Figure(figsize=(7, 3.6))
+        ax = fig.subplots()
         width = 0.4
         ax.bar(years - width / 2, 100 * w.val("habitable_share"), width,
                label="all ocean of the grid", color="#3b7ea1")

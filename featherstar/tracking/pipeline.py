@@ -567,18 +567,16 @@ def write_result(result: ProcessResult, out: PathLike, *, source: PathLike | Non
 def process_figure(result: ProcessResult, path: PathLike) -> Path:
     """Diagnostic figure: raw vs rectified points, scale regression, swim track.
 
-    The panels follow Fig 5.6 (scale regression) and Fig 5.5 (swim track). Written with the
-    Agg backend.
+    The panels follow Fig 5.6 (scale regression) and Fig 5.5 (swim track). A plain
+    :class:`~matplotlib.figure.Figure` (no pyplot), so the caller's backend is left alone.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
     from ..io import atomic_path
 
     k = int(np.flatnonzero(result.frames == result.reference_frame)[0])
-    fig, ax = plt.subplots(1, 3, figsize=(15, 4.8))
+    fig = Figure(figsize=(15, 4.8))
+    ax = fig.subplots(1, 3)
     split = result.pixels
     for a in result.arms:
         raw = split.arms[a][k] - split.body[k]
@@ -616,5 +614,4 @@ def process_figure(result: ProcessResult, path: PathLike) -> Path:
     fig.tight_layout()
     with atomic_path(path, suffix=Path(path).suffix or ".png") as tmp:
         fig.savefig(tmp, dpi=110, format=Path(path).suffix.lstrip(".") or "png")
-    plt.close(fig)
     return Path(path)

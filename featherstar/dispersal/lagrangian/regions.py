@@ -254,15 +254,13 @@ def connectivity_dataset(fp: Footprints, env: xr.Dataset, names: Sequence[str],
 
 def plot_region_matrix(conn: xr.Dataset, path: PathLike) -> Path:
     """Heat map of ``region_connected_share`` (PNG, written atomically)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure  # no pyplot: the caller's backend is left alone
 
     names = [str(v) for v in conn["region_source"].values]
     m = np.asarray(conn["region_connected_share"].values, dtype=float)
     size = max(4.0, 0.7 * len(names) + 2.5)
-    fig, ax = plt.subplots(figsize=(size + 1.0, size))
+    fig = Figure(figsize=(size + 1.0, size))
+    ax = fig.subplots()
     im = ax.imshow(m, vmin=0.0, vmax=1.0, cmap="viridis")
     ax.set_xticks(range(len(names)), names, rotation=45, ha="right")
     ax.set_yticks(range(len(names)), names)
@@ -280,7 +278,6 @@ def plot_region_matrix(conn: xr.Dataset, path: PathLike) -> Path:
     path = Path(path)
     with atomic_path(path, suffix=".png") as tmp:
         fig.savefig(tmp, dpi=120, format="png")
-    plt.close(fig)
     return path
 
 
