@@ -10,12 +10,14 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from .._typing import Productivity
 from ..environment.contract import annual_energy, validate_environment
 
 __all__ = ["energy_maps"]
 
 
-def energy_maps(env: xr.Dataset, productivity: str) -> tuple[np.ndarray, np.ndarray | None]:
+def energy_maps(env: xr.Dataset, productivity: Productivity
+                ) -> tuple[np.ndarray, np.ndarray | None]:
     """Seabed-energy maps of a productivity mode, cal m-2 d-1.
 
     Parameters

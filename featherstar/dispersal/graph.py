@@ -49,13 +49,14 @@ octagon whose speed lies between U_s·h·cos(π/8) and U_s·h per day (tested in
 from __future__ import annotations
 
 import dataclasses
+from typing import cast, get_args
 
 import numpy as np
 import pyproj
 import scipy.sparse as sp
 import xarray as xr
 
-from .._typing import ArrayLike, BoolArray, FloatArray
+from .._typing import ArrayLike, BoolArray, FloatArray, Tides
 from ..environment.food import is_habitable
 from ..environment.tides import C_SEMIDIURNAL as TIDAL_FREQUENCY
 from ..environment.tides import tidal_excursion
@@ -253,7 +254,7 @@ def edge_geometry(env: xr.Dataset) -> EdgeGeometry:
     )
 
 
-TIDES_MODES = ("zigzag", "slack", "off")
+TIDES_MODES = get_args(Tides)
 
 
 def baseline_rule_speed(u_along: ArrayLike, u_cross: ArrayLike, swim_speed: ArrayLike,
@@ -337,7 +338,7 @@ def edge_currents(geom: EdgeGeometry, currents: bool = True) -> tuple[FloatArray
     return zero, zero
 
 
-def check_tides(tides: str) -> str:
+def check_tides(tides: str) -> Tides:
     """Validate a tides mode, naming the withdrawn ``"favourable"`` rule (SPEC §9)."""
     mode = str(tides).lower()
     if mode == "favourable":
@@ -348,10 +349,10 @@ def check_tides(tides: str) -> str:
     if mode not in TIDES_MODES:
         raise InputError(f"unknown tides mode {tides!r}", variable="tides",
                          fix=f"use one of {', '.join(TIDES_MODES)}")
-    return mode
+    return cast("Tides", mode)
 
 
-def edge_tolerance(geom: EdgeGeometry, tides: str = "zigzag") -> np.ndarray:
+def edge_tolerance(geom: EdgeGeometry, tides: Tides = "zigzag") -> np.ndarray:
     """Lateral tolerance T = b/2 + s_tide of every edge, m (SPEC §9, Fig 4.23, Eq 4.101).
 
     b = L_g, the source cell's extent along the baseline (the cell width on axis edges, √2 ×
@@ -365,7 +366,7 @@ def edge_tolerance(geom: EdgeGeometry, tides: str = "zigzag") -> np.ndarray:
 
 
 def swim_ground_speed(geom: EdgeGeometry, swim_speed: float, *, currents: bool = True,
-                      tides: str = "zigzag") -> np.ndarray:
+                      tides: Tides = "zigzag") -> np.ndarray:
     """Along-edge swimming ground speed of the baseline rule on every edge, m s-1.
 
     Parameters
@@ -485,7 +486,7 @@ def swim_graph(geom: EdgeGeometry, hours: np.ndarray, habitable: np.ndarray,
 
 
 def drift_graph(geom: EdgeGeometry, *, currents: bool = True,
-                tides: str = "zigzag") -> sp.csr_matrix:
+                tides: Tides = "zigzag") -> sp.csr_matrix:
     """Passive larval drift times between neighbours, d (SPEC §9).
 
     Parameters

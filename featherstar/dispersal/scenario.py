@@ -17,9 +17,9 @@ import dataclasses
 import datetime as _dt
 import math
 from collections.abc import Mapping
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, get_args
 
-from .._typing import PathLike
+from .._typing import Drift, PathLike, Productivity, Tides
 from ..errors import InputError
 from .graph import TIDES_MODES, check_tides
 
@@ -50,9 +50,9 @@ NAMED_ORIGINS: Mapping[str, tuple[float, float]] = {
 
 #: Productivity modes: the per-cell max / mean / min of the annual maps, or the annual maps
 #: cycled in order (realistic times; no ×16 scaling needed).
-PRODUCTIVITY_MODES = ("max", "mean", "min", "cycle")
+PRODUCTIVITY_MODES = get_args(Productivity)
 #: Larval drift engines: the thesis's grid rule (drift graph) or particle-tracking footprints.
-DRIFT_ENGINES = ("grid", "lagrangian")
+DRIFT_ENGINES = get_args(Drift)
 #: Largest accepted origin snap radius, km (a quarter of the way across the default grid).
 MAX_SNAP_RADIUS_KM = 1000.0
 
@@ -212,14 +212,14 @@ class Scenario:
     reproductive_cost: float = 0.8
     pelagic_days: float = 75.0
     spawning_date: tuple = (12, 1)
-    tides: str = "zigzag"
+    tides: Tides = "zigzag"
     currents: bool = True
-    productivity: str = "max"
+    productivity: Productivity = "max"
     years: int = 1000
     maturity_delay: float = 0.0
     time_scale: float = 16.0
     snap_radius: float = 50.0
-    drift: str = "lagrangian"
+    drift: Drift = "lagrangian"
 
     def __post_init__(self) -> None:
         def put(field: str, value: object) -> None:
@@ -311,7 +311,7 @@ class Scenario:
         month, day = self.spawning_date
         return float(_dt.date(2001, month, day).timetuple().tm_yday - 1)
 
-    def replace(self, **changes: object) -> Scenario:
+    def replace(self, **changes: Any) -> Scenario:
         """A copy with *changes* applied (and validated)."""
         return dataclasses.replace(self, **changes)
 
@@ -324,7 +324,7 @@ class Scenario:
 
     @classmethod
     def from_species(cls, species: Species | PathLike | None = None,
-                     **changes: object) -> Scenario:
+                     **changes: Any) -> Scenario:
         """A scenario with the swimming performance and costs of a species (Fig 2.3's link).
 
         Parameters
@@ -345,9 +345,9 @@ class Scenario:
         from ..morphology import Species, load_species
 
         sp = species if isinstance(species, Species) else load_species(species)
-        params = dict(swim_speed=sp.swim_speed, swim_cost=sp.swim_cost,
-                      arm_length=sp.feeding_radius, metabolic_cost=sp.metabolic_cost,
-                      reproductive_cost=sp.reproductive_cost)
+        params: dict[str, Any] = dict(
+            swim_speed=sp.swim_speed, swim_cost=sp.swim_cost, arm_length=sp.feeding_radius,
+            metabolic_cost=sp.metabolic_cost, reproductive_cost=sp.reproductive_cost)
         params.update(changes)
         return cls(**params)
 

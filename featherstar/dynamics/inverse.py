@@ -10,16 +10,17 @@ runs vectorised over frames and segments.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import get_args
 
 import numpy as np
 
-from .._typing import ArrayLike, BoolArray, FloatArray
+from .._typing import ArrayLike, BoolArray, FloatArray, Moment, Omega
 from ..kinematics import ArmKinematics
 from ..morphology import VirtualCrinoid
 from ..units import GRAVITY
 
 #: Moment models of Eq 4.71 (SPEC §5): the true cross product, or the thesis's printed products.
-MOMENT_MODELS = ("cross", "thesis")
+MOMENT_MODELS = get_args(Moment)
 
 
 def cross2(a: FloatArray, b: FloatArray) -> FloatArray:
@@ -104,7 +105,7 @@ class JointLoads:
 
 def inverse_dynamics(kin: ArmKinematics, crinoid: VirtualCrinoid, fluid_force: ArrayLike,
                      pose: BoolArray, *, added_mass_on: bool = True,
-                     moment: str = "cross") -> JointLoads:
+                     moment: Moment = "cross") -> JointLoads:
     """Joint forces and moments from tip to base (Eq 4.69-4.72, SPEC §5).
 
     Per segment: ``R_p + R_d + D + F_g = m a`` and
@@ -152,7 +153,7 @@ def inverse_dynamics(kin: ArmKinematics, crinoid: VirtualCrinoid, fluid_force: A
     return JointLoads(force=R_p, moment=M_p, mass=np.asarray(mass), inertia=inertia)
 
 
-def joint_angular_velocity(kin: ArmKinematics, omega: str = "joint") -> np.ndarray:
+def joint_angular_velocity(kin: ArmKinematics, omega: Omega = "joint") -> np.ndarray:
     """Angular velocity used for joint power [rad s-1] (SPEC §5).
 
     ``"joint"``: omega_i - omega_(i-1) with omega_(-1) = 0 (the body does not rotate),

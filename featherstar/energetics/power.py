@@ -7,13 +7,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._typing import ArrayLike
+from .._typing import ArrayLike, Omega
 from ..dynamics import JointLoads, joint_angular_velocity
 from ..kinematics import ArmKinematics
 from ..units import joule_per_s_to_cal_per_h
 
 
-def joint_power(loads: JointLoads, kin: ArmKinematics, omega: str = "joint") -> np.ndarray:
+def joint_power(loads: JointLoads, kin: ArmKinematics, omega: Omega = "joint") -> np.ndarray:
     """Mechanical power at every joint and frame, ``P = |M omega|`` [W] (Eq 4.81, SPEC §5).
 
     Parameters

@@ -9,10 +9,11 @@ Arrays are shaped (n_frames, n_seg) or (n_frames, n_seg, 2); pinnulars add an ax
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import get_args
 
 import numpy as np
 
-from .._typing import ArrayLike, BoolArray, FloatArray
+from .._typing import ArrayLike, BoolArray, FloatArray, PinnuleNormal, PinnuleZ
 from ..errors import InputError
 from ..kinematics import ArmKinematics
 from ..morphology import VirtualCrinoid
@@ -25,8 +26,8 @@ from .drag import (
     lamb_cd_re_of_log,
 )
 
-PINNULE_Z = ("drop", "thesis")
-PINNULE_NORMAL = ("separate", "combined")
+PINNULE_Z = get_args(PinnuleZ)
+PINNULE_NORMAL = get_args(PinnuleNormal)
 
 
 @dataclass(frozen=True)
@@ -47,8 +48,8 @@ class HydroOptions:
         of the lateral speed (Sec 4.2.3: 0.6).
     """
 
-    pinnule_z: str = "drop"
-    pinnule_normal: str = "separate"
+    pinnule_z: PinnuleZ = "drop"
+    pinnule_normal: PinnuleNormal = "separate"
     unfold_ratio: float = 0.6
 
     def __post_init__(self) -> None:

@@ -33,9 +33,11 @@ from __future__ import annotations
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
+from typing import get_args
 
 import numpy as np
 
+from .._typing import Moment, Omega, SeawaterMethod
 from ..dynamics import MOMENT_MODELS, JointLoads, inverse_dynamics
 from ..energetics import MRVResult, energy_per_hour, joint_power, maximum_range_velocity
 from ..energetics.power import work_balance
@@ -48,7 +50,7 @@ from ..units import GRAVITY, cot_cal_per_g_km, joule_per_s_to_cal_per_h
 
 #: Frame rates of the stroke-frequency sweep (Tab 4.4).
 SWEEP_FPS = tuple(range(6, 16))
-OMEGA_MODELS = ("joint", "segment")
+OMEGA_MODELS = get_args(Omega)
 
 #: The steps of the chain in the order they run (see the module docstring).
 STEPS = ("water", "crinoid", "kinematics", "performance", "loads", "energy", "sweep")
@@ -92,14 +94,14 @@ class AnalysisOptions:
 
     pinnule_angle: float | None = None
     pinnules: bool = True
-    omega: str = "joint"
+    omega: Omega = "joint"
     added_mass: bool = True
-    moment: str = "cross"
+    moment: Moment = "cross"
     smooth_passes: int = 2
     spline_smoothing: float = 1e-4
     fps: float | None = None
     cirri_angle: float | None = None
-    seawater_method: str | None = None
+    seawater_method: SeawaterMethod | None = None
     hydro: HydroOptions = field(default_factory=HydroOptions)
 
     def __post_init__(self) -> None:
@@ -170,7 +172,7 @@ class SwimAnalysis:
     power: np.ndarray  # (n_frames, n_joints) [W], with the chosen omega
     energy_cal_h: float
     energy_alt_cal_h: float  # with the other omega definition
-    omega: str
+    omega: Omega
     reynolds: dict
     balance: dict
     options: AnalysisOptions = field(default_factory=AnalysisOptions)
@@ -248,8 +250,8 @@ def model_options(model: SwimmingModel, **overrides: object) -> AnalysisOptions:
     return replace(base, **changes) if changes else base
 
 
-def analyse(model: SwimmingModel, *, omega: str | None = None, added_mass: bool | None = None,
-            moment: str | None = None, guess: tuple[float, float] | None = None) -> SwimAnalysis:
+def analyse(model: SwimmingModel, *, omega: Omega | None = None, added_mass: bool | None = None,
+            moment: Moment | None = None, guess: tuple[float, float] | None = None) -> SwimAnalysis:
     """Steps *performance*, *loads* and *energy* of one model (Sec 4.3-4.5).
 
     The options stored on the model by :func:`build_model` are honoured; *omega*,
@@ -271,7 +273,7 @@ def analyse(model: SwimmingModel, *, omega: str | None = None, added_mass: bool 
     forces = perf.forces
     loads = inverse_dynamics(model.kinematics, model.crinoid, forces.total, forces.pose,
                              added_mass_on=opt.added_mass, moment=opt.moment)
-    other = "segment" if opt.omega == "joint" else "joint"
+    other: Omega = "segment" if opt.omega == "joint" else "joint"
     power = joint_power(loads, model.kinematics, opt.omega)
     eta = model.crinoid.species.muscle_efficiency
     energy = energy_per_hour(power, model.crinoid.arms, eta)
@@ -321,8 +323,8 @@ class SweepResult:
 
 
 def frequency_sweep(model: SwimmingModel, fps_values: Sequence[float] = SWEEP_FPS, *,
-                    omega: str | None = None, added_mass: bool | None = None,
-                    moment: str | None = None) -> SweepResult:
+                    omega: Omega | None = None, added_mass: bool | None = None,
+                    moment: Moment | None = None) -> SweepResult:
     """Step *sweep*: replay the cycle at each frame rate and fit the MRV (Sec 4.6, Tab 4.4).
 
     The MRV fit is that of SPEC §6. The model's chain options are honoured (keywords override

@@ -23,7 +23,7 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-from .._typing import FloatArray, PathLike
+from .._typing import FloatArray, PathLike, SeawaterMethod
 from ..errors import InputError
 from ..validation import read_text
 
@@ -64,7 +64,7 @@ class Water:
     temperature: float
     pressure: float
     salinity: float
-    method: str = "kuder2011"
+    method: SeawaterMethod = "kuder2011"
 
 
 @dataclass(frozen=True)
@@ -207,14 +207,14 @@ class Species:
         """Metabolic cost of swimming at the MRV [cal h-1] (``[performance] swim_cost``)."""
         return self.performance.swim_cost
 
-    def with_(self, **changes: object) -> Species:
+    def with_(self, **changes: Any) -> Species:
         """Return a copy with some fields replaced (validated)."""
         out = replace(self, **changes)
         _validate(out, self.source)
         return out
 
 
-def _get(table: dict, key: str, src: PathLike | None, section: str) -> Any:
+def _get(table: Any, key: str, src: PathLike | None, section: str) -> Any:
     try:
         return table[key]
     except (KeyError, TypeError):

@@ -40,7 +40,7 @@ import numpy as np
 import pyproj
 import xarray as xr
 
-from .._typing import ArrayLike, FloatArray, PathLike
+from .._typing import ArrayLike, Drift, FloatArray, PathLike, Tides
 from ..dispersal.outputs import NAMED_SECTORS, summarise
 from ..dispersal.scenario import NAMED_ORIGINS, Scenario
 
@@ -293,7 +293,7 @@ def outcome_rows(facts: dict) -> list[dict]:
 
 def thesis_outcomes(env: xr.Dataset, tides: Sequence[str] = ("zigzag", "slack"), *,
                     years: int = 1000, geometry: EdgeGeometry | None = None,
-                    progress: Callable[[str], None] | None = None, drift: str = "grid",
+                    progress: Callable[[str], None] | None = None, drift: Drift = "grid",
                     footprints: Footprints | Callable[[Scenario], Footprints] | None = None,
                     ) -> dict:
     """Run the 15 thesis scenarios for each tide reading and collect their facts.
@@ -536,7 +536,7 @@ def dispersal_section(env: xr.Dataset, *, env_note: str, compare: dict | None = 
     return text
 
 
-def performance_rows(env: xr.Dataset, performances: dict, *, tides: str = "zigzag",
+def performance_rows(env: xr.Dataset, performances: dict, *, tides: Tides = "zigzag",
                      years: int = 1000, geometry: EdgeGeometry | None = None,
                      progress: Callable[[str], None] | None = None) -> dict:
     """The 15 thesis scenarios rerun with other swimming performances (speed, energy at MRV).

@@ -7,11 +7,11 @@ dispatches to a method and returns a :class:`SeawaterProperties`.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
-from .._typing import ArrayLike, FloatArray
+from .._typing import ArrayLike, FloatArray, SeawaterMethod
 from ..errors import InputError
 from .kuder2011 import kuder2011_density, kuder2011_viscosity
 from .teos10 import absolute_salinity, sharqawy2010_viscosity, teos10_density
@@ -52,7 +52,7 @@ class SeawaterProperties:
     density: Any
     dynamic_viscosity: Any
     kinematic_viscosity: Any
-    method: str
+    method: SeawaterMethod
 
     def as_dict(self) -> dict:
         """The three properties by name; plain floats for scalar input, arrays otherwise."""
@@ -82,15 +82,15 @@ def _check_range(array: FloatArray, variable: str, low: float, high: float, unit
                          variable=variable, fix=f"give values between {low:g} and {high:g}")
 
 
-def _check_method(method: object) -> str:
+def _check_method(method: object) -> SeawaterMethod:
     if method not in METHODS:
         raise InputError(f"unknown method {method!r}", variable="method",
                          fix="valid methods: " + ", ".join(repr(m) for m in METHODS))
-    return method
+    return cast("SeawaterMethod", method)
 
 
 def _validated(temperature: ArrayLike, pressure: ArrayLike, salinity: ArrayLike,
-               method: object) -> tuple[FloatArray, FloatArray, FloatArray, str]:
+               method: object) -> tuple[FloatArray, FloatArray, FloatArray, SeawaterMethod]:
     method = _check_method(method)
     t = _as_float_array(temperature, "temperature")
     p = _as_float_array(pressure, "pressure")
@@ -136,7 +136,7 @@ def _finish(value: FloatArray, shape: tuple[int, ...], scalar: bool) -> FloatArr
 
 
 def seawater_properties(temperature: ArrayLike, pressure: ArrayLike, salinity: ArrayLike,
-                        method: str = "kuder2011") -> SeawaterProperties:
+                        method: SeawaterMethod = "kuder2011") -> SeawaterProperties:
     """Density, dynamic and kinematic viscosity of seawater (Sec 4.3.1, Tab 5.6).
 
     Parameters

@@ -55,7 +55,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .._typing import ArrayLike, FloatArray, PathLike
+from .._typing import ArrayLike, FloatArray, PathLike, Rectification
 from ..errors import InputError
 
 #: Thesis camera (Kongsberg OE14-502, converted to 1280 x 720; Sec 4.2.1).
@@ -359,8 +359,9 @@ def thesis_scale(camera: Camera, lasers: ArrayLike, *,
         return camera.laser_separation_m / n
 
 
-def rectify(camera: Camera, pixels: ArrayLike, lasers: ArrayLike, *, method: str = "exact",
-            pitch: ArrayLike | None = None, roll: ArrayLike | None = None) -> FloatArray:
+def rectify(camera: Camera, pixels: ArrayLike, lasers: ArrayLike, *,
+            method: Rectification = "exact", pitch: ArrayLike | None = None,
+            roll: ArrayLike | None = None) -> FloatArray:
     """Pixels to plane coordinates [m] (x right, y up) with either method.
 
     Parameters

@@ -73,11 +73,11 @@ import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, get_args
 
 import numpy as np
 
-from .._typing import ArrayLike, BoolArray, FloatArray, IntArray, PathLike
+from .._typing import ArrayLike, BoolArray, FloatArray, IntArray, PathLike, Rectification
 from ..errors import InputError
 from ..kinematics.points import TrackedArm, write_tracks
 from . import camera as cam
@@ -153,10 +153,10 @@ class TrackConfig:
         return self.raw.get(section, {}).get(key, default)
 
     @property
-    def method(self) -> str:
+    def method(self) -> Rectification:
         """Rectification method, ``"exact"`` (default) or ``"thesis"``."""
         m = self.get("rectification", "method", "exact")
-        if m not in ("exact", "thesis"):
+        if m not in get_args(Rectification):
             raise InputError(f"unknown method {m!r}", source=self.source,
                              variable="rectification.method", fix="use 'exact' or 'thesis'")
         return m

@@ -13,7 +13,7 @@ from collections.abc import Sequence
 import numpy as np
 import xarray as xr
 
-from ..._typing import ArrayLike, BoolArray
+from ..._typing import ArrayLike, BoolArray, LagrangianEngine, Tides
 from ...errors import InputError
 from ..environment import energy_maps, validate_environment
 from ..graph import edge_geometry, habitable_cells
@@ -62,8 +62,8 @@ def _habitable(env: xr.Dataset, scenario: Scenario) -> BoolArray:
 
 
 def compare_drift(env: xr.Dataset, origins: Sequence[str | Sequence[float]] = DEFAULT_ORIGINS,
-                  *, pelagic_days: float = 75.0, engine: str = "parcels", dt: float = 3600.0,
-                  particles_per_cell: int = 1, tides: str = "off",
+                  *, pelagic_days: float = 75.0, engine: LagrangianEngine = "parcels",
+                  dt: float = 3600.0, particles_per_cell: int = 1, tides: Tides = "off",
                   record_interval: float = _SECONDS_PER_DAY) -> dict:
     """Grid versus Lagrangian settlement footprint of one larval release per origin.
 

@@ -12,12 +12,12 @@ framework for the petascale age. Geosci. Model Dev. 10, 4175-4186.
 from __future__ import annotations
 
 from types import ModuleType
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, get_args
 
 import numpy as np
 import xarray as xr
 
-from ..._typing import ArrayLike, FloatArray
+from ..._typing import ArrayLike, FloatArray, LagrangianEngine
 from ...errors import InputError
 from .field import _SECONDS_PER_DAY, LagrangianField, _bilinear
 
@@ -30,7 +30,7 @@ __all__ = ["ENGINES", "advect_parcels", "advect_rk4", "parcels_version"]
 
 
 #: Lagrangian engines of :func:`lagrangian_footprints`.
-ENGINES = ("parcels", "rk4")
+ENGINES = get_args(LagrangianEngine)
 
 
 #: Parcels status codes used by :func:`_delete_out_of_bounds` (checked against

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..._typing import ArrayLike, BoolArray, FloatArray
+from ..._typing import ArrayLike, BoolArray, FloatArray, LagrangianEngine
 from ...errors import InputError
 from .engines import ENGINES, _import_parcels, advect_parcels, advect_rk4
 from .field import _SECONDS_PER_DAY, LagrangianField, lagrangian_field, release_positions
@@ -99,7 +99,7 @@ def visited_cells(field: LagrangianField, tx: ArrayLike, ty: ArrayLike, owner: A
 
 def lagrangian_footprints(env: xr.Dataset, rows: ArrayLike, cols: ArrayLike, *,
                           pelagic_days: float = 75.0,
-                          engine: str = "parcels", dt: float = 3600.0,
+                          engine: LagrangianEngine = "parcels", dt: float = 3600.0,
                           particles_per_cell: int = 1,
                           record_interval: float = _SECONDS_PER_DAY,
                           currents: bool = True, tides: bool = False) -> BoolArray:
