@@ -19,7 +19,7 @@ keys are the engine's parts: import them from their modules (``featherstar.dispe
 
 from .comparison import comparison_markdown, comparison_table
 from .ensemble import run_ensemble, write_ensemble
-from .outputs import summarise, write_geotiff, write_run
+from .outputs import RunSummary, summarise, write_geotiff, write_run
 from .reach import drift_reachable
 from .scenario import NAMED_ORIGINS, Scenario
 from .scenario_files import load_scenarios, thesis_scenarios_path
@@ -27,6 +27,7 @@ from .simulate import simulate
 
 __all__ = [
     "NAMED_ORIGINS",
+    "RunSummary",
     "Scenario",
     "comparison_markdown",
     "comparison_table",

@@ -32,6 +32,7 @@ import math
 import warnings
 from collections.abc import Iterable
 from pathlib import Path
+from typing import Any, TypedDict
 
 import numpy as np
 import xarray as xr
@@ -42,6 +43,7 @@ from ..io import atomic_path, jsonable
 __all__ = [
     "NAMED_SECTORS",
     "RING_SECTORS",
+    "RunSummary",
     "summarise",
     "write_geotiff",
     "write_run",
@@ -77,8 +79,41 @@ def _scenario(run: xr.Dataset) -> dict:
         return {}
 
 
+class RunSummary(TypedDict):
+    """The summary of a run (:func:`summarise`): a plain dict with these keys, in this order.
+
+    Times are years after the first release, None when undefined (never reached).
+    """
+
+    #: Colonised / habitable cells (None without habitable cells).
+    colonised_share: float | None
+    #: Years until 50 / 90 / 100 % of the reachable habitable cells are colonised.
+    years_to_50: float | None
+    years_to_90: float | None
+    years_to_all: float | None
+    #: First time every ring sector with habitat holds a colonised cell.
+    ring_closed_years: float | None
+    #: First arrival in each named sector (:data:`NAMED_SECTORS`).
+    sectors: dict[str, float | None]
+    #: ``factor`` (the scenario's time scale) and the times above multiplied by it.
+    scaled: dict[str, Any]
+    #: ``years`` (whole years) and the ``colonised_share`` reached by then.
+    share_over_time: dict[str, list[float]]
+    n_habitable: int
+    n_colonised: int
+    #: Cells reached as origin, by swimming and by drift.
+    mechanism_counts: dict[str, int]
+    converged: bool
+    stopped_year: float | None
+    ring_sectors: int
+    #: The origins as placed on the grid (RUN.nc's ``origins`` attribute).
+    origins: list[Any]
+    #: The scenario's parameters (RUN.nc's ``scenario`` attribute).
+    scenario: dict[str, Any]
+
+
 def summarise(run: xr.Dataset, *, ring_sectors: int = RING_SECTORS,
-              time_scale: float | None = None, max_points: int = 1000) -> dict:
+              time_scale: float | None = None, max_points: int = 1000) -> RunSummary:
     """The summary of a run (the ``disperse --json`` keys; SPEC §9 "Outputs").
 
     Parameters
@@ -95,15 +130,16 @@ def summarise(run: xr.Dataset, *, ring_sectors: int = RING_SECTORS,
 
     Returns
     -------
-    dict
-        ``colonised_share`` (colonised / habitable cells), ``years_to_50``, ``years_to_90``,
-        ``years_to_all`` (years until 50 / 90 / 100 % of the *reachable* habitable cells, i.e.
-        those colonised by the end of the run, are colonised), ``ring_closed_years`` (None if
-        never), ``sectors`` {name: first arrival in years or None}, ``scaled`` (the same
-        times × ``time_scale``, with ``factor``), ``share_over_time`` {``years``,
-        ``colonised_share``} at whole years, ``n_habitable``, ``n_colonised``,
-        ``mechanism_counts``, ``converged``, ``stopped_year``, ``ring_sectors``,
-        ``origins``, ``scenario``. Times are None when undefined.
+    RunSummary
+        A dict (JSON-serialisable): ``colonised_share`` (colonised / habitable cells),
+        ``years_to_50``, ``years_to_90``, ``years_to_all`` (years until 50 / 90 / 100 % of
+        the *reachable* habitable cells, i.e. those colonised by the end of the run, are
+        colonised), ``ring_closed_years`` (None if never), ``sectors`` {name: first arrival
+        in years or None}, ``scaled`` (the same times × ``time_scale``, with ``factor``),
+        ``share_over_time`` {``years``, ``colonised_share``} at whole years,
+        ``n_habitable``, ``n_colonised``, ``mechanism_counts``, ``converged``,
+        ``stopped_year``, ``ring_sectors``, ``origins``, ``scenario``. Times are None when
+        undefined.
     """
     scenario = _scenario(run)
     if time_scale is None:
@@ -130,7 +166,7 @@ def summarise(run: xr.Dataset, *, ring_sectors: int = RING_SECTORS,
         np.minimum.at(first, sector[reached & hab], t[reached & hab])
         holds = np.bincount(sector[hab], minlength=ring_sectors) > 0
         ring = _opt(float(first[holds].max()))
-    sectors = {}
+    sectors: dict[str, float | None] = {}
     for name, (west, east) in NAMED_SECTORS.items():
         sel = _in_sector(lon, west, east) & reached
         sectors[name] = _opt(float(t[sel].min())) if sel.any() else None
@@ -138,34 +174,37 @@ def summarise(run: xr.Dataset, *, ring_sectors: int = RING_SECTORS,
     step = max(1, int(math.ceil(math.ceil(end) / max_points)))
     grid = np.arange(0, int(math.ceil(end)) + step, step, dtype=float)
     share = (np.searchsorted(times, grid, side="right") / n_hab) if n_hab else grid * 0.0
-    out = {
-        "colonised_share": (n_col / n_hab) if n_hab else None,
-        "years_to_50": quantile(0.5),
-        "years_to_90": quantile(0.9),
-        "years_to_all": quantile(1.0),
-        "ring_closed_years": ring,
-        "sectors": sectors,
-    }
-    scaled = {k: (None if v is None else v * time_scale) for k, v in out.items()
-              if k.startswith(("years_", "ring_"))}
-    scaled["sectors"] = {k: (None if v is None else v * time_scale) for k, v in sectors.items()}
-    out.update({
-        "scaled": {"factor": time_scale, **scaled},
-        "share_over_time": {"years": grid.tolist(), "colonised_share": share.tolist()},
-        "n_habitable": n_hab,
-        "n_colonised": n_col,
-        "mechanism_counts": {name: int((mech == code).sum()) for code, name in
-                             ((0, "origin"), (1, "swim"), (2, "drift"))},
-        "converged": bool(run.attrs.get("converged", 0)),
-        "stopped_year": _opt(float(run.attrs.get("stopped_year", np.nan))),
-        "ring_sectors": ring_sectors,
-        "origins": json.loads(run.attrs.get("origins", "[]")),
-        "scenario": scenario,
-    })
-    return out
+    times_to = {"years_to_50": quantile(0.5), "years_to_90": quantile(0.9),
+                "years_to_all": quantile(1.0), "ring_closed_years": ring}
+    scale = time_scale
+
+    def scaled(v: float | None) -> float | None:
+        return None if v is None else v * scale
+
+    return RunSummary(
+        colonised_share=(n_col / n_hab) if n_hab else None,
+        years_to_50=times_to["years_to_50"],
+        years_to_90=times_to["years_to_90"],
+        years_to_all=times_to["years_to_all"],
+        ring_closed_years=ring,
+        sectors=sectors,
+        scaled={"factor": time_scale, **{k: scaled(v) for k, v in times_to.items()},
+                "sectors": {k: scaled(v) for k, v in sectors.items()}},
+        share_over_time={"years": grid.tolist(), "colonised_share": share.tolist()},
+        n_habitable=n_hab,
+        n_colonised=n_col,
+        mechanism_counts={name: int((mech == code).sum()) for code, name in
+                          ((0, "origin"), (1, "swim"), (2, "drift"))},
+        converged=bool(run.attrs.get("converged", 0)),
+        stopped_year=_opt(float(run.attrs.get("stopped_year", np.nan))),
+        ring_sectors=ring_sectors,
+        origins=json.loads(run.attrs.get("origins", "[]")),
+        scenario=scenario,
+    )
 
 
-def write_run(run: xr.Dataset, path: PathLike, *, summary: dict | None = None) -> Path:
+def write_run(run: xr.Dataset, path: PathLike, *, summary: RunSummary | dict | None = None
+              ) -> Path:
     """Write RUN.nc atomically (temporary file renamed on success).
 
     Parameters

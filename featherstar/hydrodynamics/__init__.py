@@ -3,6 +3,7 @@
 from .arm import (
     ArmForces,
     HydroOptions,
+    ReynoldsStatistics,
     arm_forces,
     pinnule_pose,
     relative_velocity,
@@ -25,6 +26,7 @@ __all__ = [
     "RE_LAMINAR_MAX",
     "ArmForces",
     "HydroOptions",
+    "ReynoldsStatistics",
     "arm_forces",
     "body_drag",
     "calyx_drag",

@@ -9,7 +9,7 @@ Arrays are shaped (n_frames, n_seg) or (n_frames, n_seg, 2); pinnulars add an ax
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import get_args
+from typing import TypedDict, get_args
 
 import numpy as np
 
@@ -209,21 +209,42 @@ def arm_forces(kin: ArmKinematics, crinoid: VirtualCrinoid, swim_speed: float,
     return ArmForces(brachial=brachial, pinnule=pinnule, pose=pose, reynolds=reynolds)
 
 
-def reynolds_statistics(reynolds: ArrayLike) -> dict:
+class ReynoldsStatistics(TypedDict):
+    """Summary of cross-flow Reynolds numbers (:func:`reynolds_statistics`), a plain dict."""
+
+    mean: float
+    max: float
+    share_below_1: float
+    share_below_20: float
+    #: Share where the laminar formulas stop applying (Re > 2000).
+    share_above_2000: float
+    #: Number of element-frames.
+    n: int
+
+
+def reynolds_statistics(reynolds: ArrayLike) -> ReynoldsStatistics:
     """Summary of cross-flow Reynolds numbers (Sec 5.3, Fig 5.10).
 
-    Returns mean, max, share below 1, share below 20 and share above 2000 (where the laminar
-    formulas stop applying), over all elements and frames.
+    Parameters
+    ----------
+    reynolds : array_like
+        Cross-flow Reynolds numbers of every element and frame (:attr:`ArmForces.reynolds`).
+
+    Returns
+    -------
+    ReynoldsStatistics
+        Mean, max, share below 1, share below 20 and share above 2000 (where the laminar
+        formulas stop applying), over all elements and frames, and their number.
     """
     re = np.asarray(reynolds, dtype=float)
-    return {
-        "mean": float(re.mean()),
-        "max": float(re.max()),
-        "share_below_1": float((re < 1.0).mean()),
-        "share_below_20": float((re < 20.0).mean()),
-        "share_above_2000": float((re > RE_LAMINAR_MAX).mean()),
-        "n": int(re.size),
-    }
+    return ReynoldsStatistics(
+        mean=float(re.mean()),
+        max=float(re.max()),
+        share_below_1=float((re < 1.0).mean()),
+        share_below_20=float((re < 20.0).mean()),
+        share_above_2000=float((re > RE_LAMINAR_MAX).mean()),
+        n=int(re.size),
+    )
 
 
 def soft_pinnule_pose(kin: ArmKinematics, swim_speed: float, unfold_ratio: float = 0.6,

@@ -42,7 +42,7 @@ from ..dynamics import MOMENT_MODELS, JointLoads, inverse_dynamics
 from ..energetics import MRVResult, energy_per_hour, joint_power, maximum_range_velocity
 from ..energetics.power import work_balance
 from ..errors import InputError
-from ..hydrodynamics import HydroOptions, reynolds_statistics
+from ..hydrodynamics import HydroOptions, ReynoldsStatistics, reynolds_statistics
 from ..kinematics import TrackedArm, arm_kinematics, mean_arm_length
 from ..morphology import Species, VirtualCrinoid, load_species, virtual_crinoid
 from ..performance.swimming import SwimmingModel, SwimmingPerformance, swimming_performance
@@ -173,7 +173,7 @@ class SwimAnalysis:
     energy_cal_h: float
     energy_alt_cal_h: float  # with the other omega definition
     omega: Omega
-    reynolds: dict
+    reynolds: ReynoldsStatistics
     balance: dict
     options: AnalysisOptions = field(default_factory=AnalysisOptions)
 

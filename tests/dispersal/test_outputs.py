@@ -31,6 +31,19 @@ def run_env():
     return run, env
 
 
+def test_summary_is_a_typed_dict_with_its_declared_keys(run_env):
+    from typing import get_type_hints
+
+    from featherstar.dispersal import RunSummary
+
+    s = summarise(run_env[0])
+    assert list(s) == list(get_type_hints(RunSummary))
+    assert list(s["scaled"]) == ["factor", "years_to_50", "years_to_90", "years_to_all",
+                                 "ring_closed_years", "sectors"]
+    assert s["scaled"]["years_to_all"] == pytest.approx(16.0 * s["years_to_all"])
+    assert json.loads(json.dumps(s)) == s
+
+
 def test_summary_definitions(run_env):
     run, _ = run_env
     s = summarise(run)
