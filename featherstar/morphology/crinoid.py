@@ -65,7 +65,18 @@ def brachial_dimensions(species: Species, arm_length: float) -> tuple[FloatArray
 
 
 def cylinder_volume(length: ArrayLike, diameter: ArrayLike) -> FloatArray:
-    """Volume of a cylinder [m3] from length and diameter [m]."""
+    """Volume of a cylinder, ``pi / 4 d^2 l``.
+
+    Parameters
+    ----------
+    length, diameter : array_like
+        Length and diameter [m] (broadcast together).
+
+    Returns
+    -------
+    ndarray
+        Volume [m3].
+    """
     return np.pi / 4.0 * np.asarray(diameter) ** 2 * np.asarray(length)
 
 
@@ -194,7 +205,15 @@ class VirtualCrinoid:
         return self.mass_in_water * GRAVITY
 
     def summary(self) -> dict:
-        """Reporting-unit summary (cm3, g, mN) as in Tab 5.1."""
+        """Reporting-unit summary (cm3, g, mN) as in Tab 5.1.
+
+        Returns
+        -------
+        dict
+            Species name, arm length, counts of arms, brachials, pinnulars, cirri and
+            cirrals, pinnule length and angle, calyx diameter, volumes, masses, the weight in
+            water and the densities of water and tissue (the unit is in each key).
+        """
         return {
             "species": self.species.name,
             "arm_length_m": self.arm_length,
@@ -248,6 +267,12 @@ def virtual_crinoid(
         Angle between cirri and the oral-aboral axis [deg] (default 45).
     water : SeawaterProperties, optional
         Ambient water; default computed from the species' temperature, pressure and salinity.
+
+    Returns
+    -------
+    VirtualCrinoid
+        Segment geometry of one arm (brachials, pinnulars), the calyx, cirri and
+        primibrachials, the masses and the water properties.
     """
     from ..seawater import seawater_properties
     from ..validation import check_number

@@ -97,7 +97,14 @@ class SwimPerformance:
     swim_cost_range: tuple[float, float] | None = None
 
     def as_dict(self) -> dict:
-        """The ``[performance]`` table: the ranges as lists, and only when they are set."""
+        """The ``[performance]`` table: the ranges as lists, and only when they are set.
+
+        Returns
+        -------
+        dict
+            ``swim_speed``, ``swim_cost``, ``stroke``, ``source``, ``date`` and the ranges
+            that are set, TOML-ready.
+        """
         out = {"swim_speed": self.swim_speed, "swim_cost": self.swim_cost,
                "stroke": self.stroke, "source": self.source, "date": self.date}
         if self.swim_speed_range is not None:
@@ -113,7 +120,24 @@ PERFORMANCE_KEYS = ("swim_speed", "swim_cost", "stroke", "source", "date", "swim
 
 
 def performance_from_dict(table: dict, source: PathLike | None = None) -> SwimPerformance:
-    """Build and validate :class:`SwimPerformance` from a ``[performance]`` table."""
+    """Build and validate :class:`SwimPerformance` from a ``[performance]`` table.
+
+    Parameters
+    ----------
+    table : dict
+        The parsed ``[performance]`` table (keys :data:`PERFORMANCE_KEYS`).
+    source : str or Path, optional
+        File named in the errors.
+
+    Returns
+    -------
+    SwimPerformance
+
+    Raises
+    ------
+    InputError
+        Not a table, unknown or missing keys, values out of range.
+    """
     if not isinstance(table, dict):
         raise InputError("[performance] must be a table", source=source, variable="performance")
     unknown = sorted(set(table) - set(PERFORMANCE_KEYS))
@@ -208,7 +232,17 @@ class Species:
         return self.performance.swim_cost
 
     def with_(self, **changes: Any) -> Species:
-        """Return a copy with some fields replaced (validated)."""
+        """Return a copy with some fields replaced (validated).
+
+        Parameters
+        ----------
+        **changes
+            :class:`Species` fields and their new values.
+
+        Returns
+        -------
+        Species
+        """
         out = replace(self, **changes)
         _validate(out, self.source)
         return out
@@ -235,7 +269,24 @@ def _regression(cls: type[_Regression], table: dict, src: PathLike | None,
 
 
 def species_from_dict(data: dict, source: PathLike | None = None) -> Species:
-    """Build and validate a :class:`Species` from a parsed TOML mapping."""
+    """Build and validate a :class:`Species` from a parsed TOML mapping.
+
+    Parameters
+    ----------
+    data : dict
+        The parsed species TOML (the layout of the shipped preset).
+    source : str or Path, optional
+        File or preset named in the errors.
+
+    Returns
+    -------
+    Species
+
+    Raises
+    ------
+    InputError
+        Missing tables or keys, bad regressions, values out of range.
+    """
     s = source
     sec = {k: data.get(k) for k in ("species", "water", "body", "brachial", "pinnule", "calyx",
                                      "primibrachial", "cirri")}
@@ -333,7 +384,18 @@ def _validate(sp: Species, src: PathLike | None) -> None:
 
 
 def species_text(path_or_name: str | Path | None = None) -> tuple[str, str]:
-    """TOML text and source label of a species preset or file."""
+    """TOML text and source label of a species preset or file.
+
+    Parameters
+    ----------
+    path_or_name : str or Path, optional
+        Preset name (:data:`PRESETS`) or TOML file; None the default preset.
+
+    Returns
+    -------
+    text, source : str
+        The file's text and ``"preset:<name>"`` or the file's path.
+    """
     if path_or_name is None:
         path_or_name = DEFAULT_SPECIES
     key = str(path_or_name)
@@ -363,6 +425,18 @@ def species_toml_with_performance(text: str, performance: SwimPerformance) -> st
 
     The rest of the file (comments included) is kept; swim_speed/swim_cost lines of an old
     ``[energetics]`` table are dropped so that the file has one source of them.
+
+    Parameters
+    ----------
+    text : str
+        A species TOML text.
+    performance : SwimPerformance
+        The new ``[performance]`` table.
+
+    Returns
+    -------
+    str
+        The new TOML text.
     """
     out, section = [], None
     for line in text.splitlines():
@@ -395,6 +469,11 @@ def write_species_with_performance(path_or_name: PathLike | None, performance: S
     performance : SwimPerformance
     out : str or Path
         The new species TOML.
+
+    Returns
+    -------
+    Path
+        *out*, written atomically.
     """
     from ..io import write_text_atomic
 
@@ -411,6 +490,10 @@ def load_species(path_or_name: str | Path | None = None) -> Species:
     ----------
     path_or_name : str or Path, optional
         Preset name or path to a user's TOML file; ``None`` gives the default preset.
+
+    Returns
+    -------
+    Species
 
     Raises
     ------
@@ -433,6 +516,11 @@ def default_habitability() -> tuple[float, float]:
 
     The one source of the habitability defaults of the environment chain (0.142 m and
     2.7 + 0.8 = 3.5 cal d-1 for P. kerguelensis, Tab 5.8-5.9).
+
+    Returns
+    -------
+    feeding_radius, cost_of_living : float
+        [m] and [cal d-1].
     """
     sp = load_species(DEFAULT_SPECIES)
     return sp.feeding_radius, sp.cost_of_living
@@ -443,6 +531,18 @@ def check_species_keys(data: dict, source: PathLike | None = None) -> None:
 
     The accepted layout is that of the default preset (every table and key it has, with the
     type of its value: integers must be whole numbers, numbers finite).
+
+    Parameters
+    ----------
+    data : dict
+        The parsed species TOML.
+    source : str or Path, optional
+        File named in the errors.
+
+    Raises
+    ------
+    InputError
+        An unknown key or a wrongly typed value, naming its table and key.
     """
     from ..validation import Items, Number, check_table, schema_from_example
 

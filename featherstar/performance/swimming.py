@@ -73,11 +73,34 @@ class SwimmingModel:
     options: HydroOptions = HydroOptions()
 
     def pose(self, speed: float) -> np.ndarray:
-        """Pinnule pose at swimming speed [m s-1] (Sec 4.2.3)."""
+        """Pinnule pose at a swimming speed (Sec 4.2.3).
+
+        Parameters
+        ----------
+        speed : float
+            Swimming speed along +y [m s-1].
+
+        Returns
+        -------
+        ndarray of bool (n_frames, n_seg)
+            True where the pinnules are unfolded.
+        """
         return pinnule_pose(self.kinematics, speed, self.options.unfold_ratio)
 
     def forces(self, speed: float, pose: BoolArray | None = None) -> ArmForces:
-        """Forces on one arm at swimming speed [m s-1] (pose from the speed by default)."""
+        """Forces on one arm at a swimming speed (Eq 4.48-4.55).
+
+        Parameters
+        ----------
+        speed : float
+            Swimming speed along +y [m s-1].
+        pose : ndarray of bool (n_frames, n_seg), optional
+            Pinnule state; default the pose of *speed*.
+
+        Returns
+        -------
+        ArmForces
+        """
         return arm_forces(self.kinematics, self.crinoid, speed, pose, self.options)
 
     def arm_force(self, speed: float, pose: BoolArray | None = None) -> float:
@@ -85,6 +108,18 @@ class SwimmingModel:
 
         Evaluated by the :class:`~featherstar.hydrodynamics.arm.ArmThrust` of the pose (the
         speed solvers call this many times at few poses).
+
+        Parameters
+        ----------
+        speed : float
+            Swimming speed along +y [m s-1].
+        pose : ndarray of bool (n_frames, n_seg), optional
+            Pinnule state; default the pose of *speed*.
+
+        Returns
+        -------
+        float
+            Force [N], positive when the arms pull upwards.
         """
         if pose is None:
             pose = self.pose(speed)
@@ -92,7 +127,18 @@ class SwimmingModel:
         return self.crinoid.arms * thrust(speed)
 
     def body_drag(self, speed: float) -> float:
-        """Passive-body drag [N] at speed [m s-1]."""
+        """Passive-body drag: calyx, cirri and primibrachials (Eq 4.56-4.57, 4.60).
+
+        Parameters
+        ----------
+        speed : float
+            Swimming speed [m s-1].
+
+        Returns
+        -------
+        float
+            Drag [N], positive against the motion.
+        """
         return float(body_drag(self.crinoid, speed))
 
     @property
@@ -101,7 +147,13 @@ class SwimmingModel:
         return self.crinoid.weight_in_water
 
     def total_thrust(self) -> float:
-        """T0: net arm force at zero swimming speed [N] (SPEC §4; Tab 5.5)."""
+        """T0: net arm force at zero swimming speed (SPEC §4; Tab 5.5).
+
+        Returns
+        -------
+        float
+            T0 [N].
+        """
         return self.arm_force(0.0)
 
     def solve_speed(self, residual: Callable[[float, BoolArray], float], *,
@@ -158,7 +210,18 @@ class SwimmingModel:
         return float(brentq(g, *bracket, xtol=1e-12, rtol=1e-10))
 
     def vertical_speed(self, guess: float | None = None) -> float:
-        """Vertical swimming speed v [m s-1]: F_arm(v) = W + D_body(v) (Eq 4.64, SPEC §4)."""
+        """Vertical swimming speed v: F_arm(v) = W + D_body(v) (Eq 4.64, SPEC §4).
+
+        Parameters
+        ----------
+        guess : float, optional
+            Starting speed [m s-1] (e.g. from a neighbouring stroke frequency).
+
+        Returns
+        -------
+        float
+            v [m s-1]; NaN when the arms cannot lift the crinoid.
+        """
         W = self.weight
         return self.solve_speed(lambda s, p: self.arm_force(s, p) - W - self.body_drag(s),
                                 guess=guess)
@@ -168,6 +231,18 @@ class SwimmingModel:
         """Horizontal speed u [m s-1] (Eq 4.65-4.66 with arm drag, SPEC §4).
 
         ``sqrt(T0^2 - W^2) = (T0 - F_arm(u)) + D_body(u)``.
+
+        Parameters
+        ----------
+        total_thrust : float, optional
+            T0 [N]; default :meth:`total_thrust`.
+        guess : float, optional
+            Starting speed [m s-1].
+
+        Returns
+        -------
+        float
+            u [m s-1]; NaN when T0 does not exceed the weight in water.
         """
         T0 = self.total_thrust() if total_thrust is None else total_thrust
         W = self.weight
@@ -178,7 +253,13 @@ class SwimmingModel:
                                 guess=guess)
 
     def max_payload(self) -> float:
-        """Maximum lift-off mass in water [kg] = T0 / g (Sec 4.3.9, Tab 5.4-5.5)."""
+        """Maximum lift-off mass in water, T0 / g (Sec 4.3.9, Tab 5.4-5.5).
+
+        Returns
+        -------
+        float
+            Mass [kg].
+        """
         return self.total_thrust() / GRAVITY
 
 
@@ -223,7 +304,17 @@ def swimming_performance(model: SwimmingModel, guess: tuple[float, float] | None
                          ) -> SwimmingPerformance:
     """Solve the vertical speed, horizontal speed and payload of a model (Sec 4.3.9).
 
-    *guess* = (v, u) [m s-1] starts the solvers (e.g. from a neighbouring stroke frequency).
+    Parameters
+    ----------
+    model : SwimmingModel
+        The crinoid and its arm's kinematics.
+    guess : tuple of float, optional
+        (v, u) [m s-1] to start the solvers (e.g. from a neighbouring stroke frequency).
+
+    Returns
+    -------
+    SwimmingPerformance
+        T0, the arm and body drag and the forces at v, the weight, v, u and the payload.
     """
     T0 = model.total_thrust()
     v = model.vertical_speed(None if guess is None else guess[0])
