@@ -102,3 +102,39 @@ def test_no_library_function_switches_the_matplotlib_backend():
             found += [f"{path.relative_to(PACKAGE)}:{node.lineno} {n}" for n in names
                       if "pyplot" in n or n.endswith(("matplotlib.use", "switch_backend"))]
     assert not found, found
+
+
+#: Step packages whose public functions all document their parameters and results.
+DOCUMENTED = ("kinematics", "morphology", "performance")
+
+
+@pytest.mark.parametrize("package", DOCUMENTED)
+def test_public_functions_have_parameters_and_returns_sections(package):
+    """Every public function or method with arguments has a NumPy ``Parameters`` section,
+    and every one that returns a value (properties aside) a ``Returns`` section."""
+    import ast
+
+    missing = []
+    for path in sorted((PACKAGE / package).rglob("*.py")):
+
+        def visit(nodes: list, prefix: str = "", path: Path = path) -> None:
+            for node in nodes:
+                if isinstance(node, ast.ClassDef) and not node.name.startswith("_"):
+                    visit(node.body, f"{node.name}.")
+                if not isinstance(node, ast.FunctionDef) or node.name.startswith("_"):
+                    continue
+                a = node.args
+                args = [x.arg for x in a.args + a.kwonlyargs if x.arg not in ("self", "cls")]
+                args += [x.arg for x in (a.vararg, a.kwarg) if x is not None]
+                doc = ast.get_docstring(node) or ""
+                prop = any(isinstance(d, ast.Name) and d.id.endswith("property")
+                           for d in node.decorator_list)
+                returns = node.returns is not None and ast.unparse(node.returns) != "None"
+                where = f"{path.relative_to(PACKAGE)}::{prefix}{node.name}"
+                if args and "Parameters\n" not in doc:
+                    missing.append(f"{where} (Parameters)")
+                if returns and not prop and "Returns\n" not in doc:
+                    missing.append(f"{where} (Returns)")
+
+        visit(ast.parse(path.read_text(encoding="utf-8")).body)
+    assert not missing, missing

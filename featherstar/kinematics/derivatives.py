@@ -11,7 +11,18 @@ from .._typing import ArrayLike, FloatArray
 
 
 def wrap_angle(a: ArrayLike) -> FloatArray:
-    """Wrap angles [rad] into [-pi, pi)."""
+    """Wrap angles into [-pi, pi).
+
+    Parameters
+    ----------
+    a : array_like
+        Angles [rad].
+
+    Returns
+    -------
+    ndarray
+        The same angles in [-pi, pi) [rad].
+    """
     return (np.asarray(a) + np.pi) % (2.0 * np.pi) - np.pi
 
 
@@ -24,6 +35,11 @@ def circular_moving_average(values: ArrayLike, passes: int = 2) -> FloatArray:
         Any quantity sampled over one stroke cycle.
     passes : int
         Number of smoothing passes (SPEC §3 ``smooth_passes``, default 2).
+
+    Returns
+    -------
+    ndarray
+        The smoothed values, same shape.
     """
     out = np.asarray(values, dtype=float)
     for _ in range(int(passes)):
@@ -36,6 +52,18 @@ def circular_angle_average(angles: ArrayLike, passes: int = 2) -> FloatArray:
 
     Each angle is averaged with its neighbours expressed on its own branch, so a cycle whose
     last frame differs from its first by a full turn is smoothed correctly.
+
+    Parameters
+    ----------
+    angles : array_like, shape (n_frames, ...)
+        Angles over one stroke cycle [rad].
+    passes : int
+        Number of smoothing passes (SPEC §3 ``smooth_passes``, default 2).
+
+    Returns
+    -------
+    ndarray
+        The smoothed angles [rad], on the branches of the input.
     """
     out = np.asarray(angles, dtype=float)
     for _ in range(int(passes)):
@@ -51,15 +79,36 @@ def circular_central_difference(values: ArrayLike, dt: float) -> FloatArray:
     Parameters
     ----------
     values : array_like, shape (n_frames, ...)
+        Any quantity sampled over one stroke cycle.
     dt : float
         Time between frames [s].
+
+    Returns
+    -------
+    ndarray
+        The time derivative, same shape (unit of *values* per second).
     """
     v = np.asarray(values, dtype=float)
     return (np.roll(v, -1, axis=0) - np.roll(v, 1, axis=0)) / (2.0 * dt)
 
 
 def circular_angular_rate(angles: ArrayLike, dt: float) -> FloatArray:
-    """Angular velocity [rad s-1] by circular central differences of angles (Eq 4.28)."""
+    """Angular velocity by circular central differences of angles (Eq 4.28).
+
+    The differences are wrapped into [-pi, pi), so a full turn between frames is no rate.
+
+    Parameters
+    ----------
+    angles : array_like, shape (n_frames, ...)
+        Angles over one stroke cycle [rad].
+    dt : float
+        Time between frames [s].
+
+    Returns
+    -------
+    ndarray
+        Angular velocity [rad s-1], same shape.
+    """
     a = np.asarray(angles, dtype=float)
     fwd = wrap_angle(np.roll(a, -1, axis=0) - a)
     bwd = wrap_angle(a - np.roll(a, 1, axis=0))

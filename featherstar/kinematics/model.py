@@ -97,6 +97,16 @@ class ArmKinematics:
 
         All derivatives are linear in 1/dt, so velocities scale with fps and accelerations
         with fps squared; this equals recomputing the kinematics with the new time step.
+
+        Parameters
+        ----------
+        fps : float
+            Replay frame rate [s-1] (> 0).
+
+        Returns
+        -------
+        ArmKinematics
+            The same positions and angles with the rescaled time step and derivatives.
         """
         if not np.isfinite(fps) or fps <= 0:
             raise InputError(f"frame rate must be positive, got {fps}", variable="fps")
@@ -124,6 +134,16 @@ def kinematics_from_positions(slicing_points: ArrayLike, lengths: ArrayLike, dt:
         Time between frames [s].
     smooth_passes : int
         Moving-average passes (0 disables smoothing).
+
+    Returns
+    -------
+    ArmKinematics
+        Centres, angles and their first and second time derivatives per segment and frame.
+
+    Raises
+    ------
+    InputError
+        Fewer than :data:`MIN_FRAMES` frames, or a non-positive time step.
     """
     S = np.asarray(slicing_points, dtype=float)
     if S.shape[0] < MIN_FRAMES:
@@ -145,9 +165,21 @@ def kinematics_from_positions(slicing_points: ArrayLike, lengths: ArrayLike, dt:
 
 def positions_from_angles(angles: ArrayLike, lengths: ArrayLike,
                           base: ArrayLike = (0.0, 0.0)) -> FloatArray:
-    """Joint positions [m] of a chain of segments from their orientations [rad] and lengths [m].
+    """Joint positions of a chain of segments from their orientations and lengths.
 
-    Returns shape (n_frames, n_seg + 1, 2), the first joint at *base*.
+    Parameters
+    ----------
+    angles : array_like (n_frames, n_seg)
+        Segment orientations [rad] from the x axis.
+    lengths : array_like (n_seg,)
+        Segment lengths [m].
+    base : array_like (2,)
+        Position of the first joint [m].
+
+    Returns
+    -------
+    ndarray (n_frames, n_seg + 1, 2)
+        Joint positions [m], the first joint at *base*.
     """
     a = np.asarray(angles, dtype=float)
     lengths = np.asarray(lengths, dtype=float)
@@ -162,13 +194,43 @@ def kinematics_from_angles(angles: ArrayLike, lengths: ArrayLike, dt: float, *,
     """Rebuild positions from segment angles and derive the kinematics (Sec 4.2.2, SPEC §3).
 
     Used after cycle averaging, where angles are averaged and positions rebuilt.
+
+    Parameters
+    ----------
+    angles : array_like (n_frames, n_seg)
+        Segment orientations [rad].
+    lengths : array_like (n_seg,)
+        Segment lengths [m].
+    dt : float
+        Time between frames [s].
+    smooth_passes : int
+        Moving-average passes (SPEC §3).
+    base : array_like (2,)
+        Position of the first joint [m].
+
+    Returns
+    -------
+    ArmKinematics
     """
     return kinematics_from_positions(positions_from_angles(angles, lengths, base), lengths, dt,
                                      smooth_passes=smooth_passes)
 
 
 def mean_arm_length(arm: TrackedArm, *, smoothing: float = 1e-4) -> float:
-    """Mean spline length [m] of a tracked arm over its frames (Eq 4.30 for one arm)."""
+    """Mean spline length of a tracked arm over its frames (Eq 4.30 for one arm).
+
+    Parameters
+    ----------
+    arm : TrackedArm
+        Tracked points of one cycle [m].
+    smoothing : float
+        Spline smoothing weight (see :func:`fit_arm_splines`).
+
+    Returns
+    -------
+    float
+        Length [m].
+    """
     return float(fit_arm_splines(arm.xy, smoothing=smoothing).length.mean())
 
 
@@ -188,6 +250,11 @@ def arm_kinematics(arm: TrackedArm, brachial_lengths: ArrayLike, *, fps: float |
         Moving-average passes (SPEC §3).
     smoothing : float
         Spline smoothing weight (see :func:`fit_arm_splines`).
+
+    Returns
+    -------
+    ArmKinematics
+        Kinematics of the arm sliced into the brachials.
     """
     splines = fit_arm_splines(arm.xy, smoothing=smoothing)
     splines = splines.scaled(np.full(splines.n_frames, splines.length.mean()))

@@ -96,7 +96,22 @@ class TrackedPoints:
     source: str | None = None
 
     def arm(self, name: str | None = None) -> TrackedArm:
-        """Return arm *name*, or the only / first arm when *name* is None."""
+        """Return arm *name*, or the only / first arm when *name* is None.
+
+        Parameters
+        ----------
+        name : str, optional
+            Arm name as in the file's ``arm`` column.
+
+        Returns
+        -------
+        TrackedArm
+
+        Raises
+        ------
+        InputError
+            No arm of that name (the message lists the arms).
+        """
         if name is None:
             return next(iter(self.arms.values()))
         try:
@@ -291,7 +306,22 @@ def _assemble_arm(name: str, frame: IntArray, point: IntArray, xy: FloatArray, f
 
 def format_tracks(arms: Iterable[TrackedArm], *, fps: float,
                   metadata: Mapping[str, object] | None = None) -> str:
-    """Render arms as tracked-points CSV text (inverse of :func:`read_tracks`)."""
+    """Render arms as tracked-points CSV text (inverse of :func:`read_tracks`).
+
+    Parameters
+    ----------
+    arms : iterable of TrackedArm
+        The arms; points that are not finite are left out.
+    fps : float
+        Frame rate [s-1], written as the ``# fps:`` header.
+    metadata : mapping, optional
+        Further ``# key: value`` header lines.
+
+    Returns
+    -------
+    str
+        The CSV text (columns :data:`COLUMNS`, positions in m).
+    """
     lines = ["# featherstar tracked points v1", f"# fps: {fps:g}"]
     for key, value in (metadata or {}).items():
         if key != "fps":
@@ -307,5 +337,22 @@ def format_tracks(arms: Iterable[TrackedArm], *, fps: float,
 
 def write_tracks(path: PathLike, arms: Iterable[TrackedArm], *, fps: float,
                  metadata: Mapping[str, object] | None = None) -> Path:
-    """Write arms to a tracked-points CSV file atomically."""
+    """Write arms to a tracked-points CSV file atomically.
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file.
+    arms : iterable of TrackedArm
+        The arms.
+    fps : float
+        Frame rate [s-1].
+    metadata : mapping, optional
+        Further header lines (:func:`format_tracks`).
+
+    Returns
+    -------
+    Path
+        *path*.
+    """
     return write_text_atomic(path, format_tracks(arms, fps=fps, metadata=metadata))

@@ -78,16 +78,37 @@ class StrokeParameters:
     p: float = 0.4
 
     def as_array(self) -> FloatArray:
-        """The parameters as an array, in field order."""
+        """The parameters as an array, in field order.
+
+        Returns
+        -------
+        ndarray (8,)
+        """
         return np.array([getattr(self, f.name) for f in fields(self)])
 
     @classmethod
     def from_array(cls, x: ArrayLike) -> StrokeParameters:
-        """Parameters from an array in field order (inverse of :meth:`as_array`)."""
+        """Parameters from an array in field order (inverse of :meth:`as_array`).
+
+        Parameters
+        ----------
+        x : array_like (8,)
+            Values in field order.
+
+        Returns
+        -------
+        StrokeParameters
+        """
         return cls(*map(float, x))
 
     def as_dict(self) -> dict[str, float]:
-        """The parameters by field name."""
+        """The parameters by field name.
+
+        Returns
+        -------
+        dict
+            ``{field: value}``.
+        """
         return asdict(self)
 
 
@@ -104,6 +125,18 @@ def phase_warp(tau: ArrayLike, p: float, iterations: int = 30) -> FloatArray:
         Phase of the cycle, t / T.
     p : float
         Fraction of the cycle spent in w in [0, 1/2] (the backward sweep at the arm base).
+    iterations : int
+        Newton steps of the inversion.
+
+    Returns
+    -------
+    ndarray
+        Warped phase w, same shape as *tau* (whole cycles kept).
+
+    Raises
+    ------
+    InputError
+        When |p - 1/2| >= 1/pi (the warp would not be monotone).
     """
     if abs(p - 0.5) >= 1.0 / np.pi:
         raise InputError(f"power-stroke fraction {p} outside the warp's range", variable="p")
@@ -128,6 +161,11 @@ def tangent_angle(params: StrokeParameters, s_frac: ArrayLike, tau: ArrayLike) -
         Position along the arm s / L.
     tau : array_like
         Phase t / T; broadcast against s_frac.
+
+    Returns
+    -------
+    ndarray
+        Tangent angle [rad] from the x axis, the broadcast shape.
     """
     x = np.asarray(s_frac, dtype=float)
     amp = params.A0 + (params.A1 - params.A0) * x**params.r
@@ -141,6 +179,24 @@ def stroke_points(params: StrokeParameters, *, frames: int = FRAMES, arm_length:
 
     The tangent angle is integrated along the arc length with the trapezoidal rule on
     ``substeps`` sub-intervals between tracked points.
+
+    Parameters
+    ----------
+    params : StrokeParameters
+        The stroke's shape parameters.
+    frames : int
+        Frames of the cycle.
+    arm_length : float
+        Arm length [m].
+    n_points : int
+        Tracked points along the arm (base and tip included).
+    substeps : int
+        Integration sub-intervals between two tracked points.
+
+    Returns
+    -------
+    ndarray (frames, n_points, 2)
+        Points [m], the base at the origin.
     """
     n_fine = (n_points - 1) * substeps + 1
     s = np.linspace(0.0, 1.0, n_fine)
@@ -158,8 +214,18 @@ def stroke_arm(params: StrokeParameters, *, fps: float = FPS, **kwargs: int | fl
                ) -> TrackedArm:
     """The parametric stroke as a :class:`TrackedArm` (one right arm, id "R").
 
-    *kwargs* (``frames``, ``arm_length``, ``n_points``, ``substeps``) go to
-    :func:`stroke_points`.
+    Parameters
+    ----------
+    params : StrokeParameters
+        The stroke's shape parameters.
+    fps : float
+        Frame rate of the recording [s-1].
+    **kwargs
+        ``frames``, ``arm_length``, ``n_points``, ``substeps`` of :func:`stroke_points`.
+
+    Returns
+    -------
+    TrackedArm
     """
     xy = stroke_points(params, **kwargs)
     return TrackedArm(arm="R", frames=np.arange(xy.shape[0]), xy=xy, fps=float(fps))
@@ -180,8 +246,17 @@ def stroke_descriptors(kin: ArmKinematics, *, speed: float = REFERENCE_SPEED,
         Swimming speed [m s-1] for the thrust-related descriptors (power-stroke fraction:
         frames where more than 40 % of the brachials can thrust, Sec 5.2; non-thrusting
         fraction: the proximal share of the arm that never meets the unfold condition).
+    unfold_ratio : float
+        Pinnule unfold ratio of the thrust condition (Sec 4.2.3: 0.6).
     soft : bool
         Smooth (tanh) versions of the counting descriptors, for fitting.
+
+    Returns
+    -------
+    dict
+        The descriptors of :data:`DESCRIPTORS` and ``angular_velocity_peak_position``
+        (velocities m s-1, acceleration m s-2, angular velocity rad s-1, fractions and
+        positions 0-1).
     """
     u = kin.velocity
     rel_back = -(u[..., 1] + speed)
@@ -215,7 +290,19 @@ def stroke_descriptors(kin: ArmKinematics, *, speed: float = REFERENCE_SPEED,
 
 
 def descriptor_residuals(kin: ArmKinematics) -> dict[str, dict[str, float | str]]:
-    """Measured descriptors next to their published targets."""
+    """Measured descriptors next to their published targets.
+
+    Parameters
+    ----------
+    kin : ArmKinematics
+        Kinematics of the stroke at its recorded frame rate.
+
+    Returns
+    -------
+    dict
+        Per descriptor ``target``, ``model`` and ``residual`` (model - target); the peak
+        position has a textual target (">= 0.75") and no residual.
+    """
     d = stroke_descriptors(kin)
     return {n: {"target": DESCRIPTORS[n], "model": d[n], "residual": d[n] - DESCRIPTORS[n]}
             for n in DESCRIPTORS} | {

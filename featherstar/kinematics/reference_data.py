@@ -19,22 +19,51 @@ PARAMS_NAME = "reference_stroke.toml"
 
 
 def data_dir() -> Path:
-    """Folder of the package's embedded data."""
+    """Folder of the package's embedded data.
+
+    Returns
+    -------
+    Path
+        ``featherstar/data``.
+    """
     return Path(str(resources.files("featherstar").joinpath("data")))
 
 
 def reference_tracks_path() -> Path:
-    """Path of the shipped reference-stroke tracked-points file."""
+    """Path of the shipped reference-stroke tracked-points file.
+
+    Returns
+    -------
+    Path
+    """
     return data_dir() / TRACKS_NAME
 
 
 def load_reference_tracks() -> TrackedPoints:
-    """Read the shipped reference stroke (the same reader as a user's file)."""
+    """Read the shipped reference stroke (the same reader as a user's file).
+
+    Returns
+    -------
+    TrackedPoints
+        One right arm, "R".
+    """
     return read_tracks(reference_tracks_path())
 
 
 def load_reference_parameters(path: PathLike | None = None) -> tuple[StrokeParameters, dict]:
-    """Fitted stroke parameters and the stored descriptor residuals."""
+    """Fitted stroke parameters and the stored descriptor residuals.
+
+    Parameters
+    ----------
+    path : str or Path, optional
+        A stroke TOML (``[parameters]``, ``[descriptors.*]``); default the shipped one.
+
+    Returns
+    -------
+    params : StrokeParameters
+    descriptors : dict
+        The ``[descriptors]`` tables (target, model, residual per descriptor).
+    """
     path = Path(path) if path else data_dir() / PARAMS_NAME
     data = tomllib.loads(path.read_text(encoding="utf-8"))
     return StrokeParameters(**data["parameters"]), data.get("descriptors", {})
@@ -67,6 +96,11 @@ def write_reference(params: StrokeParameters, residuals: dict, out_dir: PathLike
         File stem: ``<name>.toml`` and ``<name>.csv``.
     extra : dict, optional
         More top-level scalar keys (e.g. the descriptor misfit).
+
+    Returns
+    -------
+    toml, csv : Path
+        ``<name>.toml`` and ``<name>.csv`` in *out_dir*.
     """
     out = Path(out_dir) if out_dir else data_dir()
     lines = ["# Reference stroke of the parametric arm model (SPEC §3), fitted by",

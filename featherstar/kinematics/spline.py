@@ -69,18 +69,51 @@ class ArmSplines:
         return self.s_table[:, -1]
 
     def points(self, u: ArrayLike) -> FloatArray:
-        """Curve points [m] at parameters u of shape (n_frames, k) -> (n_frames, k, 2)."""
+        """Curve points at spline parameters.
+
+        Parameters
+        ----------
+        u : array_like (n_frames, k)
+            Parameters in [0, 1] per frame.
+
+        Returns
+        -------
+        ndarray (n_frames, k, 2)
+            Points [m].
+        """
         return np.einsum("fkb,fbc->fkc", _basis(self.knots, u), self.coef)
 
     def tangents(self, u: ArrayLike) -> FloatArray:
-        """dr/du [m] at parameters u of shape (n_frames, k) -> (n_frames, k, 2)."""
+        """Derivative dr/du of the curves at spline parameters.
+
+        Parameters
+        ----------
+        u : array_like (n_frames, k)
+            Parameters in [0, 1] per frame.
+
+        Returns
+        -------
+        ndarray (n_frames, k, 2)
+            dr/du [m].
+        """
         return np.einsum("fkb,fbc->fkc", _basis(self.knots, u, 1), self.coef)
 
     def _speed(self, u: ArrayLike) -> FloatArray:
         return np.linalg.norm(self.tangents(u), axis=-1)
 
     def arc_length(self, u: ArrayLike) -> FloatArray:
-        """Arc length s(u) [m] from the base, u of shape (n_frames, k) (Eq 4.24)."""
+        """Arc length s(u) from the base (Eq 4.24).
+
+        Parameters
+        ----------
+        u : array_like (n_frames, k)
+            Parameters, clipped to [0, 1].
+
+        Returns
+        -------
+        ndarray (n_frames, k)
+            Arc length [m] (Gauss-Legendre from the nearest table node).
+        """
         u = np.clip(np.asarray(u, dtype=float), 0.0, 1.0)
         i = np.clip(np.searchsorted(self.u_table, u, side="right") - 1, 0, self.u_table.size - 2)
         u0 = self.u_table[i]
@@ -95,6 +128,20 @@ class ArmSplines:
 
         Initial guess from the arc-length table, then Newton iterations on s(u) - s = 0 until
         the arc-length residual is below *tol* [m] (the thesis asks 1e-6 m, Sec 4.2.1).
+
+        Parameters
+        ----------
+        s : array_like (k,) or (n_frames, k)
+            Arc lengths [m], clipped to each curve's length.
+        tol : float
+            Arc-length tolerance [m].
+        max_iter : int
+            Newton iterations at most.
+
+        Returns
+        -------
+        ndarray (n_frames, k)
+            Parameters u in [0, 1].
         """
         s = np.asarray(s, dtype=float)
         if s.ndim == 1:
@@ -114,11 +161,32 @@ class ArmSplines:
         return u
 
     def at_arc_length(self, s: ArrayLike) -> FloatArray:
-        """Curve points [m] at arc lengths s [m] (shape (k,) or (n_frames, k))."""
+        """Curve points at arc lengths from the base.
+
+        Parameters
+        ----------
+        s : array_like (k,) or (n_frames, k)
+            Arc lengths [m].
+
+        Returns
+        -------
+        ndarray (n_frames, k, 2)
+            Points [m].
+        """
         return self.points(self.parameter_at(s))
 
     def scaled(self, target_length: ArrayLike) -> ArmSplines:
-        """Scale each frame's curve about its base point to *target_length* [m] (Eq 4.23)."""
+        """Scale each frame's curve about its base point to a target length (Eq 4.23).
+
+        Parameters
+        ----------
+        target_length : array_like (n_frames,)
+            Arc length of each scaled curve [m].
+
+        Returns
+        -------
+        ArmSplines
+        """
         k = np.asarray(target_length, dtype=float) / self.length
         base = self.coef[:, :1, :]
         coef = base + k[:, None, None] * (self.coef - base)
@@ -208,7 +276,17 @@ def slice_arm(splines: ArmSplines, brachial_lengths: ArrayLike) -> FloatArray:
 def segment_angles(slicing_points: ArrayLike) -> FloatArray:
     """Orientation phi [rad] of each segment chord (Eq 4.28 with atan2, SPEC §3).
 
-    Unwrapped along the arm and in time. Shape (n_frames, n_seg).
+    Unwrapped along the arm and in time.
+
+    Parameters
+    ----------
+    slicing_points : array_like (n_frames, n_seg + 1, 2)
+        Joint positions [m].
+
+    Returns
+    -------
+    ndarray (n_frames, n_seg)
+        Segment orientations [rad] from the x axis.
     """
     S = np.asarray(slicing_points)
     d = np.diff(S, axis=1)
