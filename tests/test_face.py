@@ -105,7 +105,8 @@ def test_no_library_function_switches_the_matplotlib_backend():
 
 
 #: Step packages whose public functions all document their parameters and results.
-DOCUMENTED = ("kinematics", "morphology", "performance")
+DOCUMENTED = ("seawater", "morphology", "kinematics", "hydrodynamics", "performance",
+              "dynamics", "energetics")
 
 
 @pytest.mark.parametrize("package", DOCUMENTED)

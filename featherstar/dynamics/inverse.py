@@ -24,7 +24,18 @@ MOMENT_MODELS = get_args(Moment)
 
 
 def cross2(a: FloatArray, b: FloatArray) -> FloatArray:
-    """z-component of the 2-D cross product a x b (arrays with last axis 2)."""
+    """z-component of the 2-D cross product a x b.
+
+    Parameters
+    ----------
+    a, b : ndarray (..., 2)
+        Vectors (broadcast together).
+
+    Returns
+    -------
+    ndarray (...)
+        ``a_x b_y - a_y b_x``.
+    """
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
 
@@ -37,6 +48,18 @@ def thesis_moment(r: FloatArray, force: FloatArray) -> FloatArray:
     Not a moment: unlike the cross product ``x R_y - y R_x`` it changes when the axes are
     rotated, and joint work computed with it does not balance the work of the external forces.
     Kept only to reproduce the thesis's printed moments (``moment="thesis"``).
+
+    Parameters
+    ----------
+    r : ndarray (..., 2)
+        Centre of mass to joint [m].
+    force : ndarray (..., 2)
+        Joint reaction R [N].
+
+    Returns
+    -------
+    ndarray (...)
+        ``R_x y + R_y x`` [N m].
     """
     return force[..., 0] * r[..., 1] + force[..., 1] * r[..., 0]
 
@@ -45,7 +68,19 @@ def added_mass(crinoid: VirtualCrinoid, kin: ArmKinematics) -> np.ndarray:
     """Added mass of each segment [kg] = rho V |sin Phi| (Eq 4.75-4.76 corrected, SPEC §5).
 
     Phi is the angle between the segment axis and its acceleration; V the segment volume
-    (brachial plus pinnules). Shape (n_frames, n_seg).
+    (brachial plus pinnules).
+
+    Parameters
+    ----------
+    crinoid : VirtualCrinoid
+        Segment volumes and water density.
+    kin : ArmKinematics
+        Segment axes and accelerations.
+
+    Returns
+    -------
+    ndarray (n_frames, n_seg)
+        Added mass [kg].
     """
     acc = kin.acceleration
     norm = np.linalg.norm(acc, axis=-1)
@@ -67,6 +102,11 @@ def moment_of_inertia(crinoid: VirtualCrinoid, pose: BoolArray,
         True where the pinnules are unfolded.
     mass_factor : array_like
         Inertial over structural mass (1 + added / in-air mass), broadcast to (n_frames, n_seg).
+
+    Returns
+    -------
+    ndarray (n_frames, n_seg)
+        Moment of inertia [kg m2].
     """
     rho = crinoid.organism_density
     l = crinoid.brachial_length
@@ -127,6 +167,12 @@ def inverse_dynamics(kin: ArmKinematics, crinoid: VirtualCrinoid, fluid_force: A
         ``"cross"`` (SPEC §5): moments of the joint reactions as true cross products r x R;
         ``"thesis"``: Eq 4.71 as printed (:func:`thesis_moment`), a reproduction device that
         breaks the work balance.
+
+    Returns
+    -------
+    JointLoads
+        Proximal joint forces [N] and moments [N m], segment masses [kg] and moments of
+        inertia [kg m2], per frame and segment.
     """
     if moment not in MOMENT_MODELS:
         from ..errors import InputError
@@ -156,8 +202,18 @@ def inverse_dynamics(kin: ArmKinematics, crinoid: VirtualCrinoid, fluid_force: A
 def joint_angular_velocity(kin: ArmKinematics, omega: Omega = "joint") -> np.ndarray:
     """Angular velocity used for joint power [rad s-1] (SPEC §5).
 
-    ``"joint"``: omega_i - omega_(i-1) with omega_(-1) = 0 (the body does not rotate),
-    Winter (2009); ``"segment"``: the segment's own omega, Eq 4.81 as printed.
+    Parameters
+    ----------
+    kin : ArmKinematics
+        Segment angular velocities.
+    omega : {"joint", "segment"}
+        ``"joint"``: omega_i - omega_(i-1) with omega_(-1) = 0 (the body does not rotate),
+        Winter (2009); ``"segment"``: the segment's own omega, Eq 4.81 as printed.
+
+    Returns
+    -------
+    ndarray (n_frames, n_seg)
+        Angular velocity [rad s-1].
     """
     if omega == "segment":
         return kin.omega

@@ -25,5 +25,10 @@ def oxygen_consumption_to_cal_per_day(rate_mg_o2_per_g_h: ArrayLike,
         Oxygen consumption [mg O2 g-1 h-1].
     mass_g : array_like
         Body mass [g].
+
+    Returns
+    -------
+    ndarray
+        Cost [cal d-1] (3.3 cal per mg O2).
     """
     return np.asarray(rate_mg_o2_per_g_h) * np.asarray(mass_g) * CAL_PER_MG_O2 * 24.0

@@ -29,7 +29,11 @@ class MRVResult:
     def as_dict(self) -> dict:
         """The MRV in reporting units (speeds [mm s-1], energy [cal h-1], COT [cal g-1 km-1]).
 
-        With the fit coefficients (``fit``) and the index of the sweep row of least COT.
+        Returns
+        -------
+        dict
+            ``v_mrv_mm_s``, ``u_mrv_mm_s``, ``energy_mrv_cal_h``, the two COT, the fit
+            coefficients (``fit``) and the index of the sweep row of least COT.
         """
         return {"v_mrv_mm_s": self.v_mrv * 1e3, "u_mrv_mm_s": self.u_mrv * 1e3,
                 "energy_mrv_cal_h": self.energy_mrv,
@@ -56,6 +60,16 @@ def maximum_range_velocity(v: ArrayLike, u: ArrayLike, energy: ArrayLike,
         Energy per hour [cal h-1].
     mass_g : float
         Body mass in air [g] (for COT per distance).
+
+    Returns
+    -------
+    MRVResult
+
+    Raises
+    ------
+    InputError
+        Arrays of different shapes, fewer than two usable rows, or an energy that does not
+        increase with speed.
     """
     v, u, E = (np.asarray(x, dtype=float) for x in (v, u, energy))
     if not (v.shape == u.shape == E.shape) or v.ndim != 1:

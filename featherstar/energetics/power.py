@@ -23,6 +23,11 @@ def joint_power(loads: JointLoads, kin: ArmKinematics, omega: Omega = "joint") -
     kin : ArmKinematics
     omega : {"joint", "segment"}
         Joint angular velocity omega_i - omega_(i-1) (default) or the segment's own omega.
+
+    Returns
+    -------
+    ndarray (n_frames, n_joints)
+        Power [W].
     """
     return np.abs(loads.moment * joint_angular_velocity(kin, omega))
 
@@ -40,6 +45,11 @@ def energy_per_hour(power: ArrayLike, arms: int, muscle_efficiency: float = 0.25
         Number of arms.
     muscle_efficiency : float
         Muscle efficiency eta (Hill 1950: 0.25).
+
+    Returns
+    -------
+    float
+        Energy [cal h-1].
     """
     mean_w = float(np.asarray(power).sum(axis=1).mean())
     return joule_per_s_to_cal_per_h(arms * mean_w / muscle_efficiency)
@@ -49,10 +59,24 @@ def work_balance(loads: JointLoads, kin: ArmKinematics, fluid_force: ArrayLike,
                  gravity_force: ArrayLike) -> dict:
     """Work over one cycle in the body frame (SPEC §5 check).
 
-    Returns the signed joint work with the joint omega, ``sum M_p (omega_i - omega_(i-1)) dt``,
-    and the work of the fluid and gravity forces on the segments along their body-frame
-    velocities. For constant segment masses the joint work equals minus the external work
-    (kinetic energy returns to its start over a cycle); ``residual`` is their relative misfit.
+    For constant segment masses the joint work equals minus the external work (kinetic
+    energy returns to its start over a cycle).
+
+    Parameters
+    ----------
+    loads : JointLoads
+        Joint moments from :func:`featherstar.dynamics.inverse_dynamics`.
+    kin : ArmKinematics
+        Segment velocities and angular velocities.
+    fluid_force, gravity_force : ndarray (n_frames, n_seg, 2)
+        External forces on each segment [N].
+
+    Returns
+    -------
+    dict
+        ``joint_work_J`` (signed, with the joint omega: ``sum M_p (omega_i - omega_(i-1))
+        dt``), ``external_work_J`` (fluid and gravity forces along the body-frame
+        velocities) and ``residual`` (their relative misfit).
     """
     dt = kin.dt
     joint = float((loads.moment * joint_angular_velocity(kin, "joint")).sum() * dt)

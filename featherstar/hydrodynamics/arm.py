@@ -64,9 +64,21 @@ class HydroOptions:
 
 
 def relative_velocity(kin: ArmKinematics, swim_speed: float) -> np.ndarray:
-    """Segment velocity relative to still water [m s-1], shape (n_frames, n_seg, 2).
+    """Segment velocity relative to still water (SPEC §4).
 
-    The body-frame velocity plus the swimming velocity (0, v) (SPEC §4).
+    The body-frame velocity plus the swimming velocity (0, v).
+
+    Parameters
+    ----------
+    kin : ArmKinematics
+        Segment kinematics in the body frame.
+    swim_speed : float
+        Swimming speed along +y [m s-1].
+
+    Returns
+    -------
+    ndarray (n_frames, n_seg, 2)
+        Velocity [m s-1].
     """
     w = kin.velocity.copy()
     w[..., 1] += swim_speed
@@ -86,6 +98,11 @@ def pinnule_pose(kin: ArmKinematics, swim_speed: float, unfold_ratio: float = 0.
         Swimming speed along +y [m s-1].
     unfold_ratio : float
         0.6 in the thesis.
+
+    Returns
+    -------
+    ndarray of bool (n_frames, n_seg)
+        True where the pinnules are unfolded.
     """
     w = relative_velocity(kin, swim_speed)
     backward = -w[..., 1]
@@ -256,6 +273,22 @@ def soft_pinnule_pose(kin: ArmKinematics, swim_speed: float, unfold_ratio: float
     ``m = min(b, b - unfold_ratio |w_x|)`` (b the backward speed relative to the fluid) lets a
     least-squares fit see gradients. :func:`arm_forces` blends the unfolded and folded forces
     with it. Not used by the analysis itself.
+
+    Parameters
+    ----------
+    kin : ArmKinematics
+        Segment kinematics.
+    swim_speed : float
+        Swimming speed along +y [m s-1].
+    unfold_ratio : float
+        0.6 in the thesis.
+    width : float
+        Width of the tanh step [m s-1].
+
+    Returns
+    -------
+    ndarray (n_frames, n_seg)
+        Unfolded share in [0, 1].
     """
     w = relative_velocity(kin, swim_speed)
     backward = -w[..., 1]
@@ -316,7 +349,18 @@ class PinnularCrossFlowSum:
         self.columns = np.arange(self.d.shape[1])
 
     def rows(self, segments: ArrayLike) -> PinnularCrossFlowSum:
-        """The sums for one segment-frame per entry of *segments* (segment indices)."""
+        """The sums for one segment-frame per entry of *segments*.
+
+        Parameters
+        ----------
+        segments : array_like of int
+            Segment index of each row.
+
+        Returns
+        -------
+        PinnularCrossFlowSum
+            Rows gathered from this one (sharing its diameter shape).
+        """
         s = np.asarray(segments)
         scale = None if self.scale is None else self.scale[s]
         return PinnularCrossFlowSum(None, None, self.rho, self.nu,

@@ -13,7 +13,20 @@ from .drag import cylinder_axial_force, cylinder_cross_flow_force, stokes_sphere
 
 
 def calyx_drag(crinoid: VirtualCrinoid, speed: ArrayLike) -> FloatArray:
-    """Stokes drag of the calyx sphere [N], positive magnitude against motion (Eq 4.56)."""
+    """Stokes drag of the calyx sphere (Eq 4.56).
+
+    Parameters
+    ----------
+    crinoid : VirtualCrinoid
+        Calyx diameter and water viscosity.
+    speed : array_like
+        Swimming speed [m s-1].
+
+    Returns
+    -------
+    ndarray
+        Drag [N], positive against the motion.
+    """
     return -stokes_sphere_drag(speed, crinoid.calyx_diameter, crinoid.dynamic_viscosity)
 
 
@@ -23,6 +36,18 @@ def cirri_drag(crinoid: VirtualCrinoid, speed: ArrayLike) -> FloatArray:
     Each cirral is a cylinder at ``cirri_angle`` to the oral-aboral axis: the flow splits into
     an axial part ``v cos(angle)`` (flat-plate friction) and a normal part ``v sin(angle)``
     (Lamb/Kuemmel); lateral components of the ring of cirri cancel.
+
+    Parameters
+    ----------
+    crinoid : VirtualCrinoid
+        Cirri count, angle and cirral geometry, water properties.
+    speed : array_like
+        Swimming speed [m s-1].
+
+    Returns
+    -------
+    ndarray
+        Drag [N], positive against the motion.
     """
     v = np.asarray(speed, dtype=float)[..., None]
     b = crinoid.cirri_angle
@@ -34,7 +59,20 @@ def cirri_drag(crinoid: VirtualCrinoid, speed: ArrayLike) -> FloatArray:
 
 
 def primibrachial_drag(crinoid: VirtualCrinoid, speed: ArrayLike) -> FloatArray:
-    """Drag of the primibrachials [N]: cylinders lying across the flow (Eq 4.57, 6 F_pri)."""
+    """Drag of the primibrachials: cylinders lying across the flow (Eq 4.57, 6 F_pri).
+
+    Parameters
+    ----------
+    crinoid : VirtualCrinoid
+        Primibrachial count and geometry, water properties.
+    speed : array_like
+        Swimming speed [m s-1].
+
+    Returns
+    -------
+    ndarray
+        Drag [N], positive against the motion.
+    """
     f = cylinder_cross_flow_force(speed, crinoid.primibrachial_diameter,
                                   crinoid.primibrachial_length, crinoid.water_density,
                                   crinoid.kinematic_viscosity)
@@ -44,7 +82,17 @@ def primibrachial_drag(crinoid: VirtualCrinoid, speed: ArrayLike) -> FloatArray:
 def body_drag(crinoid: VirtualCrinoid, speed: ArrayLike) -> FloatArray:
     """Total passive-body drag [N] (calyx + cirri + primibrachials) at swimming speed [m s-1].
 
-    Positive for positive speed (it opposes the motion).
+    Parameters
+    ----------
+    crinoid : VirtualCrinoid
+        The crinoid and its water.
+    speed : array_like
+        Swimming speed [m s-1].
+
+    Returns
+    -------
+    ndarray
+        Drag [N], positive for positive speed (it opposes the motion).
     """
     return calyx_drag(crinoid, speed) + cirri_drag(crinoid, speed) + primibrachial_drag(
         crinoid, speed)

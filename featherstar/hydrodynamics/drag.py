@@ -28,6 +28,11 @@ def reynolds_number(speed: ArrayLike, length: float | FloatArray,
         Characteristic length [m]: diameter for cross flow, length for axial flow.
     kinematic_viscosity : float
         [m2 s-1].
+
+    Returns
+    -------
+    ndarray
+        Re.
     """
     return np.abs(speed) * length / kinematic_viscosity
 
@@ -260,6 +265,11 @@ def cylinder_axial_force(u_axial: ArrayLike, diameter: float | FloatArray,
         [kg m-3].
     kinematic_viscosity : float
         [m2 s-1].
+
+    Returns
+    -------
+    ndarray
+        Force along the axis [N], opposing the axial velocity.
     """
     u = np.asarray(u_axial, dtype=float)
     return (-0.5 * FLAT_PLATE_CD_SQRT_RE * np.pi * density * diameter
@@ -278,5 +288,10 @@ def stokes_sphere_drag(speed: ArrayLike, diameter: float,
         Sphere diameter [m].
     dynamic_viscosity : float
         [Pa s].
+
+    Returns
+    -------
+    ndarray
+        Force [N], opposing the velocity.
     """
     return -3.0 * np.pi * dynamic_viscosity * np.asarray(speed, dtype=float) * diameter

@@ -55,7 +55,14 @@ class SeawaterProperties:
     method: SeawaterMethod
 
     def as_dict(self) -> dict:
-        """The three properties by name; plain floats for scalar input, arrays otherwise."""
+        """The three properties by name; plain floats for scalar input, arrays otherwise.
+
+        Returns
+        -------
+        dict
+            ``density`` [kg m-3], ``dynamic_viscosity`` [Pa s] and ``kinematic_viscosity``
+            [m2 s-1].
+        """
         return {
             "density": self.density,
             "dynamic_viscosity": self.dynamic_viscosity,
