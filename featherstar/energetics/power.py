@@ -52,7 +52,7 @@ def energy_per_hour(power: ArrayLike, arms: int, muscle_efficiency: float = 0.25
         Energy [cal h-1].
     """
     mean_w = float(np.asarray(power).sum(axis=1).mean())
-    return joule_per_s_to_cal_per_h(arms * mean_w / muscle_efficiency)
+    return float(joule_per_s_to_cal_per_h(arms * mean_w / muscle_efficiency))
 
 
 def work_balance(loads: JointLoads, kin: ArmKinematics, fluid_force: ArrayLike,

@@ -9,7 +9,7 @@ Arrays are shaped (n_frames, n_seg) or (n_frames, n_seg, 2); pinnulars add an ax
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TypedDict, get_args
+from typing import Any, TypedDict, get_args
 
 import numpy as np
 
@@ -319,8 +319,17 @@ class PinnularCrossFlowSum:
         Water density [kg m-3] and kinematic viscosity [m2 s-1].
     """
 
+    #: Sorted diameters and lengths (n_seg, n_p), and the prefix sums (n_seg, n_p + 1).
+    d: np.ndarray
+    length: np.ndarray
+    p1: np.ndarray
+    p2: np.ndarray
+    #: Thickest diameter per row and the common shape (None when not separable).
+    scale: np.ndarray | None
+    shape: np.ndarray | None
+
     def __init__(self, diameter: ArrayLike | None, length: ArrayLike | None, rho: float,
-                 nu: float, *, _rows: tuple[np.ndarray | None, ...] | None = None) -> None:
+                 nu: float, *, _rows: tuple[Any, ...] | None = None) -> None:
         if _rows is not None:  # a gathered copy for given segment-frames (see :meth:`rows`)
             self.d, self.length, self.p1, self.p2, self.scale, self.shape = _rows
         else:
@@ -372,16 +381,17 @@ class PinnularCrossFlowSum:
         a = np.abs(u)
         x = a / self.nu
         n_p = self.d.shape[1]
-        if self.shape is not None:
-            xs = x * self.scale  # Re of each row's thickest pinnular
+        shape, scale, log_shape = self.shape, self.scale, self.log_shape
+        if shape is not None and scale is not None and log_shape is not None:
+            xs = x * scale  # Re of each row's thickest pinnular
             with np.errstate(divide="ignore"):
-                k = np.searchsorted(-self.shape, -1.0 / xs, side="right")
+                k = np.searchsorted(-shape, -1.0 / xs, side="right")
             rows = np.flatnonzero(k < n_p)
             if rows.size:
                 low = self.columns >= k[rows, None]
                 with np.errstate(divide="ignore", invalid="ignore"):
                     # ln Re = ln xs + ln(shape); Re = 0 gives -inf and c_d Re = 0
-                    lamb = lamb_cd_re_of_log(np.log(xs[rows])[:, None] + self.log_shape)
+                    lamb = lamb_cd_re_of_log(np.log(xs[rows])[:, None] + log_shape)
         else:
             re = x[:, None] * self.d
             kummel = re >= 1.0

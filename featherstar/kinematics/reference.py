@@ -22,6 +22,7 @@ hydrodynamics for its thrust and speed targets, lives next to the locomotion cha
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, fields
+from typing import Any
 
 import numpy as np
 
@@ -99,7 +100,7 @@ class StrokeParameters:
         -------
         StrokeParameters
         """
-        return cls(*map(float, x))
+        return cls(*(float(v) for v in np.asarray(x, dtype=float).ravel()))
 
     def as_dict(self) -> dict[str, float]:
         """The parameters by field name.
@@ -210,8 +211,7 @@ def stroke_points(params: StrokeParameters, *, frames: int = FRAMES, arm_length:
     return xy[:, ::substeps]
 
 
-def stroke_arm(params: StrokeParameters, *, fps: float = FPS, **kwargs: int | float
-               ) -> TrackedArm:
+def stroke_arm(params: StrokeParameters, *, fps: float = FPS, **kwargs: Any) -> TrackedArm:
     """The parametric stroke as a :class:`TrackedArm` (one right arm, id "R").
 
     Parameters
@@ -289,7 +289,7 @@ def stroke_descriptors(kin: ArmKinematics, *, speed: float = REFERENCE_SPEED,
     }
 
 
-def descriptor_residuals(kin: ArmKinematics) -> dict[str, dict[str, float | str]]:
+def descriptor_residuals(kin: ArmKinematics) -> dict[str, dict[str, float | str | None]]:
     """Measured descriptors next to their published targets.
 
     Parameters
@@ -304,7 +304,9 @@ def descriptor_residuals(kin: ArmKinematics) -> dict[str, dict[str, float | str]
         position has a textual target (">= 0.75") and no residual.
     """
     d = stroke_descriptors(kin)
-    return {n: {"target": DESCRIPTORS[n], "model": d[n], "residual": d[n] - DESCRIPTORS[n]}
-            for n in DESCRIPTORS} | {
-        "angular_velocity_peak_position": {"target": ">= 0.75", "model":
-                                           d["angular_velocity_peak_position"]}}
+    out: dict[str, dict[str, float | str | None]] = {
+        n: {"target": DESCRIPTORS[n], "model": d[n], "residual": d[n] - DESCRIPTORS[n]}
+        for n in DESCRIPTORS}
+    out["angular_velocity_peak_position"] = {"target": ">= 0.75",
+                                             "model": d["angular_velocity_peak_position"]}
+    return out

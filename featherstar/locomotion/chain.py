@@ -200,8 +200,8 @@ class SwimAnalysis:
         """
         kin = self.model.kinematics
         rate = -self.balance["external_work_J"] / kin.period
-        return joule_per_s_to_cal_per_h(self.crinoid.arms * rate
-                                        / self.crinoid.species.muscle_efficiency)
+        return float(joule_per_s_to_cal_per_h(self.crinoid.arms * rate
+                                              / self.crinoid.species.muscle_efficiency))
 
     @property
     def peak_base_moment(self) -> float:
@@ -341,15 +341,15 @@ def frequency_sweep(model: SwimmingModel, fps_values: Sequence[float] = SWEEP_FP
         guess = (p.vertical_speed * k, p.horizontal_speed * k) if np.isfinite(
             p.vertical_speed) and np.isfinite(p.horizontal_speed) else None
         analyses.append(a)
-    analyses = tuple(sorted(analyses, key=lambda a: a.model.kinematics.fps))
-    v = np.array([a.performance.vertical_speed for a in analyses])
-    u = np.array([a.performance.horizontal_speed for a in analyses])
-    E = np.array([a.energy_cal_h for a in analyses])
+    ordered = tuple(sorted(analyses, key=lambda a: a.model.kinematics.fps))
+    v = np.array([a.performance.vertical_speed for a in ordered])
+    u = np.array([a.performance.horizontal_speed for a in ordered])
+    E = np.array([a.energy_cal_h for a in ordered])
     try:
         mrv = maximum_range_velocity(v, u, E, model.crinoid.mass_in_air * 1e3)
     except InputError:
         mrv = None
-    return SweepResult(analyses=analyses, mrv=mrv)
+    return SweepResult(analyses=ordered, mrv=mrv)
 
 
 #: Pinnule poses of the Tab 5.5 study: None = arms without pinnules, else angle [deg].

@@ -23,7 +23,7 @@ from .strokes import StrokeEnsemble, load_stroke_ensemble
 
 
 def _flatten(d: dict, prefix: str = "") -> dict:
-    out = {}
+    out: dict = {}
     for k, v in d.items():
         if isinstance(v, dict):
             out |= _flatten(v, f"{prefix}{k}.")
@@ -53,7 +53,7 @@ def summarise_members(rows: list[dict]) -> dict:
     """
     flat = [_flatten(r) for r in rows]
     keys = [k for k in flat[0] if all(k in f for f in flat)]
-    out = {}
+    out: dict[str, dict[str, float | int | None]] = {}
     for k in keys:
         x = np.array([f[k] for f in flat])
         ok = np.isfinite(x)

@@ -147,6 +147,9 @@ def descriptor_misfit(params_or_kin: StrokeParameters | ArmKinematics,
     lengths) is needed when *params_or_kin* are stroke parameters.
     """
     if isinstance(params_or_kin, StrokeParameters):
+        if crinoid is None:
+            raise InputError("stroke parameters need the crinoid (its brachial lengths)",
+                             variable="crinoid")
         kin = stroke_kinematics(params_or_kin, crinoid.brachial_length)
     else:
         kin = params_or_kin
@@ -230,10 +233,10 @@ def assign_basins(starts: Sequence[StartResult], distance: float = BASIN_DISTANC
             if np.max(np.abs(x[i] - x[j])) <= distance:
                 label[root(j)] = root(i)
     roots = [root(i) for i in range(n)]
-    best = {}
+    best: dict[int, float] = {}
     for i, r in enumerate(roots):
         best[r] = min(best.get(r, np.inf), starts[i].cost)
-    order = {r: k for k, r in enumerate(sorted(best, key=best.get))}
+    order = {r: k for k, r in enumerate(sorted(best, key=best.__getitem__))}
     return [order[r] for r in roots]
 
 
@@ -352,12 +355,12 @@ def fit_reference_stroke(crinoid: VirtualCrinoid,
     jobs = [(i, p0, crinoid, flags, max_nfev, refine_nfev) for i, p0 in enumerate(points)]
     results = map_jobs(_run_start, jobs, workers)
     labels = assign_basins(results)
-    results = tuple(StartResult(**{**r.__dict__, "basin": b}) for r, b in zip(results, labels,
-                                                                              strict=True))
-    best = min(results, key=lambda s: s.cost)
+    fitted = tuple(StartResult(**{**r.__dict__, "basin": b}) for r, b in zip(results, labels,
+                                                                             strict=True))
+    best = min(fitted, key=lambda s: s.cost)
     kin = stroke_kinematics(best.params, crinoid.brachial_length)
     return StrokeFit(params=best.params, residuals=target_residuals(kin, crinoid, **flags),
-                     starts=results, calibrate_thrust=calibrate_thrust,
+                     starts=fitted, calibrate_thrust=calibrate_thrust,
                      calibrate_speed=calibrate_speed)
 
 

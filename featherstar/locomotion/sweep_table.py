@@ -46,7 +46,7 @@ def read_sweep_table(path: PathLike) -> list[dict]:
         if missing:
             raise InputError(f"missing column(s) {', '.join(missing)}", source=path,
                              variable="columns", fix=f"columns must be {','.join(SWEEP_COLUMNS)}")
-        rows = []
+        rows: list[dict[str, float]] = []
         for i, raw in enumerate(reader, start=2):
             try:
                 row = {c: float(raw[c]) for c in SWEEP_COLUMNS}

@@ -22,6 +22,8 @@ from dataclasses import replace
 import numpy as np
 
 from .._typing import ArrayLike, FloatArray
+from ..energetics import MRVResult
+from ..errors import InputError
 from ..performance.swimming import SwimmingModel
 from ..units import CALORIE
 from .chain import SweepResult
@@ -83,6 +85,13 @@ def fish_drag(mass_kg: float, speed: float, kinematic_viscosity: float, density:
     return float(undulation * c * mass_kg * speed**2)
 
 
+def _mrv_of(sweep: SweepResult) -> MRVResult:
+    if sweep.mrv is None:
+        raise InputError("the sweep has no MRV (its energy does not rise with speed)",
+                         variable="sweep", fix="sweep over stroke frequencies that swim")
+    return sweep.mrv
+
+
 def mrv_frame_rate(sweep: SweepResult) -> float:
     """Frame rate [s-1] at which the sweep's vertical speed equals v_MRV.
 
@@ -92,7 +101,7 @@ def mrv_frame_rate(sweep: SweepResult) -> float:
     fps = np.array([r["fps"] for r in rows])
     v = np.array([r["v_mm_s"] for r in rows]) / 1e3
     ok = np.isfinite(v)
-    return float(np.interp(sweep.mrv.v_mrv, v[ok], fps[ok]))
+    return float(np.interp(_mrv_of(sweep).v_mrv, v[ok], fps[ok]))
 
 
 def swimmer_comparison(model: SwimmingModel, sweep: SweepResult) -> dict:
@@ -115,7 +124,7 @@ def swimmer_comparison(model: SwimmingModel, sweep: SweepResult) -> dict:
     """
     c = model.crinoid
     mass_kg = c.mass_in_air
-    mrv = sweep.mrv
+    mrv = _mrv_of(sweep)
     f = mrv_frame_rate(sweep)
     at = replace(model, kinematics=model.kinematics.with_frame_rate(f))
     thrust = at.total_thrust()

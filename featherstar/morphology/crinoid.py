@@ -43,7 +43,7 @@ def brachial_dimensions(species: Species, arm_length: float) -> tuple[FloatArray
     n_max = 100
     while True:
         n = np.arange(1, n_max + 1)
-        length = species.brachial_length(n) * 1e-3
+        length = np.asarray(species.brachial_length(n), dtype=float) * 1e-3
         if np.any(length <= 0):
             raise InputError("brachial length regression becomes non-positive before the arm "
                              f"length {arm_length} m is reached", source=species.source,
@@ -57,7 +57,7 @@ def brachial_dimensions(species: Species, arm_length: float) -> tuple[FloatArray
         raise InputError(f"arm length {arm_length} m holds fewer than 2 brachials",
                          variable="arm_length")
     n = n[:count]
-    diameter = species.brachial_diameter(n) * 1e-3
+    diameter = np.asarray(species.brachial_diameter(n), dtype=float) * 1e-3
     if np.any(diameter <= 0):
         raise InputError("brachial diameter regression is non-positive along the arm",
                          source=species.source, variable="brachial.diameter")
@@ -281,7 +281,7 @@ def virtual_crinoid(
         arm_length = check_number(arm_length, "arm_length", low=0.0, low_open=True, high=1.0,
                                   unit="m", fix="give the arm length in metres, e.g. 0.14")
     if arms is not None:
-        arms = check_number(arms, "arms", low=1, high=200, integer=True)
+        arms = int(check_number(arms, "arms", low=1, high=200, integer=True))
     if pinnule_angle is not None:
         pinnule_angle = check_number(pinnule_angle, "pinnule_angle", low=0.0, high=90.0,
                                      unit="deg")
@@ -298,18 +298,18 @@ def virtual_crinoid(
     L = sp.arm_length if arm_length is None else float(arm_length)
     length, diameter = brachial_dimensions(sp, L)
     n_p = np.arange(1, sp.pinnulars + 1)
-    p_len = sp.pinnular_length(n_p) * 1e-3
+    p_len = np.asarray(sp.pinnular_length(n_p), dtype=float) * 1e-3
     if np.any(p_len <= 0):
         raise InputError("pinnular length regression is non-positive", source=sp.source,
                          variable="pinnule.length")
-    p_dia = sp.pinnular_diameter_ratio(n_p)[None, :] * diameter[:, None]
+    p_dia = np.asarray(sp.pinnular_diameter_ratio(n_p), dtype=float)[None, :] * diameter[:, None]
     per = sp.pinnules_per_brachial if pinnules else 0
     pin_vol = per * cylinder_volume(p_len[None, :], p_dia).sum(axis=1)
     fused = np.sqrt(4.0 * (cylinder_volume(length, diameter) + pin_vol) / (np.pi * length))
     n_c = np.arange(1, sp.cirrals + 1)
-    c_len = sp.cirral_length(n_c) * 1e-3
+    c_len = np.asarray(sp.cirral_length(n_c), dtype=float) * 1e-3
     c_len = c_len * (sp.cirrus_length / c_len.sum())  # shape scaled in length (SPEC §2)
-    c_dia = sp.cirral_diameter(n_c) * 1e-3
+    c_dia = np.asarray(sp.cirral_diameter(n_c), dtype=float) * 1e-3
     angle = sp.pinnule_angle if pinnule_angle is None else float(pinnule_angle)
     if not 0.0 <= angle <= 90.0:
         raise InputError(f"pinnule angle {angle} deg outside 0...90", variable="pinnule_angle")

@@ -19,7 +19,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any, TypeVar, cast, get_args
 
 import numpy as np
 
@@ -144,7 +144,7 @@ def performance_from_dict(table: dict, source: PathLike | None = None) -> SwimPe
     if unknown:
         raise InputError(f"unknown key(s) {', '.join(unknown)}", source=source,
                          variable="performance", fix=f"use {', '.join(PERFORMANCE_KEYS)}")
-    out = {}
+    out: dict[str, Any] = {}
     for key, upper, unit in (("swim_speed", 1.0, "m s-1"), ("swim_cost", 1e4, "cal h-1")):
         if key not in table:
             raise InputError(f"missing key {key!r} in [performance]", source=source,
@@ -268,6 +268,16 @@ def _regression(cls: type[_Regression], table: dict, src: PathLike | None,
         raise InputError(f"bad regression ({exc})", source=src, variable=name) from None
 
 
+def _water_method(water: dict, source: PathLike | None) -> SeawaterMethod:
+    """``[water] method`` of a species file, checked against the seawater models."""
+    method = water.get("method", "kuder2011")
+    if method not in get_args(SeawaterMethod):
+        raise InputError(f"unknown seawater method {method!r}", source=source,
+                         variable="water.method",
+                         fix=f"use one of {', '.join(get_args(SeawaterMethod))}")
+    return cast("SeawaterMethod", method)
+
+
 def species_from_dict(data: dict, source: PathLike | None = None) -> Species:
     """Build and validate a :class:`Species` from a parsed TOML mapping.
 
@@ -294,7 +304,8 @@ def species_from_dict(data: dict, source: PathLike | None = None) -> Species:
         if not isinstance(v, dict):
             raise InputError(f"missing table [{k}]", source=s, variable=k,
                              fix="see the shipped preset for the layout")
-    w, b, br, pi, ci = sec["water"], sec["body"], sec["brachial"], sec["pinnule"], sec["cirri"]
+    tables: dict[str, dict] = {k: v for k, v in sec.items() if isinstance(v, dict)}
+    w, b, br, pi, ci = (tables[k] for k in ("water", "body", "brachial", "pinnule", "cirri"))
     en = data.get("energetics", {})
     legacy = {k: en[k] for k in ("swim_speed", "swim_cost") if k in en}
     if "performance" in data:
@@ -313,7 +324,7 @@ def species_from_dict(data: dict, source: PathLike | None = None) -> Species:
         name=str(_get(sec["species"], "name", s, "species")),
         water=Water(float(_get(w, "temperature", s, "water")),
                     float(_get(w, "pressure", s, "water")),
-                    float(_get(w, "salinity", s, "water")), str(w.get("method", "kuder2011"))),
+                    float(_get(w, "salinity", s, "water")), _water_method(w, s)),
         arm_length=float(_get(b, "arm_length", s, "body")),
         arms=int(_get(b, "arms", s, "body")),
         density_excess=float(_get(b, "density_excess", s, "body")),
@@ -383,7 +394,7 @@ def _validate(sp: Species, src: PathLike | None) -> None:
         raise InputError("must be at most 1", source=src, variable="energetics.muscle_efficiency")
 
 
-def species_text(path_or_name: str | Path | None = None) -> tuple[str, str]:
+def species_text(path_or_name: PathLike | None = None) -> tuple[str, str]:
     """TOML text and source label of a species preset or file.
 
     Parameters
@@ -412,7 +423,7 @@ def species_text(path_or_name: str | Path | None = None) -> tuple[str, str]:
 def _toml_scalar(v: str | float | Sequence[float]) -> str:
     if isinstance(v, str):
         return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    if isinstance(v, tuple | list):
+    if isinstance(v, Sequence):
         return "[" + ", ".join(_toml_scalar(x) for x in v) + "]"
     return repr(float(v))
 

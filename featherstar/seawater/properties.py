@@ -182,7 +182,8 @@ def seawater_properties(temperature: ArrayLike, pressure: ArrayLike, salinity: A
         raise InputError(f"{method} gives no physical density/viscosity for these inputs",
                          variable="temperature, pressure, salinity",
                          fix="stay within the method's validity range")
-    rho, mu = _finish(rho, shape, scalar), _finish(mu, shape, scalar)
-    nu = _finish(np.asarray(mu) / np.asarray(rho), shape, scalar)
-    return SeawaterProperties(density=rho, dynamic_viscosity=mu, kinematic_viscosity=nu,
+    return SeawaterProperties(density=_finish(rho, shape, scalar),
+                              dynamic_viscosity=_finish(mu, shape, scalar),
+                              kinematic_viscosity=_finish(np.asarray(mu) / np.asarray(rho),
+                                                          shape, scalar),
                               method=method)

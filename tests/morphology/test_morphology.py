@@ -81,6 +81,7 @@ def test_user_species_file(tmp_path):
     ("arm_length = 0.140", "arm_length = 140", "arm_length"),
     ("angle = 67.1", "angle = 120", "pinnule.angle"),
     ("[calyx]", "[calyxx]", "calyx"),
+    ('method = "kuder2011"', 'method = "unesco"', "water.method"),
 ])
 def test_bad_species_file(tmp_path, old, new, variable):
     from importlib import resources
