@@ -115,7 +115,7 @@ def _env_label(env: xr.Dataset) -> str:
 def _dispersal_block(env_path: str, *, compare: bool, others: list[str]) -> str:
     import warnings
 
-    from ..dispersal import load_environment
+    from ..environment import load_environment
     from ..report.dispersal_outcomes import dispersal_section
 
     env = load_environment(env_path)

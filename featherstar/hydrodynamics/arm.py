@@ -9,17 +9,25 @@ Arrays are shaped (n_frames, n_seg) or (n_frames, n_seg, 2); pinnulars add an ax
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, TypedDict, get_args
 
 import numpy as np
 
-from .._typing import ArrayLike, BoolArray, FloatArray
+from .._typing import ArrayLike, BoolArray, FloatArray, PinnuleNormal, PinnuleZ
 from ..errors import InputError
 from ..kinematics import ArmKinematics
 from ..morphology import VirtualCrinoid
-from .drag import RE_LAMINAR_MAX, cylinder_axial_force, cylinder_cross_flow_force
+from .drag import (
+    RE_LAMINAR_MAX,
+    cylinder_axial_force,
+    cylinder_cross_flow_force,
+    kummel_cd_re_terms,
+    lamb_cd_re,
+    lamb_cd_re_of_log,
+)
 
-PINNULE_Z = ("drop", "thesis")
-PINNULE_NORMAL = ("separate", "combined")
+PINNULE_Z = get_args(PinnuleZ)
+PINNULE_NORMAL = get_args(PinnuleNormal)
 
 
 @dataclass(frozen=True)
@@ -40,8 +48,8 @@ class HydroOptions:
         of the lateral speed (Sec 4.2.3: 0.6).
     """
 
-    pinnule_z: str = "drop"
-    pinnule_normal: str = "separate"
+    pinnule_z: PinnuleZ = "drop"
+    pinnule_normal: PinnuleNormal = "separate"
     unfold_ratio: float = 0.6
 
     def __post_init__(self) -> None:
@@ -56,9 +64,21 @@ class HydroOptions:
 
 
 def relative_velocity(kin: ArmKinematics, swim_speed: float) -> np.ndarray:
-    """Segment velocity relative to still water [m s-1], shape (n_frames, n_seg, 2).
+    """Segment velocity relative to still water (SPEC §4).
 
-    The body-frame velocity plus the swimming velocity (0, v) (SPEC §4).
+    The body-frame velocity plus the swimming velocity (0, v).
+
+    Parameters
+    ----------
+    kin : ArmKinematics
+        Segment kinematics in the body frame.
+    swim_speed : float
+        Swimming speed along +y [m s-1].
+
+    Returns
+    -------
+    ndarray (n_frames, n_seg, 2)
+        Velocity [m s-1].
     """
     w = kin.velocity.copy()
     w[..., 1] += swim_speed
@@ -78,6 +98,11 @@ def pinnule_pose(kin: ArmKinematics, swim_speed: float, unfold_ratio: float = 0.
         Swimming speed along +y [m s-1].
     unfold_ratio : float
         0.6 in the thesis.
+
+    Returns
+    -------
+    ndarray of bool (n_frames, n_seg)
+        True where the pinnules are unfolded.
     """
     w = relative_velocity(kin, swim_speed)
     backward = -w[..., 1]
@@ -201,21 +226,42 @@ def arm_forces(kin: ArmKinematics, crinoid: VirtualCrinoid, swim_speed: float,
     return ArmForces(brachial=brachial, pinnule=pinnule, pose=pose, reynolds=reynolds)
 
 
-def reynolds_statistics(reynolds: ArrayLike) -> dict:
+class ReynoldsStatistics(TypedDict):
+    """Summary of cross-flow Reynolds numbers (:func:`reynolds_statistics`), a plain dict."""
+
+    mean: float
+    max: float
+    share_below_1: float
+    share_below_20: float
+    #: Share where the laminar formulas stop applying (Re > 2000).
+    share_above_2000: float
+    #: Number of element-frames.
+    n: int
+
+
+def reynolds_statistics(reynolds: ArrayLike) -> ReynoldsStatistics:
     """Summary of cross-flow Reynolds numbers (Sec 5.3, Fig 5.10).
 
-    Returns mean, max, share below 1, share below 20 and share above 2000 (where the laminar
-    formulas stop applying), over all elements and frames.
+    Parameters
+    ----------
+    reynolds : array_like
+        Cross-flow Reynolds numbers of every element and frame (:attr:`ArmForces.reynolds`).
+
+    Returns
+    -------
+    ReynoldsStatistics
+        Mean, max, share below 1, share below 20 and share above 2000 (where the laminar
+        formulas stop applying), over all elements and frames, and their number.
     """
     re = np.asarray(reynolds, dtype=float)
-    return {
-        "mean": float(re.mean()),
-        "max": float(re.max()),
-        "share_below_1": float((re < 1.0).mean()),
-        "share_below_20": float((re < 20.0).mean()),
-        "share_above_2000": float((re > RE_LAMINAR_MAX).mean()),
-        "n": int(re.size),
-    }
+    return ReynoldsStatistics(
+        mean=float(re.mean()),
+        max=float(re.max()),
+        share_below_1=float((re < 1.0).mean()),
+        share_below_20=float((re < 20.0).mean()),
+        share_above_2000=float((re > RE_LAMINAR_MAX).mean()),
+        n=int(re.size),
+    )
 
 
 def soft_pinnule_pose(kin: ArmKinematics, swim_speed: float, unfold_ratio: float = 0.6,
@@ -227,6 +273,22 @@ def soft_pinnule_pose(kin: ArmKinematics, swim_speed: float, unfold_ratio: float
     ``m = min(b, b - unfold_ratio |w_x|)`` (b the backward speed relative to the fluid) lets a
     least-squares fit see gradients. :func:`arm_forces` blends the unfolded and folded forces
     with it. Not used by the analysis itself.
+
+    Parameters
+    ----------
+    kin : ArmKinematics
+        Segment kinematics.
+    swim_speed : float
+        Swimming speed along +y [m s-1].
+    unfold_ratio : float
+        0.6 in the thesis.
+    width : float
+        Width of the tanh step [m s-1].
+
+    Returns
+    -------
+    ndarray (n_frames, n_seg)
+        Unfolded share in [0, 1].
     """
     w = relative_velocity(kin, swim_speed)
     backward = -w[..., 1]
@@ -241,8 +303,10 @@ class PinnularCrossFlowSum:
     brachial's centre, so only their diameters and lengths differ.
 
     With each segment's pinnulars sorted by diameter, those at Re >= 1 (Kuemmel) are a prefix
-    and their sum is closed-form from prefix sums of l d and l d^(1/3); only the Lamb ones
-    (Re < 1) are evaluated one by one. Equals
+    and their sum is closed-form: each term of Kuemmel's ``c_d Re``
+    (:func:`~featherstar.hydrodynamics.drag.kummel_cd_re_terms`) is a power of Re, so the sum
+    is the terms at ``|u|/nu`` times prefix sums of ``l`` times the terms at d (divided by the
+    terms at 1). Only the Lamb ones (Re < 1) are evaluated one by one. Equals
     ``cylinder_cross_flow_force(u[:, None], d[seg], l, rho, nu).sum(axis=1)`` to rounding.
 
     Parameters
@@ -255,8 +319,17 @@ class PinnularCrossFlowSum:
         Water density [kg m-3] and kinematic viscosity [m2 s-1].
     """
 
+    #: Sorted diameters and lengths (n_seg, n_p), and the prefix sums (n_seg, n_p + 1).
+    d: np.ndarray
+    length: np.ndarray
+    p1: np.ndarray
+    p2: np.ndarray
+    #: Thickest diameter per row and the common shape (None when not separable).
+    scale: np.ndarray | None
+    shape: np.ndarray | None
+
     def __init__(self, diameter: ArrayLike | None, length: ArrayLike | None, rho: float,
-                 nu: float, *, _rows: tuple[np.ndarray | None, ...] | None = None) -> None:
+                 nu: float, *, _rows: tuple[Any, ...] | None = None) -> None:
         if _rows is not None:  # a gathered copy for given segment-frames (see :meth:`rows`)
             self.d, self.length, self.p1, self.p2, self.scale, self.shape = _rows
         else:
@@ -266,9 +339,11 @@ class PinnularCrossFlowSum:
             self.d = np.take_along_axis(d, order, axis=1)
             self.length = np.take_along_axis(lengths, order, axis=1)
             zero = np.zeros((d.shape[0], 1))
-            self.p1 = np.concatenate([zero, np.cumsum(self.length * self.d, axis=1)], axis=1)
-            self.p2 = np.concatenate([zero, np.cumsum(self.length * np.cbrt(self.d), axis=1)],
-                                     axis=1)
+            # a power term t(Re) = c Re^p has t(x d) = t(x) t(d) / t(1)
+            self.p1, self.p2 = (
+                np.concatenate([zero, np.cumsum(self.length * term / unit, axis=1)], axis=1)
+                for term, unit in zip(kummel_cd_re_terms(self.d), kummel_cd_re_terms(1.0),
+                                      strict=True))
             # the pinnular diameters are a brachial's diameter times one shape (Eq 5.2): then
             # the Kuemmel count is a search in that shape
             self.scale, self.shape = self.d[:, 0], self.d[0] / self.d[0, 0]
@@ -277,12 +352,24 @@ class PinnularCrossFlowSum:
                                          atol=0.0))
             if not separable:
                 self.scale = self.shape = None
+        self.log_shape = None if self.shape is None else np.log(self.shape)
         self.rho, self.nu = rho, nu
         self.index = np.arange(self.d.shape[0])
         self.columns = np.arange(self.d.shape[1])
 
     def rows(self, segments: ArrayLike) -> PinnularCrossFlowSum:
-        """The sums for one segment-frame per entry of *segments* (segment indices)."""
+        """The sums for one segment-frame per entry of *segments*.
+
+        Parameters
+        ----------
+        segments : array_like of int
+            Segment index of each row.
+
+        Returns
+        -------
+        PinnularCrossFlowSum
+            Rows gathered from this one (sharing its diameter shape).
+        """
         s = np.asarray(segments)
         scale = None if self.scale is None else self.scale[s]
         return PinnularCrossFlowSum(None, None, self.rho, self.nu,
@@ -294,17 +381,17 @@ class PinnularCrossFlowSum:
         a = np.abs(u)
         x = a / self.nu
         n_p = self.d.shape[1]
-        if self.shape is not None:
-            xs = x * self.scale  # Re of each row's thickest pinnular
+        shape, scale, log_shape = self.shape, self.scale, self.log_shape
+        if shape is not None and scale is not None and log_shape is not None:
+            xs = x * scale  # Re of each row's thickest pinnular
             with np.errstate(divide="ignore"):
-                k = np.searchsorted(-self.shape, -1.0 / xs, side="right")
+                k = np.searchsorted(-shape, -1.0 / xs, side="right")
             rows = np.flatnonzero(k < n_p)
             if rows.size:
                 low = self.columns >= k[rows, None]
                 with np.errstate(divide="ignore", invalid="ignore"):
-                    # 2 - ln Re = (2 - ln xs) - ln(shape); Re = 0 gives +inf, c_d Re = 0
-                    lamb = 8.0 * np.pi / ((2.0 - np.log(xs[rows]))[:, None]
-                                          - np.log(self.shape))
+                    # ln Re = ln xs + ln(shape); Re = 0 gives -inf and c_d Re = 0
+                    lamb = lamb_cd_re_of_log(np.log(xs[rows])[:, None] + log_shape)
         else:
             re = x[:, None] * self.d
             kummel = re >= 1.0
@@ -312,9 +399,9 @@ class PinnularCrossFlowSum:
             rows = np.flatnonzero(k < n_p)
             if rows.size:
                 low = ~kummel[rows]
-                with np.errstate(divide="ignore"):  # Re = 0: log 0 = -inf, c_d Re = 0
-                    lamb = 8.0 * np.pi / (2.0 - np.log(np.where(low, re[rows], 1.0)))
-        cd_re = 0.94 * x * self.p1[self.index, k] + 10.0 * np.cbrt(x) * self.p2[self.index, k]
+                lamb = lamb_cd_re(np.where(low, re[rows], 1.0))
+        linear, cube_root = kummel_cd_re_terms(x)
+        cd_re = linear * self.p1[self.index, k] + cube_root * self.p2[self.index, k]
         if rows.size:  # rows with Lamb pinnulars (Re < 1)
             cd_re[rows] += np.where(low, self.length[rows] * lamb, 0.0).sum(axis=1)
         return -0.5 * self.rho * self.nu * cd_re * u
@@ -371,7 +458,8 @@ class ArmThrust:
             if pinnule_sums is None:
                 pinnule_sums = PinnularCrossFlowSum(crinoid.pinnular_diameter,
                                                     crinoid.pinnular_length, self.rho, self.nu)
-            # sum over the pinnulars of the flat-plate law's geometry, d sqrt(l) (Eq 4.47)
+            # the flat-plate force is linear in d sqrt(l) (Eq 4.47): one cylinder of
+            # "diameter" sum(d sqrt(l)) and unit length carries the pinnulars' sum
             axial = (crinoid.pinnular_diameter * np.sqrt(crinoid.pinnular_length)).sum(axis=1)
             self.axial_geometry = axial[s]
             self.cross_flow = pinnule_sums.rows(s)
@@ -402,8 +490,7 @@ class ArmThrust:
             u_pa = pua * self.cos
             u_pr = pua * self.sin
             urr = pur
-            f_pa = (-0.664 * np.pi * rho * np.sqrt(nu) * self.axial_geometry
-                    * np.sqrt(np.abs(u_pa)) * u_pa)
+            f_pa = cylinder_axial_force(u_pa, self.axial_geometry, 1.0, rho, nu)
             if self.combined:
                 q = np.hypot(u_pr, urr)
                 f_q = self.cross_flow(q)  # signed against +q

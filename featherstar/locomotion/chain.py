@@ -33,14 +33,16 @@ from __future__ import annotations
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
+from typing import get_args
 
 import numpy as np
 
+from .._typing import Moment, Omega, SeawaterMethod
 from ..dynamics import MOMENT_MODELS, JointLoads, inverse_dynamics
 from ..energetics import MRVResult, energy_per_hour, joint_power, maximum_range_velocity
 from ..energetics.power import work_balance
 from ..errors import InputError
-from ..hydrodynamics import HydroOptions, reynolds_statistics
+from ..hydrodynamics import HydroOptions, ReynoldsStatistics, reynolds_statistics
 from ..kinematics import TrackedArm, arm_kinematics, mean_arm_length
 from ..morphology import Species, VirtualCrinoid, load_species, virtual_crinoid
 from ..performance.swimming import SwimmingModel, SwimmingPerformance, swimming_performance
@@ -48,7 +50,7 @@ from ..units import GRAVITY, cot_cal_per_g_km, joule_per_s_to_cal_per_h
 
 #: Frame rates of the stroke-frequency sweep (Tab 4.4).
 SWEEP_FPS = tuple(range(6, 16))
-OMEGA_MODELS = ("joint", "segment")
+OMEGA_MODELS = get_args(Omega)
 
 #: The steps of the chain in the order they run (see the module docstring).
 STEPS = ("water", "crinoid", "kinematics", "performance", "loads", "energy", "sweep")
@@ -92,14 +94,14 @@ class AnalysisOptions:
 
     pinnule_angle: float | None = None
     pinnules: bool = True
-    omega: str = "joint"
+    omega: Omega = "joint"
     added_mass: bool = True
-    moment: str = "cross"
+    moment: Moment = "cross"
     smooth_passes: int = 2
     spline_smoothing: float = 1e-4
     fps: float | None = None
     cirri_angle: float | None = None
-    seawater_method: str | None = None
+    seawater_method: SeawaterMethod | None = None
     hydro: HydroOptions = field(default_factory=HydroOptions)
 
     def __post_init__(self) -> None:
@@ -115,7 +117,7 @@ class AnalysisOptions:
             raise InputError("must be a non-negative number", variable="spline_smoothing")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class LocomotionModel(SwimmingModel):
     """A :class:`~featherstar.performance.SwimmingModel` that remembers the chain's options.
 
@@ -170,8 +172,8 @@ class SwimAnalysis:
     power: np.ndarray  # (n_frames, n_joints) [W], with the chosen omega
     energy_cal_h: float
     energy_alt_cal_h: float  # with the other omega definition
-    omega: str
-    reynolds: dict
+    omega: Omega
+    reynolds: ReynoldsStatistics
     balance: dict
     options: AnalysisOptions = field(default_factory=AnalysisOptions)
 
@@ -198,8 +200,8 @@ class SwimAnalysis:
         """
         kin = self.model.kinematics
         rate = -self.balance["external_work_J"] / kin.period
-        return joule_per_s_to_cal_per_h(self.crinoid.arms * rate
-                                        / self.crinoid.species.muscle_efficiency)
+        return float(joule_per_s_to_cal_per_h(self.crinoid.arms * rate
+                                              / self.crinoid.species.muscle_efficiency))
 
     @property
     def peak_base_moment(self) -> float:
@@ -248,8 +250,8 @@ def model_options(model: SwimmingModel, **overrides: object) -> AnalysisOptions:
     return replace(base, **changes) if changes else base
 
 
-def analyse(model: SwimmingModel, *, omega: str | None = None, added_mass: bool | None = None,
-            moment: str | None = None, guess: tuple[float, float] | None = None) -> SwimAnalysis:
+def analyse(model: SwimmingModel, *, omega: Omega | None = None, added_mass: bool | None = None,
+            moment: Moment | None = None, guess: tuple[float, float] | None = None) -> SwimAnalysis:
     """Steps *performance*, *loads* and *energy* of one model (Sec 4.3-4.5).
 
     The options stored on the model by :func:`build_model` are honoured; *omega*,
@@ -271,7 +273,7 @@ def analyse(model: SwimmingModel, *, omega: str | None = None, added_mass: bool 
     forces = perf.forces
     loads = inverse_dynamics(model.kinematics, model.crinoid, forces.total, forces.pose,
                              added_mass_on=opt.added_mass, moment=opt.moment)
-    other = "segment" if opt.omega == "joint" else "joint"
+    other: Omega = "segment" if opt.omega == "joint" else "joint"
     power = joint_power(loads, model.kinematics, opt.omega)
     eta = model.crinoid.species.muscle_efficiency
     energy = energy_per_hour(power, model.crinoid.arms, eta)
@@ -321,8 +323,8 @@ class SweepResult:
 
 
 def frequency_sweep(model: SwimmingModel, fps_values: Sequence[float] = SWEEP_FPS, *,
-                    omega: str | None = None, added_mass: bool | None = None,
-                    moment: str | None = None) -> SweepResult:
+                    omega: Omega | None = None, added_mass: bool | None = None,
+                    moment: Moment | None = None) -> SweepResult:
     """Step *sweep*: replay the cycle at each frame rate and fit the MRV (Sec 4.6, Tab 4.4).
 
     The MRV fit is that of SPEC §6. The model's chain options are honoured (keywords override
@@ -339,15 +341,15 @@ def frequency_sweep(model: SwimmingModel, fps_values: Sequence[float] = SWEEP_FP
         guess = (p.vertical_speed * k, p.horizontal_speed * k) if np.isfinite(
             p.vertical_speed) and np.isfinite(p.horizontal_speed) else None
         analyses.append(a)
-    analyses = tuple(sorted(analyses, key=lambda a: a.model.kinematics.fps))
-    v = np.array([a.performance.vertical_speed for a in analyses])
-    u = np.array([a.performance.horizontal_speed for a in analyses])
-    E = np.array([a.energy_cal_h for a in analyses])
+    ordered = tuple(sorted(analyses, key=lambda a: a.model.kinematics.fps))
+    v = np.array([a.performance.vertical_speed for a in ordered])
+    u = np.array([a.performance.horizontal_speed for a in ordered])
+    E = np.array([a.energy_cal_h for a in ordered])
     try:
         mrv = maximum_range_velocity(v, u, E, model.crinoid.mass_in_air * 1e3)
     except InputError:
         mrv = None
-    return SweepResult(analyses=analyses, mrv=mrv)
+    return SweepResult(analyses=ordered, mrv=mrv)
 
 
 #: Pinnule poses of the Tab 5.5 study: None = arms without pinnules, else angle [deg].

@@ -23,7 +23,7 @@ from .strokes import StrokeEnsemble, load_stroke_ensemble
 
 
 def _flatten(d: dict, prefix: str = "") -> dict:
-    out = {}
+    out: dict = {}
     for k, v in d.items():
         if isinstance(v, dict):
             out |= _flatten(v, f"{prefix}{k}.")
@@ -45,7 +45,7 @@ def _nest(flat: dict) -> dict:
     return out
 
 
-def summarise(rows: list[dict]) -> dict:
+def summarise_members(rows: list[dict]) -> dict:
     """Median, min and max over the ensemble of every scalar output (NaN ignored).
 
     Returns the nested layout of the rows with ``{"median", "min", "max", "n"}`` in place of
@@ -53,7 +53,7 @@ def summarise(rows: list[dict]) -> dict:
     """
     flat = [_flatten(r) for r in rows]
     keys = [k for k in flat[0] if all(k in f for f in flat)]
-    out = {}
+    out: dict[str, dict[str, float | int | None]] = {}
     for k in keys:
         x = np.array([f[k] for f in flat])
         ok = np.isfinite(x)
@@ -83,7 +83,7 @@ def ensemble_swim(ensemble: StrokeEnsemble | None = None,
     rows = []
     for a in ensemble_analyses(ensemble, species, options):
         rows.append(a.as_dict() | {"peak_base_moment_mNm": a.peak_base_moment * 1e3})
-    return summarise(rows) | {"members": len(rows)}
+    return summarise_members(rows) | {"members": len(rows)}
 
 
 def ensemble_sweeps(ensemble: StrokeEnsemble | None = None,
@@ -126,6 +126,6 @@ def ensemble_mrv(ensemble: StrokeEnsemble | None = None,
     ens = ensemble or load_stroke_ensemble()
     jobs = [(a, species, options, tuple(fps_values)) for a in ens.arms()]
     rows = map_jobs(_member_mrv, jobs, workers)
-    out = summarise(rows)
+    out = summarise_members(rows)
     out["sweep"] = [out["sweep"][k] for k in sorted(out.get("sweep", {}), key=float)]
     return out | {"members": len(rows)}

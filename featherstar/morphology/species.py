@@ -19,11 +19,11 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any, TypeVar, cast, get_args
 
 import numpy as np
 
-from .._typing import FloatArray, PathLike
+from .._typing import FloatArray, PathLike, SeawaterMethod
 from ..errors import InputError
 from ..validation import read_text
 
@@ -64,7 +64,7 @@ class Water:
     temperature: float
     pressure: float
     salinity: float
-    method: str = "kuder2011"
+    method: SeawaterMethod = "kuder2011"
 
 
 @dataclass(frozen=True)
@@ -97,7 +97,14 @@ class SwimPerformance:
     swim_cost_range: tuple[float, float] | None = None
 
     def as_dict(self) -> dict:
-        """The ``[performance]`` table: the ranges as lists, and only when they are set."""
+        """The ``[performance]`` table: the ranges as lists, and only when they are set.
+
+        Returns
+        -------
+        dict
+            ``swim_speed``, ``swim_cost``, ``stroke``, ``source``, ``date`` and the ranges
+            that are set, TOML-ready.
+        """
         out = {"swim_speed": self.swim_speed, "swim_cost": self.swim_cost,
                "stroke": self.stroke, "source": self.source, "date": self.date}
         if self.swim_speed_range is not None:
@@ -113,14 +120,31 @@ PERFORMANCE_KEYS = ("swim_speed", "swim_cost", "stroke", "source", "date", "swim
 
 
 def performance_from_dict(table: dict, source: PathLike | None = None) -> SwimPerformance:
-    """Build and validate :class:`SwimPerformance` from a ``[performance]`` table."""
+    """Build and validate :class:`SwimPerformance` from a ``[performance]`` table.
+
+    Parameters
+    ----------
+    table : dict
+        The parsed ``[performance]`` table (keys :data:`PERFORMANCE_KEYS`).
+    source : str or Path, optional
+        File named in the errors.
+
+    Returns
+    -------
+    SwimPerformance
+
+    Raises
+    ------
+    InputError
+        Not a table, unknown or missing keys, values out of range.
+    """
     if not isinstance(table, dict):
         raise InputError("[performance] must be a table", source=source, variable="performance")
     unknown = sorted(set(table) - set(PERFORMANCE_KEYS))
     if unknown:
         raise InputError(f"unknown key(s) {', '.join(unknown)}", source=source,
                          variable="performance", fix=f"use {', '.join(PERFORMANCE_KEYS)}")
-    out = {}
+    out: dict[str, Any] = {}
     for key, upper, unit in (("swim_speed", 1.0, "m s-1"), ("swim_cost", 1e4, "cal h-1")):
         if key not in table:
             raise InputError(f"missing key {key!r} in [performance]", source=source,
@@ -207,14 +231,24 @@ class Species:
         """Metabolic cost of swimming at the MRV [cal h-1] (``[performance] swim_cost``)."""
         return self.performance.swim_cost
 
-    def with_(self, **changes: object) -> Species:
-        """Return a copy with some fields replaced (validated)."""
+    def with_(self, **changes: Any) -> Species:
+        """Return a copy with some fields replaced (validated).
+
+        Parameters
+        ----------
+        **changes
+            :class:`Species` fields and their new values.
+
+        Returns
+        -------
+        Species
+        """
         out = replace(self, **changes)
         _validate(out, self.source)
         return out
 
 
-def _get(table: dict, key: str, src: PathLike | None, section: str) -> Any:
+def _get(table: Any, key: str, src: PathLike | None, section: str) -> Any:
     try:
         return table[key]
     except (KeyError, TypeError):
@@ -234,8 +268,35 @@ def _regression(cls: type[_Regression], table: dict, src: PathLike | None,
         raise InputError(f"bad regression ({exc})", source=src, variable=name) from None
 
 
+def _water_method(water: dict, source: PathLike | None) -> SeawaterMethod:
+    """``[water] method`` of a species file, checked against the seawater models."""
+    method = water.get("method", "kuder2011")
+    if method not in get_args(SeawaterMethod):
+        raise InputError(f"unknown seawater method {method!r}", source=source,
+                         variable="water.method",
+                         fix=f"use one of {', '.join(get_args(SeawaterMethod))}")
+    return cast("SeawaterMethod", method)
+
+
 def species_from_dict(data: dict, source: PathLike | None = None) -> Species:
-    """Build and validate a :class:`Species` from a parsed TOML mapping."""
+    """Build and validate a :class:`Species` from a parsed TOML mapping.
+
+    Parameters
+    ----------
+    data : dict
+        The parsed species TOML (the layout of the shipped preset).
+    source : str or Path, optional
+        File or preset named in the errors.
+
+    Returns
+    -------
+    Species
+
+    Raises
+    ------
+    InputError
+        Missing tables or keys, bad regressions, values out of range.
+    """
     s = source
     sec = {k: data.get(k) for k in ("species", "water", "body", "brachial", "pinnule", "calyx",
                                      "primibrachial", "cirri")}
@@ -243,7 +304,8 @@ def species_from_dict(data: dict, source: PathLike | None = None) -> Species:
         if not isinstance(v, dict):
             raise InputError(f"missing table [{k}]", source=s, variable=k,
                              fix="see the shipped preset for the layout")
-    w, b, br, pi, ci = sec["water"], sec["body"], sec["brachial"], sec["pinnule"], sec["cirri"]
+    tables: dict[str, dict] = {k: v for k, v in sec.items() if isinstance(v, dict)}
+    w, b, br, pi, ci = (tables[k] for k in ("water", "body", "brachial", "pinnule", "cirri"))
     en = data.get("energetics", {})
     legacy = {k: en[k] for k in ("swim_speed", "swim_cost") if k in en}
     if "performance" in data:
@@ -262,7 +324,7 @@ def species_from_dict(data: dict, source: PathLike | None = None) -> Species:
         name=str(_get(sec["species"], "name", s, "species")),
         water=Water(float(_get(w, "temperature", s, "water")),
                     float(_get(w, "pressure", s, "water")),
-                    float(_get(w, "salinity", s, "water")), str(w.get("method", "kuder2011"))),
+                    float(_get(w, "salinity", s, "water")), _water_method(w, s)),
         arm_length=float(_get(b, "arm_length", s, "body")),
         arms=int(_get(b, "arms", s, "body")),
         density_excess=float(_get(b, "density_excess", s, "body")),
@@ -332,8 +394,19 @@ def _validate(sp: Species, src: PathLike | None) -> None:
         raise InputError("must be at most 1", source=src, variable="energetics.muscle_efficiency")
 
 
-def species_text(path_or_name: str | Path | None = None) -> tuple[str, str]:
-    """TOML text and source label of a species preset or file."""
+def species_text(path_or_name: PathLike | None = None) -> tuple[str, str]:
+    """TOML text and source label of a species preset or file.
+
+    Parameters
+    ----------
+    path_or_name : str or Path, optional
+        Preset name (:data:`PRESETS`) or TOML file; None the default preset.
+
+    Returns
+    -------
+    text, source : str
+        The file's text and ``"preset:<name>"`` or the file's path.
+    """
     if path_or_name is None:
         path_or_name = DEFAULT_SPECIES
     key = str(path_or_name)
@@ -350,7 +423,7 @@ def species_text(path_or_name: str | Path | None = None) -> tuple[str, str]:
 def _toml_scalar(v: str | float | Sequence[float]) -> str:
     if isinstance(v, str):
         return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    if isinstance(v, tuple | list):
+    if isinstance(v, Sequence):
         return "[" + ", ".join(_toml_scalar(x) for x in v) + "]"
     return repr(float(v))
 
@@ -363,6 +436,18 @@ def species_toml_with_performance(text: str, performance: SwimPerformance) -> st
 
     The rest of the file (comments included) is kept; swim_speed/swim_cost lines of an old
     ``[energetics]`` table are dropped so that the file has one source of them.
+
+    Parameters
+    ----------
+    text : str
+        A species TOML text.
+    performance : SwimPerformance
+        The new ``[performance]`` table.
+
+    Returns
+    -------
+    str
+        The new TOML text.
     """
     out, section = [], None
     for line in text.splitlines():
@@ -395,6 +480,11 @@ def write_species_with_performance(path_or_name: PathLike | None, performance: S
     performance : SwimPerformance
     out : str or Path
         The new species TOML.
+
+    Returns
+    -------
+    Path
+        *out*, written atomically.
     """
     from ..io import write_text_atomic
 
@@ -411,6 +501,10 @@ def load_species(path_or_name: str | Path | None = None) -> Species:
     ----------
     path_or_name : str or Path, optional
         Preset name or path to a user's TOML file; ``None`` gives the default preset.
+
+    Returns
+    -------
+    Species
 
     Raises
     ------
@@ -433,6 +527,11 @@ def default_habitability() -> tuple[float, float]:
 
     The one source of the habitability defaults of the environment chain (0.142 m and
     2.7 + 0.8 = 3.5 cal d-1 for P. kerguelensis, Tab 5.8-5.9).
+
+    Returns
+    -------
+    feeding_radius, cost_of_living : float
+        [m] and [cal d-1].
     """
     sp = load_species(DEFAULT_SPECIES)
     return sp.feeding_radius, sp.cost_of_living
@@ -443,6 +542,18 @@ def check_species_keys(data: dict, source: PathLike | None = None) -> None:
 
     The accepted layout is that of the default preset (every table and key it has, with the
     type of its value: integers must be whole numbers, numbers finite).
+
+    Parameters
+    ----------
+    data : dict
+        The parsed species TOML.
+    source : str or Path, optional
+        File named in the errors.
+
+    Raises
+    ------
+    InputError
+        An unknown key or a wrongly typed value, naming its table and key.
     """
     from ..validation import Items, Number, check_table, schema_from_example
 

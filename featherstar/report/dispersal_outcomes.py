@@ -40,8 +40,8 @@ import numpy as np
 import pyproj
 import xarray as xr
 
-from .._typing import ArrayLike, FloatArray, PathLike
-from ..dispersal.outputs import NAMED_SECTORS, summarize
+from .._typing import ArrayLike, Drift, FloatArray, PathLike, Tides
+from ..dispersal.outputs import NAMED_SECTORS, summarise
 from ..dispersal.scenario import NAMED_ORIGINS, Scenario
 
 if TYPE_CHECKING:
@@ -95,7 +95,7 @@ def _wrap(dlon: ArrayLike) -> FloatArray:
 
 def _facts(run: xr.Dataset) -> dict:
     """What the statements need of one run: share, sectors reached, directions, shelf."""
-    s = summarize(run)
+    s = summarise(run)
     t = np.asarray(run["arrival_time"].values, dtype=float)
     hab = np.asarray(run["habitable"].values).astype(bool)
     lon = np.asarray(run["lon"].values, dtype=float)
@@ -325,7 +325,7 @@ def outcome_rows(facts: dict) -> list[dict]:
 
 def thesis_outcomes(env: xr.Dataset, tides: Sequence[str] = ("zigzag", "slack"), *,
                     years: int = 1000, geometry: EdgeGeometry | None = None,
-                    progress: Callable[[str], None] | None = None, drift: str = "grid",
+                    progress: Callable[[str], None] | None = None, drift: Drift = "grid",
                     footprints: Footprints | Callable[[Scenario], Footprints] | None = None,
                     ) -> dict:
     """Run the 15 thesis scenarios for each tide reading and collect their facts.
@@ -584,7 +584,7 @@ def dispersal_section(env: xr.Dataset, *, env_note: str, compare: dict | None = 
     return head + text
 
 
-def performance_rows(env: xr.Dataset, performances: dict, *, tides: str = "zigzag",
+def performance_rows(env: xr.Dataset, performances: dict, *, tides: Tides = "zigzag",
                      years: int = 1000, geometry: EdgeGeometry | None = None,
                      progress: Callable[[str], None] | None = None) -> dict:
     """The 15 thesis scenarios rerun with other swimming performances (speed, energy at MRV).
@@ -624,7 +624,7 @@ def performance_rows(env: xr.Dataset, performances: dict, *, tides: str = "zigza
                                           swim_cost=cost), geometry=geom)
         if progress is not None:
             progress(s.name)
-        return summarize(run)["colonised_share"] or 0.0
+        return summarise(run)["colonised_share"] or 0.0
 
     for s in base:
         key = tuple(s.name.split("-"))

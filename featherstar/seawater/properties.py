@@ -7,11 +7,11 @@ dispatches to a method and returns a :class:`SeawaterProperties`.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
-from .._typing import ArrayLike, FloatArray
+from .._typing import ArrayLike, FloatArray, SeawaterMethod
 from ..errors import InputError
 from .kuder2011 import kuder2011_density, kuder2011_viscosity
 from .teos10 import absolute_salinity, sharqawy2010_viscosity, teos10_density
@@ -52,10 +52,17 @@ class SeawaterProperties:
     density: Any
     dynamic_viscosity: Any
     kinematic_viscosity: Any
-    method: str
+    method: SeawaterMethod
 
     def as_dict(self) -> dict:
-        """The three properties by name; plain floats for scalar input, arrays otherwise."""
+        """The three properties by name; plain floats for scalar input, arrays otherwise.
+
+        Returns
+        -------
+        dict
+            ``density`` [kg m-3], ``dynamic_viscosity`` [Pa s] and ``kinematic_viscosity``
+            [m2 s-1].
+        """
         return {
             "density": self.density,
             "dynamic_viscosity": self.dynamic_viscosity,
@@ -82,15 +89,15 @@ def _check_range(array: FloatArray, variable: str, low: float, high: float, unit
                          variable=variable, fix=f"give values between {low:g} and {high:g}")
 
 
-def _check_method(method: object) -> str:
+def _check_method(method: object) -> SeawaterMethod:
     if method not in METHODS:
         raise InputError(f"unknown method {method!r}", variable="method",
                          fix="valid methods: " + ", ".join(repr(m) for m in METHODS))
-    return method
+    return cast("SeawaterMethod", method)
 
 
 def _validated(temperature: ArrayLike, pressure: ArrayLike, salinity: ArrayLike,
-               method: object) -> tuple[FloatArray, FloatArray, FloatArray, str]:
+               method: object) -> tuple[FloatArray, FloatArray, FloatArray, SeawaterMethod]:
     method = _check_method(method)
     t = _as_float_array(temperature, "temperature")
     p = _as_float_array(pressure, "pressure")
@@ -136,7 +143,7 @@ def _finish(value: FloatArray, shape: tuple[int, ...], scalar: bool) -> FloatArr
 
 
 def seawater_properties(temperature: ArrayLike, pressure: ArrayLike, salinity: ArrayLike,
-                        method: str = "kuder2011") -> SeawaterProperties:
+                        method: SeawaterMethod = "kuder2011") -> SeawaterProperties:
     """Density, dynamic and kinematic viscosity of seawater (Sec 4.3.1, Tab 5.6).
 
     Parameters
@@ -175,7 +182,8 @@ def seawater_properties(temperature: ArrayLike, pressure: ArrayLike, salinity: A
         raise InputError(f"{method} gives no physical density/viscosity for these inputs",
                          variable="temperature, pressure, salinity",
                          fix="stay within the method's validity range")
-    rho, mu = _finish(rho, shape, scalar), _finish(mu, shape, scalar)
-    nu = _finish(np.asarray(mu) / np.asarray(rho), shape, scalar)
-    return SeawaterProperties(density=rho, dynamic_viscosity=mu, kinematic_viscosity=nu,
+    return SeawaterProperties(density=_finish(rho, shape, scalar),
+                              dynamic_viscosity=_finish(mu, shape, scalar),
+                              kinematic_viscosity=_finish(np.asarray(mu) / np.asarray(rho),
+                                                          shape, scalar),
                               method=method)

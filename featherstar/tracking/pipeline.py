@@ -73,11 +73,11 @@ import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, get_args
 
 import numpy as np
 
-from .._typing import ArrayLike, BoolArray, FloatArray, IntArray, PathLike
+from .._typing import ArrayLike, BoolArray, FloatArray, IntArray, PathLike, Rectification
 from ..errors import InputError
 from ..kinematics.points import TrackedArm, write_tracks
 from . import camera as cam
@@ -153,10 +153,10 @@ class TrackConfig:
         return self.raw.get(section, {}).get(key, default)
 
     @property
-    def method(self) -> str:
+    def method(self) -> Rectification:
         """Rectification method, ``"exact"`` (default) or ``"thesis"``."""
         m = self.get("rectification", "method", "exact")
-        if m not in ("exact", "thesis"):
+        if m not in get_args(Rectification):
             raise InputError(f"unknown method {m!r}", source=self.source,
                              variable="rectification.method", fix="use 'exact' or 'thesis'")
         return m
@@ -567,18 +567,16 @@ def write_result(result: ProcessResult, out: PathLike, *, source: PathLike | Non
 def process_figure(result: ProcessResult, path: PathLike) -> Path:
     """Diagnostic figure: raw vs rectified points, scale regression, swim track.
 
-    The panels follow Fig 5.6 (scale regression) and Fig 5.5 (swim track). Written with the
-    Agg backend.
+    The panels follow Fig 5.6 (scale regression) and Fig 5.5 (swim track). A plain
+    :class:`~matplotlib.figure.Figure` (no pyplot), so the caller's backend is left alone.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
     from ..io import atomic_path
 
     k = int(np.flatnonzero(result.frames == result.reference_frame)[0])
-    fig, ax = plt.subplots(1, 3, figsize=(15, 4.8))
+    fig = Figure(figsize=(15, 4.8))
+    ax = fig.subplots(1, 3)
     split = result.pixels
     for a in result.arms:
         raw = split.arms[a][k] - split.body[k]
@@ -616,5 +614,4 @@ def process_figure(result: ProcessResult, path: PathLike) -> Path:
     fig.tight_layout()
     with atomic_path(path, suffix=Path(path).suffix or ".png") as tmp:
         fig.savefig(tmp, dpi=110, format=Path(path).suffix.lstrip(".") or "png")
-    plt.close(fig)
     return Path(path)
