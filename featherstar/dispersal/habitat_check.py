@@ -43,7 +43,7 @@ from .._typing import BoolArray, FloatArray
 from ..environment.contract import validate_environment
 from ..environment.occurrences import OccurrenceRecords
 from ..errors import InputError
-from .environment import energy_maps
+from .environment import scenario_energy_maps
 from .graph import habitable_cells
 from .outputs import NAMED_SECTORS, _in_sector
 from .scenario import Scenario
@@ -123,7 +123,7 @@ def habitat_of(env: xr.Dataset, scenario: Scenario | None = None
         ``"cycle"``), 0 on land.
     """
     scenario = Scenario() if scenario is None else scenario
-    maps, _ = energy_maps(env, scenario.productivity)
+    maps, _ = scenario_energy_maps(env, scenario)
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
     hab = habitable_cells(maps, ocean[None], arm_length=scenario.arm_length,
                           cost_of_living=scenario.cost_of_living)

@@ -14,7 +14,7 @@ from scipy.sparse.csgraph import dijkstra
 from .._typing import ArrayLike, FloatArray
 from ..environment.contract import validate_environment
 from ..errors import InputError
-from .environment import energy_maps
+from .environment import scenario_energy_maps
 from .graph import (
     EdgeGeometry,
     drift_graph,
@@ -135,7 +135,7 @@ def drift_reachable(env: xr.Dataset, scenario: Scenario | None = None, *,
     scenario = scenario or Scenario()
     validate_environment(env, productivity=scenario.productivity)
     geom = geometry or edge_geometry(env)
-    maps, _ = energy_maps(env, scenario.productivity)
+    maps, _ = scenario_energy_maps(env, scenario)
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
     hab = habitable_cells(maps, ocean[None], arm_length=scenario.arm_length,
                           cost_of_living=scenario.cost_of_living).any(axis=0)

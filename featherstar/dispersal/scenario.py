@@ -30,6 +30,7 @@ __all__ = [
     "DAYS_PER_YEAR",
     "NAMED_ORIGINS",
     "DRIFT_ENGINES",
+    "EACH_YEAR",
     "PRODUCTIVITY_MODES",
     "TIDES_MODES",
     "Scenario",
@@ -48,9 +49,13 @@ NAMED_ORIGINS: Mapping[str, tuple[float, float]] = {
     "WS": (-74.621, -26.819),   # Weddell Sea
 }
 
-#: Productivity modes: the per-cell max / mean / min of the annual maps, or the annual maps
-#: cycled in order (realistic times; no ×16 scaling needed).
-PRODUCTIVITY_MODES = ("max", "mean", "min", "cycle")
+#: Productivity modes: the per-cell max / mean / min of the annual maps, the annual maps
+#: cycled in order (realistic times; no ×16 scaling needed), or the whole annual map of the
+#: leanest / richest year (lowest / highest habitable share south of 60°S).
+PRODUCTIVITY_MODES = ("max", "mean", "min", "cycle", "leanest", "richest")
+#: ``env_year`` placeholder of a years sweep: one run per year of the environment, resolved
+#: when the environment is known (:func:`~featherstar.dispersal.scenario_files.expand_env_years`).
+EACH_YEAR = "each"
 #: Larval drift engines: the thesis's grid rule (drift graph) or particle-tracking footprints.
 DRIFT_ENGINES = ("grid", "lagrangian")
 #: Largest accepted origin snap radius, km (a quarter of the way across the default grid).
@@ -143,6 +148,24 @@ def _spawning_date(value: object) -> tuple[int, int]:
     return month, day
 
 
+def _env_year(value: object, productivity: str) -> int | str | None:
+    """Validate ``env_year``: None, a year (integer) or :data:`EACH_YEAR`."""
+    if value is None:
+        return None
+    if isinstance(value, str) and value.strip().lower() == EACH_YEAR:
+        year: int | str = EACH_YEAR
+    elif isinstance(value, str) and value.strip().lstrip("-").isdigit():
+        year = int(value.strip())
+    else:
+        year = int(_number("env_year", value, integer=True))
+    if productivity != "max":
+        raise InputError(f"env_year = {year!r} picks one year's map, which conflicts with "
+                         f"productivity {productivity!r}", variable="env_year",
+                         fix="leave productivity at max (the default) with env_year, or "
+                             "remove env_year")
+    return year
+
+
 @dataclasses.dataclass(frozen=True)
 class Scenario:
     """One dispersal run (SPEC §9; defaults: *P. kerguelensis*, Tab 5.9).
@@ -175,9 +198,17 @@ class Scenario:
         swimmers use the along-edge tide; ``"off"``. ``"on"``/``true`` mean ``"zigzag"``.
     currents : bool, optional
         Use the mean currents (False: still water; then there is no passive drift).
-    productivity : {"max", "mean", "min", "cycle"}, optional
-        Seabed-energy map: per-cell max / mean / min year (Fig 5.35 a-c), or the annual maps
-        cycled in order from the first year (needs ``seabed_energy_annual``).
+    productivity : {"max", "mean", "min", "cycle", "leanest", "richest"}, optional
+        Seabed-energy map: per-cell max / mean / min year (Fig 5.35 a-c), the annual maps
+        cycled in order from the first year, or the whole annual map of the leanest /
+        richest year, the one whose habitable share south of 60°S (for this species) is
+        lowest / highest (the last three need ``seabed_energy_annual``).
+    env_year : int or "each", optional
+        One year of the environment: its whole annual map (``seabed_energy_annual``) instead
+        of the *productivity* map, which must then be left at ``"max"``. ``"each"`` is the
+        years-sweep placeholder: one run per year, resolved by
+        :func:`~featherstar.dispersal.run_ensemble` once the environment is known (it cannot
+        be simulated as such). Not :attr:`years`, the simulated years.
     years : int, optional
         Simulated years (≥ 1); the run stops earlier once nothing more can change.
     maturity_delay : float, optional
@@ -215,6 +246,7 @@ class Scenario:
     tides: str = "zigzag"
     currents: bool = True
     productivity: str = "max"
+    env_year: int | str | None = None
     years: int = 1000
     maturity_delay: float = 0.0
     time_scale: float = 16.0
@@ -270,6 +302,7 @@ class Scenario:
                              variable="productivity",
                              fix=f"use one of {', '.join(PRODUCTIVITY_MODES)}")
         put("productivity", mode)
+        put("env_year", _env_year(self.env_year, mode))
         put("years", int(_number("years", self.years, minimum=1, integer=True)))
         from ..validation import check_memory
 

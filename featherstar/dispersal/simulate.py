@@ -48,7 +48,7 @@ from ..environment.contract import validate_environment
 from ..environment.grid import provenance
 from ..errors import InputError
 from .checkpoint import environment_fingerprint, load_checkpoint, run_key, save_checkpoint
-from .environment import energy_maps
+from .environment import scenario_energy_maps
 from .graph import (
     EdgeGeometry,
     drift_graph,
@@ -316,8 +316,8 @@ class _Graphs:
 
 
 def _graphs(env: xr.Dataset, scenario: Scenario, geom: EdgeGeometry,
-            footprints: Footprints | None = None) -> _Graphs:
-    maps, map_years = energy_maps(env, scenario.productivity)
+            maps: tuple[np.ndarray, np.ndarray | None] | None = None) -> _Graphs:
+    maps, map_years = scenario_energy_maps(env, scenario) if maps is None else maps
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
     n = ocean.size
     hab = habitable_cells(maps, ocean[None], arm_length=scenario.arm_length,
@@ -332,10 +332,8 @@ def _graphs(env: xr.Dataset, scenario: Scenario, geom: EdgeGeometry,
                                    swim_cost=scenario.swim_cost)
             graph = swim_graph(geom, hours, hab[k], g)
             swim[k] = _augmented(graph) if graph.nnz else None
-    drift = None
-    if scenario.pelagic_days > 0 and scenario.currents and scenario.drift == "lagrangian":
-        drift = footprints
-    elif scenario.pelagic_days > 0 and scenario.currents:
+    drift = None  # drift="lagrangian": the footprints, set by simulate
+    if scenario.pelagic_days > 0 and scenario.currents and scenario.drift != "lagrangian":
         drift = drift_graph(geom, currents=scenario.currents, tides=scenario.tides)
     return _Graphs(hab, swim, drift, map_years, np.asarray(maps[0], dtype=float).ravel())
 
@@ -433,7 +431,9 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
         2 drift, −1 never), ``habitable`` (bool; in any year for ``"cycle"``); attributes
         ``scenario`` (JSON), ``origins`` (JSON: requested and snapped positions),
         ``converged`` (1 when nothing more could change), ``stopped_year``,
-        ``days_per_year``, ``provenance``. Deterministic: same inputs, same output.
+        ``days_per_year``, ``provenance``, and ``environment_year`` when the run used one
+        year's annual map (``env_year``, ``"leanest"``, ``"richest"``). Deterministic: same
+        inputs, same output.
 
     Raises
     ------
@@ -450,10 +450,11 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
         raise InputError(f"expected a Scenario, got {type(scenario).__name__}",
                          variable="scenario")
     validate_environment(env, productivity=scenario.productivity)
+    maps = scenario_energy_maps(env, scenario)  # checks env_year before the geometry
     geom = geometry or edge_geometry(env)
     if geom.shape != (env.sizes["y"], env.sizes["x"]):
         raise InputError("geometry was built for another grid", variable="geometry")
-    graphs = _graphs(env, scenario, geom)
+    graphs = _graphs(env, scenario, geom, maps)
     origins = resolve_origins(
         env, scenario.origins, graphs.habitable[0].reshape(geom.shape),
         snap_radius=scenario.snap_radius, energy=graphs.energy.reshape(geom.shape),
@@ -507,6 +508,8 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
         "references": "thesis Sec 4.8, 5.8; SPEC section 9",
         "provenance": prov,
     })
+    if graphs.map_years is not None and not cycling:  # one year's whole annual map
+        out.attrs["environment_year"] = int(graphs.map_years[0])
     if graphs.map_years is not None:
         out.attrs["productivity_years"] = json.dumps([int(y) if np.issubdtype(
             np.asarray(y).dtype, np.integer) else str(y) for y in graphs.map_years])

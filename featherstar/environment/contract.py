@@ -39,6 +39,7 @@ __all__ = [
     "annual_energy",
     "environment_encoding",
     "environment_info",
+    "environment_years",
     "load_environment",
     "open_environment",
     "require_variables",
@@ -100,7 +101,7 @@ VARIABLES = (
                low=_ENERGY[0], high=_ENERGY[1]) for s in ("max", "mean", "min")),
     Variable("seabed_energy_annual", "cal m-2 d-1", "annual mean seabed energy",
              dims=("year", "y", "x"), low=_ENERGY[0], high=_ENERGY[1], required=False,
-             dispersal=False, modes=("cycle",)),
+             dispersal=False, modes=("cycle", "leanest", "richest")),
     Variable("current_x", "m s-1", "mean surface current along grid x", low=-5.0, high=5.0),
     Variable("current_y", "m s-1", "mean surface current along grid y", low=-5.0, high=5.0),
     Variable("tidal_speed", "m s-1", "tidal current speed", low=0.0, high=5.0),
@@ -193,7 +194,7 @@ def annual_energy(env: xr.Dataset) -> xr.DataArray | None:
 
 
 def validate_environment(env: xr.Dataset, source: PathLike | None = None, *,
-                         productivity: str = "max") -> None:
+                         productivity: str = "max", env_year: int | None = None) -> None:
     """Check that *env* satisfies the ENV.nc contract for a dispersal run.
 
     Parameters
@@ -203,7 +204,11 @@ def validate_environment(env: xr.Dataset, source: PathLike | None = None, *,
     source : str or path, optional
         File name for the error message.
     productivity : str, optional
-        Productivity mode of the run; ``"cycle"`` requires the annual maps.
+        Productivity mode of the run; ``"cycle"``, ``"leanest"`` and ``"richest"`` require
+        the annual maps.
+    env_year : int, optional
+        One year of the environment the run uses (its annual map): requires the annual maps
+        with that year.
 
     Raises
     ------
@@ -232,7 +237,38 @@ def validate_environment(env: xr.Dataset, source: PathLike | None = None, *,
                          "maps, absent from this environment", source=source,
                          variable=needs[0],
                          fix="build ENV.nc with the annual maps, or use --productivity max")
+    if env_year is not None:
+        environment_years(env, source=source, env_year=env_year)
     validate_values(env, source)
+
+
+def environment_years(env: xr.Dataset, source: PathLike | None = None, *,
+                      env_year: int | None = None) -> np.ndarray:
+    """The year labels of the annual seabed-energy maps (int), checked against *env_year*.
+
+    Raises
+    ------
+    InputError
+        Without annual maps (``seabed_energy_annual``), or when *env_year* is not one of the
+        years: one line naming the years available.
+    """
+    annual = annual_energy(env)
+    if annual is None:
+        what = "the years" if env_year is None else f"env_year = {env_year}"
+        raise InputError(f"{what} need(s) the annual seabed-energy maps, absent from this "
+                         "environment", source=source, variable="seabed_energy_annual",
+                         fix="build ENV.nc with the annual maps (featherstar env build), or "
+                             "use productivity max/mean/min without env_year")
+    years = (np.asarray(annual["year"].values) if "year" in annual.coords
+             else np.arange(annual.sizes["year"]))
+    years = years.astype(np.int64)
+    if env_year is not None and int(env_year) not in years:
+        span = (f"{years[0]}-{years[-1]}" if np.array_equal(years, np.arange(
+            years[0], years[-1] + 1)) else ", ".join(str(y) for y in years))
+        raise InputError(f"env_year {env_year} is not a year of this environment (it has "
+                         f"{span})", source=source, variable="env_year",
+                         fix=f"give one of the years {span}, or remove env_year")
+    return years
 
 
 def _first_cell(mask: BoolArray, dims: Sequence[str]) -> str:

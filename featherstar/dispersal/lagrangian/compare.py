@@ -15,7 +15,7 @@ import xarray as xr
 
 from ..._typing import ArrayLike, BoolArray
 from ...errors import InputError
-from ..environment import energy_maps, validate_environment
+from ..environment import scenario_energy_maps, validate_environment
 from ..graph import edge_geometry, habitable_cells
 from ..origins import resolve_origins
 from ..reach import drift_times_from_each
@@ -55,7 +55,7 @@ def jaccard_within_one_cell(a: ArrayLike, b: ArrayLike, where: ArrayLike | None 
 
 
 def _habitable(env: xr.Dataset, scenario: Scenario) -> BoolArray:
-    maps, _ = energy_maps(env, scenario.productivity)
+    maps, _ = scenario_energy_maps(env, scenario)
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
     return habitable_cells(maps, ocean[None], arm_length=scenario.arm_length,
                            cost_of_living=scenario.cost_of_living).any(axis=0)
