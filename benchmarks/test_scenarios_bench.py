@@ -119,3 +119,36 @@ def test_thesis_scenarios_on_the_default_environment(benchmark, default_env, tmp
                                  ens.years_to_all.values, strict=True):
         print(f"  {name}: colonised share {share:.4f}, all reached after {full:.4g} years")
     assert elapsed < DEFAULT_ENV_ALL_SECONDS
+
+
+#: Issue 19: a years sweep of the 15 thesis scenarios (one run per year of the default
+#: environment, 16 observed years) costs at most 16 × the single-map ensemble.
+YEARS_SWEEP_FACTOR = 16.0
+
+
+@pytest.mark.slow
+def test_thesis_scenarios_years_sweep(benchmark, tmp_path):
+    """The 15 thesis scenarios with ``env_year = "each"`` against the same 15 on the
+    best-year map, both through the 2-worker ensemble on the default environment (at
+    ``FEATHERSTAR_BENCH_RESOLUTION``; 801 x 801 by default)."""
+    from featherstar.environment.builder import DemoSettings, demo_environment
+
+    env = demo_environment(DemoSettings(resolution=RESOLUTION))
+    base = load_scenarios(thesis_scenarios_path())
+    _, single = _timed_ensemble(benchmark, env, base, tmp_path / "single")
+    sweep = [s.replace(env_year="each") for s in base]
+    start = time.perf_counter()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ens = run_ensemble(env, sweep, out_dir=tmp_path / "years", workers=2,
+                           progress=False)
+    elapsed = time.perf_counter() - start
+    n_years = int((ens["env_year"].values >= 0).sum()) // len(base)
+    ratio = elapsed / single
+    benchmark.extra_info.update({"single_seconds": single, "sweep_seconds": elapsed,
+                                 "years": n_years, "ratio": ratio})
+    print(f"\n15 thesis scenarios on {env.sizes['y']} x {env.sizes['x']}: best-year map "
+          f"{single:.1f} s, years sweep ({n_years} years, {ens.sizes['scenario']} runs) "
+          f"{elapsed:.1f} s = {ratio:.2f} x (target {YEARS_SWEEP_FACTOR:g} x)")
+    assert ens.sizes["scenario"] == 15 * n_years and (tmp_path / "years" / "years.md").is_file()
+    assert ratio <= YEARS_SWEEP_FACTOR

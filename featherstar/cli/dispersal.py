@@ -27,14 +27,14 @@ if TYPE_CHECKING:
 def _scenario(origins: Sequence[str], pelagic_days: float, no_swim: bool, tides: str,
               years: int, productivity: str, maturity_delay: float, no_currents: bool,
               snap_radius: float, species: PathLike | None = None,
-              drift: str = "lagrangian") -> Scenario:
+              drift: str = "lagrangian", env_year: int | None = None) -> Scenario:
     from ..dispersal.scenario import Scenario
 
     return Scenario.from_species(
         species,
         origins=tuple(origins), pelagic_days=pelagic_days, swim=not no_swim, tides=tides,
         years=years, productivity=productivity, maturity_delay=maturity_delay,
-        currents=not no_currents, snap_radius=snap_radius, drift=drift,
+        currents=not no_currents, snap_radius=snap_radius, drift=drift, env_year=env_year,
         name="disperse " + "+".join(origins),
     )
 
@@ -90,7 +90,12 @@ def disperse(
         "(swimmers also ride the along-edge tide) or off.")] = "zigzag",
     years: Annotated[int, typer.Option("--years", help="Simulated years.")] = 1000,
     productivity: Annotated[str, typer.Option(
-        "--productivity", help="max, mean, min or cycle (annual maps in order).")] = "max",
+        "--productivity", help="max, mean, min, cycle (annual maps in order), leanest or "
+        "richest (the whole map of the year of lowest / highest habitable share south of "
+        "60°S).")] = "max",
+    env_year: Annotated[int | None, typer.Option(
+        "--env-year", help="Run on this one year's annual map of the environment, e.g. "
+        "2014 (instead of the --productivity map).")] = None,
     maturity_delay: Annotated[float, typer.Option(
         "--maturity-delay", help="Days before settled larvae swim or spawn.")] = 0.0,
     no_currents: Annotated[bool, typer.Option(
@@ -127,7 +132,7 @@ def disperse(
     from ..io import Outputs
 
     scenario = _scenario(origin, pelagic_days, no_swim, tides, years, productivity,
-                         maturity_delay, no_currents, snap_radius, species, drift)
+                         maturity_delay, no_currents, snap_radius, species, drift, env_year)
     outs = Outputs({"--env": env, "--species": species})
     outs.file(out, "--out", suffixes=NETCDF)
     if geotiff:
@@ -226,12 +231,16 @@ def scenarios(
         raise InputError(f"must be > 0, got {checkpoint_every:g}",
                          source="--checkpoint-every")
     from ..dispersal import load_environment
+    from ..dispersal.years import YEARS_FILES
     from ..io import Outputs
 
     scenario_list = load_scenarios(config)
     outs = Outputs({"CONFIG": config, "--env": env})
     outs.folder(out, "--out")
     written = [out / "ensemble.nc", out / "comparison.csv", out / "comparison.md"]
+    if any(s.env_year is not None or s.productivity in ("leanest", "richest")
+           for s in scenario_list):  # runs on one year's map: the years table
+        written += [out / name for name in YEARS_FILES]
     if not no_panel:
         written.append(out / "panel.png")
     for path in written:
@@ -257,8 +266,8 @@ def scenarios(
             "scenarios": table.replace({float("nan"): None}).to_dict(orient="records"),
         })
         return
-    console.print(f"wrote {', '.join(str(p) for p in written)} and {len(scenario_list)} "
-                  f"run(s) in {out / 'runs'}", highlight=False)
+    console.print(f"wrote {', '.join(str(p) for p in written)} and "
+                  f"{ensemble.sizes['scenario']} run(s) in {out / 'runs'}", highlight=False)
     fmt = lambda v: "never" if v != v else f"{v:.4g} years"  # noqa: E731  (NaN: never)
     for row in table.itertuples(index=False):
         console.print(f"  {row.scenario}: colonised share {row.colonised_share:.3f}, "
@@ -289,6 +298,10 @@ def connectivity_cmd(
     workers: Annotated[int | None, typer.Option(
         "--workers", min=1, help="Build on a dask LocalCluster of this many workers "
         "(default: in this process, all cores).")] = None,
+    env_years: Annotated[str | None, typer.Option(
+        "--env-years", help="each (or a comma list of years): also the region matrix of "
+        "every year on that year's habitat and the share of years in which each region "
+        "link exists (CONN.nc, CONN.json).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the region matrix as "
                                                          "JSON.")] = False,
 ) -> None:
@@ -301,7 +314,9 @@ def connectivity_cmd(
         connectivity_dataset,
         geojson_regions,
         sector_regions,
+        with_years,
         write_connectivity,
+        yearly_region_matrices,
     )
 
     if out.suffix.lower() not in (".nc", ".nc4", ".netcdf"):
@@ -310,9 +325,10 @@ def connectivity_cmd(
     check_footprint_parameters(pelagic_days, particles, dt)
     tide_on = check_tides(tides) != "off"
     ds = load_environment(env)
+    species = Scenario.from_species()
+    years = None if env_years is None else _env_years(ds, env, env_years)
     names, masks = (sector_regions(ds) if regions is None else
                     geojson_regions(regions, ds))
-    species = Scenario.from_species()
     with relay_warnings():
         bar, update = footprint_progress()
         client_cm = _local_client(workers)
@@ -324,6 +340,16 @@ def connectivity_cmd(
                                    progress=update)
     conn = connectivity_dataset(fp, ds, names, masks, region_source=str(
         regions) if regions is not None else "named sectors (Zwally et al. 1983)")
+    if years is not None:
+        import numpy as np
+
+        from ..dispersal.environment import yearly_habitat
+
+        all_years, habitat = yearly_habitat(ds, feeding_area=species.feeding_area,
+                                            cost_of_living=species.cost_of_living)
+        pick = [int(np.flatnonzero(all_years == y)[0]) for y in years]
+        share, _ = yearly_region_matrices(fp, habitat[pick], masks)
+        conn = with_years(conn, years, share)
     written = write_connectivity(conn, out)
     if as_json:
         import json
@@ -333,6 +359,32 @@ def connectivity_cmd(
     console.print(f"wrote {', '.join(str(p) for p in written)}: {conn.sizes['link']} "
                   f"links from {fp.sources.size} habitable cells, {len(names)} regions",
                   highlight=False)
+    if years is not None:
+        link = conn["region_link_share_of_years"].values
+        always = int((link == 1.0).sum())
+        console.print(f"years {years[0]}-{years[-1]} ({len(years)}): {always} region links "
+                      f"exist every year, {int(((link > 0) & (link < 1)).sum())} only in some",
+                      highlight=False)
+
+
+def _env_years(ds: object, env: Path, text: str) -> list[int]:
+    """The years of ``--env-years``: ``each`` (every year of *ds*) or a comma list."""
+    from ..environment.contract import environment_years
+
+    have = environment_years(ds, env)
+    if text.strip().lower() == "each":
+        return [int(y) for y in have]
+    try:
+        years = [int(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise InputError(f"not a list of years: {text!r}", source="--env-years",
+                         fix="give each, or years like 2003,2014") from None
+    if not years:
+        raise InputError("no year given", source="--env-years",
+                         fix="give each, or years like 2003,2014")
+    for y in years:
+        environment_years(ds, env, env_year=y)
+    return years
 
 
 @cli_errors

@@ -226,12 +226,16 @@ def run_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scen
     env_path_or_ds : str, path or xarray.Dataset
         Environment (ENV.nc contract); validated once for every productivity mode used.
     scenarios : iterable of Scenario
-        The runs (unique names; see :func:`load_scenarios`).
+        The runs (unique names; see :func:`load_scenarios`). A years sweep
+        (``env_year = "each"``) is expanded here, once the environment is known, to one run
+        per year of it, named ``<name>-env_year=<year>``
+        (:func:`~featherstar.dispersal.scenario_files.expand_env_years`).
     out_dir : str or path, optional
         Output folder: ``runs/<name>.nc`` per scenario (written atomically as each result
         arrives; reused on a rerun when its ``run_key`` matches), and with *write_outputs*
-        ``ensemble.nc``, ``comparison.csv``, ``comparison.md``. None: work in memory, write
-        nothing (no resume).
+        ``ensemble.nc``, ``comparison.csv``, ``comparison.md`` (and ``years.csv``/``.json``/
+        ``.md`` when some run used one year's map: :mod:`.years`). None: work in memory,
+        write nothing (no resume).
     workers : int, optional
         Worker processes of the LocalCluster (2), one thread each.
     scheduler : str or distributed.Client, optional
@@ -256,7 +260,8 @@ def run_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scen
     Returns
     -------
     xarray.Dataset
-        :func:`ensemble_dataset` of the runs, in the order of *scenarios*.
+        :func:`ensemble_dataset` of the runs, in the order of *scenarios* (years sweeps
+        expanded in place).
 
     Raises
     ------
@@ -272,7 +277,7 @@ def run_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scen
     from .graph import edge_geometry
 
     scenarios = list(scenarios)
-    env = _checked_inputs(env_path_or_ds, scenarios)
+    env, scenarios = _checked_inputs(env_path_or_ds, scenarios)
     if footprint_cache is None and not isinstance(env_path_or_ds, xr.Dataset):
         footprint_cache = env_path_or_ds
     fingerprint = environment_fingerprint(env)
@@ -330,13 +335,23 @@ def run_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scen
     ensemble = ensemble_dataset(results, scenarios)
     ensemble.attrs["environment_fingerprint"] = fingerprint
     if write_outputs and out_dir is not None:
-        _write_outputs(ensemble, out_dir)
+        _write_outputs(ensemble, out_dir, env)
     return ensemble
 
 
-def _checked_inputs(env_path_or_ds: PathLike | xr.Dataset, scenarios: list) -> xr.Dataset:
-    """The validated environment of a scenario list (every productivity mode it uses)."""
-    from ..environment.contract import load_environment, validate_environment
+def _checked_inputs(env_path_or_ds: PathLike | xr.Dataset,
+                    scenarios: list) -> tuple[xr.Dataset, list[Scenario]]:
+    """The validated environment, and the scenarios with their years sweeps expanded.
+
+    A years sweep (``env_year = "each"``) becomes one run per year of that environment.
+    """
+    from ..environment.contract import (
+        environment_years,
+        load_environment,
+        validate_environment,
+    )
+    from .scenario import EACH_YEAR
+    from .scenario_files import expand_env_years
 
     if not scenarios:
         raise InputError("no scenario to run", variable="scenarios")
@@ -346,14 +361,21 @@ def _checked_inputs(env_path_or_ds: PathLike | xr.Dataset, scenarios: list) -> x
                              variable="scenarios")
     _check_names(scenarios)
     modes = sorted({s.productivity for s in scenarios})
-    if isinstance(env_path_or_ds, xr.Dataset):
+    source = None if isinstance(env_path_or_ds, xr.Dataset) else env_path_or_ds
+    if source is None:
+        env = env_path_or_ds
         for mode in modes:
-            validate_environment(env_path_or_ds, productivity=mode)
-        return env_path_or_ds
-    env = load_environment(env_path_or_ds, productivity=modes[0])
-    for mode in modes[1:]:
-        validate_environment(env, source=env_path_or_ds, productivity=mode)
-    return env
+            validate_environment(env, productivity=mode)
+    else:
+        env = load_environment(env_path_or_ds, productivity=modes[0])
+        for mode in modes[1:]:
+            validate_environment(env, source=source, productivity=mode)
+    if any(s.env_year is not None for s in scenarios):
+        scenarios = expand_env_years(scenarios, environment_years(env, source) if any(
+            s.env_year == EACH_YEAR for s in scenarios) else [])
+        for year in sorted({s.env_year for s in scenarios if s.env_year is not None}):
+            environment_years(env, source, env_year=year)
+    return env, scenarios
 
 
 def _run_on_cluster(client: Client, env: xr.Dataset, geometry: EdgeGeometry | None,
@@ -383,13 +405,19 @@ def _run_on_cluster(client: Client, env: xr.Dataset, geometry: EdgeGeometry | No
             fut.cancel()
 
 
-def _write_outputs(ensemble: xr.Dataset, out_dir: Path) -> None:
-    """ensemble.nc, comparison.csv and comparison.md in *out_dir*, each atomically."""
+def _write_outputs(ensemble: xr.Dataset, out_dir: Path, env: xr.Dataset) -> None:
+    """ensemble.nc, comparison.csv/.md and the years table in *out_dir*, each atomically.
+
+    The years table (years.csv/.json/.md) is written when some run used one year's map.
+    """
+    from .years import write_years_table
+
     write_ensemble(ensemble, out_dir / "ensemble.nc")
     table = comparison_table(ensemble)
     with atomic_path(out_dir / "comparison.csv", suffix=".csv") as tmp:
         table.to_csv(tmp, index=False)
     write_text_atomic(out_dir / "comparison.md", comparison_markdown(table))
+    write_years_table(ensemble, out_dir, env)
 
 
 def _nan(value: float | None) -> float:
@@ -415,7 +443,8 @@ def ensemble_dataset(runs: list[xr.Dataset], scenarios: list[Scenario]) -> xr.Da
         ``n_habitable``, ``n_colonised``, ``converged``, ``stopped_year`` and
         ``sector_arrival`` (scenario, sector; first arrival, years); coordinates
         ``scenario`` (names), ``origins``, ``swim``, ``swim_speed``, ``pelagic_days``,
-        ``productivity``; attributes ``scenarios`` (JSON parameters) and ``origins`` (JSON:
+        ``productivity``, ``env_year`` (the year of a run on one year's map, −1 none);
+        attributes ``scenarios`` (JSON parameters) and ``origins`` (JSON:
         snapped origins per scenario).
     """
     if len(runs) != len(scenarios):
@@ -459,7 +488,11 @@ def ensemble_dataset(runs: list[xr.Dataset], scenarios: list[Scenario]) -> xr.Da
         swim=("scenario", np.array([s.swims for s in scenarios])),
         swim_speed=("scenario", np.array([s.swim_speed for s in scenarios])),
         pelagic_days=("scenario", np.array([s.pelagic_days for s in scenarios])),
-        productivity=("scenario", [s.productivity for s in scenarios]))
+        productivity=("scenario", [s.productivity for s in scenarios]),
+        env_year=("scenario", np.array([int(r.attrs.get("environment_year", -1))
+                                        for r in runs], dtype=np.int64)))
+    ds["env_year"].attrs = {"long_name": "year of the environment whose annual map the run "
+                                         "used", "comment": "-1: the max/mean/min/cycled maps"}
     ds["swim_speed"].attrs["units"] = "m s-1"
     ds["pelagic_days"].attrs["units"] = "d"
     ds.attrs.update({

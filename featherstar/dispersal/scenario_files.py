@@ -19,10 +19,10 @@ from pathlib import Path
 
 from .._typing import PathLike
 from ..errors import InputError
-from .scenario import Scenario
+from .scenario import EACH_YEAR, Scenario
 
-__all__ = ["THESIS_SCENARIOS", "expand_sweep", "load_scenarios", "run_file_name",
-           "thesis_scenarios_path"]
+__all__ = ["THESIS_SCENARIOS", "expand_env_years", "expand_sweep", "load_scenarios",
+           "run_file_name", "thesis_scenarios_path"]
 
 
 
@@ -91,8 +91,10 @@ def expand_sweep(sweep: Mapping, defaults: Mapping | None = None, *,
     sweep : mapping
         ``name`` (prefix of the scenario names), ``base`` (fixed Scenario keys) and ``vary``
         {axis: list}: any Scenario key, ``swim_speed_scale`` (factors of the swimming speed,
-        e.g. [0.7, 1.0, 1.3] for ±30 %), ``origins`` (one origin per run) or ``origin_grid``
-        {``lat``: [...], ``lon``: [...]} (degrees; one run per grid point).
+        e.g. [0.7, 1.0, 1.3] for ±30 %), ``origins`` (one origin per run), ``origin_grid``
+        {``lat``: [...], ``lon``: [...]} (degrees; one run per grid point), or ``env_year``:
+        a list of years, or ``"each"`` (one run per year of the environment, expanded by
+        :func:`expand_env_years` once the environment is known).
     defaults : mapping, optional
         The file's ``[defaults]``.
     source : str or path, optional
@@ -121,6 +123,9 @@ def expand_sweep(sweep: Mapping, defaults: Mapping | None = None, *,
                          fix="add [sweep.vary] with lists, e.g. pelagic_days = [60, 75, 90]")
     axes = []
     for axis, values in vary.items():
+        if axis == "env_year" and isinstance(values, str):
+            base["env_year"] = values  # "each": resolved by expand_env_years
+            continue
         if axis == "origin_grid":
             if not isinstance(values, Mapping) or set(values) != {"lat", "lon"}:
                 raise InputError("must be a table {lat = [...], lon = [...]}", source=source,
@@ -131,6 +136,8 @@ def expand_sweep(sweep: Mapping, defaults: Mapping | None = None, *,
                              variable=f"{where}.vary.{axis}")
         axes.append((axis, values))
     params = {**dict(defaults or {}), **base}
+    if not axes:  # only env_year = "each"
+        return [_build({**params, "name": name}, source, where)]
     out = []
     for combo in itertools.product(*(values for _, values in axes)):
         p = dict(params)
@@ -219,6 +226,42 @@ def load_scenarios(path: PathLike) -> list[Scenario]:
         raise InputError("no scenario", source=path, variable="scenario",
                          fix="add [[scenario]] entries or [[sweep]] tables")
     _check_names(out, path)
+    return out
+
+
+def expand_env_years(scenarios: Iterable[Scenario], years: Iterable[int]) -> list[Scenario]:
+    """Resolve the years sweeps: every ``env_year = "each"`` scenario → one run per year.
+
+    Parameters
+    ----------
+    scenarios : iterable of Scenario
+        Scenarios, some with the placeholder ``env_year = "each"``.
+    years : iterable of int
+        The environment's years (:func:`~featherstar.dispersal.environment.environment_years`).
+
+    Returns
+    -------
+    list of Scenario
+        In order; a swept scenario is replaced by its runs ``<name>-env_year=<year>``, one per
+        year in the order given; the others are kept as they are.
+
+    Raises
+    ------
+    InputError
+        When the expanded names collide, or a sweep meets an environment without years.
+    """
+    years = [int(y) for y in years]
+    out = []
+    for s in scenarios:
+        if s.env_year != EACH_YEAR:
+            out.append(s)
+            continue
+        if not years:
+            raise InputError(f"scenario {s.name!r} sweeps env_year = 'each' but the "
+                             "environment has no years", variable="env_year",
+                             fix="use an environment with annual maps, or remove env_year")
+        out.extend(s.replace(env_year=y, name=f"{s.name}-env_year={y}") for y in years)
+    _check_names(out)
     return out
 
 

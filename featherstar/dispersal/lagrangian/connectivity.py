@@ -197,6 +197,27 @@ class Footprints:
         return (i < self.sources.size) & (self.sources[np.minimum(i, self.sources.size - 1)]
                                           == nodes)
 
+    def restricted(self, cells: ArrayLike) -> Footprints:
+        """The matrix on a subset of the cells: sources and targets both in *cells*.
+
+        Exact for a smaller habitat (e.g. one year's): the particles do not depend on the
+        habitat, which only says which visited cells are recorded.
+
+        Parameters
+        ----------
+        cells : array_like of bool
+            (ny, nx) or flat mask of the cells kept.
+        """
+        keep = np.asarray(cells, dtype=bool).ravel()
+        if keep.size != self.n_nodes:
+            raise InputError(f"mask of {keep.size} cells for a {self.shape} grid",
+                             variable="cells")
+        sources = self.sources[keep[self.sources]]
+        src, tgt, days, share = self.rows(sources)
+        sel = keep[tgt]
+        return _assemble(self.shape, sources, src[sel], tgt[sel], days[sel], share[sel],
+                         dict(self.params))
+
     def merged(self, other: Footprints) -> Footprints:
         """The matrix with the rows of *other*'s sources added (sources must not overlap)."""
         if other.sources.size == 0:

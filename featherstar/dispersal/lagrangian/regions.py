@@ -14,7 +14,11 @@ Region matrix (sources and targets are the habitable cells of the footprints):
   least one cell of B (1);
 * ``region_first_visit_days[A, B]`` — earliest first visit of B by larvae from A, d (NaN:
   never within the pelagic days);
-* ``region_sources[A]`` — number of source cells in A.
+* ``region_sources[A]`` — number of source cells in A;
+* with the years axis (:func:`with_years`, ``featherstar connectivity --env-years each``):
+  ``region_connected_share_by_year[year, A, B]``, the matrix of every year on that year's
+  habitat (the footprints restricted to it), and ``region_link_share_of_years[A, B]``, the
+  share of the years in which the link A → B exists (:func:`link_share_of_years`).
 
 The layout of CONN.nc, CONN.png and CONN.json is recorded in docs/decisions.md
 ("Connectivity product").
@@ -30,7 +34,7 @@ import numpy as np
 import xarray as xr
 
 from ... import __version__
-from ..._typing import FloatArray, IntArray, PathLike
+from ..._typing import ArrayLike, FloatArray, IntArray, PathLike
 from ...errors import InputError
 from ...io import atomic_path, write_json_atomic
 from .connectivity import Footprints
@@ -38,10 +42,13 @@ from .connectivity import Footprints
 __all__ = [
     "connectivity_dataset",
     "geojson_regions",
+    "link_share_of_years",
     "plot_region_matrix",
     "region_matrix",
     "sector_regions",
+    "with_years",
     "write_connectivity",
+    "yearly_region_matrices",
 ]
 
 
@@ -164,6 +171,61 @@ def region_matrix(fp: Footprints, masks: np.ndarray) -> tuple[FloatArray, FloatA
     return share, first, n_src
 
 
+def link_share_of_years(matrices: ArrayLike, *, threshold: float = 0.0) -> FloatArray:
+    """Share of the years in which each region link i → j exists.
+
+    Parameters
+    ----------
+    matrices : array_like
+        (n_years, R, R) per-year region matrices, e.g. ``region_connected_share`` of every
+        year (:func:`yearly_region_matrices`); NaN (a region without habitat that year)
+        counts as no link.
+    threshold : float, optional
+        A link exists in a year when its value is above this (0: any connection).
+
+    Returns
+    -------
+    numpy.ndarray
+        (R, R) fraction of the years, 0-1.
+
+    Raises
+    ------
+    InputError
+        For anything but a non-empty stack of square matrices.
+    """
+    m = np.asarray(matrices, dtype=float)
+    if m.ndim != 3 or m.shape[0] == 0 or m.shape[1] != m.shape[2]:
+        raise InputError(f"expected (years, R, R) matrices, got shape {m.shape}",
+                         variable="matrices", fix="stack one square region matrix per year")
+    with np.errstate(invalid="ignore"):
+        exists = np.nan_to_num(m, nan=-np.inf) > threshold
+    return exists.mean(axis=0)
+
+
+def yearly_region_matrices(fp: Footprints, habitat: np.ndarray, masks: np.ndarray
+                           ) -> tuple[FloatArray, FloatArray]:
+    """Region matrices of every year, each computed on that year's habitat.
+
+    Parameters
+    ----------
+    fp : Footprints
+        Footprints of the cells habitable in any year (:func:`.footprint_targets`).
+    habitat : numpy.ndarray of bool
+        (n_years, ny, nx) habitable cells of each year; the footprints are restricted to
+        them (:meth:`.Footprints.restricted`: sources and settlement cells of that year).
+    masks : numpy.ndarray of bool
+        (R, ny, nx) region masks.
+
+    Returns
+    -------
+    connected_share, first_visit_days : numpy.ndarray
+        (n_years, R, R) each, as :func:`region_matrix`.
+    """
+    habitat = np.asarray(habitat, dtype=bool)
+    out = [region_matrix(fp.restricted(h), masks)[:2] for h in habitat]
+    return np.stack([o[0] for o in out]), np.stack([o[1] for o in out])
+
+
 def connectivity_dataset(fp: Footprints, env: xr.Dataset, names: Sequence[str],
                          masks: np.ndarray, *,
                          region_source: str = "named sectors") -> xr.Dataset:
@@ -252,6 +314,38 @@ def connectivity_dataset(fp: Footprints, env: xr.Dataset, names: Sequence[str],
     return out
 
 
+def with_years(conn: xr.Dataset, years: Sequence[int], connected_share: ArrayLike
+               ) -> xr.Dataset:
+    """CONN.nc with the years axis: each year's region matrix and the share of years.
+
+    Parameters
+    ----------
+    conn : xarray.Dataset
+        Result of :func:`connectivity_dataset` (on the cells habitable in any year).
+    years : sequence of int
+        The environment years.
+    connected_share : array_like
+        (n_years, R, R) ``region_connected_share`` of each year on its own habitat
+        (:func:`yearly_region_matrices`).
+
+    Returns
+    -------
+    xarray.Dataset
+        *conn* with ``region_connected_share_by_year`` (env_year, region_source,
+        region_target) and ``region_link_share_of_years`` (region_source, region_target;
+        :func:`link_share_of_years`).
+    """
+    share = np.asarray(connected_share, dtype=float)
+    dims = ("region_source", "region_target")
+    out = conn.assign_coords(env_year=("env_year", np.asarray(years, dtype=np.int64)))
+    out["region_connected_share_by_year"] = (("env_year", *dims), share, {
+        "long_name": "region_connected_share on the habitat of the year", "units": "1"})
+    out["region_link_share_of_years"] = (dims, link_share_of_years(share), {
+        "long_name": "share of the years in which larvae from the source region reach the "
+                     "target region (both on that year's habitat)", "units": "1"})
+    return out
+
+
 def plot_region_matrix(conn: xr.Dataset, path: PathLike) -> Path:
     """Heat map of ``region_connected_share`` (PNG, written atomically)."""
     import matplotlib
@@ -300,7 +394,7 @@ def write_connectivity(conn: xr.Dataset, path: PathLike) -> list[Path]:
     def clean(a: np.ndarray) -> list[list[float | None]]:
         return [[None if not np.isfinite(v) else float(v) for v in row] for row in a]
 
-    js = write_json_atomic(path.with_suffix(".json"), {
+    doc = {
         "regions": [str(v) for v in conn["region_source"].values],
         "region_sources": [int(v) for v in conn["region_sources"].values],
         "connected_share": clean(conn["region_connected_share"].values),
@@ -308,5 +402,11 @@ def write_connectivity(conn: xr.Dataset, path: PathLike) -> list[Path]:
         "links": int(conn.sizes["link"]),
         "footprint_parameters": json.loads(conn.attrs["footprint_parameters"]),
         "regions_from": conn.attrs["regions"],
-    })
+    }
+    if "region_link_share_of_years" in conn:
+        doc["years"] = [int(y) for y in conn["env_year"].values]
+        doc["link_share_of_years"] = clean(conn["region_link_share_of_years"].values)
+        doc["connected_share_by_year"] = [
+            clean(m) for m in conn["region_connected_share_by_year"].values]
+    js = write_json_atomic(path.with_suffix(".json"), doc)
     return [path, png, js]
