@@ -230,3 +230,47 @@ def test_yearly_region_matrices_use_each_years_habitat():
     np.testing.assert_array_equal(a.indptr, b.indptr)
     np.testing.assert_array_equal(a.targets, b.targets)
     np.testing.assert_array_equal(a.days, b.days)
+
+
+# ---- the command line -----------------------------------------------------------------------
+def _app():
+    import typer
+
+    from featherstar.cli import dispersal as cli_dispersal
+
+    app = typer.Typer()
+    cli_dispersal.register(app)
+    app.command("noop")(lambda: None)
+    return app
+
+
+def test_cli_disperse_env_year_and_connectivity_env_years(tmp_path):
+    from typer.testing import CliRunner
+
+    runner = CliRunner()
+    env = year_world()
+    env["current_x"] = env["current_x"].copy(data=np.full((41, 41), 0.05))
+    env.to_netcdf(tmp_path / "ENV.nc")
+    res = runner.invoke(_app(), ["disperse", "--env", str(tmp_path / "ENV.nc"), "--origin",
+                                 "-90,0", "--years", "20", "--pelagic-days", "0",
+                                 "--env-year", "2002", "--out", str(tmp_path / "r.nc"),
+                                 "--json"])
+    assert res.exit_code == 0, res.output
+    assert json.loads(res.stdout)["n_habitable"] == 41 * 21
+    res = runner.invoke(_app(), ["disperse", "--env", str(tmp_path / "ENV.nc"), "--origin",
+                                 "-90,0", "--env-year", "1999", "--out",
+                                 str(tmp_path / "r2.nc")])
+    assert res.exit_code != 0 and "2001-2003" in res.output
+    res = runner.invoke(_app(), ["connectivity", "--env", str(tmp_path / "ENV.nc"),
+                                 "--pelagic-days", "10", "--env-years", "each", "--out",
+                                 str(tmp_path / "CONN.nc"), "--json"])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.stdout)
+    assert doc["years"] == YEARS
+    share = np.array(doc["link_share_of_years"], dtype=float)
+    assert share.shape == (5, 5) and ((share >= 0) & (share <= 1)).all()
+    # Indian Ocean (east of the pole) is habitable only in 2001 and 2003 of three years
+    k = doc["regions"].index("Indian Ocean")
+    assert share[k, k] == pytest.approx(2 / 3)
+    with xr.open_dataset(tmp_path / "CONN.nc") as conn:
+        assert conn["region_connected_share_by_year"].shape == (3, 5, 5)
