@@ -9,7 +9,7 @@
   :mod:`featherstar.report.dispersal_maps`);
 * :mod:`.scenario_files` — scenario files (TOML, sweeps); :mod:`.ensemble` — ensembles on
   dask.distributed; :mod:`.comparison` — the comparison table; :mod:`.checkpoint` — run keys
-  and resumable checkpoints;
+  and resumable checkpoints; :mod:`.years` — the per-year table of a years sweep;
 * :mod:`.lagrangian` — Lagrangian larval drift (field, engines, footprints, grid cross-check);
 """
 
@@ -28,8 +28,9 @@ from .outputs import (
 )
 from .reach import drift_reachable, drift_times
 from .scenario import DAYS_PER_YEAR, NAMED_ORIGINS, Scenario
-from .scenario_files import load_scenarios, thesis_scenarios_path
+from .scenario_files import expand_env_years, load_scenarios, thesis_scenarios_path
 from .simulate import simulate
+from .years import write_years_table, years_table
 
 __all__ = [
     "DAYS_PER_YEAR",
@@ -46,6 +47,7 @@ __all__ = [
     "edge_geometry",
     "ensemble_dataset",
     "environment_fingerprint",
+    "expand_env_years",
     "load_environment",
     "load_scenarios",
     "resolve_origins",
@@ -59,4 +61,6 @@ __all__ = [
     "write_ensemble",
     "write_geotiff",
     "write_run",
+    "write_years_table",
+    "years_table",
 ]
