@@ -54,7 +54,7 @@ SeawaterMethod: TypeAlias = Literal["kuder2011", "teos10"]
 #: Tidal excursion of the drift (Eq 4.101): zigzag, slack water, or mean currents only.
 Tides: TypeAlias = Literal["zigzag", "slack", "off"]
 #: Which seabed energy of the years a dispersal run uses.
-Productivity: TypeAlias = Literal["max", "mean", "min", "cycle"]
+Productivity: TypeAlias = Literal["max", "mean", "min", "cycle", "leanest", "richest"]
 #: Larval drift engine of a dispersal run: the 8-neighbour graph or particle tracking.
 Drift: TypeAlias = Literal["grid", "lagrangian"]
 #: Integrator of the particle tracking: OceanParcels or the NumPy RK4.

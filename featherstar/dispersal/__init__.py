@@ -9,7 +9,7 @@
   :mod:`featherstar.report.dispersal_maps`);
 * :mod:`.scenario_files` — scenario files (TOML, sweeps); :mod:`.ensemble` — ensembles on
   dask.distributed; :mod:`.comparison` — the comparison table; :mod:`.checkpoint` — run keys
-  and resumable checkpoints;
+  and resumable checkpoints; :mod:`.years` — the per-year table of a years sweep;
 * :mod:`.lagrangian` — Lagrangian larval drift (field, engines, footprints, grid cross-check).
 
 The face (``__all__``) is what a run needs: the scenario, :func:`simulate` and its outputs,
@@ -22,8 +22,9 @@ from .ensemble import run_ensemble, write_ensemble
 from .outputs import RunSummary, summarise, write_geotiff, write_run
 from .reach import drift_reachable
 from .scenario import NAMED_ORIGINS, Scenario
-from .scenario_files import load_scenarios, thesis_scenarios_path
+from .scenario_files import expand_env_years, load_scenarios, thesis_scenarios_path
 from .simulate import simulate
+from .years import write_years_table, years_table
 
 __all__ = [
     "NAMED_ORIGINS",
@@ -32,6 +33,7 @@ __all__ = [
     "comparison_markdown",
     "comparison_table",
     "drift_reachable",
+    "expand_env_years",
     "load_scenarios",
     "run_ensemble",
     "simulate",
@@ -40,4 +42,6 @@ __all__ = [
     "write_ensemble",
     "write_geotiff",
     "write_run",
+    "write_years_table",
+    "years_table",
 ]

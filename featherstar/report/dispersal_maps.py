@@ -226,7 +226,7 @@ def panel_time_limits(arrivals: Sequence[np.ndarray]) -> tuple[float, float]:
 def time_to_share(arrival: np.ndarray, share: float) -> float:
     """Time by which ⌈share·n⌉ of the n colonised cells are colonised, years (NaN: none).
 
-    The definition of the summary's ``years_to_90`` (:func:`~featherstar.dispersal.summarize`)
+    The definition of the summary's ``years_to_90`` (:func:`~featherstar.dispersal.summarise`)
     applied to the colonised cells of one map.
     """
     t = np.sort(np.ravel(arrival)[np.isfinite(np.ravel(arrival))])
