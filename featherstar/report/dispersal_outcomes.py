@@ -187,9 +187,8 @@ def _explain_d(f: dict) -> list[str]:
                      "and a shorter larval drift only slows the spread")
     same = [o for o in NAMED_ORIGINS if f[o, "swim10"]["share"] >= f[o, "swim75"]["share"]]
     if same:
-        parts.append(", ".join(same) + " colonise the same with 10 and 75 d because none "
-                     "of them leaves its own patch: their larvae reach no other habitable "
-                     "patch even in 75 d")
+        parts.append("none of " + ", ".join(same) + " leaves its own patch: their larvae "
+                     "reach no other habitable patch even in 75 d")
     return parts
 
 

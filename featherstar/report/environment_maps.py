@@ -254,7 +254,7 @@ def _habitability_maps(w: _MapWriter, threshold: float) -> None:
         ax.set_ylabel("habitable share, %")
         ax.set_title(f"Fig 5.30 Share of ocean with seabed energy >= {threshold:.2f} "
                      "cal m-2 d-1", fontsize=9)
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, loc="lower right")
         w.save(fig, "fig5_30_habitable_share.png")
     if w.has("years_habitable"):
         yh = w.val("years_habitable")
