@@ -47,6 +47,63 @@ def _key(path: PathLike) -> Path:
     return Path(os.path.abspath(Path(path).expanduser()))
 
 
+def _case_insensitive(folder: Path) -> bool:
+    """Whether the existing *folder* lies on a case-insensitive file system (macOS, Windows)."""
+    for part in (folder, *folder.parents):
+        if part.name != part.name.swapcase():
+            other = part.with_name(part.name.swapcase())
+            try:
+                return os.path.samefile(part, other)
+            except OSError:
+                return False
+    return False
+
+
+def _real(path: PathLike) -> tuple[Path, bool]:
+    """*path* with symlinks and ``..`` resolved, and whether its folder ignores case."""
+    real = Path(os.path.realpath(_key(path)))
+    parent = real.parent
+    while not parent.exists() and parent != parent.parent:
+        parent = parent.parent
+    return real, _case_insensitive(parent)
+
+
+def same_file(a: PathLike, b: PathLike) -> bool:
+    """Whether the paths *a* and *b* name one file (or folder).
+
+    Symbolic links and ``..`` are resolved, the case of the names is ignored on a
+    case-insensitive file system, and two existing names of one file (hard links) are the
+    same file.
+    """
+    (ra, ia), (rb, ib) = _real(a), _real(b)
+    if ra == rb or ((ia or ib) and str(ra).casefold() == str(rb).casefold()):
+        return True
+    try:
+        return os.path.samefile(ra, rb)
+    except OSError:
+        return False
+
+
+def check_not_an_input(path: PathLike, inputs: Mapping[str, PathLike | None],
+                       option: str | None = None) -> None:
+    """Refuse the output *path* when it is one of the *inputs* (``{option: path}``).
+
+    The one rule that no command writes onto a file it reads: :class:`Outputs` applies it to
+    every declared output, and :func:`atomic_path` to every file written inside an
+    :class:`Outputs` block (sidecars included).
+
+    Raises
+    ------
+    InputError
+        *path* is (by :func:`same_file`) one of the inputs.
+    """
+    for opt, inp in inputs.items():
+        if inp is not None and same_file(path, inp):
+            raise InputError(f"{path} is also the input {opt}", source=option,
+                             fix=f"write {option or 'the output'} to another file; the input "
+                             "would be destroyed")
+
+
 def lock_path(path: PathLike) -> Path:
     """The lock file of *path*: ``.<name>.lock`` in the same folder."""
     path = _key(path)
@@ -167,6 +224,9 @@ def atomic_path(path: PathLike, suffix: str | None = None) -> Iterator[Path]:
     registered *path*, the rename happens when the block ends successfully.
     """
     path = Path(path)
+    outputs = _CURRENT.get()
+    if outputs is not None:
+        check_not_an_input(path, outputs._inputs)
     path.parent.mkdir(parents=True, exist_ok=True)
     with output_lock(path):
         fd, tmp = tempfile.mkstemp(
@@ -269,17 +329,9 @@ class Outputs:
 
     # -- declaring -------------------------------------------------------------------------
     def _not_an_input(self, path: Path, option: str) -> None:
-        for opt, inp in self._inputs.items():
-            same = inp == path
-            if not same and inp.exists() and path.exists():
-                with contextlib.suppress(OSError):
-                    same = os.path.samefile(inp, path)
-            if same:
-                raise InputError(f"{path} is also the input {opt}", source=option,
-                                 fix=f"write {option} to another file; the input would be "
-                                 "destroyed")
+        check_not_an_input(path, self._inputs, option)
         for other, opt in {**self._files, **self._locks}.items():
-            if other == path and opt != option:
+            if same_file(other, path) and opt != option:
                 raise InputError(f"{path} is also given as {opt}", source=option,
                                  fix="give each output its own path")
 
@@ -301,11 +353,11 @@ class Outputs:
         """
         path = Path(path)
         key = _key(path)
+        self._not_an_input(key, option)
         _check_writable_target(key, option, "file")
         if suffixes is not None and path.suffix.lower() not in suffixes:
             raise InputError(f"{path} must end in {' or '.join(suffixes)}", source=option,
                              fix=f"pass e.g. {option} out{suffixes[0]}")
-        self._not_an_input(key, option)
         (self._files if defer else self._locks)[key] = option
         if self._stack is not None:
             self._stack.enter_context(output_lock(key, option=option))
@@ -329,7 +381,7 @@ class Outputs:
         key = _key(path)
         _check_writable_target(key, option, "folder")
         for opt, inp in self._inputs.items():
-            if inp == key:
+            if same_file(inp, key):
                 raise InputError(f"{path} is also the input {opt}", source=option,
                                  fix=f"write {option} to another folder")
         self._locks[key] = option

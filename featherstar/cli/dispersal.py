@@ -303,28 +303,31 @@ def connectivity_cmd(
         sector_regions,
         write_connectivity,
     )
+    from ..io import Outputs
 
-    if out.suffix.lower() not in (".nc", ".nc4", ".netcdf"):
-        raise InputError("output must be a NetCDF file (.nc)", source="--out",
-                         fix="pass e.g. --out CONN.nc")
+    outs = Outputs({"--env": env, "--regions": regions})
+    outs.file(out, "--out", suffixes=NETCDF)
+    for sidecar in (out.with_suffix(".png"), out.with_suffix(".json")):
+        outs.file(sidecar, "--out")
     check_footprint_parameters(pelagic_days, particles, dt)
     tide_on = check_tides(tides) != "off"
-    ds = load_environment(env)
-    names, masks = (sector_regions(ds) if regions is None else
-                    geojson_regions(regions, ds))
-    species = Scenario.from_species()
-    with relay_warnings():
-        bar, update = footprint_progress()
-        client_cm = _local_client(workers)
-        with client_cm as client, bar:
-            fp = cached_footprints(ds, env, pelagic_days=pelagic_days,
-                                   particles_per_cell=particles, dt=dt, tides=tide_on,
-                                   feeding_area=species.feeding_area,
-                                   cost_of_living=species.cost_of_living, client=client,
-                                   progress=update)
-    conn = connectivity_dataset(fp, ds, names, masks, region_source=str(
-        regions) if regions is not None else "named sectors (Zwally et al. 1983)")
-    written = write_connectivity(conn, out)
+    with outs:
+        ds = load_environment(env)
+        names, masks = (sector_regions(ds) if regions is None else
+                        geojson_regions(regions, ds))
+        species = Scenario.from_species()
+        with relay_warnings():
+            bar, update = footprint_progress()
+            client_cm = _local_client(workers)
+            with client_cm as client, bar:
+                fp = cached_footprints(ds, env, pelagic_days=pelagic_days,
+                                       particles_per_cell=particles, dt=dt, tides=tide_on,
+                                       feeding_area=species.feeding_area,
+                                       cost_of_living=species.cost_of_living, client=client,
+                                       progress=update)
+        conn = connectivity_dataset(fp, ds, names, masks, region_source=str(
+            regions) if regions is not None else "named sectors (Zwally et al. 1983)")
+        written = write_connectivity(conn, out)
     if as_json:
         import json
 

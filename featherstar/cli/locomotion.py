@@ -15,6 +15,8 @@ from ..errors import InputError
 from .common import cli_errors, console, emit_json
 
 if TYPE_CHECKING:
+    from .._typing import PathLike
+    from ..io import Outputs
     from ..kinematics import TrackedArm
     from ..locomotion import AnalysisOptions, SweepResult
 
@@ -166,6 +168,9 @@ def mrv(
         help="Write a copy of the species file with the stroke's MRV as its [performance] "
              "table (swim_speed, swim_cost; for the dispersal engine); with "
              "--stroke-ensemble the ensemble's ranges are added.")] = None,
+    force: Annotated[bool, typer.Option(
+        "--force", help="Let --write-performance replace an existing file (never one of "
+                        "the inputs).")] = False,
     workers: Annotated[int, typer.Option(
         help="Processes for the ensemble members.")] = 1,
     json: Json = False,
@@ -173,6 +178,10 @@ def mrv(
     """Stroke-frequency sweep 6-15 fps and the maximum range velocity (Sec 4.6, Tab 5.7)."""
     _check_options(mass=mass)
     opts = _options(omega=omega, moment=moment)
+    outs = None
+    if write_performance is not None:
+        outs = _performance_output(write_performance, force, tracks=tracks, stroke=stroke,
+                                   species=species, table=table)
     if table is not None:
         from ..locomotion import mrv_from_sweep_table
         from ..morphology import virtual_crinoid
@@ -194,10 +203,11 @@ def mrv(
 
         sweep = frequency_sweep(build_model(_arm(tracks, stroke, arm), species, opts))
         out = sweep.as_dict()
-        if write_performance is not None:
-            out["performance"] = _write_performance(sweep, tracks, stroke, species, opts,
-                                                    write_performance, stroke_ensemble,
-                                                    workers)
+        if outs is not None:
+            with outs:
+                out["performance"] = _write_performance(sweep, tracks, stroke, species,
+                                                        opts, write_performance,
+                                                        stroke_ensemble, workers)
     if json:
         emit_json(out)
     else:
@@ -225,9 +235,14 @@ def swimmers(
     json: Json = False,
 ) -> None:
     """Our MRV next to a fish of the same mass (Sec 6.3, Tab 6.1, Fig 6.3)."""
+    from ..io import Outputs
     from ..locomotion import build_model, frequency_sweep, stroke_label
     from ..locomotion.swimmers import swimmer_comparison
 
+    outs = Outputs({"--tracks": tracks, "--stroke": stroke, "--species": species})
+    if figure is not None:
+        for ext in (".png", ".svg"):
+            outs.file(figure.with_suffix(ext), "--figure")
     model = build_model(_arm(tracks, stroke, arm), species)
     sweep = frequency_sweep(model)
     if sweep.mrv is None:
@@ -238,8 +253,9 @@ def swimmers(
     if figure is not None:
         from ..report.figures import plot_cot_mass
 
-        out["figure"] = [str(p) for p in plot_cot_mass({out["stroke"]: out},
-                                                        figure.with_suffix(""))]
+        with outs:
+            out["figure"] = [str(p) for p in plot_cot_mass({out["stroke"]: out},
+                                                            figure.with_suffix(""))]
     if json:
         emit_json(out)
         return
@@ -464,6 +480,22 @@ def _no_stroke_with_ensemble(tracks: Path | None, stroke: str | None) -> None:
     if tracks is not None or stroke is not None:
         raise InputError("--stroke-ensemble runs the shipped ensemble; leave out --stroke "
                          "and --tracks", variable="--stroke-ensemble")
+
+
+def _performance_output(path: Path, force: bool, **inputs: PathLike | None) -> Outputs:
+    """The checked species file of ``--write-performance``: a .toml file, never an input.
+
+    An existing file is replaced only with ``--force``, and never when it is one of the
+    inputs (the species file is not rewritten in place).
+    """
+    from ..io import Outputs
+
+    outs = Outputs({f"--{k}": v for k, v in inputs.items()})
+    outs.file(path, "--write-performance", suffixes=(".toml",))
+    if path.exists() and not force:
+        raise InputError(f"{path} exists", source="--write-performance",
+                         fix="choose a new file name, or pass --force to replace it")
+    return outs
 
 
 def _write_performance(sweep: SweepResult, tracks: Path | None, stroke: str | None,

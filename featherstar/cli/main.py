@@ -59,7 +59,7 @@ def demo(
     if resolution is not None and not (math.isfinite(resolution) and resolution > 0):
         raise InputError(f"must be a positive number of metres, got {resolution:g}",
                          source="--resolution", fix="pass e.g. --resolution 25000")
-    outs = Outputs()
+    outs = Outputs({"--stroke": stroke})
     outs.folder(out, "--out")
     with outs:
         run_demo(out, environment=environment, dispersal=dispersal, resolution=resolution,
