@@ -47,6 +47,99 @@ def _key(path: PathLike) -> Path:
     return Path(os.path.abspath(Path(path).expanduser()))
 
 
+#: Ctrl-C state of this process: SIGINTs seen during the command, the depth of the critical
+#: sections in force and whether one of them holds back an interrupt.
+_SIGINT = {"seen": False, "depth": 0, "pending": False}
+
+
+def _main_thread() -> bool:
+    return threading.current_thread() is threading.main_thread()
+
+
+def _defer_sigint(signum: int, frame: object) -> None:
+    _SIGINT["seen"] = True
+    if _SIGINT["depth"] > 0:
+        _SIGINT["pending"] = True  # raised when the critical section ends
+        return
+    raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def critical_section() -> Iterator[None]:
+    """Hold back Ctrl-C while the block runs; raise it (KeyboardInterrupt) when it ends.
+
+    The NetCDF/HDF5 libraries are not interrupt-safe: a KeyboardInterrupt that lands while
+    xarray holds its HDF5 lock leaves the lock taken, and the ``close`` in xarray's own
+    ``finally`` then waits for it forever (the hang of issue 17). Every write of
+    :func:`atomic_path` and every NetCDF read of a run runs in such a section: a Ctrl-C lets
+    the short I/O finish, then stops the command; the temporary file is removed, nothing is
+    replaced. Outside the main thread (signals are delivered there only) this does nothing.
+    """
+    import signal
+
+    if not _main_thread():
+        yield
+        return
+    previous = signal.getsignal(signal.SIGINT)
+    if _SIGINT["depth"] == 0:
+        _SIGINT["pending"] = False
+        signal.signal(signal.SIGINT, _defer_sigint)
+    _SIGINT["depth"] += 1
+    try:
+        yield
+    finally:
+        _SIGINT["depth"] -= 1
+        if _SIGINT["depth"] == 0:
+            signal.signal(signal.SIGINT, previous)
+    if _SIGINT["depth"] == 0 and _SIGINT["pending"]:
+        _SIGINT["pending"] = False
+        _SIGINT["seen"] = False  # delivered now, as it would have been without the section
+        raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def interrupts_noticed() -> Iterator[None]:
+    """Run a command so that no Ctrl-C is ever lost.
+
+    A KeyboardInterrupt can be swallowed by library code (raised inside a ``__del__`` or a
+    callback, it is only printed as "Exception ignored"); the command then went on and ended
+    with exit 0. Inside this block every SIGINT is also recorded, no output is swapped in
+    after one (:func:`check_interrupted` in :func:`atomic_path` and :meth:`Outputs.commit`),
+    and a block that ends normally after one raises KeyboardInterrupt.
+    """
+    import signal
+
+    if not _main_thread() or _SIGINT.get("command"):
+        yield
+        return
+    import sys
+
+    previous = signal.getsignal(signal.SIGINT)
+    hook = sys.unraisablehook
+
+    def unraisable(info: object) -> None:  # the swallowed Ctrl-C: recorded, not printed
+        if not isinstance(getattr(info, "exc_value", None), KeyboardInterrupt):
+            hook(info)
+
+    _SIGINT.update(seen=False, pending=False, command=True)
+    signal.signal(signal.SIGINT, _defer_sigint)
+    sys.unraisablehook = unraisable
+    try:
+        yield
+        check_interrupted()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        sys.unraisablehook = hook
+        _SIGINT.update(command=False)
+
+
+def check_interrupted() -> None:
+    """Raise KeyboardInterrupt if a Ctrl-C reached this command (even one swallowed since)."""
+    if _SIGINT["seen"]:
+        _SIGINT["seen"] = False
+        raise KeyboardInterrupt
+
+
 def _case_insensitive(folder: Path) -> bool:
     """Whether the existing *folder* lies on a case-insensitive file system (macOS, Windows)."""
     for part in (folder, *folder.parents):
@@ -240,7 +333,8 @@ def atomic_path(path: PathLike, suffix: str | None = None) -> Iterator[Path]:
         staged = False
         try:
             try:
-                yield tmp
+                with critical_section():
+                    yield tmp
             except Exception as exc:
                 if not isinstance(exc, InputError) and _disk_full(path.parent, tmp):
                     raise InputError(f"the disk filled up while writing {path} "
@@ -250,7 +344,7 @@ def atomic_path(path: PathLike, suffix: str | None = None) -> Iterator[Path]:
                 raise
             if tmp.exists():
                 os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; give the usual mode
-            outputs = _CURRENT.get()
+            check_interrupted()  # a Ctrl-C swallowed during the write: replace nothing
             if outputs is not None and outputs.defers(path):
                 outputs._stage(tmp, path)
                 staged = True
@@ -424,6 +518,7 @@ class Outputs:
 
     def commit(self) -> None:
         """Rename every finished output onto its target (called at the end of the block)."""
+        check_interrupted()
         while self._staged:
             tmp, target = self._staged.pop(0)
             os.replace(tmp, target)

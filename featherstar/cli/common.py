@@ -24,7 +24,7 @@ import typer.core
 from rich.console import Console
 
 from ..errors import FeatherStarError
-from ..io import jsonable
+from ..io import interrupts_noticed, jsonable
 
 if TYPE_CHECKING:
     from typer._click import Context
@@ -127,7 +127,8 @@ def cli_errors(func: Callable[P, R]) -> Callable[P, R]:
     @wraps(func)
     def wrapper(*args: P.args, **kwargs: P.kwargs) -> R:
         try:
-            return func(*args, **kwargs)
+            with interrupts_noticed():
+                return func(*args, **kwargs)
         except BaseException as exc:  # noqa: BLE001  (the one place errors become a line)
             if _passes_through(exc):
                 raise
@@ -142,7 +143,8 @@ class ErrorHandlingGroup(typer.core.TyperGroup):
     def invoke(self, ctx: Context) -> object:
         """Run the sub-command of *ctx*; an error becomes one line and its exit code."""
         try:
-            return super().invoke(ctx)
+            with interrupts_noticed():
+                return super().invoke(ctx)
         except BaseException as exc:  # noqa: BLE001
             if _passes_through(exc):
                 raise

@@ -34,7 +34,7 @@ import xarray as xr
 
 from .._typing import PathLike
 from ..errors import InputError
-from ..io import atomic_path, output_lock, write_text_atomic
+from ..io import atomic_path, critical_section, output_lock, write_text_atomic
 from .checkpoint import environment_fingerprint, is_checkpoint_file, run_key
 from .comparison import SUMMARY_VARIABLES, comparison_markdown, comparison_table
 from .graph import EdgeGeometry
@@ -75,7 +75,7 @@ def _read_run(path: Path, key: str | None = None) -> xr.Dataset | None:
     if not path.is_file():
         return None
     try:
-        with xr.open_dataset(path) as ds:
+        with critical_section(), xr.open_dataset(path) as ds:  # HDF5: not interrupt-safe
             if key is not None and ds.attrs.get("run_key") != key:
                 return None
             run = ds.load()
@@ -149,12 +149,45 @@ def _client(workers: int | None, scheduler: str | Client | None) -> Iterator[Cli
         with client:
             yield client
         return
-    with _quiet_distributed(), LocalCluster(
-            n_workers=int(workers or 2), threads_per_worker=1, processes=True,
-            host="127.0.0.1", dashboard_address="127.0.0.1:0",
-            scheduler_kwargs={"dashboard": False}, silence_logs=logging.ERROR) as cluster, \
-            Client(cluster) as client:
+    with _quiet_distributed(), contextlib.ExitStack() as stack:
+        # a half-started cluster cannot be closed (distributed's atexit hook then fails with
+        # tracebacks): a Ctrl-C waits until it is up, then closes it; its workers ignore
+        # SIGINT (worker_setup), so that they end when it is closed, quietly
+        with critical_section(), _sigint_blocked():
+            cluster = stack.enter_context(LocalCluster(
+                n_workers=int(workers or 2), threads_per_worker=1, processes=True,
+                host="127.0.0.1", dashboard_address="127.0.0.1:0",
+                scheduler_kwargs={"dashboard": False}, silence_logs=logging.ERROR,
+                preload=["featherstar.dispersal.worker_setup"]))
+            client = stack.enter_context(Client(cluster))
         yield client
+
+
+@contextlib.contextmanager
+def _sigint_blocked() -> Iterator[None]:
+    """Block SIGINT in this thread, and so in every thread and process started meanwhile.
+
+    The threads of a LocalCluster and its worker processes inherit the signal mask of the
+    thread that starts them: started inside this block they never receive the Ctrl-C that a
+    terminal sends to the whole process group (a worker killed while starting made the
+    cluster fail with "Nanny failed to start" and tracebacks). This thread gets the pending
+    SIGINT when the block ends. multiprocessing's resource tracker, which unblocks SIGINT in
+    the thread that first starts it, is started before.
+    """
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    from multiprocessing import resource_tracker
+
+    resource_tracker.ensure_running()
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 def _progress_bar(enabled: bool,

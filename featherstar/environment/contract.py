@@ -27,6 +27,7 @@ import xarray as xr
 
 from .._typing import BoolArray, FloatArray, PathLike
 from ..errors import InputError
+from ..io import critical_section
 from .food import habitability_threshold
 from .grid import GRID_CRS, check_grid
 
@@ -136,10 +137,11 @@ def open_environment(path: PathLike, *, load: bool = False) -> xr.Dataset:
     if not path.is_file():
         raise InputError("file not found", source=path, fix=_FIX)
     try:
-        if load:
-            with xr.open_dataset(path) as ds:
-                return ds.load()
-        return xr.open_dataset(path)
+        with critical_section():  # HDF5 is not interrupt-safe: Ctrl-C waits for the read
+            if load:
+                with xr.open_dataset(path) as ds:
+                    return ds.load()
+            return xr.open_dataset(path)
     except Exception as exc:  # corrupt or not NetCDF
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise InputError(f"cannot read as NetCDF ({first})", source=path,
