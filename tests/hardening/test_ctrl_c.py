@@ -98,7 +98,7 @@ def _interrupted(args, cwd, target, delay):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("mode", [["--serial"], ["--workers", "2"]], ids=["serial", "cluster"])
-@pytest.mark.parametrize(("target", "delay"), [("ensemble.nc", 0.001), ("ensemble.nc", 0.004),
+@pytest.mark.parametrize("target, delay", [("ensemble.nc", 0.001), ("ensemble.nc", 0.004),
                                                ("drift-only.nc", 0.002)],
                          ids=["ensemble-1ms", "ensemble-4ms", "run-file"])
 def test_ctrl_c_stops_cleanly_and_the_resume_is_byte_identical(world, tmp_path, mode, target,
