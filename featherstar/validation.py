@@ -38,6 +38,7 @@ __all__ = [
     "check_memory",
     "check_number",
     "check_table",
+    "parse_toml",
     "read_text",
     "read_toml",
 ]
@@ -67,12 +68,20 @@ def read_text(path: PathLike, *, what: str = "file", fix: str | None = None) -> 
 
 
 def read_toml(path: PathLike, *, what: str = "TOML file", fix: str | None = None) -> dict:
-    """Parse *path* as TOML (UTF-8), or raise one :class:`InputError` naming it."""
-    text = read_text(path, what=what, fix=fix)
+    """Parse *path* as TOML (UTF-8), or raise one :class:`InputError` naming it.
+
+    The one TOML reader of the project: every TOML file (species, stroke, stroke ensemble,
+    scenario, camera, side-car) is read here, then checked with :func:`check_table`.
+    """
+    return parse_toml(read_text(path, what=what, fix=fix), source=path, fix=fix)
+
+
+def parse_toml(text: str, *, source: PathLike | None = None, fix: str | None = None) -> dict:
+    """Parse the TOML *text* (of *source*), or raise one :class:`InputError` naming it."""
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"invalid TOML ({exc})", source=path,
+        raise InputError(f"invalid TOML ({exc})", source=source,
                          fix=fix or "fix the TOML syntax") from None
 
 

@@ -296,10 +296,14 @@ def connectivity_cmd(
     from ..dispersal import Scenario, load_environment
     from ..dispersal.graph import check_tides
     from ..dispersal.lagrangian import cached_footprints
-    from ..dispersal.lagrangian.connectivity import check_footprint_parameters
+    from ..dispersal.lagrangian.connectivity import (
+        check_footprint_parameters,
+        footprint_targets,
+    )
     from ..dispersal.lagrangian.regions import (
         connectivity_dataset,
         geojson_regions,
+        region_cells,
         sector_regions,
         write_connectivity,
     )
@@ -317,6 +321,9 @@ def connectivity_cmd(
                         geojson_regions(regions, ds))
         species = Scenario.from_species()
         with relay_warnings():
+            cells = region_cells(names, masks, footprint_targets(
+                ds, feeding_area=species.feeding_area, cost_of_living=species.cost_of_living),
+                source=regions)
             bar, update = footprint_progress()
             client_cm = _local_client(workers)
             with client_cm as client, bar:
@@ -334,8 +341,9 @@ def connectivity_cmd(
         emit_json(json.loads(written[2].read_text()))
         return
     console.print(f"wrote {', '.join(str(p) for p in written)}: {conn.sizes['link']} "
-                  f"links from {fp.sources.size} habitable cells, {len(names)} regions",
-                  highlight=False)
+                  f"links from {fp.sources.size} habitable cells, {len(names)} regions ("
+                  + ", ".join(f"{n} {c} cells" for n, c in zip(names, cells, strict=True))
+                  + ")", highlight=False)
 
 
 @cli_errors

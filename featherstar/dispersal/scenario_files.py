@@ -12,7 +12,6 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import re
-import tomllib
 from collections.abc import Iterable, Mapping
 from importlib import resources
 from pathlib import Path
@@ -180,13 +179,9 @@ def load_scenarios(path: PathLike) -> list[Scenario]:
     if not path.is_file():
         raise InputError("file not found", source=path,
                          fix=f"start from a copy of {thesis_scenarios_path()}")
-    from ..validation import read_text
+    from ..validation import read_toml
 
-    try:
-        data = tomllib.loads(read_text(path, what="scenario file"))
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"not valid TOML ({exc})", source=path,
-                         fix="fix the TOML syntax") from None
+    data = read_toml(path, what="scenario file")
     _check_keys(data, _TOP_KEYS, path, "")
     defaults = data.get("defaults", {})
     if not isinstance(defaults, Mapping):

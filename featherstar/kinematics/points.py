@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import csv
 import io
-import tomllib
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -154,7 +153,8 @@ def read_tracks(path: PathLike, *, fps: float | None = None, arm: str | None = N
     """
     path = Path(path)
     if not path.is_file():
-        raise InputError("file not found", source=path, fix="give the path of a tracked-points CSV")
+        raise InputError("is a folder" if path.is_dir() else "file not found", source=path,
+                         fix="give the path of a tracked-points CSV")
     from ..validation import read_text
 
     text = read_text(path, what="tracked-points CSV")
@@ -179,15 +179,12 @@ def read_tracks(path: PathLike, *, fps: float | None = None, arm: str | None = N
 
 def _read_metadata(path: Path, header: list[str], fps: float | None) -> dict:
     """Metadata of the header lines, updated by the side-car TOML and by *fps*; needs an fps."""
-    from ..validation import read_text
-
     meta = _parse_header(header)
     sidecar = path.with_suffix(".toml")
     if sidecar.is_file():
-        try:
-            meta.update(tomllib.loads(read_text(sidecar, what="side-car TOML")))
-        except tomllib.TOMLDecodeError as exc:
-            raise InputError(f"invalid TOML: {exc}", source=sidecar) from None
+        from ..validation import read_toml
+
+        meta.update(read_toml(sidecar, what="side-car TOML"))
     if fps is not None:
         meta["fps"] = float(fps)
     if "fps" not in meta:

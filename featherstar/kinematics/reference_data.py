@@ -5,14 +5,15 @@
 
 from __future__ import annotations
 
-import tomllib
 from importlib import resources
 from pathlib import Path
 
 from .._typing import PathLike
+from ..errors import InputError
 from ..io import write_text_atomic
+from ..validation import AnyKeys, Flag, Number, check_table, read_toml
 from .points import TrackedPoints, read_tracks, write_tracks
-from .reference import FPS, StrokeParameters, stroke_arm
+from .reference import FPS, LOWER, UPPER, StrokeParameters, stroke_arm
 
 TRACKS_NAME = "reference_stroke.csv"
 PARAMS_NAME = "reference_stroke.toml"
@@ -33,11 +34,71 @@ def load_reference_tracks() -> TrackedPoints:
     return read_tracks(reference_tracks_path())
 
 
+#: Units of the stroke parameters, for messages.
+_UNITS = {"theta_m": "rad", "c0": "rad", "A0": "rad", "A1": "rad", "lam": "cycles",
+          "q": "", "r": "", "p": "of the cycle"}
+
+
+def parameter_schema() -> dict:
+    """Schema of a stroke's ``[parameters]`` table: every field, within the fit's bounds.
+
+    The bounds are those of the fit (:data:`~.reference.LOWER`, :data:`~.reference.UPPER`):
+    mean angle and base curvature within ±1.5 and ±3 rad, amplitudes A0, A1 of 0.05-2 and
+    0.05-2.5 rad, the phase lag ``lam`` within ±1 cycle, the shape exponents q, r of 0.3-4 and
+    0.2-5, and the power-stroke fraction p within the warp's range.
+    """
+    low, high = LOWER.as_dict(), UPPER.as_dict()
+    return {k: Number(low=low[k], high=high[k], unit=_UNITS.get(k, "")) for k in low}
+
+
+#: Layout of a stroke TOML (``reference-stroke fit`` writes it; ``--stroke FILE.toml`` reads it).
+_DESCRIPTOR_ROW = {"target": None, "model": None, "residual": None}
+STROKE_SCHEMA = {"calibrate_thrust": Flag(), "calibrate_speed": Flag(),
+                 "descriptor_misfit": Number(), "starts": Number(low=1, integer=True),
+                 "seed": Number(integer=True), "spread": Number(low=0.0),
+                 "max_nfev": Number(low=1, integer=True),
+                 "refine_nfev": Number(low=0, integer=True),
+                 "parameters": None, "descriptors": AnyKeys(_DESCRIPTOR_ROW)}
+
+
+def check_stroke_parameters(table: object, *, source: PathLike | None = None,
+                            where: str = "parameters") -> StrokeParameters:
+    """A ``[parameters]`` table as :class:`StrokeParameters`: every key given, in range.
+
+    Raises
+    ------
+    InputError
+        Not a table, an unknown key (with the closest known one), a missing parameter (never
+        a default), a value that is not a finite number or outside :func:`parameter_schema`.
+    """
+    schema = parameter_schema()
+    check_table(table, schema, source=source, where=where)
+    missing = [k for k in schema if k not in table]
+    if missing:
+        raise InputError(f"missing {', '.join(missing)}", source=source, variable=where,
+                         fix=f"give all of {', '.join(schema)} (angles in rad)")
+    return StrokeParameters(**{k: float(table[k]) for k in schema})
+
+
 def load_reference_parameters(path: PathLike | None = None) -> tuple[StrokeParameters, dict]:
-    """Fitted stroke parameters and the stored descriptor residuals."""
+    """Fitted stroke parameters and the stored descriptor residuals of a stroke TOML.
+
+    The file is checked against :data:`STROKE_SCHEMA` (unknown keys named, with the closest
+    known one) and its ``[parameters]`` by :func:`check_stroke_parameters`.
+
+    Raises
+    ------
+    InputError
+        Missing, unreadable or invalid file (see :func:`check_stroke_parameters`).
+    """
     path = Path(path) if path else data_dir() / PARAMS_NAME
-    data = tomllib.loads(path.read_text(encoding="utf-8"))
-    return StrokeParameters(**data["parameters"]), data.get("descriptors", {})
+    data = read_toml(path, what="stroke file",
+                     fix="give a stroke TOML as written by featherstar reference-stroke fit")
+    check_table(data, STROKE_SCHEMA, source=path)
+    if "parameters" not in data:
+        raise InputError("no [parameters] table", source=path, variable="parameters",
+                         fix=f"add [parameters] with {', '.join(parameter_schema())}")
+    return check_stroke_parameters(data["parameters"], source=path), data.get("descriptors", {})
 
 
 def _toml_value(v: object) -> str:

@@ -18,7 +18,6 @@ parameters TOML as written by ``featherstar reference-stroke fit``.
 
 from __future__ import annotations
 
-import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,7 +26,13 @@ from .._typing import PathLike
 from ..errors import InputError
 from ..kinematics import TrackedArm, read_tracks
 from ..kinematics.reference import StrokeParameters, stroke_arm
-from ..kinematics.reference_data import data_dir, load_reference_parameters, load_reference_tracks
+from ..kinematics.reference_data import (
+    check_stroke_parameters,
+    data_dir,
+    load_reference_parameters,
+    load_reference_tracks,
+)
+from ..validation import Items, Number, Text, check_table, read_toml
 
 #: Shipped strokes: name -> file stem in the package data.
 STROKES = {
@@ -69,7 +74,8 @@ def load_stroke(stroke: str | Path | None = "default", arm: str | None = None) -
         return stroke_arm(load_reference_parameters(path)[0])
     path = Path(stroke)
     if not path.is_file():
-        raise InputError("stroke file not found", source=path,
+        raise InputError("is a folder" if path.is_dir() else "stroke file not found",
+                         source=path,
                          fix=f"give a tracks CSV, a stroke TOML or one of {', '.join(STROKES)}")
     if path.suffix.lower() == ".toml":
         return stroke_arm(load_reference_parameters(path)[0])
@@ -115,24 +121,19 @@ def load_stroke_ensemble(path: PathLike | None = None) -> StrokeEnsemble:
     table and its fit summary; every member is validated as :class:`StrokeParameters`.
     """
     path = Path(path) if path else data_dir() / ENSEMBLE_NAME
-    if not path.is_file():
-        raise InputError("stroke ensemble not found", source=path,
-                         fix="run featherstar reference-stroke ensemble")
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"invalid TOML ({exc})", source=path) from None
+    data = read_toml(path, what="stroke ensemble",
+                     fix="run featherstar reference-stroke ensemble")
+    member = {"basin": None, "start": None, "descriptor_misfit": Number(),
+              "thrust_mN": Number(), "v_15fps_mm_s": Number(), "parameters": None}
+    check_table(data, {"criterion": Text(), "member": Items(member, min_length=1)},
+                source=path)
     rows = data.get("member")
-    if not isinstance(rows, list) or not rows:
+    if not rows:
         raise InputError("no [[member]] tables", source=path, variable="member")
     members, info = [], []
     for i, row in enumerate(rows):
-        try:
-            members.append(StrokeParameters(**{k: float(v) for k, v in
-                                               row["parameters"].items()}))
-        except (KeyError, TypeError, ValueError) as exc:
-            raise InputError(f"member {i}: bad parameters ({exc})", source=path,
-                             variable="member.parameters") from None
+        members.append(check_stroke_parameters(row.get("parameters"), source=path,
+                                               where=f"member[{i}].parameters"))
         info.append({k: v for k, v in row.items() if k != "parameters"})
     return StrokeEnsemble(members=tuple(members), info=tuple(info),
                           criterion=str(data.get("criterion", "")))

@@ -25,7 +25,7 @@ import numpy as np
 
 from .._typing import FloatArray, PathLike
 from ..errors import InputError
-from ..validation import read_text
+from ..validation import parse_toml, read_text
 
 PRESETS = {"promachocrinus_kerguelensis": "promachocrinus_kerguelensis.toml"}
 DEFAULT_SPECIES = "promachocrinus_kerguelensis"
@@ -418,10 +418,7 @@ def load_species(path_or_name: str | Path | None = None) -> Species:
         Unknown preset, missing file, invalid TOML or invalid values.
     """
     text, src = species_text(path_or_name)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"invalid TOML ({exc})", source=src) from None
+    data = parse_toml(text, source=src)
     if not src.startswith("preset:"):
         check_species_keys(data, src)
     return species_from_dict(data, source=src)

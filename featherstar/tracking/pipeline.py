@@ -69,7 +69,6 @@ Tracking configuration (TOML; example ``featherstar/data/camera_example.toml``):
 
 from __future__ import annotations
 
-import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -182,12 +181,9 @@ def load_config(path: PathLike | None = None, **overrides: object) -> TrackConfi
     if not path.is_file():
         raise InputError("camera configuration not found", source=path,
                          fix=f"start from featherstar/data/{EXAMPLE_CONFIG}")
-    from ..validation import check_table, read_text
+    from ..validation import check_table, read_toml
 
-    try:
-        raw = tomllib.loads(read_text(path, what="camera configuration"))
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"invalid TOML: {exc}", source=path) from None
+    raw = read_toml(path, what="camera configuration")
     for key, value in overrides.items():
         if isinstance(value, dict):
             if not isinstance(raw.get(key, {}), dict):

@@ -57,7 +57,7 @@ def test_ensemble_members_meet_the_stated_criterion():
 def test_bad_ensemble_file(tmp_path):
     p = tmp_path / "e.toml"
     p.write_text('criterion = "x"\n[[member]]\n[member.parameters]\ntheta_m = "a"\n')
-    with pytest.raises(InputError, match="member 0"):
+    with pytest.raises(InputError, match=r"member\[0\]\.parameters\.theta_m: must be a number"):
         load_stroke_ensemble(p)
 
 

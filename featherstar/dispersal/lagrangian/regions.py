@@ -93,36 +93,30 @@ def geojson_regions(path: PathLike, env: xr.Dataset) -> tuple[list[str], np.ndar
         that are not degrees in EPSG:4326, or no polygon at all.
     """
     import shapely
-    from shapely.geometry import shape as to_shape
+
+    from ...validation import read_text
 
     path = Path(path)
+    fix = "give a GeoJSON FeatureCollection of polygons"
     try:
-        doc = json.loads(path.read_text())
-    except (OSError, ValueError) as exc:
-        raise InputError(f"cannot read GeoJSON ({type(exc).__name__})", source=path,
-                         fix="give a GeoJSON FeatureCollection of polygons") from None
+        doc = json.loads(read_text(path, what="regions file", fix=fix))
+    except ValueError as exc:
+        if isinstance(exc, InputError):
+            raise
+        raise InputError(f"not JSON ({exc})", source=path, fix=fix) from None
     if not isinstance(doc, dict):
-        raise InputError("not a GeoJSON object", source=path,
-                         fix="give a GeoJSON FeatureCollection of polygons")
+        raise InputError("not a GeoJSON object", source=path, fix=fix)
     crs = _crs_of(doc, path)
     kind = doc.get("type")
-    features = (doc.get("features") or [] if kind == "FeatureCollection" else
+    features = (doc.get("features") if kind == "FeatureCollection" else
                 [doc] if kind == "Feature" else [{"geometry": doc, "properties": {}}])
+    if not isinstance(features, list):
+        raise InputError(f"must be an array of features, got {_short(features)}", source=path,
+                         variable="features", fix=fix)
     names, geoms = [], []
     for k, feat in enumerate(features):
-        geom = (feat or {}).get("geometry") or {}
-        if geom.get("type") not in ("Polygon", "MultiPolygon"):
-            raise InputError(f"feature {k} is a {geom.get('type')!r}, not a polygon",
-                             source=path, variable="geometry",
-                             fix="give only Polygon or MultiPolygon features")
-        try:
-            g = to_shape(geom)
-        except Exception as exc:  # noqa: BLE001 - shapely raises several types
-            raise InputError(f"feature {k}: invalid polygon ({exc})", source=path,
-                             variable="geometry") from None
-        props = feat.get("properties") or {}
-        names.append(str(props.get("name") or props.get("NAME") or f"region {k + 1}"))
-        geoms.append(g)
+        names.append(_region_name(feat, k, path))
+        geoms.append(_polygon(feat, k, path, fix))
     if not geoms:
         raise InputError("no polygon found", source=path,
                          fix="give a FeatureCollection with Polygon features")
@@ -139,6 +133,112 @@ def geojson_regions(path: PathLike, env: xr.Dataset) -> tuple[list[str], np.ndar
     masks = np.stack([shapely.contains_xy(g, px, py) | (
         crs == "EPSG:4326" and shapely.contains_xy(g, px % 360.0, py)) for g in geoms])
     return names, masks
+
+
+def _short(value: object) -> str:
+    text = json.dumps(value) if not isinstance(value, str) else repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _leaves(value: object) -> list:
+    """The non-list items of the nested lists *value* (the numbers of GeoJSON coordinates)."""
+    if isinstance(value, list):
+        return [leaf for item in value for leaf in _leaves(item)]
+    return [value]
+
+
+def _region_name(feat: object, k: int, path: Path) -> str:
+    if not isinstance(feat, dict):
+        raise InputError(f"must be a GeoJSON Feature object, got {_short(feat)}", source=path,
+                         variable=f"features[{k}]",
+                         fix='give {"type": "Feature", "geometry": {...}, "properties": {...}}')
+    props = feat.get("properties") or {}
+    if not isinstance(props, dict):
+        raise InputError(f"must be an object, got {_short(props)}", source=path,
+                         variable=f"features[{k}].properties", fix='give {"name": "..."}')
+    return str(props.get("name") or props.get("NAME") or f"region {k + 1}")
+
+
+def _polygon(feat: dict, k: int, path: Path, fix: str) -> object:
+    """The shapely polygon of feature *k*: a Polygon/MultiPolygon of finite coordinates."""
+    from shapely.geometry import shape as to_shape
+    from shapely.validation import explain_validity
+
+    geom = feat.get("geometry")
+    kind = geom.get("type") if isinstance(geom, dict) else None
+    if kind not in ("Polygon", "MultiPolygon"):
+        got = repr(kind) if kind is not None else _short(geom)
+        raise InputError(f"feature {k} is a {got}, not a polygon", source=path,
+                         variable=f"features[{k}].geometry",
+                         fix="give only Polygon or MultiPolygon features")
+    leaves = _leaves(geom.get("coordinates"))
+    if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in leaves):
+        bad = next(v for v in leaves if not isinstance(v, int | float) or isinstance(v, bool))
+        raise InputError(f"feature {k}: invalid polygon coordinates (got {_short(bad)})",
+                         source=path, variable=f"features[{k}].geometry.coordinates",
+                         fix="give rings of [x, y] number pairs, first = last")
+    if not np.isfinite(np.array(leaves, dtype=float)).all():
+        raise InputError(f"feature {k}: coordinates must be finite numbers", source=path,
+                         variable=f"features[{k}].geometry.coordinates", fix=fix)
+    try:
+        g = to_shape(geom)
+    except Exception as exc:  # noqa: BLE001 - shapely raises several types
+        raise InputError(f"feature {k}: invalid polygon coordinates ({exc})", source=path,
+                         variable=f"features[{k}].geometry",
+                         fix="give rings of [x, y] number pairs, first = last") from None
+    if g.is_empty:
+        raise InputError(f"feature {k}: empty polygon", source=path,
+                         variable=f"features[{k}].geometry", fix=fix)
+    if not g.is_valid:
+        raise InputError(f"feature {k}: invalid polygon ({explain_validity(g)})",
+                         source=path, variable=f"features[{k}].geometry",
+                         fix="fix the ring (no self-intersection), e.g. with shapely's "
+                         "make_valid")
+    return g
+
+
+def region_cells(names: Sequence[str], masks: np.ndarray, habitable: np.ndarray, *,
+                 source: PathLike | None = None) -> list[int]:
+    """Habitable cells of each region; a region without one is named in a warning.
+
+    Parameters
+    ----------
+    names : sequence of str
+    masks : numpy.ndarray of bool
+        (n_regions, ny, nx).
+    habitable : numpy.ndarray of bool
+        (ny, nx) habitable cells (the footprint sources).
+    source : str or path, optional
+        The regions file, for messages.
+
+    Returns
+    -------
+    list of int
+
+    Raises
+    ------
+    InputError
+        No region holds a habitable cell of the grid (the matrix would be empty).
+
+    Warns
+    -----
+    UserWarning
+        A region holds no cell of the grid, or no habitable one.
+    """
+    import warnings
+
+    counts = [int(np.count_nonzero(m & habitable)) for m in masks]
+    if not any(counts):
+        raise InputError(f"no region holds a habitable cell of the grid ({len(names)} "
+                         "regions)", source=source, variable="regions",
+                         fix="check the CRS and that the polygons overlap the environment")
+    for name, mask, n in zip(names, masks, counts, strict=True):
+        if n == 0:
+            what = "no habitable cell" if mask.any() else "no cell of the grid"
+            where = f"{source}: " if source is not None else ""
+            warnings.warn(f"{where}region {name!r} holds {what}: its rows and columns are "
+                          "empty", UserWarning, stacklevel=2)
+    return counts
 
 
 def region_matrix(fp: Footprints, masks: np.ndarray) -> tuple[FloatArray, FloatArray, IntArray]:
