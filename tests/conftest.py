@@ -1,10 +1,15 @@
 """Shared pytest fixtures."""
 
+import os
+import tempfile
 from pathlib import Path
 
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
+
+# the footprint cache of the whole session (subprocesses inherit it): never the user's own
+os.environ["FEATHERSTAR_CACHE_DIR"] = tempfile.mkdtemp(prefix="featherstar-test-cache-")
 #: Real data for tests, laid next to the repository (never copied into it).
 SHARED_DATA = REPO.parent / "shared" / "data"
 

@@ -40,6 +40,11 @@ def _scenario(origins: Sequence[str], pelagic_days: float, no_swim: bool, tides:
 
 
 NETCDF = (".nc", ".nc4", ".netcdf")
+
+CacheDir = Annotated[Path | None, typer.Option(
+    "--cache-dir", help="Folder of the footprint cache (default $FEATHERSTAR_CACHE_DIR or the "
+    "user cache folder, ~/.cache/featherstar); a folder that cannot be written keeps the "
+    "footprints in memory.")]
 IMAGES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
 
 
@@ -104,7 +109,8 @@ def disperse(
         "beyond it the origin cell itself is seeded.")] = 50.0,
     drift: Annotated[str, typer.Option(
         "--drift", help="Larval drift engine: lagrangian (particle-tracking footprints, "
-        "cached next to ENV.nc) or grid (the thesis's edge rule).")] = "lagrangian",
+        "cached in --cache-dir) or grid (the thesis's edge rule).")] = "lagrangian",
+    cache_dir: CacheDir = None,
     geotiff: Annotated[bool, typer.Option(
         "--geotiff", help="Also write <out>_arrival_time.tif and <out>_mechanism.tif.")
     ] = False,
@@ -155,7 +161,8 @@ def disperse(
                     footprints = cached_footprints(
                         ds, env, pelagic_days=scenario.pelagic_days,
                         tides=scenario.tides != "off", feeding_area=scenario.feeding_area,
-                        cost_of_living=scenario.cost_of_living, progress=update)
+                        cost_of_living=scenario.cost_of_living, progress=update,
+                        cache_dir=cache_dir)
             run = simulate(ds, scenario, checkpoint=checkpoint,
                            checkpoint_every_years=checkpoint_every, remove_checkpoint=False,
                            footprints=footprints)
@@ -209,6 +216,7 @@ def scenarios(
         "years (workers must see --out).")] = None,
     no_panel: Annotated[bool, typer.Option(
         "--no-panel", help="Do not draw panel.png.")] = False,
+    cache_dir: CacheDir = None,
     no_progress: Annotated[bool, typer.Option(
         "--no-progress", help="No progress bar.")] = False,
     as_json: Annotated[bool, typer.Option(
@@ -244,7 +252,7 @@ def scenarios(
                                     scheduler=scheduler, serial=serial,
                                     progress=not no_progress and not as_json,
                                     checkpoint_every_years=checkpoint_every,
-                                    footprint_cache=env)
+                                    footprint_cache=env, cache_dir=cache_dir)
         if not no_panel:
             from ..report.dispersal_maps import plot_scenario_panel
 
@@ -289,6 +297,7 @@ def connectivity_cmd(
     workers: Annotated[int | None, typer.Option(
         "--workers", min=1, help="Build on a dask LocalCluster of this many workers "
         "(default: in this process, all cores).")] = None,
+    cache_dir: CacheDir = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the region matrix as "
                                                          "JSON.")] = False,
 ) -> None:
@@ -331,7 +340,7 @@ def connectivity_cmd(
                                        particles_per_cell=particles, dt=dt, tides=tide_on,
                                        feeding_area=species.feeding_area,
                                        cost_of_living=species.cost_of_living, client=client,
-                                       progress=update)
+                                       progress=update, cache_dir=cache_dir)
         conn = connectivity_dataset(fp, ds, names, masks, region_source=str(
             regions) if regions is not None else "named sectors (Zwally et al. 1983)")
         written = write_connectivity(conn, out)

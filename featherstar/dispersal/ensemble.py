@@ -216,13 +216,15 @@ def _footprint_group(s: Scenario) -> _FootprintGroup | None:
 
 
 def _footprints(env: xr.Dataset, env_path: PathLike | None, groups: Iterable[_FootprintGroup],
-                fingerprint: str, client: Client | None) -> dict[_FootprintGroup, Footprints]:
-    """{group: Footprints} from the cache next to *env_path* (built on *client* if stale)."""
+                fingerprint: str, client: Client | None,
+                cache_dir: PathLike | None = None) -> dict[_FootprintGroup, Footprints]:
+    """{group: Footprints} from the footprint cache (built on *client* when missing)."""
     from .lagrangian.cache import cached_footprints
 
     return {g: cached_footprints(env, env_path, pelagic_days=g[0], tides=g[1],
                                  feeding_area=g[2], cost_of_living=g[3],
-                                 env_fingerprint=fingerprint, client=client)
+                                 env_fingerprint=fingerprint, client=client,
+                                 cache_dir=cache_dir)
             for g in groups}
 
 
@@ -251,7 +253,8 @@ def run_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scen
                  scheduler: str | Client | None = None, progress: bool = True,
                  serial: bool = False, checkpoint_every_years: float | None = None,
                  write_outputs: bool = True,
-                 footprint_cache: PathLike | None = None) -> xr.Dataset:
+                 footprint_cache: PathLike | None = None,
+                 cache_dir: PathLike | None = None) -> xr.Dataset:
     """Run a scenario set on dask.distributed and gather it into one Dataset.
 
     Parameters
@@ -280,11 +283,14 @@ def run_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scen
     write_outputs : bool, optional
         Write the ensemble and comparison files (the run files are always written).
     footprint_cache : str or path, optional
-        The ENV.nc file next to which the Lagrangian footprints of ``drift="lagrangian"``
-        scenarios are cached (:mod:`featherstar.dispersal.lagrangian.cache`; default: the
-        environment path when one is given, else no cache). They are built once per
-        (pelagic days, tides, species) on the same cluster, in parallel blocks, and
-        scattered once to the workers.
+        The ENV.nc file of the environment: given (default: the environment path when one is
+        given, else no cache), the Lagrangian footprints of ``drift="lagrangian"`` scenarios
+        are cached (:mod:`featherstar.dispersal.lagrangian.cache`, keyed by the environment's
+        fingerprint). They are built once per (pelagic days, tides, species) on the same
+        cluster, in parallel blocks, and scattered once to the workers.
+    cache_dir : str or path, optional
+        Folder of the footprint cache (default: ``$FEATHERSTAR_CACHE_DIR`` or the user cache
+        folder); given, the cache is used even for an in-memory environment.
 
     Returns
     -------
@@ -349,12 +355,12 @@ def run_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scen
         geometry = edge_geometry(env) if todo else None  # the expensive geodesic part, once
         groups = sorted({g for i in todo if (g := _footprint_group(scenarios[i])) is not None})
         if todo and serial:
-            fps = _footprints(env, footprint_cache, groups, fingerprint, None)
+            fps = _footprints(env, footprint_cache, groups, fingerprint, None, cache_dir)
             for i in todo:
                 done(i, *_simulate_task(env, geometry, scenarios[i], *ckpt(i),
                                         fps.get(_footprint_group(scenarios[i]))))
         elif todo and client is not None:
-            fps = _footprints(env, footprint_cache, groups, fingerprint, client)
+            fps = _footprints(env, footprint_cache, groups, fingerprint, client, cache_dir)
             _run_on_cluster(client, env, geometry, fps, [
                 (i, scenarios[i], ckpt(i), f"featherstar-scenario-{keys[i][:16]}-{i}")
                 for i in todo], done)

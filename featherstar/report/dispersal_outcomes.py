@@ -314,7 +314,7 @@ def thesis_outcomes(env: xr.Dataset, tides: Sequence[str] = ("zigzag", "slack"),
         Larval drift engine of every run (:attr:`~featherstar.dispersal.Scenario.drift`).
     footprints : callable or Footprints, optional
         For ``drift="lagrangian"``: the footprint matrix, or a callable
-        ``footprints(scenario)`` returning it (e.g. from the cache next to ENV.nc); built
+        ``footprints(scenario)`` returning it (e.g. from the footprint cache); built
         in memory once per (pelagic days, tides) when omitted.
 
     Returns
@@ -486,7 +486,8 @@ def dispersal_section(env: xr.Dataset, *, env_note: str, compare: dict | None = 
     progress : callable, optional
         Called with each scenario name.
     env_path : str or path, optional
-        The ENV.nc *env* was read from: the Lagrangian footprints are cached next to it.
+        The ENV.nc *env* was read from: the Lagrangian footprints are cached (keyed by the
+        environment fingerprint, in the user cache folder or $FEATHERSTAR_CACHE_DIR).
     """
     from ..dispersal.lagrangian import cached_footprints
 

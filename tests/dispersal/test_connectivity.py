@@ -268,23 +268,26 @@ def _fp_kwargs():
 
 def test_cache_is_reused_and_rebuilt_with_a_warning_when_stale(tmp_path):
     env = world(current=(0.03, 0.01), tidal_speed=0.05)
-    path = tmp_path / "ENV.nc"
+    path, cache = tmp_path / "ENV.nc", tmp_path / "cache"
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        a = cached_footprints(env, path, **_fp_kwargs())
-        files = list(tmp_path.glob("ENV.footprints-*.npz"))
-        assert len(files) == 1 and files[0] == footprint_cache_path(path, a.params)
-        b = cached_footprints(env, path, **_fp_kwargs())     # reused, no warning
+        a = cached_footprints(env, path, **_fp_kwargs(), cache_dir=cache)
+        files = list((cache / "footprints").glob("*.npz"))
+        assert len(files) == 1 and files[0] == footprint_cache_path(a.params, cache)
+        b = cached_footprints(env, path, **_fp_kwargs(), cache_dir=cache)  # reused, quiet
     assert np.array_equal(a.targets, b.targets) and np.array_equal(a.days, b.days)
     changed = env.copy()
     changed["current_x"] = changed["current_x"] * 2.0
-    with pytest.warns(UserWarning, match="stale footprint cache .*environment changed"):
-        c = cached_footprints(changed, path, **_fp_kwargs())
+    c = cached_footprints(changed, path, **_fp_kwargs(), cache_dir=cache)  # its own file
     assert c.params["environment_fingerprint"] != a.params["environment_fingerprint"]
-    assert c.nnz != a.nnz
+    assert c.nnz != a.nnz and len(list((cache / "footprints").glob("*.npz"))) == 2
+    other = footprint_cache_path(c.params, cache)
+    other.write_bytes(files[0].read_bytes())  # a file of another environment under its name
+    with pytest.warns(UserWarning, match="stale footprint cache .*environment changed"):
+        cached_footprints(changed, path, **_fp_kwargs(), cache_dir=cache)
     files[0].write_bytes(b"not a zip file")
     with pytest.warns(UserWarning, match="unreadable footprint cache"):
-        d = cached_footprints(env, path, **_fp_kwargs())
+        d = cached_footprints(env, path, **_fp_kwargs(), cache_dir=cache)
     assert np.array_equal(d.days, a.days)
 
 
@@ -294,9 +297,12 @@ def test_ensemble_with_lagrangian_drift_uses_one_cached_matrix(tmp_path):
     env.to_netcdf(path)
     scen = [Scenario(origins=[(-90.0, 0.0)], name=f"lag-{o}", years=10, pelagic_days=20,
                      drift="lagrangian", swim=o == "swim") for o in ("swim", "drift")]
-    ens = run_ensemble(path, scen, out_dir=tmp_path / "out", serial=True, progress=False)
-    assert len(list(tmp_path.glob("ENV.footprints-*.npz"))) == 1
-    fp = cached_footprints(env, path, **_fp_kwargs())
+    cache = tmp_path / "cache"
+    ens = run_ensemble(path, scen, out_dir=tmp_path / "out", serial=True, progress=False,
+                       cache_dir=cache)
+    assert len(list((cache / "footprints").glob("*.npz"))) == 1
+    assert not list(tmp_path.glob("ENV.footprints-*"))   # nothing beside the environment
+    fp = cached_footprints(env, path, **_fp_kwargs(), cache_dir=cache)
     for k, s in enumerate(scen):
         direct = simulate(env, s, footprints=fp)
         np.testing.assert_array_equal(ens.arrival_time.values[k], direct.arrival_time.values)
@@ -461,10 +467,11 @@ def test_disperse_cli_with_lagrangian_drift(tmp_path):
     out = tmp_path / "RUN.nc"
     res = runner.invoke(_app(), ["disperse", "--env", str(env_path), "--out", str(out),
                                  "--origin", "-90,0", "--no-swim", "--years", "3",
-                                 "--drift", "lagrangian", "--json"])
+                                 "--drift", "lagrangian", "--json", "--cache-dir",
+                                 str(tmp_path / "cache")])
     assert res.exit_code == 0, res.output
     assert json.loads(res.stdout)["n_colonised"] == 21          # the downstream strip
-    assert len(list(tmp_path.glob("ENV.footprints-*.npz"))) == 1
+    assert len(list((tmp_path / "cache" / "footprints").glob("*.npz"))) == 1
     res = runner.invoke(_app(), ["disperse", "--env", str(env_path), "--out", str(out),
                                  "--origin", "-90,0", "--drift", "boat"])
     assert res.exit_code == 2 and "unknown drift engine" in res.stderr
