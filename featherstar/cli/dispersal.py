@@ -71,6 +71,13 @@ def footprint_progress() -> tuple[Progress, Callable[[int, int], None]]:
     return bar, update
 
 
+def _check_workers(workers: int | None) -> None:
+    if workers is not None:
+        from ..validation import check_number
+
+        check_number(workers, "--workers", low=1, high=1024, integer=True)
+
+
 def _local_client(workers: int | None) -> contextlib.AbstractContextManager[Client | None]:
     """A dask Client on a new LocalCluster of *workers* processes, or a null context."""
     if workers is None:
@@ -204,7 +211,7 @@ def scenarios(
     out: Annotated[Path, typer.Option(
         "--out", help="Output folder (ensemble.nc, comparison.csv/.md, panel.png, runs/).")],
     workers: Annotated[int | None, typer.Option(
-        "--workers", min=1, help="Worker processes of the LocalCluster (default 2).")
+        "--workers", help="Worker processes of the LocalCluster (default 2).")
     ] = None,
     scheduler: Annotated[str | None, typer.Option(
         "--scheduler", help="Address of an existing dask scheduler, e.g. tcp://host:8786.")
@@ -219,6 +226,9 @@ def scenarios(
     cache_dir: CacheDir = None,
     no_progress: Annotated[bool, typer.Option(
         "--no-progress", help="No progress bar.")] = False,
+    yes: Annotated[bool, typer.Option(
+        "--yes", help="Run even when the estimate is over the bound (more than "
+        "1000 runs or 2 hours).")] = False,
     as_json: Annotated[bool, typer.Option(
         "--json", help="Print the per-scenario summaries as JSON.")] = False,
 ) -> None:
@@ -228,6 +238,7 @@ def scenarios(
     """  # noqa: E501  (one line: typer keeps docstring line breaks in --help)
     from ..dispersal import comparison_table, load_scenarios, run_ensemble
 
+    _check_workers(workers)
     if serial and scheduler:
         raise InputError("--serial and --scheduler exclude each other", source="--serial")
     if checkpoint_every is not None and not checkpoint_every > 0:
@@ -247,6 +258,8 @@ def scenarios(
     with outs:
         modes = sorted({s.productivity for s in scenario_list})
         ds = load_environment(env, productivity=modes[0])
+        _check_estimate(ds, scenario_list, 1 if serial else (workers or 2), yes, config,
+                        quiet=no_progress or as_json)
         with relay_warnings():
             ensemble = run_ensemble(ds, scenario_list, out_dir=out, workers=workers,
                                     scheduler=scheduler, serial=serial,
@@ -275,6 +288,33 @@ def scenarios(
                       highlight=False)
 
 
+#: Bounds above which ``scenarios`` asks for ``--yes``.
+MAX_RUNS, MAX_SECONDS = 1000, 2 * 3600.0
+
+
+def _check_estimate(ds: object, scenario_list: list, workers: int, yes: bool,
+                    config: Path, *, quiet: bool = False) -> None:
+    """Print the run count, time and memory estimate; refuse a large sweep without --yes."""
+    from ..dispersal.ensemble import ensemble_estimate
+    from ..validation import check_memory
+
+    est = ensemble_estimate(ds, scenario_list, workers)
+    minutes = est["seconds"] / 60.0
+    when = f"about {minutes:.0f} min" if minutes >= 1 else "under a minute"
+    mib = est["memory"] / 2**20
+    size = f"{mib / 1024:.1f} GiB" if mib >= 1024 else f"{max(mib, 1):.0f} MiB"
+    what = (f"{est['runs']} runs on {est['cells']} cells: {when} with {workers} "
+            f"worker(s) and {size} of memory (estimate)")
+    if not quiet:
+        err_console.print(f"scenarios: {what}", highlight=False)
+    check_memory(est["memory"], f"{est['runs']} runs", variable="CONFIG", source=config,
+                 fix="split the scenario file or shorten the sweep")
+    if not yes and (est["runs"] > MAX_RUNS or est["seconds"] > MAX_SECONDS):
+        raise InputError(f"{what} is over the bound ({MAX_RUNS} runs or "
+                         f"{MAX_SECONDS / 3600:g} hours)", source=config,
+                         fix="pass --yes to run it anyway, or shorten the sweep")
+
+
 @cli_errors
 def connectivity_cmd(
     env: Annotated[Path, typer.Option("--env", help="Environment file (ENV.nc).")],
@@ -295,7 +335,7 @@ def connectivity_cmd(
         "e.g. marine protected areas (default: the five named Antarctic sectors).")
     ] = None,
     workers: Annotated[int | None, typer.Option(
-        "--workers", min=1, help="Build on a dask LocalCluster of this many workers "
+        "--workers", help="Build on a dask LocalCluster of this many workers "
         "(default: in this process, all cores).")] = None,
     cache_dir: CacheDir = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the region matrix as "
@@ -318,6 +358,7 @@ def connectivity_cmd(
     )
     from ..io import Outputs
 
+    _check_workers(workers)
     outs = Outputs({"--env": env, "--regions": regions})
     outs.file(out, "--out", suffixes=NETCDF)
     for sidecar in (out.with_suffix(".png"), out.with_suffix(".json")):

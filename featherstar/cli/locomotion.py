@@ -176,7 +176,7 @@ def mrv(
     json: Json = False,
 ) -> None:
     """Stroke-frequency sweep 6-15 fps and the maximum range velocity (Sec 4.6, Tab 5.7)."""
-    _check_options(mass=mass)
+    _check_options(mass=mass, workers=workers)
     opts = _options(omega=omega, moment=moment)
     outs = None
     if write_performance is not None:
@@ -312,6 +312,7 @@ def reference_fit(
     from ..locomotion.strokes import ENSEMBLE_NAME, STROKES, load_stroke_parameters
     from ..morphology import virtual_crinoid
 
+    _check_options(workers=workers, starts=starts)
     if out_dir is not None:  # checked before the fit
         from ..io import Outputs
 
@@ -371,6 +372,7 @@ def reference_ensemble(
     from ..locomotion.strokes import ENSEMBLE_NAME, load_stroke_parameters
     from ..morphology import virtual_crinoid
 
+    _check_options(workers=workers, starts=starts)
     centres = [load_stroke_parameters(c) for c in ("default", "kinematic-only")]
     with console.status(f"fitting {starts} speed-calibrated strokes ..."):
         res = build_stroke_ensemble(virtual_crinoid(), centres, starts=starts, seed=seed,
@@ -421,7 +423,9 @@ def _check_options(**values: float | None) -> None:
               "pinnule_angle": dict(low=0.0, high=90.0, unit="deg"),
               "cirri_angle": dict(low=0.0, high=90.0, unit="deg"),
               "smooth_passes": dict(low=0, high=1000, integer=True),
-              "mass": dict(low=0.0, low_open=True, high=1e6, unit="g")}
+              "mass": dict(low=0.0, low_open=True, high=1e6, unit="g"),
+              "workers": dict(low=1, high=1024, integer=True),
+              "starts": dict(low=1, high=100_000, integer=True)}
     for name, value in values.items():
         if value is not None:
             check_number(value, "--" + name.replace("_", "-"), **limits[name])

@@ -48,7 +48,7 @@ if TYPE_CHECKING:
 
     from .lagrangian.connectivity import Footprints
 
-__all__ = ["ensemble_dataset", "run_ensemble", "write_ensemble"]
+__all__ = ["ensemble_dataset", "ensemble_estimate", "run_ensemble", "write_ensemble"]
 
 #: Footprint parameters shared by Lagrangian-drift scenarios: (pelagic days, tides on,
 #: feeding area m², cost of living cal d-1).
@@ -371,6 +371,31 @@ def run_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scen
     if write_outputs and out_dir is not None:
         _write_outputs(ensemble, out_dir)
     return ensemble
+
+
+#: Seconds per habitable-or-not grid cell of one run (grid drift, measured on 41 x 41 and
+#: 801 x 801 worlds) and of one footprint build (Lagrangian drift), on one core.
+RUN_SECONDS_PER_CELL = 5e-5
+FOOTPRINT_SECONDS_PER_CELL = 6e-5
+
+
+def ensemble_estimate(env: xr.Dataset, scenarios: list[Scenario],
+                      workers: int = 1) -> dict[str, float]:
+    """Rough cost of running *scenarios* on *env*: runs, seconds and peak memory (bytes).
+
+    Every run keeps its maps (8-byte arrival time, mechanism, habitable) until the ensemble
+    is written, twice over while it is assembled; each run works on the environment and an
+    event list of about 400 bytes per simulated year. Time: the per-cell rates above, shared
+    by *workers*, plus one footprint build per Lagrangian parameter group.
+    """
+    cells = int(env.sizes.get("y", 1)) * int(env.sizes.get("x", 1))
+    groups = {g for s in scenarios if (g := _footprint_group(s)) is not None}
+    seconds = (len(scenarios) * cells * RUN_SECONDS_PER_CELL
+               + len(groups) * cells * FOOTPRINT_SECONDS_PER_CELL) / max(int(workers), 1)
+    env_bytes = float(env.nbytes)
+    memory = (3 * len(scenarios) * cells * 10.0 + env_bytes * (1 + max(int(workers), 1))
+              + max((s.years for s in scenarios), default=0) * 400.0 * max(int(workers), 1))
+    return {"runs": len(scenarios), "cells": cells, "seconds": seconds, "memory": memory}
 
 
 def _checked_inputs(env_path_or_ds: PathLike | xr.Dataset, scenarios: list) -> xr.Dataset:

@@ -118,7 +118,7 @@ def test_sweeps_expand_to_the_cartesian_product(tmp_path):
     ("[[sweep]]\nname = 'w'\n[sweep.vary]\npelagic_days = 10\n", "sweep[0].vary.pelagic_days",
      "non-empty list"),
     ("[[scenario]]\nname = 'a'\ntides = 'maybe'\n", "scenario[0].tides", "unknown tides"),
-    ("[[scenario]\n", None, "not valid TOML"),
+    ("[[scenario]\n", None, "invalid TOML"),
     ("title = 'empty'\n", "scenario", "no scenario"),
 ])
 def test_bad_files_name_the_file_and_the_key(tmp_path, text, key, needle):
