@@ -75,6 +75,7 @@ def info(
 
     ds = open_environment(path)
     with ds:
+        _check_values(ds, path)
         summary = environment_info(ds, source=path)
     if as_json:
         emit_json(summary)
@@ -85,6 +86,14 @@ def info(
         elif isinstance(value, float):
             value = f"{value:.6g}"
         console.print(f"{key:>28}: {value}", highlight=False)
+
+
+def _check_values(ds: object, path: Path) -> None:
+    """The value checks of ``disperse`` (finite, physically possible) on any ENV.nc read."""
+    from ..environment.contract import require_variables, validate_values
+
+    require_variables(ds, ["ocean"], source=path)
+    validate_values(ds, path)
 
 
 # --------------------------------------------------------------------------------------------
@@ -237,5 +246,6 @@ def plot(
     ds = open_environment(path)
     with ds, outs:
         require_variables(ds, source=path)
+        _check_values(ds, path)
         files = plot_environment(ds.load(), folder, dpi=dpi)
     console.print(f"wrote {len(files)} maps to {folder}", highlight=False)

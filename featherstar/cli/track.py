@@ -31,6 +31,9 @@ def _size(text: str | None) -> tuple[int, int] | None:
         w, h = (int(v) for v in text.lower().split("x"))
     except ValueError:
         raise InputError(f"size must look like 1280x720, got {text!r}", variable="--size") from None
+    if not (1 <= w <= 16384 and 1 <= h <= 16384):
+        raise InputError(f"width and height must be 1-16384 pixels, got {text!r}",
+                         variable="--size", fix="pass e.g. --size 1280x720")
     return w, h
 
 
@@ -49,13 +52,14 @@ def frames(
     from ..io import Outputs
     from ..tracking.video import extract_frames, probe_video
 
+    dims = _size(size)  # checked before any work
     outs = Outputs({"VIDEO": video})
     outs.folder(out, "--out")
     if figure is not None:
         outs.file(figure, "--figure", suffixes=(".png",))
     with outs:
         info = probe_video(video)
-        seq = extract_frames(video, out, fps=fps, size=_size(size),
+        seq = extract_frames(video, out, fps=fps, size=dims,
                              progress=progress and not json)
         if figure is not None:
             from ..tracking.figures import plot_frames

@@ -114,6 +114,10 @@ def synthetic_environment(
     check_number(npp, "npp", high=100.0, unit="g_C m-2 d-1")
     resolution = check_number(resolution, "resolution", low=0.0, low_open=True, unit="m")
     half_width = check_number(half_width, "half_width", low=0.0, low_open=True, unit="m")
+    if resolution > half_width:
+        raise InputError(f"must be at most the half-width {half_width:g} m (the grid needs at "
+                         f"least 2 x 2 cells), got {resolution:g}", variable="resolution",
+                         fix="choose a smaller resolution or a larger half-width")
     n = (2.0 * half_width / resolution) ** 2
     check_memory(n * 8.0 * 40, f"a grid of {n:.3g} cells", variable="resolution",
                  fix="choose a coarser resolution (or a smaller half-width)")

@@ -148,6 +148,10 @@ def _from_dataframe(df: pd.DataFrame, source: PathLike | None, individual: str |
             raise InputError(f"no individual {individual!r} (found: {', '.join(inds)})",
                              source=source, variable="individual")
         df = df.xs(individual, axis=1, level=lv["individuals"], drop_level=False)
+    elif individual is not None:
+        raise InputError(f"not a multi-animal file: no individual {individual!r}",
+                         source=source, variable="--individual",
+                         fix="leave out --individual for a single-animal file")
         cols = df.columns
     coords = cols.get_level_values(co_level).astype(str)
     parts = cols.get_level_values(bp_level).astype(str)
@@ -286,7 +290,7 @@ def read_points_file(path: PathLike, **kwargs: str | None) -> ImagePoints:
     """
     path = Path(path)
     if not path.is_file():
-        raise InputError("file not found", source=path,
+        raise InputError("is a folder" if path.is_dir() else "file not found", source=path,
                          fix="give a DeepLabCut .csv/.h5 or an image-points CSV")
     if path.suffix.lower() in (".h5", ".hdf5", ".hdf"):
         return read_deeplabcut(path, **kwargs)
@@ -294,6 +298,10 @@ def read_points_file(path: PathLike, **kwargs: str | None) -> ImagePoints:
     first = lines[0].split(",", 1)[0].strip().lower() if lines else ""
     if first == "scorer":
         return read_deeplabcut(path, **kwargs)
+    if kwargs.get("individual") is not None:
+        raise InputError(f"an image-points CSV has no individuals (got {kwargs['individual']!r})",
+                         source=path, variable="--individual",
+                         fix="leave out --individual")
     return read_image_points(path)
 
 

@@ -179,11 +179,15 @@ def load_config(path: PathLike | None = None, **overrides: object) -> TrackConfi
         return TrackConfig(raw=dict(overrides))
     path = Path(path)
     if not path.is_file():
-        raise InputError("camera configuration not found", source=path,
+        raise InputError("is a folder" if path.is_dir() else "camera configuration not found",
+                         source=path,
                          fix=f"start from featherstar/data/{EXAMPLE_CONFIG}")
     from ..validation import check_table, read_toml
 
     raw = read_toml(path, what="camera configuration")
+    if not raw:
+        raise InputError("the camera configuration is empty", source=path,
+                         fix=f"start from featherstar/data/{EXAMPLE_CONFIG}")
     for key, value in overrides.items():
         if isinstance(value, dict):
             if not isinstance(raw.get(key, {}), dict):
@@ -193,6 +197,21 @@ def load_config(path: PathLike | None = None, **overrides: object) -> TrackConfi
         else:
             raw[key] = value
     check_table(raw, _config_schema(), source=path)
+    pattern = raw.get("labels", {}).get("arm_pattern")
+    if pattern is not None:
+        import re
+
+        try:
+            groups = re.compile(pattern).groupindex
+        except re.error as exc:
+            raise InputError(f"not a regular expression ({exc})", source=path,
+                             variable="labels.arm_pattern",
+                             fix="e.g. arm_pattern = '^arm(?P<arm>[A-Z])(?P<point>\\d+)$'"
+                             ) from None
+        if not {"arm", "point"} <= set(groups):
+            raise InputError("needs the named groups (?P<arm>...) and (?P<point>...)",
+                             source=path, variable="labels.arm_pattern",
+                             fix="e.g. arm_pattern = '^arm(?P<arm>[A-Z])(?P<point>\\d+)$'")
     return TrackConfig(raw=raw, source=str(path))
 
 

@@ -132,15 +132,31 @@ def _run_ffmpeg(video: Path, folder: Path, pattern: str, fps: float,
     vf = f"fps={fps:g}"
     if size is not None:
         vf += f",scale={int(size[0])}:{int(size[1])}"
+    # absolute paths never start with "-" (an option to ffmpeg), "file:" keeps a ":" in a
+    # name from selecting a protocol, and a "%" of the folder is escaped ("%%") so that the
+    # image2 muxer numbers only the pattern's own %05d
+    target = str(Path(os.path.abspath(folder))).replace("%", "%%") + os.sep + pattern
     cmd = [ffmpeg_executable(), "-hide_banner", "-loglevel", "error", "-nostats", "-y",
-           "-i", str(video), "-vf", vf, "-start_number", "0", "-progress", "pipe:1",
-           str(folder / pattern)]
+           "-i", "file:" + os.path.abspath(video), "-vf", vf, "-start_number", "0",
+           "-progress", "pipe:1", "-f", "image2", "file:" + target]
     total = max(info.duration, 1e-9)
     with subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                           text=True) as proc:
         err = _follow_ffmpeg(proc, video, total, progress)
     if proc.returncode != 0:
-        raise InputError(f"ffmpeg failed: {err.strip()[-400:]}", source=video)
+        raise InputError(f"ffmpeg failed ({ffmpeg_summary(err)})", source=video,
+                         fix="check that ffmpeg can play the video")
+
+
+def ffmpeg_summary(stderr: str, limit: int = 160) -> str:
+    """The error output of ffmpeg as one short line (its last message)."""
+    lines = [" ".join(line.split()) for line in (stderr or "").splitlines() if line.strip()]
+    if not lines:
+        return "no message"
+    text = lines[-1]
+    if len(lines) > 1 and text.lower().startswith(("conversion failed", "error")):
+        text = f"{lines[-2]}; {text}"
+    return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
 def _follow_ffmpeg(proc: subprocess.Popen[str], video: Path, total: float, progress: bool) -> str:
