@@ -6,10 +6,25 @@ one), the variable and what to do about it, so that the CLI can print it as one 
 
 from __future__ import annotations
 
+import os
+import re
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # every module imports this one: it stays free of NumPy at run time
     from ._typing import PathLike
+
+
+#: ``np.str_('R')``, ``np.float64(0.5)``, ``numpy.int64(3)``: NumPy 2 reprs of scalars.
+_NUMPY_REPR = re.compile(r"\b(?:np|numpy)\.(?:str_|bytes_|bool_?|u?int(?:8|16|32|64)?|"
+                         r"float(?:16|32|64|128)?|complex(?:64|128)?|longdouble)\(([^()]*)\)")
+
+
+_NUMPY_BOOL = re.compile(r"\b(?:np|numpy)\.(True|False)_\b")
+
+
+def _plain(text: str) -> str:
+    """*text* with NumPy scalar reprs written as the plain value (``np.str_('R')`` -> 'R')."""
+    return _NUMPY_BOOL.sub(r"\1", _NUMPY_REPR.sub(r"\1", text))
 
 
 class FeatherStarError(Exception):
@@ -36,6 +51,8 @@ class InputError(FeatherStarError, ValueError):
         self.source = None if source is None else str(source)
         self.variable = variable
         self.fix = fix
+        if message.endswith("not found") and self.source and os.path.isdir(self.source):
+            message = "is a folder, not a file"  # "file not found" would mislead
         parts = []
         if self.source:
             parts.append(f"{self.source}:")
@@ -45,7 +62,7 @@ class InputError(FeatherStarError, ValueError):
         text = " ".join(parts)
         if fix:
             text += f" ({fix})"
-        super().__init__(text)
+        super().__init__(_plain(text))
 
 
 class ConvergenceError(FeatherStarError, RuntimeError):

@@ -37,6 +37,18 @@ def _size(text: str | None) -> tuple[int, int] | None:
     return w, h
 
 
+def _numbers(**values: float | None) -> None:
+    """Command-line numbers: finite and in range, or one line naming the option."""
+    from ..validation import check_number
+
+    limits = {"fps": dict(low=0.0, low_open=True, high=10_000.0, unit="frames s-1"),
+              "p_cutoff": dict(low=0.0, high=1.0),
+              "swim_speed": dict(low=0.0, high=2.0, unit="m s-1")}
+    for name, value in values.items():
+        if value is not None:
+            check_number(value, "--" + name.replace("_", "-"), **limits[name])
+
+
 @app.command()
 @cli_errors
 def frames(
@@ -52,6 +64,7 @@ def frames(
     from ..io import Outputs
     from ..tracking.video import extract_frames, probe_video
 
+    _numbers(fps=fps)
     dims = _size(size)  # checked before any work
     outs = Outputs({"VIDEO": video})
     outs.folder(out, "--out")
@@ -99,6 +112,7 @@ def process(
     from ..tracking.deeplabcut import read_points_file
     from ..tracking.pipeline import load_config, process_figure, process_points, write_result
 
+    _numbers(fps=fps, p_cutoff=p_cutoff)
     over = {}
     if method is not None:
         over["rectification"] = {"method": method}
@@ -173,6 +187,7 @@ def average(
     """Cut, time-normalise, synchronise and average stroke cycles (Eq 4.30-4.35)."""
     from ..io import Outputs
 
+    _numbers(fps=fps, swim_speed=swim_speed)
     outs = Outputs({f"CYCLES[{i}]": p for i, p in enumerate(cycles)})
     outs.file(out, "--out", suffixes=(".csv",))
     if figure is not None:

@@ -41,7 +41,8 @@ def _finite(value: object, name: str, *, positive: bool = False,
         raise InputError(f"not a number: {value!r}", variable=name,
                          fix="give a finite number") from None
     if not np.isfinite(v) or (positive and v <= 0) or (nonnegative and v < 0):
-        need = "positive" if positive else "non-negative" if nonnegative else "finite"
+        need = ("finite" if not np.isfinite(v) else "positive" if positive else
+                "non-negative")
         raise InputError(f"must be {need}, got {value!r}", variable=name,
                          fix=f"give a {need} number")
     return v
