@@ -367,18 +367,21 @@ def reference_ensemble(
     json: Json = False,
 ) -> None:
     """Fit many speed-calibrated strokes and keep the equally good ones (docs/decisions.md)."""
+    from ..io import Outputs
     from ..kinematics.reference_data import data_dir
     from ..locomotion.stroke_fit import build_stroke_ensemble
-    from ..locomotion.strokes import ENSEMBLE_NAME, load_stroke_parameters
+    from ..locomotion.strokes import ENSEMBLE_NAME, load_stroke_parameters, stroke_parameters_path
     from ..morphology import virtual_crinoid
 
     _check_options(workers=workers, starts=starts)
+    target = out or data_dir() / ENSEMBLE_NAME
+    Outputs({f"the {c} stroke": stroke_parameters_path(c) for c in ("default",
+             "kinematic-only")}).file(target, "--out", suffixes=(".toml",))
     centres = [load_stroke_parameters(c) for c in ("default", "kinematic-only")]
     with console.status(f"fitting {starts} speed-calibrated strokes ..."):
         res = build_stroke_ensemble(virtual_crinoid(), centres, starts=starts, seed=seed,
                                     spread=spread, max_nfev=max_nfev,
-                                    refine_nfev=refine_nfev, workers=workers,
-                                    out=out or data_dir() / ENSEMBLE_NAME)
+                                    refine_nfev=refine_nfev, workers=workers, out=target)
     if json:
         emit_json(res)
     else:

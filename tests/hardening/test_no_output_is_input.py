@@ -128,3 +128,11 @@ def test_an_undeclared_sidecar_written_onto_an_input_is_refused_inside_the_block
         with atomic_path(tmp_path / "sub" / ".." / "in.json") as tmp:
             tmp.write_text("overwritten", encoding="utf-8")
     assert src.read_text(encoding="utf-8") == "{}"
+
+
+def test_the_stroke_ensemble_is_never_written_onto_a_shipped_stroke():
+    from featherstar.locomotion.strokes import stroke_parameters_path
+
+    default = stroke_parameters_path("default")
+    line = _refused(["reference-stroke", "ensemble", "--out", default], default)
+    assert "the default stroke" in line
