@@ -1,6 +1,8 @@
 """Shared pytest fixtures."""
 
+import atexit
 import os
+import shutil
 import tempfile
 from pathlib import Path
 
@@ -10,6 +12,7 @@ REPO = Path(__file__).resolve().parents[1]
 
 # the footprint cache of the whole session (subprocesses inherit it): never the user's own
 os.environ["FEATHERSTAR_CACHE_DIR"] = tempfile.mkdtemp(prefix="featherstar-test-cache-")
+atexit.register(shutil.rmtree, os.environ["FEATHERSTAR_CACHE_DIR"], True)
 #: Real data for tests, laid next to the repository (never copied into it).
 SHARED_DATA = REPO.parent / "shared" / "data"
 
