@@ -47,6 +47,156 @@ def _key(path: PathLike) -> Path:
     return Path(os.path.abspath(Path(path).expanduser()))
 
 
+#: Ctrl-C state of this process: SIGINTs seen during the command, the depth of the critical
+#: sections in force and whether one of them holds back an interrupt.
+_SIGINT = {"seen": False, "depth": 0, "pending": False}
+
+
+def _main_thread() -> bool:
+    return threading.current_thread() is threading.main_thread()
+
+
+def _defer_sigint(signum: int, frame: object) -> None:
+    _SIGINT["seen"] = True
+    if _SIGINT["depth"] > 0:
+        _SIGINT["pending"] = True  # raised when the critical section ends
+        return
+    raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def critical_section() -> Iterator[None]:
+    """Hold back Ctrl-C while the block runs; raise it (KeyboardInterrupt) when it ends.
+
+    The NetCDF/HDF5 libraries are not interrupt-safe: a KeyboardInterrupt that lands while
+    xarray holds its HDF5 lock leaves the lock taken, and the ``close`` in xarray's own
+    ``finally`` then waits for it forever (the hang of issue 17). Every write of
+    :func:`atomic_path` and every NetCDF read of a run runs in such a section: a Ctrl-C lets
+    the short I/O finish, then stops the command; the temporary file is removed, nothing is
+    replaced. Outside the main thread (signals are delivered there only) this does nothing.
+    """
+    import signal
+
+    if not _main_thread():
+        yield
+        return
+    previous = signal.getsignal(signal.SIGINT)
+    if _SIGINT["depth"] == 0:
+        _SIGINT["pending"] = False
+        signal.signal(signal.SIGINT, _defer_sigint)
+    _SIGINT["depth"] += 1
+    try:
+        yield
+    finally:
+        _SIGINT["depth"] -= 1
+        if _SIGINT["depth"] == 0:
+            signal.signal(signal.SIGINT, previous)
+    if _SIGINT["depth"] == 0 and _SIGINT["pending"]:
+        _SIGINT["pending"] = False
+        _SIGINT["seen"] = False  # delivered now, as it would have been without the section
+        raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def interrupts_noticed() -> Iterator[None]:
+    """Run a command so that no Ctrl-C is ever lost.
+
+    A KeyboardInterrupt can be swallowed by library code (raised inside a ``__del__`` or a
+    callback, it is only printed as "Exception ignored"); the command then went on and ended
+    with exit 0. Inside this block every SIGINT is also recorded, no output is swapped in
+    after one (:func:`check_interrupted` in :func:`atomic_path` and :meth:`Outputs.commit`),
+    and a block that ends normally after one raises KeyboardInterrupt.
+    """
+    import signal
+
+    if not _main_thread() or _SIGINT.get("command"):
+        yield
+        return
+    import sys
+
+    previous = signal.getsignal(signal.SIGINT)
+    hook = sys.unraisablehook
+
+    def unraisable(info: object) -> None:  # the swallowed Ctrl-C: recorded, not printed
+        if not isinstance(getattr(info, "exc_value", None), KeyboardInterrupt):
+            hook(info)
+
+    _SIGINT.update(seen=False, pending=False, command=True)
+    signal.signal(signal.SIGINT, _defer_sigint)
+    sys.unraisablehook = unraisable
+    try:
+        yield
+        check_interrupted()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        sys.unraisablehook = hook
+        _SIGINT.update(command=False)
+
+
+def check_interrupted() -> None:
+    """Raise KeyboardInterrupt if a Ctrl-C reached this command (even one swallowed since)."""
+    if _SIGINT["seen"]:
+        _SIGINT["seen"] = False
+        raise KeyboardInterrupt
+
+
+def _case_insensitive(folder: Path) -> bool:
+    """Whether the existing *folder* lies on a case-insensitive file system (macOS, Windows)."""
+    for part in (folder, *folder.parents):
+        if part.name != part.name.swapcase():
+            other = part.with_name(part.name.swapcase())
+            try:
+                return os.path.samefile(part, other)
+            except OSError:
+                return False
+    return False
+
+
+def _real(path: PathLike) -> tuple[Path, bool]:
+    """*path* with symlinks and ``..`` resolved, and whether its folder ignores case."""
+    real = Path(os.path.realpath(_key(path)))
+    parent = real.parent
+    while not parent.exists() and parent != parent.parent:
+        parent = parent.parent
+    return real, _case_insensitive(parent)
+
+
+def same_file(a: PathLike, b: PathLike) -> bool:
+    """Whether the paths *a* and *b* name one file (or folder).
+
+    Symbolic links and ``..`` are resolved, the case of the names is ignored on a
+    case-insensitive file system, and two existing names of one file (hard links) are the
+    same file.
+    """
+    (ra, ia), (rb, ib) = _real(a), _real(b)
+    if ra == rb or ((ia or ib) and str(ra).casefold() == str(rb).casefold()):
+        return True
+    try:
+        return os.path.samefile(ra, rb)
+    except OSError:
+        return False
+
+
+def check_not_an_input(path: PathLike, inputs: Mapping[str, PathLike | None],
+                       option: str | None = None) -> None:
+    """Refuse the output *path* when it is one of the *inputs* (``{option: path}``).
+
+    The one rule that no command writes onto a file it reads: :class:`Outputs` applies it to
+    every declared output, and :func:`atomic_path` to every file written inside an
+    :class:`Outputs` block (sidecars included).
+
+    Raises
+    ------
+    InputError
+        *path* is (by :func:`same_file`) one of the inputs.
+    """
+    for opt, inp in inputs.items():
+        if inp is not None and same_file(path, inp):
+            raise InputError(f"{path} is also the input {opt}", source=option,
+                             fix=f"write {option or 'the output'} to another file; the input "
+                             "would be destroyed")
+
+
 def lock_path(path: PathLike) -> Path:
     """The lock file of *path*: ``.<name>.lock`` in the same folder."""
     path = _key(path)
@@ -167,6 +317,9 @@ def atomic_path(path: PathLike, suffix: str | None = None) -> Iterator[Path]:
     registered *path*, the rename happens when the block ends successfully.
     """
     path = Path(path)
+    outputs = _CURRENT.get()
+    if outputs is not None:
+        check_not_an_input(path, outputs._inputs)
     path.parent.mkdir(parents=True, exist_ok=True)
     with output_lock(path):
         fd, tmp = tempfile.mkstemp(
@@ -180,7 +333,8 @@ def atomic_path(path: PathLike, suffix: str | None = None) -> Iterator[Path]:
         staged = False
         try:
             try:
-                yield tmp
+                with critical_section():
+                    yield tmp
             except Exception as exc:
                 if not isinstance(exc, InputError) and _disk_full(path.parent, tmp):
                     raise InputError(f"the disk filled up while writing {path} "
@@ -190,7 +344,7 @@ def atomic_path(path: PathLike, suffix: str | None = None) -> Iterator[Path]:
                 raise
             if tmp.exists():
                 os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; give the usual mode
-            outputs = _CURRENT.get()
+            check_interrupted()  # a Ctrl-C swallowed during the write: replace nothing
             if outputs is not None and outputs.defers(path):
                 outputs._stage(tmp, path)
                 staged = True
@@ -269,17 +423,9 @@ class Outputs:
 
     # -- declaring -------------------------------------------------------------------------
     def _not_an_input(self, path: Path, option: str) -> None:
-        for opt, inp in self._inputs.items():
-            same = inp == path
-            if not same and inp.exists() and path.exists():
-                with contextlib.suppress(OSError):
-                    same = os.path.samefile(inp, path)
-            if same:
-                raise InputError(f"{path} is also the input {opt}", source=option,
-                                 fix=f"write {option} to another file; the input would be "
-                                 "destroyed")
+        check_not_an_input(path, self._inputs, option)
         for other, opt in {**self._files, **self._locks}.items():
-            if other == path and opt != option:
+            if same_file(other, path) and opt != option:
                 raise InputError(f"{path} is also given as {opt}", source=option,
                                  fix="give each output its own path")
 
@@ -301,11 +447,11 @@ class Outputs:
         """
         path = Path(path)
         key = _key(path)
+        self._not_an_input(key, option)
         _check_writable_target(key, option, "file")
         if suffixes is not None and path.suffix.lower() not in suffixes:
             raise InputError(f"{path} must end in {' or '.join(suffixes)}", source=option,
                              fix=f"pass e.g. {option} out{suffixes[0]}")
-        self._not_an_input(key, option)
         (self._files if defer else self._locks)[key] = option
         if self._stack is not None:
             self._stack.enter_context(output_lock(key, option=option))
@@ -329,7 +475,7 @@ class Outputs:
         key = _key(path)
         _check_writable_target(key, option, "folder")
         for opt, inp in self._inputs.items():
-            if inp == key:
+            if same_file(inp, key):
                 raise InputError(f"{path} is also the input {opt}", source=option,
                                  fix=f"write {option} to another folder")
         self._locks[key] = option
@@ -372,6 +518,7 @@ class Outputs:
 
     def commit(self) -> None:
         """Rename every finished output onto its target (called at the end of the block)."""
+        check_interrupted()
         while self._staged:
             tmp, target = self._staged.pop(0)
             os.replace(tmp, target)

@@ -40,6 +40,11 @@ def _scenario(origins: Sequence[str], pelagic_days: float, no_swim: bool, tides:
 
 
 NETCDF = (".nc", ".nc4", ".netcdf")
+
+CacheDir = Annotated[Path | None, typer.Option(
+    "--cache-dir", help="Folder of the footprint cache (default $FEATHERSTAR_CACHE_DIR or the "
+    "user cache folder, ~/.cache/featherstar); a folder that cannot be written keeps the "
+    "footprints in memory.")]
 IMAGES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
 
 
@@ -64,6 +69,13 @@ def footprint_progress() -> tuple[Progress, Callable[[int, int], None]]:
         bar.update(state["task"], completed=done)
 
     return bar, update
+
+
+def _check_workers(workers: int | None) -> None:
+    if workers is not None:
+        from ..validation import check_number
+
+        check_number(workers, "--workers", low=1, high=1024, integer=True)
 
 
 def _local_client(workers: int | None) -> contextlib.AbstractContextManager[Client | None]:
@@ -109,7 +121,8 @@ def disperse(
         "beyond it the origin cell itself is seeded.")] = 50.0,
     drift: Annotated[str, typer.Option(
         "--drift", help="Larval drift engine: lagrangian (particle-tracking footprints, "
-        "cached next to ENV.nc) or grid (the thesis's edge rule).")] = "lagrangian",
+        "cached in --cache-dir) or grid (the thesis's edge rule).")] = "lagrangian",
+    cache_dir: CacheDir = None,
     geotiff: Annotated[bool, typer.Option(
         "--geotiff", help="Also write <out>_arrival_time.tif and <out>_mechanism.tif.")
     ] = False,
@@ -161,7 +174,8 @@ def disperse(
                     footprints = cached_footprints(
                         ds, env, pelagic_days=scenario.pelagic_days,
                         tides=scenario.tides != "off", feeding_area=scenario.feeding_area,
-                        cost_of_living=scenario.cost_of_living, progress=update)
+                        cost_of_living=scenario.cost_of_living, progress=update,
+                        cache_dir=cache_dir)
             run = simulate(ds, scenario, checkpoint=checkpoint,
                            checkpoint_every_years=checkpoint_every, remove_checkpoint=False,
                            footprints=footprints)
@@ -203,7 +217,7 @@ def scenarios(
     out: Annotated[Path, typer.Option(
         "--out", help="Output folder (ensemble.nc, comparison.csv/.md, panel.png, runs/).")],
     workers: Annotated[int | None, typer.Option(
-        "--workers", min=1, help="Worker processes of the LocalCluster (default 2).")
+        "--workers", help="Worker processes of the LocalCluster (default 2).")
     ] = None,
     scheduler: Annotated[str | None, typer.Option(
         "--scheduler", help="Address of an existing dask scheduler, e.g. tcp://host:8786.")
@@ -215,8 +229,12 @@ def scenarios(
         "years (workers must see --out).")] = None,
     no_panel: Annotated[bool, typer.Option(
         "--no-panel", help="Do not draw panel.png.")] = False,
+    cache_dir: CacheDir = None,
     no_progress: Annotated[bool, typer.Option(
         "--no-progress", help="No progress bar.")] = False,
+    yes: Annotated[bool, typer.Option(
+        "--yes", help="Run even when the estimate is over the bound (more than "
+        "1000 runs or 2 hours).")] = False,
     as_json: Annotated[bool, typer.Option(
         "--json", help="Print the per-scenario summaries as JSON.")] = False,
 ) -> None:
@@ -226,6 +244,7 @@ def scenarios(
     """  # noqa: E501  (one line: typer keeps docstring line breaks in --help)
     from ..dispersal import comparison_table, load_scenarios, run_ensemble
 
+    _check_workers(workers)
     if serial and scheduler:
         raise InputError("--serial and --scheduler exclude each other", source="--serial")
     if checkpoint_every is not None and not checkpoint_every > 0:
@@ -249,12 +268,14 @@ def scenarios(
     with outs:
         modes = sorted({s.productivity for s in scenario_list})
         ds = load_environment(env, productivity=modes[0])
+        _check_estimate(ds, scenario_list, 1 if serial else (workers or 2), yes, config,
+                        quiet=no_progress or as_json)
         with relay_warnings():
             ensemble = run_ensemble(ds, scenario_list, out_dir=out, workers=workers,
                                     scheduler=scheduler, serial=serial,
                                     progress=not no_progress and not as_json,
                                     checkpoint_every_years=checkpoint_every,
-                                    footprint_cache=env)
+                                    footprint_cache=env, cache_dir=cache_dir)
         if not no_panel:
             from ..report.dispersal_maps import plot_scenario_panel
 
@@ -277,6 +298,33 @@ def scenarios(
                       highlight=False)
 
 
+#: Bounds above which ``scenarios`` asks for ``--yes``.
+MAX_RUNS, MAX_SECONDS = 1000, 2 * 3600.0
+
+
+def _check_estimate(ds: object, scenario_list: list, workers: int, yes: bool,
+                    config: Path, *, quiet: bool = False) -> None:
+    """Print the run count, time and memory estimate; refuse a large sweep without --yes."""
+    from ..dispersal.ensemble import ensemble_estimate
+    from ..validation import check_memory
+
+    est = ensemble_estimate(ds, scenario_list, workers)
+    minutes = est["seconds"] / 60.0
+    when = f"about {minutes:.0f} min" if minutes >= 1 else "under a minute"
+    mib = est["memory"] / 2**20
+    size = f"{mib / 1024:.1f} GiB" if mib >= 1024 else f"{max(mib, 1):.0f} MiB"
+    what = (f"{est['runs']} runs on {est['cells']} cells: {when} with {workers} "
+            f"worker(s) and {size} of memory (estimate)")
+    if not quiet:
+        err_console.print(f"scenarios: {what}", highlight=False)
+    check_memory(est["memory"], f"{est['runs']} runs", variable="CONFIG", source=config,
+                 fix="split the scenario file or shorten the sweep")
+    if not yes and (est["runs"] > MAX_RUNS or est["seconds"] > MAX_SECONDS):
+        raise InputError(f"{what} is over the bound ({MAX_RUNS} runs or "
+                         f"{MAX_SECONDS / 3600:g} hours)", source=config,
+                         fix="pass --yes to run it anyway, or shorten the sweep")
+
+
 @cli_errors
 def connectivity_cmd(
     env: Annotated[Path, typer.Option("--env", help="Environment file (ENV.nc).")],
@@ -297,12 +345,13 @@ def connectivity_cmd(
         "e.g. marine protected areas (default: the five named Antarctic sectors).")
     ] = None,
     workers: Annotated[int | None, typer.Option(
-        "--workers", min=1, help="Build on a dask LocalCluster of this many workers "
+        "--workers", help="Build on a dask LocalCluster of this many workers "
         "(default: in this process, all cores).")] = None,
     env_years: Annotated[str | None, typer.Option(
         "--env-years", help="each (or a comma list of years): also the region matrix of "
         "every year on that year's habitat and the share of years in which each region "
         "link exists (CONN.nc, CONN.json).")] = None,
+    cache_dir: CacheDir = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the region matrix as "
                                                          "JSON.")] = False,
 ) -> None:
@@ -310,63 +359,80 @@ def connectivity_cmd(
     from ..dispersal import Scenario
     from ..dispersal.graph import check_tides
     from ..dispersal.lagrangian import cached_footprints
-    from ..dispersal.lagrangian.connectivity import check_footprint_parameters
+    from ..dispersal.lagrangian.connectivity import (
+        check_footprint_parameters,
+        footprint_targets,
+    )
     from ..dispersal.lagrangian.regions import (
         connectivity_dataset,
         geojson_regions,
+        region_cells,
         sector_regions,
-        with_years,
         write_connectivity,
-        yearly_region_matrices,
     )
     from ..environment import load_environment
+    from ..io import Outputs
 
-    if out.suffix.lower() not in (".nc", ".nc4", ".netcdf"):
-        raise InputError("output must be a NetCDF file (.nc)", source="--out",
-                         fix="pass e.g. --out CONN.nc")
+    _check_workers(workers)
+    outs = Outputs({"--env": env, "--regions": regions})
+    outs.file(out, "--out", suffixes=NETCDF)
+    for sidecar in (out.with_suffix(".png"), out.with_suffix(".json")):
+        outs.file(sidecar, "--out")
     check_footprint_parameters(pelagic_days, particles, dt)
     tide_on = check_tides(tides) != "off"
-    ds = load_environment(env)
-    species = Scenario.from_species()
-    years = None if env_years is None else _env_years(ds, env, env_years)
-    names, masks = (sector_regions(ds) if regions is None else
-                    geojson_regions(regions, ds))
-    with relay_warnings():
-        bar, update = footprint_progress()
-        client_cm = _local_client(workers)
-        with client_cm as client, bar:
-            fp = cached_footprints(ds, env, pelagic_days=pelagic_days,
-                                   particles_per_cell=particles, dt=dt, tides=tide_on,
-                                   feeding_area=species.feeding_area,
-                                   cost_of_living=species.cost_of_living, client=client,
-                                   progress=update)
-    conn = connectivity_dataset(fp, ds, names, masks, region_source=str(
-        regions) if regions is not None else "named sectors (Zwally et al. 1983)")
-    if years is not None:
-        import numpy as np
-
-        from ..dispersal.environment import yearly_habitat
-
-        all_years, habitat = yearly_habitat(ds, feeding_area=species.feeding_area,
-                                            cost_of_living=species.cost_of_living)
-        pick = [int(np.flatnonzero(all_years == y)[0]) for y in years]
-        share, _ = yearly_region_matrices(fp, habitat[pick], masks)
-        conn = with_years(conn, years, share)
-    written = write_connectivity(conn, out)
+    with outs:
+        ds = load_environment(env)
+        years = None if env_years is None else _env_years(ds, env, env_years)
+        names, masks = (sector_regions(ds) if regions is None else
+                        geojson_regions(regions, ds))
+        species = Scenario.from_species()
+        with relay_warnings():
+            cells = region_cells(names, masks, footprint_targets(
+                ds, feeding_area=species.feeding_area, cost_of_living=species.cost_of_living),
+                source=regions)
+            bar, update = footprint_progress()
+            client_cm = _local_client(workers)
+            with client_cm as client, bar:
+                fp = cached_footprints(ds, env, pelagic_days=pelagic_days,
+                                       particles_per_cell=particles, dt=dt, tides=tide_on,
+                                       feeding_area=species.feeding_area,
+                                       cost_of_living=species.cost_of_living, client=client,
+                                       progress=update, cache_dir=cache_dir)
+        conn = connectivity_dataset(fp, ds, names, masks, region_source=str(
+            regions) if regions is not None else "named sectors (Zwally et al. 1983)")
+        if years is not None:
+            conn = _with_years(conn, fp, ds, species, years, masks)
+        written = write_connectivity(conn, out)
     if as_json:
         import json
 
         emit_json(json.loads(written[2].read_text()))
         return
     console.print(f"wrote {', '.join(str(p) for p in written)}: {conn.sizes['link']} "
-                  f"links from {fp.sources.size} habitable cells, {len(names)} regions",
-                  highlight=False)
+                  f"links from {fp.sources.size} habitable cells, {len(names)} regions ("
+                  + ", ".join(f"{n} {c} cells" for n, c in zip(names, cells, strict=True))
+                  + ")", highlight=False)
     if years is not None:
         link = conn["region_link_share_of_years"].values
         always = int((link == 1.0).sum())
         console.print(f"years {years[0]}-{years[-1]} ({len(years)}): {always} region links "
                       f"exist every year, {int(((link > 0) & (link < 1)).sum())} only in some",
                       highlight=False)
+
+
+def _with_years(conn: object, fp: object, ds: object, species: object, years: list[int],
+                masks: object) -> object:
+    """*conn* with each year's region matrix and the share of years each link exists."""
+    import numpy as np
+
+    from ..dispersal.environment import yearly_habitat
+    from ..dispersal.lagrangian.regions import with_years, yearly_region_matrices
+
+    all_years, habitat = yearly_habitat(ds, feeding_area=species.feeding_area,
+                                        cost_of_living=species.cost_of_living)
+    pick = [int(np.flatnonzero(all_years == y)[0]) for y in years]
+    share, _ = yearly_region_matrices(fp, habitat[pick], masks)
+    return with_years(conn, years, share)
 
 
 def _env_years(ds: object, env: Path, text: str) -> list[int]:

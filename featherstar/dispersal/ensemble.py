@@ -34,7 +34,7 @@ import xarray as xr
 
 from .._typing import PathLike
 from ..errors import InputError
-from ..io import atomic_path, output_lock, write_text_atomic
+from ..io import atomic_path, critical_section, output_lock, write_text_atomic
 from .checkpoint import environment_fingerprint, is_checkpoint_file, run_key
 from .comparison import SUMMARY_VARIABLES, comparison_markdown, comparison_table
 from .graph import EdgeGeometry
@@ -48,7 +48,7 @@ if TYPE_CHECKING:
 
     from .lagrangian.connectivity import Footprints
 
-__all__ = ["ensemble_dataset", "run_ensemble", "write_ensemble"]
+__all__ = ["ensemble_dataset", "ensemble_estimate", "run_ensemble", "write_ensemble"]
 
 #: Footprint parameters shared by Lagrangian-drift scenarios: (pelagic days, tides on,
 #: feeding area m², cost of living cal d-1).
@@ -75,7 +75,7 @@ def _read_run(path: Path, key: str | None = None) -> xr.Dataset | None:
     if not path.is_file():
         return None
     try:
-        with xr.open_dataset(path) as ds:
+        with critical_section(), xr.open_dataset(path) as ds:  # HDF5: not interrupt-safe
             if key is not None and ds.attrs.get("run_key") != key:
                 return None
             run = ds.load()
@@ -149,12 +149,45 @@ def _client(workers: int | None, scheduler: str | Client | None) -> Iterator[Cli
         with client:
             yield client
         return
-    with _quiet_distributed(), LocalCluster(
-            n_workers=int(workers or 2), threads_per_worker=1, processes=True,
-            host="127.0.0.1", dashboard_address="127.0.0.1:0",
-            scheduler_kwargs={"dashboard": False}, silence_logs=logging.ERROR) as cluster, \
-            Client(cluster) as client:
+    with _quiet_distributed(), contextlib.ExitStack() as stack:
+        # a half-started cluster cannot be closed (distributed's atexit hook then fails with
+        # tracebacks): a Ctrl-C waits until it is up, then closes it; its workers ignore
+        # SIGINT (worker_setup), so that they end when it is closed, quietly
+        with critical_section(), _sigint_blocked():
+            cluster = stack.enter_context(LocalCluster(
+                n_workers=int(workers or 2), threads_per_worker=1, processes=True,
+                host="127.0.0.1", dashboard_address="127.0.0.1:0",
+                scheduler_kwargs={"dashboard": False}, silence_logs=logging.ERROR,
+                preload=["featherstar.dispersal.worker_setup"]))
+            client = stack.enter_context(Client(cluster))
         yield client
+
+
+@contextlib.contextmanager
+def _sigint_blocked() -> Iterator[None]:
+    """Block SIGINT in this thread, and so in every thread and process started meanwhile.
+
+    The threads of a LocalCluster and its worker processes inherit the signal mask of the
+    thread that starts them: started inside this block they never receive the Ctrl-C that a
+    terminal sends to the whole process group (a worker killed while starting made the
+    cluster fail with "Nanny failed to start" and tracebacks). This thread gets the pending
+    SIGINT when the block ends. multiprocessing's resource tracker, which unblocks SIGINT in
+    the thread that first starts it, is started before.
+    """
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    from multiprocessing import resource_tracker
+
+    resource_tracker.ensure_running()
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 def _progress_bar(enabled: bool,
@@ -183,13 +216,15 @@ def _footprint_group(s: Scenario) -> _FootprintGroup | None:
 
 
 def _footprints(env: xr.Dataset, env_path: PathLike | None, groups: Iterable[_FootprintGroup],
-                fingerprint: str, client: Client | None) -> dict[_FootprintGroup, Footprints]:
-    """{group: Footprints} from the cache next to *env_path* (built on *client* if stale)."""
+                fingerprint: str, client: Client | None,
+                cache_dir: PathLike | None = None) -> dict[_FootprintGroup, Footprints]:
+    """{group: Footprints} from the footprint cache (built on *client* when missing)."""
     from .lagrangian.cache import cached_footprints
 
     return {g: cached_footprints(env, env_path, pelagic_days=g[0], tides=g[1],
                                  feeding_area=g[2], cost_of_living=g[3],
-                                 env_fingerprint=fingerprint, client=client)
+                                 env_fingerprint=fingerprint, client=client,
+                                 cache_dir=cache_dir)
             for g in groups}
 
 
@@ -218,7 +253,8 @@ def run_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scen
                  scheduler: str | Client | None = None, progress: bool = True,
                  serial: bool = False, checkpoint_every_years: float | None = None,
                  write_outputs: bool = True,
-                 footprint_cache: PathLike | None = None) -> xr.Dataset:
+                 footprint_cache: PathLike | None = None,
+                 cache_dir: PathLike | None = None) -> xr.Dataset:
     """Run a scenario set on dask.distributed and gather it into one Dataset.
 
     Parameters
@@ -251,11 +287,14 @@ def run_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scen
     write_outputs : bool, optional
         Write the ensemble and comparison files (the run files are always written).
     footprint_cache : str or path, optional
-        The ENV.nc file next to which the Lagrangian footprints of ``drift="lagrangian"``
-        scenarios are cached (:mod:`featherstar.dispersal.lagrangian.cache`; default: the
-        environment path when one is given, else no cache). They are built once per
-        (pelagic days, tides, species) on the same cluster, in parallel blocks, and
-        scattered once to the workers.
+        The ENV.nc file of the environment: given (default: the environment path when one is
+        given, else no cache), the Lagrangian footprints of ``drift="lagrangian"`` scenarios
+        are cached (:mod:`featherstar.dispersal.lagrangian.cache`, keyed by the environment's
+        fingerprint). They are built once per (pelagic days, tides, species) on the same
+        cluster, in parallel blocks, and scattered once to the workers.
+    cache_dir : str or path, optional
+        Folder of the footprint cache (default: ``$FEATHERSTAR_CACHE_DIR`` or the user cache
+        folder); given, the cache is used even for an in-memory environment.
 
     Returns
     -------
@@ -321,12 +360,12 @@ def run_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scen
         geometry = edge_geometry(env) if todo else None  # the expensive geodesic part, once
         groups = sorted({g for i in todo if (g := _footprint_group(scenarios[i])) is not None})
         if todo and serial:
-            fps = _footprints(env, footprint_cache, groups, fingerprint, None)
+            fps = _footprints(env, footprint_cache, groups, fingerprint, None, cache_dir)
             for i in todo:
                 done(i, *_simulate_task(env, geometry, scenarios[i], *ckpt(i),
                                         fps.get(_footprint_group(scenarios[i]))))
         elif todo and client is not None:
-            fps = _footprints(env, footprint_cache, groups, fingerprint, client)
+            fps = _footprints(env, footprint_cache, groups, fingerprint, client, cache_dir)
             _run_on_cluster(client, env, geometry, fps, [
                 (i, scenarios[i], ckpt(i), f"featherstar-scenario-{keys[i][:16]}-{i}")
                 for i in todo], done)
@@ -337,6 +376,39 @@ def run_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scen
     if write_outputs and out_dir is not None:
         _write_outputs(ensemble, out_dir, env)
     return ensemble
+
+
+#: Seconds per habitable-or-not grid cell of one run (grid drift, measured on 41 x 41 and
+#: 801 x 801 worlds) and of one footprint build (Lagrangian drift), on one core.
+RUN_SECONDS_PER_CELL = 5e-5
+FOOTPRINT_SECONDS_PER_CELL = 6e-5
+
+
+def ensemble_estimate(env: xr.Dataset, scenarios: list[Scenario],
+                      workers: int = 1) -> dict[str, float]:
+    """Rough cost of running *scenarios* on *env*: runs, seconds and peak memory (bytes).
+
+    Every run keeps its maps (8-byte arrival time, mechanism, habitable) until the ensemble
+    is written, twice over while it is assembled; each run works on the environment and an
+    event list of about 400 bytes per simulated year. Time: the per-cell rates above, shared
+    by *workers*, plus one footprint build per Lagrangian parameter group. A years sweep
+    (``env_year = "each"``) counts one run per year of *env*.
+    """
+    from .scenario import EACH_YEAR
+    from .scenario_files import expand_env_years
+
+    if any(s.env_year == EACH_YEAR for s in scenarios):
+        from ..environment.contract import environment_years
+
+        scenarios = expand_env_years(scenarios, environment_years(env))
+    cells = int(env.sizes.get("y", 1)) * int(env.sizes.get("x", 1))
+    groups = {g for s in scenarios if (g := _footprint_group(s)) is not None}
+    seconds = (len(scenarios) * cells * RUN_SECONDS_PER_CELL
+               + len(groups) * cells * FOOTPRINT_SECONDS_PER_CELL) / max(int(workers), 1)
+    env_bytes = float(env.nbytes)
+    memory = (3 * len(scenarios) * cells * 10.0 + env_bytes * (1 + max(int(workers), 1))
+              + max((s.years for s in scenarios), default=0) * 400.0 * max(int(workers), 1))
+    return {"runs": len(scenarios), "cells": cells, "seconds": seconds, "memory": memory}
 
 
 def _checked_inputs(env_path_or_ds: PathLike | xr.Dataset,
