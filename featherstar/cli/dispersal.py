@@ -27,7 +27,7 @@ if TYPE_CHECKING:
 def _scenario(origins: Sequence[str], pelagic_days: float, no_swim: bool, tides: str,
               years: int, productivity: str, maturity_delay: float, no_currents: bool,
               snap_radius: float, species: PathLike | None = None,
-              drift: str = "lagrangian") -> Scenario:
+              drift: str = "lagrangian", swim_layer: str = "surface") -> Scenario:
     from ..dispersal.scenario import Scenario
 
     return Scenario.from_species(
@@ -35,7 +35,7 @@ def _scenario(origins: Sequence[str], pelagic_days: float, no_swim: bool, tides:
         origins=tuple(origins), pelagic_days=pelagic_days, swim=not no_swim, tides=tides,
         years=years, productivity=productivity, maturity_delay=maturity_delay,
         currents=not no_currents, snap_radius=snap_radius, drift=drift,
-        name="disperse " + "+".join(origins),
+        swim_layer=swim_layer, name="disperse " + "+".join(origins),
     )
 
 
@@ -105,6 +105,10 @@ def disperse(
     drift: Annotated[str, typer.Option(
         "--drift", help="Larval drift engine: lagrangian (particle-tracking footprints, "
         "cached next to ENV.nc) or grid (the thesis's edge rule).")] = "lagrangian",
+    swim_layer: Annotated[str, typer.Option(
+        "--swim-layer", help="Current the swimming adults meet: surface (the thesis) or "
+        "bottom (bottom_current_x/y of ENV.nc); larvae always drift at the surface.")
+    ] = "surface",
     geotiff: Annotated[bool, typer.Option(
         "--geotiff", help="Also write <out>_arrival_time.tif and <out>_mechanism.tif.")
     ] = False,
@@ -127,7 +131,8 @@ def disperse(
     from ..io import Outputs
 
     scenario = _scenario(origin, pelagic_days, no_swim, tides, years, productivity,
-                         maturity_delay, no_currents, snap_radius, species, drift)
+                         maturity_delay, no_currents, snap_radius, species, drift,
+                         swim_layer)
     outs = Outputs({"--env": env, "--species": species})
     outs.file(out, "--out", suffixes=NETCDF)
     if geotiff:
@@ -187,6 +192,8 @@ def disperse(
         f"50 % after {fmt(summary['years_to_50'])}, all after "
         f"{fmt(summary['years_to_all'])}, ring closed {fmt(summary['ring_closed_years'])}",
         highlight=False)
+    if summary.get("swim_layer_note"):
+        console.print(summary["swim_layer_note"], highlight=False)
 
 
 @cli_errors
@@ -265,6 +272,8 @@ def scenarios(
                       f"50 % after {fmt(row.years_to_50)}, all after "
                       f"{fmt(row.years_to_all)}, ring closed {fmt(row.ring_closed_years)}",
                       highlight=False)
+    for note in table.attrs.get("swim_layer_notes", []):
+        console.print(note, highlight=False)
 
 
 @cli_errors

@@ -6,6 +6,7 @@ Markdown rendering, times in years with the × 16 ones of the thesis in brackets
 
 from __future__ import annotations
 
+import json
 import math
 import re
 
@@ -32,10 +33,12 @@ def comparison_table(ensemble: xr.Dataset) -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        Columns ``scenario``, ``origins``, ``swim``, ``pelagic_days``, ``swim_speed``,
+        Columns ``scenario``, ``origins``, ``swim``, ``swim_layer``, ``pelagic_days``,
+        ``swim_speed``,
         ``colonised_share``, ``years_to_50``, ``years_to_90``, ``years_to_all``,
         ``ring_closed_years``, ``sector <name>`` (first arrival), each time column also as
         ``<column> x<scale>`` (× ``time_scale``, 16 in the thesis), ``converged``.
+        ``attrs["swim_layer_notes"]`` holds the ensemble's notes on the swimmers' current.
     """
     scale = ensemble["time_scale"].values
     uniform = np.unique(scale).size == 1
@@ -43,6 +46,8 @@ def comparison_table(ensemble: xr.Dataset) -> pd.DataFrame:
     rows = {"scenario": ensemble["scenario"].values.astype(str),
             "origins": ensemble["origins"].values.astype(str),
             "swim": ensemble["swim"].values.astype(bool),
+            "swim_layer": (ensemble["swim_layer"].values.astype(str) if "swim_layer" in
+                           ensemble.coords else np.full(ensemble.sizes["scenario"], "surface")),
             "pelagic_days": ensemble["pelagic_days"].values,
             "swim_speed": ensemble["swim_speed"].values,
             "colonised_share": ensemble["colonised_share"].values}
@@ -52,7 +57,9 @@ def comparison_table(ensemble: xr.Dataset) -> pd.DataFrame:
     rows.update(times)
     rows.update({f"{name}{suffix}": values * scale for name, values in times.items()})
     rows["converged"] = ensemble["converged"].values.astype(bool)
-    return pd.DataFrame(rows)
+    table = pd.DataFrame(rows)
+    table.attrs["swim_layer_notes"] = json.loads(ensemble.attrs.get("swim_layer_notes", "[]"))
+    return table
 
 
 def _cell(value: object) -> str:
@@ -79,15 +86,18 @@ def comparison_markdown(table: pd.DataFrame) -> str:
     scaled = [c for c in table.columns if c.endswith((" scaled",)) or re.search(r" x[\d.]+$", c)]
     raw = [re.sub(r" (x[\d.]+|scaled)$", "", c) for c in scaled]
     factor = re.search(r"(x[\d.]+|scaled)$", scaled[0]).group(1) if scaled else ""
-    head = ["scenario", "origins", "swim", "pelagic d", "colonised share",
+    head = ["scenario", "origins", "swim", "swim layer", "pelagic d", "colonised share",
             *[c.replace("years_to_", "years to ").replace("_", " ") for c in raw], "converged"]
     lines = ["# Dispersal scenarios: comparison", "",
              f"Times in simulated years since the start; in brackets {factor.replace('x', '×')}"
              " (the thesis's one rich year in sixteen, Sec 5.8). \"never\": not reached.", "",
+             *[f"Note: {note}." for note in table.attrs.get("swim_layer_notes", [])],
+             *([""] if table.attrs.get("swim_layer_notes") else []),
              "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for _, row in table.iterrows():
         cells = [_cell(row["scenario"]), _cell(row["origins"]), _cell(row["swim"]),
-                 _cell(float(row["pelagic_days"])), _cell(float(row["colonised_share"]))]
+                 _cell(row.get("swim_layer", "surface")), _cell(float(row["pelagic_days"])),
+                 _cell(float(row["colonised_share"]))]
         for r, s in zip(raw, scaled, strict=True):
             a, b = float(row[r]), float(row[s])
             cells.append("never" if not math.isfinite(a) else f"{a:.4g} ({b:.4g})")

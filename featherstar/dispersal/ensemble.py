@@ -336,7 +336,7 @@ def run_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scen
 
 def _checked_inputs(env_path_or_ds: PathLike | xr.Dataset, scenarios: list) -> xr.Dataset:
     """The validated environment of a scenario list (every productivity mode it uses)."""
-    from ..environment.contract import load_environment, validate_environment
+    from ..environment.contract import check_swim_layer, load_environment, validate_environment
 
     if not scenarios:
         raise InputError("no scenario to run", variable="scenarios")
@@ -346,13 +346,17 @@ def _checked_inputs(env_path_or_ds: PathLike | xr.Dataset, scenarios: list) -> x
                              variable="scenarios")
     _check_names(scenarios)
     modes = sorted({s.productivity for s in scenarios})
+    source = None if isinstance(env_path_or_ds, xr.Dataset) else env_path_or_ds
     if isinstance(env_path_or_ds, xr.Dataset):
+        env = env_path_or_ds
         for mode in modes:
-            validate_environment(env_path_or_ds, productivity=mode)
-        return env_path_or_ds
-    env = load_environment(env_path_or_ds, productivity=modes[0])
-    for mode in modes[1:]:
-        validate_environment(env, source=env_path_or_ds, productivity=mode)
+            validate_environment(env, productivity=mode)
+    else:
+        env = load_environment(env_path_or_ds, productivity=modes[0])
+        for mode in modes[1:]:
+            validate_environment(env, source=env_path_or_ds, productivity=mode)
+    for layer in sorted({s.swim_layer for s in scenarios}):
+        check_swim_layer(env, layer, source)
     return env
 
 
@@ -415,8 +419,9 @@ def ensemble_dataset(runs: list[xr.Dataset], scenarios: list[Scenario]) -> xr.Da
         ``n_habitable``, ``n_colonised``, ``converged``, ``stopped_year`` and
         ``sector_arrival`` (scenario, sector; first arrival, years); coordinates
         ``scenario`` (names), ``origins``, ``swim``, ``swim_speed``, ``pelagic_days``,
-        ``productivity``; attributes ``scenarios`` (JSON parameters) and ``origins`` (JSON:
-        snapped origins per scenario).
+        ``productivity``, ``swim_layer``; attributes ``scenarios`` (JSON parameters),
+        ``origins`` (JSON: snapped origins per scenario) and ``swim_layer_notes`` (JSON: the
+        distinct notes of the runs on which current the swimmers used).
     """
     if len(runs) != len(scenarios):
         raise InputError(f"{len(runs)} runs for {len(scenarios)} scenarios", variable="runs")
@@ -459,7 +464,8 @@ def ensemble_dataset(runs: list[xr.Dataset], scenarios: list[Scenario]) -> xr.Da
         swim=("scenario", np.array([s.swims for s in scenarios])),
         swim_speed=("scenario", np.array([s.swim_speed for s in scenarios])),
         pelagic_days=("scenario", np.array([s.pelagic_days for s in scenarios])),
-        productivity=("scenario", [s.productivity for s in scenarios]))
+        productivity=("scenario", [s.productivity for s in scenarios]),
+        swim_layer=("scenario", [s.swim_layer for s in scenarios]))
     ds["swim_speed"].attrs["units"] = "m s-1"
     ds["pelagic_days"].attrs["units"] = "d"
     ds.attrs.update({
@@ -467,6 +473,8 @@ def ensemble_dataset(runs: list[xr.Dataset], scenarios: list[Scenario]) -> xr.Da
         "Conventions": "CF-1.8",
         "scenarios": json.dumps([s.to_dict() for s in scenarios]),
         "origins": json.dumps([json.loads(r.attrs.get("origins", "[]")) for r in runs]),
+        "swim_layer_notes": json.dumps(list(dict.fromkeys(
+            s["swim_layer_note"] for s in summaries if s["swim_layer_note"]))),
         "days_per_year": first.attrs.get("days_per_year", 365.25),
         "references": "thesis Sec 4.8, 5.8, Tab 5.9-5.10; SPEC section 9",
     })

@@ -11,7 +11,10 @@ Geometry (SPEC §9, replacing the thesis's ill-posed Eq 4.102-4.104):
   the WGS 84 ellipsoid (:class:`pyproj.Geod`), Δz the depth difference (m);
 * ê = unit vector from source to target in grid axes (EPSG:3031 is conformal, so grid-axis
   directions are true directions locally); ê⊥ = ê rotated by +90°;
-* the current on an edge is the mean of its two cells (grid axes, m s-1); the tidal vector is
+* the current on an edge is the mean of its two cells (grid axes, m s-1), of the surface
+  layer and, when ENV.nc has ``bottom_current_x/y``, of the bottom layer: the swimmers use
+  the layer their scenario names (``swim_layer``, default the surface as in the thesis), the
+  larval drift always the surface (:func:`edge_currents`); the tidal vector is
   the mean of the two cells' A·(cos θ, sin θ) after aligning their signs (an axis has no sign);
 * diagonal edges need at least one of the two cells beside the diagonal to be ocean (no
   squeezing between two land corners).
@@ -56,6 +59,7 @@ import scipy.sparse as sp
 import xarray as xr
 
 from .._typing import ArrayLike, BoolArray, FloatArray
+from ..environment.contract import BOTTOM_CURRENTS, SWIM_LAYERS
 from ..environment.food import is_habitable
 from ..environment.tides import C_SEMIDIURNAL as TIDAL_FREQUENCY
 from ..environment.tides import tidal_excursion
@@ -63,6 +67,7 @@ from ..errors import InputError
 
 __all__ = [
     "OFFSETS",
+    "SWIM_LAYERS",
     "TIDAL_FREQUENCY",
     "TIDES_MODES",
     "EdgeGeometry",
@@ -76,6 +81,7 @@ __all__ = [
     "habitable_cells",
     "swim_ground_speed",
     "swim_graph",
+    "swim_layer_note",
     "swimming_hours",
     "tidal_excursion",
 ]
@@ -113,6 +119,10 @@ class EdgeGeometry:
         Sign-aligned mean tidal vector A·ê_tide of the two cells, m s-1.
     tide_amplitude : numpy.ndarray
         Mean tidal amplitude A of the two cells, m s-1.
+    bottom_current_x, bottom_current_y : numpy.ndarray or None
+        Mean bottom current of the two cells along grid x, y, m s-1 (NaN treated as 0);
+        None when the environment has no bottom layer. Both layers live on the same
+        geometry, so one geometry serves every ``swim_layer``.
     """
 
     shape: tuple
@@ -128,6 +138,13 @@ class EdgeGeometry:
     tide_x: np.ndarray
     tide_y: np.ndarray
     tide_amplitude: np.ndarray
+    bottom_current_x: np.ndarray | None = None
+    bottom_current_y: np.ndarray | None = None
+
+    @property
+    def has_bottom(self) -> bool:
+        """True when the bottom-layer currents are on the edges."""
+        return self.bottom_current_x is not None and self.bottom_current_y is not None
 
     @property
     def n_nodes(self) -> int:
@@ -184,7 +201,8 @@ def edge_geometry(env: xr.Dataset) -> EdgeGeometry:
     ----------
     env : xarray.Dataset
         Environment (ENV.nc contract): ``ocean``, ``depth`` (m, positive down), ``lon``,
-        ``lat`` (degrees), ``current_x``, ``current_y`` (m s-1, grid axes), ``tidal_speed``
+        ``lat`` (degrees), ``current_x``, ``current_y`` (m s-1, grid axes; optionally
+        ``bottom_current_x``, ``bottom_current_y``), ``tidal_speed``
         (m s-1), ``tidal_axis`` (rad from grid x), on dims (y, x) with y decreasing down the
         rows (the north-up layout of :func:`featherstar.environment.grid.
         polar_stereographic_grid`).
@@ -243,13 +261,18 @@ def edge_geometry(env: xr.Dataset) -> EdgeGeometry:
     t1x, t1y = tx[rows, cols], ty[rows, cols]
     t2x, t2y = tx[trow, tcol], ty[trow, tcol]
     sign = np.where(t1x * t2x + t1y * t2y < 0.0, -1.0, 1.0)
+    bottom = {}
+    if all(name in env.variables for name in BOTTOM_CURRENTS):
+        bx, by = _values(env, BOTTOM_CURRENTS[0]), _values(env, BOTTOM_CURRENTS[1])
+        bottom = {"bottom_current_x": 0.5 * (bx[rows, cols] + bx[trow, tcol]),
+                  "bottom_current_y": 0.5 * (by[rows, cols] + by[trow, tcol])}
     return EdgeGeometry(
         shape=(ny, nx), src=src, dst=dst,
         length=np.hypot(lg, dz), width=lg / step, baseline=lg, ex=ex, ey=ey,
         current_x=0.5 * (ux[rows, cols] + ux[trow, tcol]),
         current_y=0.5 * (uy[rows, cols] + uy[trow, tcol]),
         tide_x=0.5 * (t1x + sign * t2x), tide_y=0.5 * (t1y + sign * t2y),
-        tide_amplitude=0.5 * (amp[rows, cols] + amp[trow, tcol]),
+        tide_amplitude=0.5 * (amp[rows, cols] + amp[trow, tcol]), **bottom,
     )
 
 
@@ -329,12 +352,54 @@ def ground_speed(u_along: ArrayLike, u_cross: ArrayLike, swim_speed: float) -> F
     return baseline_rule_speed(u_along, u_cross, swim_speed, 0.0, 1.0)
 
 
-def edge_currents(geom: EdgeGeometry, currents: bool = True) -> tuple[FloatArray, FloatArray]:
-    """Mean current (u_x, u_y) on every edge, m s-1; zeros when *currents* is False."""
-    if currents:
+def edge_currents(geom: EdgeGeometry, currents: bool = True,
+                  layer: str = "surface") -> tuple[FloatArray, FloatArray]:
+    """Mean current (u_x, u_y) on every edge, m s-1; zeros when *currents* is False.
+
+    *layer* is ``"surface"`` (``current_x/y``; the larval drift always) or ``"bottom"``
+    (``bottom_current_x/y``; the swimmers of a ``swim_layer = "bottom"`` scenario).
+
+    Raises
+    ------
+    InputError
+        An unknown layer, or ``"bottom"`` on a geometry without the bottom layer.
+    """
+    if layer not in SWIM_LAYERS:
+        raise InputError(f"unknown swim layer {layer!r}", variable="swim_layer",
+                         fix=f"use one of {', '.join(SWIM_LAYERS)}")
+    if not currents:
+        zero = np.zeros_like(geom.current_x)
+        return zero, zero
+    if layer == "surface":
         return geom.current_x, geom.current_y
-    zero = np.zeros_like(geom.current_x)
-    return zero, zero
+    if not geom.has_bottom:
+        raise InputError("this edge geometry has no bottom currents", variable="geometry",
+                         fix="build it from an ENV.nc with bottom_current_x/y "
+                             "(featherstar.dispersal.graph.edge_geometry)")
+    return geom.bottom_current_x, geom.bottom_current_y
+
+
+#: The run note when the swimmers use the surface layer because ENV.nc has no other.
+NO_BOTTOM_NOTE = "swimmers use the surface current (no bottom layer in ENV.nc)"
+
+
+def swim_layer_note(layer: str, has_bottom: bool) -> str:
+    """One line saying which current the swimmers use (run attributes and summaries).
+
+    Parameters
+    ----------
+    layer : {"surface", "bottom"}
+        The scenario's ``swim_layer``.
+    has_bottom : bool
+        The environment carries ``bottom_current_x/y``.
+    """
+    if layer == "bottom":
+        return ("swimmers use the bottom current (bottom_current_x/y of ENV.nc); larvae "
+                "drift in the surface current")
+    if not has_bottom:
+        return NO_BOTTOM_NOTE
+    return "swimmers use the surface current (swim_layer = surface; ENV.nc also has a " \
+        "bottom layer)"
 
 
 def check_tides(tides: str) -> str:
@@ -365,7 +430,7 @@ def edge_tolerance(geom: EdgeGeometry, tides: str = "zigzag") -> np.ndarray:
 
 
 def swim_ground_speed(geom: EdgeGeometry, swim_speed: float, *, currents: bool = True,
-                      tides: str = "zigzag") -> np.ndarray:
+                      tides: str = "zigzag", layer: str = "surface") -> np.ndarray:
     """Along-edge swimming ground speed of the baseline rule on every edge, m s-1.
 
     Parameters
@@ -379,6 +444,8 @@ def swim_ground_speed(geom: EdgeGeometry, swim_speed: float, *, currents: bool =
     tides : {"zigzag", "slack", "off"}, optional
         ``"zigzag"``: tolerance b/2 + A/c; ``"slack"``: the best of U_c, U_c + A·ê_tide and
         U_c − A·ê_tide, each with that tolerance; ``"off"``: U_c with tolerance b/2.
+    layer : {"surface", "bottom"}, optional
+        Layer whose mean current U_c the swimmers meet (:func:`edge_currents`).
 
     Returns
     -------
@@ -387,7 +454,7 @@ def swim_ground_speed(geom: EdgeGeometry, swim_speed: float, *, currents: bool =
         lower it nor close an edge (the admissible set only grows).
     """
     mode = check_tides(tides)
-    cx, cy = edge_currents(geom, currents)
+    cx, cy = edge_currents(geom, currents, layer)
     tol = edge_tolerance(geom, mode)
 
     def speed(ux: FloatArray, uy: FloatArray) -> FloatArray:
@@ -501,7 +568,8 @@ def drift_graph(geom: EdgeGeometry, *, currents: bool = True,
     Returns
     -------
     scipy.sparse.csr_matrix
-        (n, n) matrix of drift times L/u_a, d, on the edges with u_a > 0 and
+        (n, n) matrix of drift times L/u_a, d, in the surface current whatever layer the
+        swimmers use, on the edges with u_a > 0 and
         |u_c|·L/u_a ≤ b/2 + s_tide (:func:`baseline_rule_speed` with U_s = 0).
     """
     cx, cy = edge_currents(geom, currents)

@@ -103,7 +103,8 @@ def summarize(run: xr.Dataset, *, ring_sectors: int = RING_SECTORS,
         times × ``time_scale``, with ``factor``), ``share_over_time`` {``years``,
         ``colonised_share``} at whole years, ``n_habitable``, ``n_colonised``,
         ``mechanism_counts``, ``converged``, ``stopped_year``, ``ring_sectors``,
-        ``origins``, ``scenario``. Times are None when undefined.
+        ``origins``, ``scenario``, ``swim_layer`` and ``swim_layer_note`` (which current the
+        swimmers used, from the run's attributes). Times are None when undefined.
     """
     scenario = _scenario(run)
     if time_scale is None:
@@ -161,6 +162,8 @@ def summarize(run: xr.Dataset, *, ring_sectors: int = RING_SECTORS,
         "ring_sectors": ring_sectors,
         "origins": json.loads(run.attrs.get("origins", "[]")),
         "scenario": scenario,
+        "swim_layer": str(run.attrs.get("swim_layer", scenario.get("swim_layer", "surface"))),
+        "swim_layer_note": str(run.attrs.get("swim_layer_note", "")) or None,
     })
     return out
 

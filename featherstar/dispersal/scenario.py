@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING
 
 from .._typing import PathLike
 from ..errors import InputError
-from .graph import TIDES_MODES, check_tides
+from .graph import SWIM_LAYERS, TIDES_MODES, check_tides
 
 if TYPE_CHECKING:
     from ..morphology import Species
@@ -31,6 +31,7 @@ __all__ = [
     "NAMED_ORIGINS",
     "DRIFT_ENGINES",
     "PRODUCTIVITY_MODES",
+    "SWIM_LAYERS",
     "TIDES_MODES",
     "Scenario",
     "parse_origin",
@@ -195,6 +196,11 @@ class Scenario:
         ``"slack"`` widen them by the tidal excursion A/c of Eq 4.101, ``"off"`` not) or
         ``"grid"`` (the thesis's edge rule on the drift graph: the reproduction mode, pinned
         in the thesis scenario file). See docs/decisions.md.
+    swim_layer : {"surface", "bottom"}, optional
+        Layer whose mean current the swimming adults meet: ``"surface"`` (default, the
+        thesis's choice: ``current_x/y``) or ``"bottom"`` (``bottom_current_x/y`` of ENV.nc,
+        e.g. the deepest valid level of GLORYS12; a run on an ENV.nc without them is an
+        :class:`InputError`). Larvae always drift in the surface layer.
 
     Raises
     ------
@@ -220,6 +226,7 @@ class Scenario:
     time_scale: float = 16.0
     snap_radius: float = 50.0
     drift: str = "lagrangian"
+    swim_layer: str = "surface"
 
     def __post_init__(self) -> None:
         def put(field: str, value: object) -> None:
@@ -288,6 +295,11 @@ class Scenario:
             raise InputError(f"unknown drift engine {self.drift!r}", variable="drift",
                              fix=f"use one of {', '.join(DRIFT_ENGINES)}")
         put("drift", drift)
+        layer = str(self.swim_layer).strip().lower()
+        if layer not in SWIM_LAYERS:
+            raise InputError(f"unknown swim layer {self.swim_layer!r}", variable="swim_layer",
+                             fix=f"use one of {', '.join(SWIM_LAYERS)} (surface: the thesis)")
+        put("swim_layer", layer)
 
     # ---- derived quantities -------------------------------------------------------------
     @property

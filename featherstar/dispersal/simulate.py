@@ -44,7 +44,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from .. import __version__
 from .._typing import ArrayLike, BoolArray, FloatArray, PathLike
-from ..environment.contract import validate_environment
+from ..environment.contract import has_bottom_currents, validate_environment
 from ..environment.grid import provenance
 from ..errors import InputError
 from .checkpoint import environment_fingerprint, load_checkpoint, run_key, save_checkpoint
@@ -56,6 +56,7 @@ from .graph import (
     habitable_cells,
     swim_graph,
     swim_ground_speed,
+    swim_layer_note,
     swimming_hours,
 )
 from .origins import OriginCell, resolve_origins
@@ -325,7 +326,7 @@ def _graphs(env: xr.Dataset, scenario: Scenario, geom: EdgeGeometry,
     swim = [None] * len(maps)
     if scenario.swims:
         g = swim_ground_speed(geom, scenario.swim_speed, currents=scenario.currents,
-                              tides=scenario.tides)
+                              tides=scenario.tides, layer=scenario.swim_layer)
         for k, energy in enumerate(maps):
             hours = swimming_hours(energy, feeding_area=scenario.feeding_area,
                                    cost_of_living=scenario.cost_of_living,
@@ -433,7 +434,9 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
         2 drift, −1 never), ``habitable`` (bool; in any year for ``"cycle"``); attributes
         ``scenario`` (JSON), ``origins`` (JSON: requested and snapped positions),
         ``converged`` (1 when nothing more could change), ``stopped_year``,
-        ``days_per_year``, ``provenance``. Deterministic: same inputs, same output.
+        ``days_per_year``, ``swim_layer`` (the current the swimmers used) and
+        ``swim_layer_note`` (one line, e.g. "swimmers use the surface current (no bottom
+        layer in ENV.nc)"), ``provenance``. Deterministic: same inputs, same output.
 
     Raises
     ------
@@ -449,7 +452,8 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
     if not isinstance(scenario, Scenario):
         raise InputError(f"expected a Scenario, got {type(scenario).__name__}",
                          variable="scenario")
-    validate_environment(env, productivity=scenario.productivity)
+    validate_environment(env, productivity=scenario.productivity,
+                         swim_layer=scenario.swim_layer)
     geom = geometry or edge_geometry(env)
     if geom.shape != (env.sizes["y"], env.sizes["x"]):
         raise InputError("geometry was built for another grid", variable="geometry")
@@ -479,8 +483,9 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
     years = np.where(np.isfinite(arrival), arrival / DAYS_PER_YEAR, np.nan).reshape(shape)
     prov = provenance(
         f"featherstar.dispersal.simulate (featherstar {__version__})",
-        processing="earliest arrival by swimming (Dijkstra) and yearly larval drift "
-                   f"({scenario.drift} engine), SPEC §9; "
+        processing="earliest arrival by swimming (Dijkstra) in the "
+                   f"{scenario.swim_layer} current and yearly larval drift "
+                   f"({scenario.drift} engine, surface current), SPEC §9; "
                    f"scenario {json.dumps(scenario.to_dict())}; environment "
                    f"{env.attrs.get('title', 'ENV.nc')}")
     out = _empty_like_grid(env)
@@ -504,6 +509,9 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
         "converged": int(converged),
         "stopped_year": float(stopped),
         "days_per_year": DAYS_PER_YEAR,
+        "swim_layer": scenario.swim_layer,
+        "swim_layer_note": swim_layer_note(scenario.swim_layer,
+                                           has_bottom_currents(env)),
         "references": "thesis Sec 4.8, 5.8; SPEC section 9",
         "provenance": prov,
     })

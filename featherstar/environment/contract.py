@@ -11,7 +11,10 @@ need it — and the functions open (:func:`open_environment`), validate
 Dims ``(y, x)`` on EPSG:3031 (x, y in m); ``depth`` m positive down, NaN on land; ``ocean``
 bool; ``npp`` g_C m-2 d-1; ``seabed_energy`` and ``seabed_energy_max/mean/min``
 cal m-2 d-1; ``current_x``, ``current_y`` m s-1 in grid axes; ``tidal_speed`` m s-1,
-``tidal_axis`` rad from grid x; ``lon``, ``lat``. The cycling productivity mode also needs the
+``tidal_axis`` rad from grid x; ``lon``, ``lat``. Optional: ``bottom_current_x``,
+``bottom_current_y`` (m s-1, grid axes), the mean current of the layer the adults swim in
+(the deepest valid level above the seabed of a reanalysis; :data:`SWIM_LAYERS`), always as a
+pair and validated like ``current_x/y`` when present. The cycling productivity mode also needs the
 annual maps, ``seabed_energy_annual(year, y, x)`` (as :func:`.food.productivity_statistics`
 writes them) or ``seabed_energy`` with a ``year`` dimension.
 """
@@ -31,12 +34,16 @@ from .food import habitability_threshold
 from .grid import GRID_CRS, check_grid
 
 __all__ = [
+    "BOTTOM_CURRENTS",
     "DISPERSAL_VARIABLES",
     "ENV_REQUIRED_VARIABLES",
+    "SWIM_LAYERS",
     "VALUE_RANGES",
     "VARIABLES",
     "Variable",
     "annual_energy",
+    "check_swim_layer",
+    "has_bottom_currents",
     "environment_encoding",
     "environment_info",
     "load_environment",
@@ -103,6 +110,10 @@ VARIABLES = (
              dispersal=False, modes=("cycle",)),
     Variable("current_x", "m s-1", "mean surface current along grid x", low=-5.0, high=5.0),
     Variable("current_y", "m s-1", "mean surface current along grid y", low=-5.0, high=5.0),
+    Variable("bottom_current_x", "m s-1", "mean bottom current along grid x", low=-5.0,
+             high=5.0, required=False, dispersal=False),
+    Variable("bottom_current_y", "m s-1", "mean bottom current along grid y", low=-5.0,
+             high=5.0, required=False, dispersal=False),
     Variable("tidal_speed", "m s-1", "tidal current speed", low=0.0, high=5.0),
     Variable("tidal_axis", "rad", "principal axis of the tidal current from grid x",
              low=-2 * np.pi, high=2 * np.pi),
@@ -119,6 +130,15 @@ DISPERSAL_VARIABLES = tuple(v.name for v in VARIABLES if v.dispersal)
 #: Physical range of the variables with one: (low, high, unit, where).
 VALUE_RANGES = {v.name: (v.low, v.high, v.units, v.where) for v in VARIABLES
                 if v.low is not None}
+#: The optional current pair of the layer the adults swim in (grid axes, m s-1).
+BOTTOM_CURRENTS = ("bottom_current_x", "bottom_current_y")
+#: Layers whose current the swimmers' edges use: the surface current (the thesis's choice)
+#: or the bottom current; larvae always drift in the surface layer.
+SWIM_LAYERS = ("surface", "bottom")
+#: How to add the bottom layer to an environment (the fix of the missing-layer error).
+BOTTOM_FIX = ("rebuild ENV.nc with `featherstar env build ... --bottom-currents glorys` "
+              "(CMEMS GLORYS12V1 monthly uo/vo in the data directory, see `featherstar data "
+              "list`), or use swim_layer = \"surface\"")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -192,8 +212,57 @@ def annual_energy(env: xr.Dataset) -> xr.DataArray | None:
     return None
 
 
+def has_bottom_currents(env: xr.Dataset) -> bool:
+    """True when *env* carries the bottom current pair (:data:`BOTTOM_CURRENTS`)."""
+    return all(name in env.variables for name in BOTTOM_CURRENTS)
+
+
+def check_swim_layer(env: xr.Dataset, swim_layer: str = "surface",
+                     source: PathLike | None = None) -> str:
+    """Check that *env* has the current of *swim_layer*; return the layer (lower case).
+
+    Raises
+    ------
+    InputError
+        An unknown layer, or ``"bottom"`` on an environment without
+        ``bottom_current_x/y`` (the fix says how to add them).
+    """
+    layer = str(swim_layer).strip().lower()
+    if layer not in SWIM_LAYERS:
+        raise InputError(f"unknown swim layer {swim_layer!r}", source=source,
+                         variable="swim_layer", fix=f"use one of {', '.join(SWIM_LAYERS)}")
+    if layer == "bottom" and not has_bottom_currents(env):
+        raise InputError("swim_layer 'bottom' needs bottom_current_x/bottom_current_y, "
+                         "absent from this environment", source=source,
+                         variable="swim_layer", fix=BOTTOM_FIX)
+    return layer
+
+
+_METRES_PER_SECOND = ("m s-1", "m/s", "m s**-1", "m.s-1", "m s^-1", "meter second-1",
+                      "meters/second")
+
+
+def _check_bottom_pair(env: xr.Dataset, source: PathLike | None) -> None:
+    """The bottom currents come as a pair on (y, x), in m s-1."""
+    present = [n for n in BOTTOM_CURRENTS if n in env.variables]
+    if not present:
+        return
+    if len(present) == 1:
+        missing = next(n for n in BOTTOM_CURRENTS if n not in present)
+        raise InputError(f"{present[0]} without {missing}", source=source, variable=missing,
+                         fix="write both components of the bottom current (or neither)")
+    for name in BOTTOM_CURRENTS:
+        if set(env[name].dims) != {"y", "x"}:
+            raise InputError(f"dims {env[name].dims} (expected (y, x))", source=source,
+                             variable=name, fix=_FIX)
+        units = env[name].attrs.get("units")
+        if units is not None and str(units).strip().lower() not in _METRES_PER_SECOND:
+            raise InputError(f"units {units!r} (expected m s-1)", source=source,
+                             variable=name, fix="convert the bottom current to m s-1")
+
+
 def validate_environment(env: xr.Dataset, source: PathLike | None = None, *,
-                         productivity: str = "max") -> None:
+                         productivity: str = "max", swim_layer: str = "surface") -> None:
     """Check that *env* satisfies the ENV.nc contract for a dispersal run.
 
     Parameters
@@ -204,6 +273,9 @@ def validate_environment(env: xr.Dataset, source: PathLike | None = None, *,
         File name for the error message.
     productivity : str, optional
         Productivity mode of the run; ``"cycle"`` requires the annual maps.
+    swim_layer : {"surface", "bottom"}, optional
+        Layer of the swimmers' current; ``"bottom"`` requires ``bottom_current_x/y``
+        (:func:`check_swim_layer`).
 
     Raises
     ------
@@ -232,6 +304,8 @@ def validate_environment(env: xr.Dataset, source: PathLike | None = None, *,
                          "maps, absent from this environment", source=source,
                          variable=needs[0],
                          fix="build ENV.nc with the annual maps, or use --productivity max")
+    _check_bottom_pair(env, source)
+    check_swim_layer(env, swim_layer, source)
     validate_values(env, source)
 
 
@@ -328,7 +402,10 @@ def environment_info(ds: xr.Dataset, *, arm_length: float | None = None,
         ``habitable_share_max`` / ``habitable_share_min`` (from the max / min year maps),
         ``mean_npp`` and ``mean_npp_south_of_60`` (g_C m-2 d-1), ``mean_seabed_energy``
         (cal m-2 d-1), ``current_speed_p50`` / ``current_speed_p95`` / ``current_speed_max``
-        (m s-1), ``tidal_speed_p50`` / ``tidal_speed_p95`` (m s-1), ``depth_min`` /
+        (m s-1), ``bottom_currents`` (bool: ``bottom_current_x/y`` present, the layer
+        ``swim_layer = "bottom"`` needs), ``bottom_current_speed_p50`` /
+        ``bottom_current_speed_p95`` (m s-1, None without them), ``tidal_speed_p50`` /
+        ``tidal_speed_p95`` (m s-1), ``depth_min`` /
         ``depth_median`` / ``depth_max`` (m), ``synthetic`` (bool), ``synthetic_fields``,
         ``field_provenance`` (field → "observed: …" or "parametric: …", from the build's
         ``provenance_<field>`` attributes), ``variables``.
@@ -355,6 +432,9 @@ def environment_info(ds: xr.Dataset, *, arm_length: float | None = None,
         return np.asarray(ds[name].values, dtype=float)[mask]
 
     speed = np.hypot(values("current_x"), values("current_y"))
+    bottom = has_bottom_currents(ds)
+    bottom_speed = np.hypot(values("bottom_current_x"), values("bottom_current_y")) if \
+        bottom else np.zeros(0)
     res = ds.attrs.get("resolution")
     if res is None and ds.sizes.get("x", 0) > 1:
         res = float(abs(ds["x"].values[1] - ds["x"].values[0]))
@@ -382,6 +462,9 @@ def environment_info(ds: xr.Dataset, *, arm_length: float | None = None,
         "current_speed_p50": _percentile(speed, 50),
         "current_speed_p95": _percentile(speed, 95),
         "current_speed_max": _percentile(speed, 100),
+        "bottom_currents": bottom,
+        "bottom_current_speed_p50": _percentile(bottom_speed, 50),
+        "bottom_current_speed_p95": _percentile(bottom_speed, 95),
         "tidal_speed_p50": _percentile(values("tidal_speed"), 50),
         "tidal_speed_p95": _percentile(values("tidal_speed"), 95),
         "depth_min": _percentile(depth, 0),

@@ -57,6 +57,7 @@ def synthetic_environment(
     *,
     tidal_axis: float = 0.0,
     suess_cap: bool = True,
+    bottom_current: tuple[float, float] | None = None,
 ) -> xr.Dataset:
     """Idealised environment centred on the South Pole (the ENV.nc contract).
 
@@ -79,6 +80,9 @@ def synthetic_environment(
         Principal tidal axis, rad counter-clockwise from grid x.
     suess_cap : bool, optional
         Cap the Suess ratio at 1 (SPEC §8).
+    bottom_current : tuple of float, optional
+        Uniform bottom current (u_x, u_y) along the grid axes, m s-1: written as the
+        optional ``bottom_current_x/y`` (None: no bottom layer).
 
     Returns
     -------
@@ -104,11 +108,24 @@ def synthetic_environment(
                          variable="current", fix="pass e.g. --current 0.05,0") from None
     u = _finite(u, "current")
     v = _finite(v, "current")
+    bottom = None
+    if bottom_current is not None:
+        try:
+            bottom = tuple(_finite(c, "bottom_current") for c in bottom_current)
+        except TypeError:
+            bottom = ()
+        if len(bottom) != 2:
+            raise InputError(f"bottom current must be two numbers (u, v), got "
+                             f"{bottom_current!r}", variable="bottom_current",
+                             fix="pass e.g. (0.01, 0)")
     from ..validation import check_memory, check_number
 
     check_number(depth, "depth", high=11_000.0, unit="m", fix="give a depth in metres ≤ 11000")
     check_number(max(abs(u), abs(v)), "current", high=5.0, unit="m s-1",
                  fix="give a current in m s-1 (ocean currents are < 5 m s-1)")
+    if bottom is not None:
+        check_number(max(abs(bottom[0]), abs(bottom[1])), "bottom_current", high=5.0,
+                     unit="m s-1", fix="give a current in m s-1 (ocean currents are < 5 m s-1)")
     check_number(tidal_speed, "tidal_speed", high=5.0, unit="m s-1",
                  fix="give a tidal speed in m s-1 (< 5)")
     check_number(npp, "npp", high=100.0, unit="g_C m-2 d-1")
@@ -156,6 +173,13 @@ def synthetic_environment(
     ds["current_y"] = field(v, {
         "long_name": "long-term mean surface current along grid y", "units": "m s-1",
         "provenance": prov(f"uniform current ({u}, {v}) m s-1 in grid axes")})
+    if bottom is not None:
+        for name, axis, value in (("bottom_current_x", "x", bottom[0]),
+                                  ("bottom_current_y", "y", bottom[1])):
+            ds[name] = field(value, {
+                "long_name": f"long-term mean bottom current along grid {axis}",
+                "units": "m s-1", "provenance": prov(
+                    f"uniform bottom current ({bottom[0]}, {bottom[1]}) m s-1 in grid axes")})
     ds["tidal_speed"] = field(tidal_speed, {
         "long_name": "mean of flood and ebb maximum tidal current speed", "units": "m s-1",
         "provenance": prov(f"uniform tidal speed {tidal_speed} m s-1")})
