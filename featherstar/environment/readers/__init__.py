@@ -5,7 +5,8 @@ Each reader returns xarray objects on the native grid with CF attributes, a CRS 
 
 One module per family: :mod:`.bathymetry` (IBCSO v1/v2, GEBCO), :mod:`.bedmachine`,
 :mod:`.neo` (NEO chlorophyll and cloud fraction), :mod:`.oceancolor` (L3m chlorophyll),
-:mod:`.giomas` (sea-ice thickness), :mod:`.oscar` (surface currents), :mod:`.icedrift`
+:mod:`.giomas` (sea-ice thickness), :mod:`.oscar` (surface currents), :mod:`.glorys`
+(the GLORYS12V1 bottom-layer current), :mod:`.icedrift`
 (NSIDC sea-ice motion), :mod:`.cats2008` (tide model files for pyTMD), :mod:`.pop`
 (CCSM POP velocity of libncarg-data) and :mod:`.ferret` (the ferret-datasets climatologies of
 the offline default environment). Every problem with
@@ -40,6 +41,7 @@ from .ferret import (
     read_ferret,
 )
 from .giomas import read_giomas, read_giomas_grid
+from .glorys import GLORYS_DATASET_ID, GLORYS_DEPTHS, GLORYS_NAME, read_glorys_bottom
 from .icedrift import read_nsidc_icemotion
 from .neo import (
     NEO_CHL_PALETTE,
@@ -57,6 +59,9 @@ __all__ = [
     "FERRET_DATA",
     "FERRET_FILES",
     "FERRET_INSTALL",
+    "GLORYS_DATASET_ID",
+    "GLORYS_DEPTHS",
+    "GLORYS_NAME",
     "NEO_CHL_PALETTE",
     "NEO_CLOUD_PALETTE",
     "POP_FILE",
@@ -83,6 +88,7 @@ __all__ = [
     "read_gebco",
     "read_giomas",
     "read_giomas_grid",
+    "read_glorys_bottom",
     "read_ibcso",
     "read_neo_csv",
     "read_neo_geotiff",
