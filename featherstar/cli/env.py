@@ -158,6 +158,11 @@ def build(
     resolution: Annotated[float, typer.Option(
         "--resolution", help="Cell size, m (8322.29 gives the thesis's 801 x 801).")
     ] = 8322.29,
+    bottom_currents: Annotated[str | None, typer.Option(
+        "--bottom-currents", help="Add the swimmers' bottom layer (bottom_current_x/y): "
+        "glorys (CMEMS GLORYS12V1 monthly uo/vo in --data-dir, deepest valid level, mean "
+        "of --years; see `featherstar data list`). Default: none (swimmers use the surface "
+        "current, as in the thesis).")] = None,
 ) -> None:
     """Build the environment (ENV.nc) of the dispersal model, each field default or real."""
     import dataclasses
@@ -187,7 +192,7 @@ def build(
         raise InputError(f"--shelf-currents {shelf_currents} applies to the default currents "
                          "only", source="--shelf-currents",
                          fix="the real currents are OSCAR everywhere")
-    if sources.kind == "demo":
+    if sources.kind == "demo" and bottom_currents is None:
         ferret = ferret_dir or data_dir or sources.ferret_dir
         sources = dataclasses.replace(sources, ferret_dir=ferret)
     else:
@@ -202,7 +207,7 @@ def build(
     outs.file(out, "--out", suffixes=NETCDF)
     t0 = time.perf_counter()
     with outs:
-        env = build_environment(sources, settings)
+        env = build_environment(sources, settings, bottom_currents=bottom_currents)
         write_environment(env, out)
     summary = environment_info(env)
     label = sources.kind if sources.kind != "mixed" else "mixed: " + ", ".join(
@@ -213,6 +218,9 @@ def build(
         f"{time.perf_counter() - t0:.1f} s; habitable share {summary['habitable_share']:.3f} "
         f"(south of 60 S {summary['habitable_share_south_of_60']:.3f}), mean NPP "
         f"{summary['mean_npp']:.3f} g_C m-2 d-1", highlight=False)
+    console.print("bottom layer: " + (env.attrs["provenance_bottom_currents"] if
+                  summary["bottom_currents"] else "none (swimmers use the surface current, "
+                  "as in the thesis)"), highlight=False)
 
 
 def _check_choice(field: str, value: str) -> None:

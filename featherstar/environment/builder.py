@@ -66,7 +66,8 @@ _YEARS_NOTE = ("years: the observed sea ice of each year (NSIDC-0051); the chlor
 
 
 def build_environment(sources: EnvironmentSources | None = None,
-                      settings: DemoSettings | None = None) -> xr.Dataset:
+                      settings: DemoSettings | None = None, *,
+                      bottom_currents: str | None = None) -> xr.Dataset:
     """ENV.nc with each field from the source *sources* names for it.
 
     Parameters
@@ -76,6 +77,11 @@ def build_environment(sources: EnvironmentSources | None = None,
         every field default, the demo).
     settings : DemoSettings, optional
         Grid, years, the physics of the default fields, the tidal window and the habitability.
+    bottom_currents : {"glorys"}, optional
+        Add ``bottom_current_x/y``, the current of the swimmers' layer, from that reanalysis
+        in the data directory, averaged over the build's years
+        (:func:`.bottom_currents.add_bottom_currents`); None: no bottom layer (swimmers then
+        use the surface current, as in the thesis).
 
     Returns
     -------
@@ -100,6 +106,17 @@ def build_environment(sources: EnvironmentSources | None = None,
     settings = dataclasses.replace(settings, years=(first, last))
     default = sources.default_fields
     files, data_dir = _input_files(sources, (first, last))
+    bottom_files = None
+    if bottom_currents is not None:  # checked before any work
+        from .bottom_currents import BOTTOM_SOURCES, glorys_files
+
+        if str(bottom_currents).strip().lower() not in BOTTOM_SOURCES:
+            from ..errors import InputError
+
+            raise InputError(f"unknown bottom-current source {bottom_currents!r}",
+                             variable="--bottom-currents",
+                             fix=f"use one of {', '.join(BOTTOM_SOURCES)}")
+        bottom_files = glorys_files(sources.data_dir)
 
     grid = polar_stereographic_grid(settings.resolution, settings.half_width)
     time = monthly_time(first, last)
@@ -126,6 +143,12 @@ def build_environment(sources: EnvironmentSources | None = None,
         env["geostrophic_valid"] = inputs["geostrophic_valid"] & env["ocean"]
         env["geostrophic_valid"].attrs = dict(inputs["geostrophic_valid"].attrs,
                                               grid_mapping="spatial_ref")
+    if bottom_files is not None:
+        from .bottom_currents import add_bottom_currents
+
+        env = add_bottom_currents(env, bottom_currents, files=bottom_files, years=(first, last),
+                                  coastal_boundary=settings.coastal_boundary,
+                                  coastal_width=settings.coastal_width)
     return env
 
 

@@ -191,6 +191,31 @@ CATALOG: dict[str, DataSource] = {s.name: s for s in (
 )}
 
 
+# ---- CMEMS GLORYS12V1 monthly means: the bottom-layer current of the swimmers (issue 19) ----
+#: ``copernicusmarine subset`` command of the bottom currents (Southern Ocean south of 50°S).
+GLORYS_SUBSET = (
+    "copernicusmarine login; copernicusmarine subset --dataset-id "
+    "cmems_mod_glo_phy_my_0.083deg_P1M-m --variable uo --variable vo "
+    "--minimum-longitude -180 --maximum-longitude 180 --minimum-latitude -80 "
+    "--maximum-latitude -50 --minimum-depth 0 --maximum-depth 6000 "
+    "--start-datetime 2003-01-01 --end-datetime 2018-12-31 "
+    "--output-directory DATA_DIR/glorys12_monthly --output-filename glorys12_uo_vo.nc")
+CATALOG["glorys12_monthly"] = DataSource(
+    "glorys12_monthly", "CMEMS GLORYS12V1 monthly mean currents uo, vo (GLOBAL_MULTIYEAR_"
+    "PHY_001_030, cmems_mod_glo_phy_my_0.083deg_P1M-m, 1/12°, 50 levels): the bottom layer "
+    "of `env build --bottom-currents glorys`",
+    "Copernicus Marine Service licence (free, cite: E.U. Copernicus Marine Service "
+    "Information)", "≈ 7.5 GB a year south of 50°S (float32, all 50 levels)",
+    "Lellouche, J.-M. et al. (2021) The Copernicus Global 1/12° Oceanic and Sea Ice GLORYS12 "
+    "Reanalysis. Front. Earth Sci. 9, 698876. E.U. Copernicus Marine Service Information, "
+    "doi:10.48670/moi-00021",
+    "https://data.marine.copernicus.eu/product/GLOBAL_MULTIYEAR_PHY_001_030/description",
+    access="registration",
+    notes="free Copernicus Marine login (pip install copernicusmarine), then: "
+          + GLORYS_SUBSET + " (any *.nc files of the folder are read; every month of the "
+          "build's --years is needed)",
+)
+
 def get_source(name: str) -> DataSource:
     """The catalogue entry *name*, or :class:`InputError` listing the known names."""
     try:

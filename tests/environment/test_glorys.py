@@ -85,3 +85,49 @@ def test_bad_files_are_one_clear_error(tmp_path):
                         months=["2010-01-01"])
     with pytest.raises(InputError, match="no valid"):
         read_glorys_bottom(land)
+
+
+# ---------------------------------------------------------------------------------------------
+# On the model grid and in the build
+# ---------------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def glorys_ring(tmp_path_factory):
+    """80-78.5 S all round at 1/12 deg: the bottom flows east at 0.1 m s-1 under a surface
+    layer of 0.5 m s-1 (both east), with the seabed at a different level in every column."""
+    folder = tmp_path_factory.mktemp("data") / "glorys12_monthly"
+    folder.mkdir()
+    lat, lon = axis(-80.0, 19), axis(-180.0, 4320)
+    levels = 5 + (np.arange(lon.size)[None, :] + 3 * np.arange(lat.size)[:, None]) % 45
+    u = columns(levels, 0.5, 0.1)
+    write_glorys(folder / "glorys12_uo_vo.nc", u, np.where(np.isfinite(u), 0.0, np.nan),
+                 lat=lat, lon=lon, months=["2010-01-01"])
+    return folder.parent
+
+
+def test_bottom_currents_on_the_model_grid_are_rotated_to_grid_axes(glorys_ring):
+    from featherstar.environment.bottom_currents import add_bottom_currents
+    from featherstar.environment.contract import validate_environment
+    from featherstar.environment.synthetic import synthetic_environment
+
+    env = synthetic_environment(resolution=100e3, half_width=1400e3)
+    out = add_bottom_currents(env, data_dir=glorys_ring)
+    validate_environment(out, swim_layer="bottom")
+    lam = np.deg2rad(env["lon"].values)
+    # east at longitude lam on EPSG:3031 is (cos lam, -sin lam) in grid axes
+    np.testing.assert_allclose(out["bottom_current_x"].values, 0.1 * np.cos(lam), atol=1e-4)
+    np.testing.assert_allclose(out["bottom_current_y"].values, -0.1 * np.sin(lam), atol=1e-4)
+    assert out["bottom_current_x"].attrs["units"] == "m s-1"
+    assert "nearest" in out["bottom_current_x"].attrs["provenance"]   # south of 80 S
+    assert "GLORYS12V1" in out.attrs["provenance_bottom_currents"]
+    np.testing.assert_array_equal(out["current_x"].values, env["current_x"].values)
+
+
+def test_missing_glorys_files_say_how_to_get_them(tmp_path):
+    from featherstar.environment.bottom_currents import add_bottom_currents
+    from featherstar.environment.synthetic import synthetic_environment
+
+    with pytest.raises(InputError, match="copernicusmarine subset") as info:
+        add_bottom_currents(synthetic_environment(), data_dir=tmp_path)
+    assert "cmems_mod_glo_phy_my_0.083deg_P1M-m" in str(info.value)
+    with pytest.raises(InputError, match="unknown bottom-current source"):
+        add_bottom_currents(synthetic_environment(), "hycom", data_dir=tmp_path)
