@@ -142,3 +142,13 @@ def test_contract_checks_the_bottom_currents_when_present(layered):
     wrong["bottom_current_y"] = wrong["bottom_current_y"].assign_attrs(units="cm/s")
     with pytest.raises(InputError, match="units"):
         validate_environment(wrong)
+
+
+def test_lagrangian_larval_drift_ignores_the_bottom_layer(layered):
+    """The particle-tracking drift also reads the surface current only."""
+    other = world(current=STRONG, bottom_current=(-0.04, 0.02))
+    runs = [_run(env, swim=False, pelagic_days=30, years=3, drift="lagrangian",
+                 swim_layer=layer).arrival_time.values
+            for env, layer in ((layered, "surface"), (other, "bottom"))]
+    assert np.isfinite(runs[0]).sum() > 1
+    np.testing.assert_array_equal(runs[1], runs[0])
