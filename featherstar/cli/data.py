@@ -28,11 +28,11 @@ def list_datasets(
         return
     table = Table(title="FeatherStar datasets", show_lines=True)
     table.add_column("name", no_wrap=True, style="bold")
-    for column in ("title", "access", "licence", "size", "citation", "url", "how to get"):
+    for column in ("title", "access", "licence", "size", "citation", "url"):
         table.add_column(column, overflow="fold")
     for e in entries:
         table.add_row(e["name"], e["title"], e["access"], e["licence"], e["size"],
-                      e["citation"], e["url"], e["notes"])
+                      e["citation"], e["url"])
     console.print(table)
 
 
