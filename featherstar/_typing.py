@@ -25,7 +25,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "ArrayLike", "BoolArray", "Drift", "FloatArray", "IntArray", "LagrangianEngine", "Moment",
-    "Numeric", "Omega", "PathLike", "PinnuleNormal", "PinnuleZ", "Productivity",
+    "Numeric", "Omega", "PathLike", "PinnuleNormal", "PinnuleZ", "Productivity", "SwimLayer",
     "Rectification", "SeawaterMethod", "Tides",
 ]
 
@@ -57,6 +57,8 @@ Tides: TypeAlias = Literal["zigzag", "slack", "off"]
 Productivity: TypeAlias = Literal["max", "mean", "min", "cycle", "leanest", "richest"]
 #: Larval drift engine of a dispersal run: the 8-neighbour graph or particle tracking.
 Drift: TypeAlias = Literal["grid", "lagrangian"]
+#: Layer of the current the swimming adults meet (larvae always drift at the surface).
+SwimLayer: TypeAlias = Literal["surface", "bottom"]
 #: Integrator of the particle tracking: OceanParcels or the NumPy RK4.
 LagrangianEngine: TypeAlias = Literal["parcels", "rk4"]
 #: Rectification of the video points: exact back-projection or the thesis's equations.

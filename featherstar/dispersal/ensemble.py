@@ -418,6 +418,7 @@ def _checked_inputs(env_path_or_ds: PathLike | xr.Dataset,
     A years sweep (``env_year = "each"``) becomes one run per year of that environment.
     """
     from ..environment.contract import (
+        check_swim_layer,
         environment_years,
         load_environment,
         validate_environment,
@@ -442,6 +443,8 @@ def _checked_inputs(env_path_or_ds: PathLike | xr.Dataset,
         env = load_environment(env_path_or_ds, productivity=modes[0])
         for mode in modes[1:]:
             validate_environment(env, source=source, productivity=mode)
+    for layer in sorted({s.swim_layer for s in scenarios}):
+        check_swim_layer(env, layer, source)
     if any(s.env_year is not None for s in scenarios):
         scenarios = expand_env_years(scenarios, environment_years(env, source) if any(
             s.env_year == EACH_YEAR for s in scenarios) else [])
@@ -515,9 +518,10 @@ def ensemble_dataset(runs: list[xr.Dataset], scenarios: list[Scenario]) -> xr.Da
         ``n_habitable``, ``n_colonised``, ``converged``, ``stopped_year`` and
         ``sector_arrival`` (scenario, sector; first arrival, years); coordinates
         ``scenario`` (names), ``origins``, ``swim``, ``swim_speed``, ``pelagic_days``,
-        ``productivity``, ``env_year`` (the year of a run on one year's map, −1 none);
-        attributes ``scenarios`` (JSON parameters) and ``origins`` (JSON:
-        snapped origins per scenario).
+        ``productivity``, ``env_year`` (the year of a run on one year's map, −1 none),
+        ``swim_layer``; attributes ``scenarios`` (JSON parameters), ``origins`` (JSON:
+        snapped origins per scenario) and ``swim_layer_notes`` (JSON: the distinct notes of
+        the runs on which current the swimmers used).
     """
     if len(runs) != len(scenarios):
         raise InputError(f"{len(runs)} runs for {len(scenarios)} scenarios", variable="runs")
@@ -562,7 +566,8 @@ def ensemble_dataset(runs: list[xr.Dataset], scenarios: list[Scenario]) -> xr.Da
         pelagic_days=("scenario", np.array([s.pelagic_days for s in scenarios])),
         productivity=("scenario", [s.productivity for s in scenarios]),
         env_year=("scenario", np.array([int(r.attrs.get("environment_year", -1))
-                                        for r in runs], dtype=np.int64)))
+                                        for r in runs], dtype=np.int64)),
+        swim_layer=("scenario", [s.swim_layer for s in scenarios]))
     ds["env_year"].attrs = {"long_name": "year of the environment whose annual map the run "
                                          "used", "comment": "-1: the max/mean/min/cycled maps"}
     ds["swim_speed"].attrs["units"] = "m s-1"
@@ -572,6 +577,8 @@ def ensemble_dataset(runs: list[xr.Dataset], scenarios: list[Scenario]) -> xr.Da
         "Conventions": "CF-1.8",
         "scenarios": json.dumps([s.to_dict() for s in scenarios]),
         "origins": json.dumps([json.loads(r.attrs.get("origins", "[]")) for r in runs]),
+        "swim_layer_notes": json.dumps(list(dict.fromkeys(
+            s["swim_layer_note"] for s in summaries if s["swim_layer_note"]))),
         "days_per_year": first.attrs.get("days_per_year", 365.25),
         "references": "thesis Sec 4.8, 5.8, Tab 5.9-5.10; SPEC section 9",
     })

@@ -110,6 +110,9 @@ class RunSummary(TypedDict):
     origins: list[Any]
     #: The scenario's parameters (RUN.nc's ``scenario`` attribute).
     scenario: dict[str, Any]
+    #: The current the swimmers used ("surface" or "bottom") and the run's note on it.
+    swim_layer: str
+    swim_layer_note: str | None
 
 
 def summarise(run: xr.Dataset, *, ring_sectors: int = RING_SECTORS,
@@ -138,8 +141,9 @@ def summarise(run: xr.Dataset, *, ring_sectors: int = RING_SECTORS,
         in years or None}, ``scaled`` (the same times × ``time_scale``, with ``factor``),
         ``share_over_time`` {``years``, ``colonised_share``} at whole years,
         ``n_habitable``, ``n_colonised``, ``mechanism_counts``, ``converged``,
-        ``stopped_year``, ``ring_sectors``, ``origins``, ``scenario``. Times are None when
-        undefined.
+        ``stopped_year``, ``ring_sectors``, ``origins``, ``scenario``, ``swim_layer`` and
+        ``swim_layer_note`` (which current the swimmers used, from the run's attributes).
+        Times are None when undefined.
     """
     scenario = _scenario(run)
     if time_scale is None:
@@ -200,6 +204,8 @@ def summarise(run: xr.Dataset, *, ring_sectors: int = RING_SECTORS,
         ring_sectors=ring_sectors,
         origins=json.loads(run.attrs.get("origins", "[]")),
         scenario=scenario,
+        swim_layer=str(run.attrs.get("swim_layer", scenario.get("swim_layer", "surface"))),
+        swim_layer_note=str(run.attrs.get("swim_layer_note", "")) or None,
     )
 
 

@@ -63,6 +63,11 @@ def parameter_schema() -> dict:
     mean angle and base curvature within ±1.5 and ±3 rad, amplitudes A0, A1 of 0.05-2 and
     0.05-2.5 rad, the phase lag ``lam`` within ±1 cycle, the shape exponents q, r of 0.3-4 and
     0.2-5, and the power-stroke fraction p within the warp's range.
+
+    Returns
+    -------
+    dict
+        Field name → :class:`~featherstar.validation.Number` (low, high, unit).
     """
     low, high = LOWER.as_dict(), UPPER.as_dict()
     return {k: Number(low=low[k], high=high[k], unit=_UNITS.get(k, "")) for k in low}
@@ -81,6 +86,19 @@ STROKE_SCHEMA = {"calibrate_thrust": Flag(), "calibrate_speed": Flag(),
 def check_stroke_parameters(table: object, *, source: PathLike | None = None,
                             where: str = "parameters") -> StrokeParameters:
     """A ``[parameters]`` table as :class:`StrokeParameters`: every key given, in range.
+
+    Parameters
+    ----------
+    table : dict
+        The ``[parameters]`` table of a stroke TOML (angles in rad).
+    source : str or Path, optional
+        The file, for the error messages.
+    where : str
+        The table's name in the file (``parameters``, or an ensemble member's).
+
+    Returns
+    -------
+    StrokeParameters
 
     Raises
     ------

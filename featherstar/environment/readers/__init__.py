@@ -6,7 +6,8 @@ Each reader returns xarray objects on the native grid with CF attributes, a CRS 
 One module per family: :mod:`.bathymetry` (IBCSO v1/v2, GEBCO), :mod:`.gebco` (GEBCO's
 global grid in windows), :mod:`.bedmachine`, :mod:`.neo` (NEO chlorophyll and cloud fraction),
 :mod:`.oceancolor` (L3m chlorophyll), :mod:`.ncep` (NCEP/NCAR R1 cloud cover), :mod:`.giomas`
-(sea-ice thickness), :mod:`.oscar` (surface currents), :mod:`.icedrift` (NSIDC sea-ice motion),
+(sea-ice thickness), :mod:`.oscar` (surface currents), :mod:`.glorys` (the GLORYS12V1
+bottom-layer current), :mod:`.icedrift` (NSIDC sea-ice motion),
 :mod:`.cats2008` (tide model files for pyTMD), :mod:`.pop` (CCSM POP velocity of
 libncarg-data) and :mod:`.ferret` (the ferret-datasets climatologies of
 the offline default environment). Every problem with
@@ -42,6 +43,7 @@ from .ferret import (
 )
 from .gebco import gebco_on_grid
 from .giomas import read_giomas, read_giomas_grid
+from .glorys import GLORYS_DATASET_ID, GLORYS_DEPTHS, GLORYS_NAME, read_glorys_bottom
 from .icedrift import read_nsidc_icemotion
 from .ncep import NCEP_CLOUD_FILE, read_ncep_cloud_cover
 from .neo import (
@@ -61,6 +63,9 @@ __all__ = [
     "FERRET_FILES",
     "FERRET_INSTALL",
     "NCEP_CLOUD_FILE",
+    "GLORYS_DATASET_ID",
+    "GLORYS_DEPTHS",
+    "GLORYS_NAME",
     "NEO_CHL_PALETTE",
     "NEO_CLOUD_PALETTE",
     "POP_FILE",
@@ -88,6 +93,7 @@ __all__ = [
     "read_gebco",
     "read_giomas",
     "read_giomas_grid",
+    "read_glorys_bottom",
     "read_ibcso",
     "read_neo_csv",
     "read_neo_geotiff",
