@@ -1,11 +1,12 @@
 """Benchmark: the full default environment (``env build --source demo``) at 801 x 801.
 
-Issue 3 §10: the demo builds in under 2 minutes at 801 x 801 on two cores. The timed work is
-:func:`featherstar.environment.builder.demo_environment` with the defaults — ferret-datasets
-regridding, Levitus geostrophy and Ekman drift, 16 synthetic years (192 months) of light, NPP
-and seabed energy with dask, productivity statistics, mean currents and 28 days of hourly
-tides at every ocean cell — plus writing ENV.nc. Measured on the 2-core development machine:
-about 55–65 s for the build and 5–10 s for writing.
+Target: at most 2.5 minutes at 801 x 801 on two cores. The timed work is
+:func:`featherstar.environment.builder.demo_environment` with the defaults — the packaged
+MODIS chlorophyll and NSIDC ice edge on the grid, ferret-datasets regridding, Levitus
+geostrophy and Ekman drift, the 16 observed ice years (192 months) of light, NPP and seabed
+energy with dask, productivity statistics, mean currents and 28 days of hourly tides at every
+ocean cell — plus writing ENV.nc. Measured on the 2-core development machine (otherwise
+loaded): about 105 s for the build.
 """
 
 import time
