@@ -12,7 +12,7 @@ arrays are consistent and in range; a stale, foreign, tampered or unreadable fil
 **rebuilt with a warning**, never used. A cache folder that cannot be written leaves the
 footprints in memory for the run (one warning). Writes are atomic; the folder is kept under
 :data:`CACHE_MAX_BYTES` (least recently used files removed first). The design is recorded in
-docs/decisions.md ("Particle-tracking larval drift", "Cache"; "Hardening, second pass").
+docs/decisions.md ("Particle-tracking larval drift", "Cache"; "Ctrl-C, dask and caches").
 """
 
 from __future__ import annotations
