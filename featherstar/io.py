@@ -32,6 +32,7 @@ import threading
 from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from types import TracebackType
+from typing import Literal
 
 from ._typing import PathLike
 from .errors import InputError
@@ -40,7 +41,9 @@ from .errors import InputError
 _HELD: dict = {}
 _HELD_GUARD = threading.Lock()
 #: The :class:`Outputs` block in force (deferred renames), if any.
-_CURRENT: contextvars.ContextVar = contextvars.ContextVar("featherstar_outputs", default=None)
+_CURRENT: contextvars.ContextVar[Outputs | None] = contextvars.ContextVar(
+    "featherstar_outputs", default=None
+)
 
 
 def _key(path: PathLike) -> Path:
@@ -117,7 +120,8 @@ def interrupts_noticed() -> Iterator[None]:
     previous = signal.getsignal(signal.SIGINT)
     hook = sys.unraisablehook
 
-    def unraisable(info: object) -> None:  # the swallowed Ctrl-C: recorded, not printed
+    # the swallowed Ctrl-C: recorded, not printed
+    def unraisable(info: sys.UnraisableHookArgs) -> None:
         if not isinstance(getattr(info, "exc_value", None), KeyboardInterrupt):
             hook(info)
 
@@ -322,12 +326,12 @@ def atomic_path(path: PathLike, suffix: str | None = None) -> Iterator[Path]:
         check_not_an_input(path, outputs._inputs)
     path.parent.mkdir(parents=True, exist_ok=True)
     with output_lock(path):
-        fd, tmp = tempfile.mkstemp(
+        fd, tmp_name = tempfile.mkstemp(
             prefix=f".{path.name}.part-", suffix=suffix or path.suffix or ".tmp",
             dir=path.parent
         )
         os.close(fd)
-        tmp = Path(tmp)
+        tmp = Path(tmp_name)
         umask = os.umask(0)
         os.umask(umask)
         staged = False
@@ -419,7 +423,7 @@ class Outputs:
         self._deferred_folders: list[Path] = []
         self._staged: list[tuple[Path, Path]] = []
         self._stack: contextlib.ExitStack | None = None
-        self._token = None
+        self._token: contextvars.Token[Outputs | None] | None = None
 
     # -- declaring -------------------------------------------------------------------------
     def _not_an_input(self, path: Path, option: str) -> None:
@@ -524,7 +528,8 @@ class Outputs:
             os.replace(tmp, target)
 
     def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
-                 tb: TracebackType | None) -> bool:
+                 tb: TracebackType | None) -> Literal[False]:
+        assert self._token is not None and self._stack is not None  # set by __enter__
         try:
             _CURRENT.reset(self._token)
             if exc_type is None:

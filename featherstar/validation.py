@@ -23,6 +23,7 @@ import os
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TypeAlias
 
 from ._typing import PathLike
 from .errors import InputError
@@ -205,7 +206,7 @@ class Flag:
 class Items:
     """A TOML array whose items all match *of* (and, if given, of length *length*)."""
 
-    of: object
+    of: Spec
     length: int | None = None
     min_length: int = 0
 
@@ -238,7 +239,7 @@ class Table:
 class AnyKeys:
     """A TOML table with free keys, each value matching *of* (e.g. one entry per arm)."""
 
-    of: object
+    of: Spec
 
     def check(self, value: object, name: str, source: PathLike | None) -> dict:
         """The table *value* with each entry checked against ``of``."""
@@ -248,8 +249,11 @@ class AnyKeys:
         return {k: _check(self.of, v, f"{name}.{k}", source) for k, v in value.items()}
 
 
-def _check(spec: Number | Text | Flag | Items | Table | AnyKeys | dict | None, value: object,
-           name: str, source: PathLike | None) -> object:
+#: What a value is checked against: a spec, a plain dict (a table's fields) or None (anything).
+Spec: TypeAlias = Number | Text | Flag | Items | Table | AnyKeys | dict | None
+
+
+def _check(spec: Spec, value: object, name: str, source: PathLike | None) -> object:
     if isinstance(spec, dict):
         return check_table(value, spec, source=source, where=name)
     if spec is None:  # anything

@@ -396,7 +396,7 @@ def split_labels(points: ImagePoints, labels: Labels = Labels(), *,
                 missing.append(f"laser dot (label {las!r})")
     pattern = re.compile(labels.arm_pattern)
     special = {labels.body, labels.reference, *labels.lasers}
-    arm_labels = {}
+    arm_labels: dict[str, list[tuple[int, int]]] = {}
     for j, lab in enumerate(points.labels):
         if lab in special:
             continue

@@ -28,7 +28,7 @@ import threading
 from collections.abc import Iterator
 from pathlib import Path
 from types import ModuleType
-from typing import TYPE_CHECKING, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn, cast
 
 import numpy as np
 
@@ -187,7 +187,7 @@ def _new_value(name: str, arg: object, stack: list, memo: dict) -> object:
     if name in ("GET", "BINGET", "LONG_BINGET"):
         return memo[arg]
     if name == "BYTEARRAY8":
-        return bytearray(arg)
+        return bytearray(cast(bytes, arg))  # genops decodes BYTEARRAY8's argument to bytes
     return arg  # numbers, strings, bytes: genops has decoded the argument
 
 
@@ -195,9 +195,9 @@ def _collection(name: str, stack: list) -> list | tuple | dict | frozenset:
     """LIST, TUPLE, TUPLE1-3, DICT or FROZENSET of the items taken off the top of *stack*."""
     if name in ("TUPLE1", "TUPLE2", "TUPLE3"):
         n = int(name[-1])
-        items = tuple(stack[-n:])
+        top = tuple(stack[-n:])
         del stack[-n:]
-        return items
+        return top
     items = _pop_mark(stack)
     if name == "LIST":
         return items
@@ -246,7 +246,8 @@ def _pytables_without_pickle() -> Iterator[ModuleType]:
                 m.pickle = p
 
 
-def _attr(node: Node, name: str, default: object = None) -> object:
+def _attr(node: Node, name: str, default: object = None) -> Any:
+    # Any: an HDF5 attribute holds whatever the file holds (PyTables is untyped here)
     attrs = node._v_attrs
     if name not in attrs._v_attrnames:
         return default
@@ -256,7 +257,8 @@ def _attr(node: Node, name: str, default: object = None) -> object:
     return value
 
 
-def _text(value: object) -> object:
+def _text(value: Any) -> Any:
+    # Any: the decoded text or plain data of a file's attribute (checked where it is used)
     if isinstance(value, bytes):
         if value.endswith(b"."):  # a pickled attribute kept raw: decode the data only
             return decode_data_pickle(value)

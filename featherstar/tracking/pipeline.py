@@ -295,7 +295,7 @@ class ProcessResult:
     swim: SwimTrack | None
     vertical: VerticalSpeed | None
     plane: dict
-    pixels: object
+    pixels: SplitPoints
     thesis_vs_exact: dict
     reference_frame: int
 
@@ -336,6 +336,7 @@ def _regressions(cfg: TrackConfig, arms: Sequence[str], frames_i: IntArray, ref_
         return {a: LengthRegression(0.0, 1.0, int(ref_i), arm=a) for a in arms}
     if mode == "fit":
         return {a: fit_length_regression(frames_i, lengths[a], ref_i, arm=a) for a in arms}
+    table: dict[str, LengthRegression]
     if mode == "table":
         sample = cfg.get("scale", "sample")
         if not sample:

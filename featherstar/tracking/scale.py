@@ -20,6 +20,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
+from typing import overload
 
 import numpy as np
 
@@ -126,6 +127,11 @@ def apply_scale(xy: ArrayLike, factors: ArrayLike) -> FloatArray:
     return base + (xy - base) * np.asarray(factors, float)[:, None, None]
 
 
+@overload
+def load_tab_a1(sample: None = None, path: PathLike | None = None
+                ) -> dict[str, dict[str, LengthRegression]]: ...
+@overload
+def load_tab_a1(sample: str, path: PathLike | None = None) -> dict[str, LengthRegression]: ...
 def load_tab_a1(sample: str | None = None, path: PathLike | None = None
                 ) -> dict[str, dict[str, LengthRegression]] | dict[str, LengthRegression]:
     """Tab A.1 regressions, keyed by sample then arm (or by arm for one *sample*).

@@ -14,6 +14,7 @@ import subprocess
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
@@ -108,7 +109,9 @@ def probe_video(video: PathLike) -> VideoInfo:
         raise InputError(f"ffmpeg cannot read the video ({detail})", source=video,
                          fix="give a video file that ffmpeg can play") from None
     return VideoInfo(fps=float(meta.get("fps") or np.nan), duration=float(duration),
-                     size=tuple(int(v) for v in meta["size"]), n_frames=int(n_frames))
+                     # imageio-ffmpeg's "size" is always (width, height)
+                     size=cast(tuple[int, int], tuple(int(v) for v in meta["size"])),
+                     n_frames=int(n_frames))
 
 
 _TIME = re.compile(r"out_time_(?:us|ms)=(\d+)")
@@ -161,6 +164,7 @@ def ffmpeg_summary(stderr: str, limit: int = 160) -> str:
 
 def _follow_ffmpeg(proc: subprocess.Popen[str], video: Path, total: float, progress: bool) -> str:
     """Read ffmpeg's progress lines (a progress bar when asked); returns its stderr."""
+    assert proc.stdout is not None and proc.stderr is not None  # both opened as pipes
     if progress:
         from rich.console import Console
         from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
