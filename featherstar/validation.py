@@ -23,7 +23,7 @@ import os
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TypeAlias
+from typing import Literal, TypeAlias, overload
 
 from ._typing import PathLike
 from .errors import InputError
@@ -100,6 +100,16 @@ def _range_text(low: float | None, high: float | None, low_open: bool, high_open
     return ""
 
 
+@overload
+def check_number(value: object, name: str, *, source: PathLike | None = None,
+                 low: float | None = None, high: float | None = None, low_open: bool = False,
+                 high_open: bool = False, integer: Literal[True], unit: str = "",
+                 fix: str | None = None) -> int: ...
+@overload
+def check_number(value: object, name: str, *, source: PathLike | None = None,
+                 low: float | None = None, high: float | None = None, low_open: bool = False,
+                 high_open: bool = False, integer: bool = False, unit: str = "",
+                 fix: str | None = None) -> int | float: ...
 def check_number(value: object, name: str, *, source: PathLike | None = None,
                  low: float | None = None, high: float | None = None, low_open: bool = False,
                  high_open: bool = False, integer: bool = False, unit: str = "",

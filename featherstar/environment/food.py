@@ -12,6 +12,8 @@ All functions accept NumPy arrays and xarray DataArrays; dask-backed arrays stay
 
 from __future__ import annotations
 
+from typing import overload
+
 import numpy as np
 import xarray as xr
 
@@ -102,6 +104,12 @@ def suess_carbon_flux(npp: Numeric, depth: Numeric, *, suess_cap: bool = True) -
     return npp * suess_flux_ratio(depth, suess_cap=suess_cap)
 
 
+@overload
+def seabed_energy(npp: xr.DataArray, depth: Numeric, *, suess_cap: bool = True,
+                  energy_per_carbon: float = ENERGY_PER_CARBON) -> xr.DataArray: ...
+@overload
+def seabed_energy(npp: Numeric, depth: Numeric, *, suess_cap: bool = True,
+                  energy_per_carbon: float = ENERGY_PER_CARBON) -> Numeric: ...
 def seabed_energy(npp: Numeric, depth: Numeric, *, suess_cap: bool = True,
                   energy_per_carbon: float = ENERGY_PER_CARBON) -> Numeric:
     """Energy reaching the seabed, cal m-2 d-1 (Suess 1980 flux × Platt & Irwin 1973).
@@ -170,6 +178,18 @@ def habitability_threshold(arm_length: float | None = None,
     return cost_of_living / (np.pi * arm_length**2)
 
 
+@overload
+def is_habitable(energy: xr.DataArray, *, arm_length: float | None = None,
+                 cost_of_living: float | None = None,
+                 depth: Numeric | None = None,
+                 depth_range: tuple[float | None, float | None] | None = None
+                 ) -> xr.DataArray: ...
+@overload
+def is_habitable(energy: Numeric, *, arm_length: float | None = None,
+                 cost_of_living: float | None = None,
+                 depth: Numeric | None = None,
+                 depth_range: tuple[float | None, float | None] | None = None
+                 ) -> BoolArray | xr.DataArray | bool: ...
 def is_habitable(energy: Numeric, *, arm_length: float | None = None,
                  cost_of_living: float | None = None,
                  depth: Numeric | None = None,

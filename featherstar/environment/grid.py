@@ -28,6 +28,7 @@ from __future__ import annotations
 import datetime as _dt
 from collections.abc import Iterable
 from pathlib import Path
+from typing import overload
 
 import numpy as np
 import pyproj
@@ -279,6 +280,15 @@ def _angle(grid: xr.Dataset | xr.DataArray | ArrayLike) -> xr.DataArray | ArrayL
     return grid
 
 
+@overload
+def rotate_to_grid(u_east: xr.DataArray, v_north: xr.DataArray,
+                   grid: xr.Dataset | xr.DataArray | ArrayLike
+                   ) -> tuple[xr.DataArray, xr.DataArray]: ...
+@overload
+def rotate_to_grid(u_east: Numeric | NDArray[np.complexfloating],
+                   v_north: Numeric | NDArray[np.complexfloating],
+                   grid: xr.Dataset | xr.DataArray | ArrayLike
+                   ) -> tuple[np.ndarray | xr.DataArray, np.ndarray | xr.DataArray]: ...
 def rotate_to_grid(u_east: Numeric | NDArray[np.complexfloating],
                    v_north: Numeric | NDArray[np.complexfloating],
                    grid: xr.Dataset | xr.DataArray | ArrayLike

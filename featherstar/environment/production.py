@@ -15,6 +15,7 @@ Every function works on NumPy arrays and on xarray DataArrays (lazy dask arrays 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Literal, overload
 
 import numpy as np
 import xarray as xr
@@ -224,6 +225,11 @@ def light_utilisation_index(a_star: float = 16.0, phi_u: float = 0.010) -> float
     return 12.0 / 4.6 * a_star * phi_u
 
 
+@overload
+def morel_npp(par: xr.DataArray, chl_tot: Numeric, psi: float | None = None
+              ) -> xr.DataArray: ...
+@overload
+def morel_npp(par: Numeric, chl_tot: Numeric, psi: float | None = None) -> Numeric: ...
 def morel_npp(par: Numeric, chl_tot: Numeric, psi: float | None = None) -> Numeric:
     """Net primary production P = PAR · Chl_tot · Ψ_l (Morel 1991; Eq 4.85).
 
@@ -306,7 +312,7 @@ def clear_sky_fields(latitude: xr.DataArray, time: xr.DataArray, *, latitude_ste
     dims = (time.dims[0], "table_latitude")
     par_t = xr.DataArray(par, dims=dims, coords={time.dims[0]: time.values})
     alpha_t = xr.DataArray(alpha, dims=dims, coords={time.dims[0]: time.values})
-    dask = "forbidden"
+    dask: Literal["forbidden", "parallelized"] = "forbidden"
     if latitude.chunks is not None:
         tc = {time.dims[0]: time_chunks or 1}
         par_t = par_t.chunk(tc)

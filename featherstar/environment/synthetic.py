@@ -36,7 +36,7 @@ SYNTHETIC_NPP = 0.19
 def _finite(value: object, name: str, *, positive: bool = False,
             nonnegative: bool = False) -> float:
     try:
-        v = float(value)
+        v = float(value)  # type: ignore[arg-type]  # any input: float() refuses what it cannot
     except (TypeError, ValueError):
         raise InputError(f"not a number: {value!r}", variable=name,
                          fix="give a finite number") from None
@@ -191,11 +191,11 @@ def synthetic_environment(
     ds["tidal_axis"] = field(tidal_axis, {
         "long_name": "principal tidal axis, counter-clockwise from grid x", "units": "rad",
         "provenance": prov(f"uniform tidal axis {tidal_axis} rad")})
-    for name in ds.data_vars:
-        if name != "spatial_ref" and ds[name].dims == dims:
-            ds[name].attrs["grid_mapping"] = "spatial_ref"
+    for var in ds.data_vars:
+        if var != "spatial_ref" and ds[var].dims == dims:
+            ds[var].attrs["grid_mapping"] = "spatial_ref"
         # rioxarray also keeps the mapping in .encoding; NetCDF writing refuses both
-        ds[name].encoding.pop("grid_mapping", None)
+        ds[var].encoding.pop("grid_mapping", None)
     ds.attrs.update({
         "title": "FeatherStar synthetic environment (idealised world centred on the South Pole)",
         "source": "synthetic",

@@ -181,7 +181,7 @@ def _runs(results: xr.Dataset | Sequence[xr.Dataset]) -> list[_Run]:
         if "habitable" not in ds:
             return None
         da = ds["habitable"]
-        da = da.isel(**{k: v for k, v in sel.items() if k in da.dims})
+        da = da.isel({k: v for k, v in sel.items() if k in da.dims})
         return np.asarray(da.transpose("y", "x").values).astype(bool)
 
     if isinstance(results, xr.Dataset):
@@ -305,7 +305,7 @@ def plot_scenario_panel(results: xr.Dataset | Sequence[xr.Dataset], env: xr.Data
     """
     from matplotlib import colormaps
     from matplotlib.cm import ScalarMappable
-    from matplotlib.colors import ListedColormap, LogNorm, Normalize
+    from matplotlib.colors import Colormap, ListedColormap, LogNorm, Normalize
     from matplotlib.figure import Figure
 
     if colour not in PANEL_COLOURS:
@@ -319,8 +319,10 @@ def plot_scenario_panel(results: xr.Dataset | Sequence[xr.Dataset], env: xr.Data
     nrows = math.ceil(n / ncols)
     fig = Figure(figsize=(panel_size * ncols + 0.8, panel_size * nrows + 0.9), dpi=150)
     kw = dict(extent=grid_extent(env), origin=image_origin(env), interpolation="nearest")
-    cmap = ListedColormap(colormaps["plasma"](np.linspace(0.0, 0.9, 256)), name="arrival")
+    cmap: Colormap = ListedColormap(colormaps["plasma"](np.linspace(0.0, 0.9, 256)),
+                                    name="arrival")
     limits = panel_time_limits([r.arrival for r in runs])
+    norm: Normalize
     if colour == "log":
         norm = LogNorm(*limits, clip=True)
     else:

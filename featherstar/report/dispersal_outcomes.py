@@ -34,7 +34,7 @@ from __future__ import annotations
 import json
 import warnings
 from collections.abc import Callable, Mapping, Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pyproj
@@ -157,7 +157,7 @@ def outcome_rows(facts: dict) -> list[dict]:
         and years), ``ok`` (bool) and ``why`` (what failed, empty when ✓).
     """
     f = facts
-    rows = []
+    rows: list[dict[str, Any]] = []  # key, ours, ok, why (then thesis, explanation)
 
     # (a)
     bad = [o for o in WEST if not (set(EAST_SECTORS) | {"Weddell Sea"}) <= set(
@@ -346,7 +346,7 @@ def outcomes_markdown(result: dict, *, title: str, env_note: str) -> str:
               "RS Ross Sea, BA Bellingshausen-Amundsen Seas (Zwally et al. 1983). Criteria: "
               "`featherstar.report.dispersal_outcomes` (fixed before any run; nothing tuned).",
               ""]
-    why = {}
+    why: dict[tuple[str, str], list[str]] = {}  # (key, text) -> the modes it fails in
     for m in modes:
         for r in result[m]["rows"]:
             if not r["ok"]:
@@ -524,7 +524,7 @@ def performance_rows(env: xr.Dataset, performances: dict, *, tides: Tides = "zig
 
     geom = geometry or edge_geometry(env)
     base = load_scenarios(thesis_scenarios_path())
-    out = {label: {} for label in performances}
+    out: dict[str, dict[tuple[str, ...], float]] = {label: {} for label in performances}
     def share(s: Scenario, speed: float, cost: float) -> float:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)

@@ -10,14 +10,25 @@ seabed gets more than the cost of living (Fig 5.30: lowest 2014 with about 6 %, 
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import NotRequired, TypedDict
 
 import numpy as np
 import xarray as xr
 
 __all__ = ["THESIS_ENVIRONMENT", "environment_markdown", "environment_rows", "environment_why"]
 
+
+
+class ThesisNumber(TypedDict):
+    """One number of Sec 5.7: the thesis's value, the band ours must fall in, its label."""
+
+    thesis: float
+    band: NotRequired[tuple[float, float]]  # no band: ours must equal the thesis's value
+    label: str
+
+
 #: The thesis's numbers (Sec 5.7) and the band each of ours must fall in for a ✓.
-THESIS_ENVIRONMENT = {
+THESIS_ENVIRONMENT: dict[str, ThesisNumber] = {
     "npp_max": {"thesis": 0.6, "band": (0.3, 0.9), "label": "largest NPP (map of the "
                 "2003–2018 mean) [g C m⁻² d⁻¹]"},
     "share_min": {"thesis": 0.06, "band": (0.05, 0.07), "label": "leanest year's habitable "

@@ -19,7 +19,7 @@ s/L (0 = base, 1 = tip) on the y-axis, as in the thesis; signed quantities use
 from __future__ import annotations
 
 import contextlib
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -87,7 +87,7 @@ def _new_figure(name: str) -> Figure:
 
 def _frame_times(kin: ArmKinematics) -> FloatArray:
     """Time of each frame [s] within the cycle."""
-    return np.arange(kin.n_frames) * kin.dt
+    return np.arange(kin.n_frames, dtype=np.float64) * kin.dt
 
 
 def power_stroke_frames(analysis: SwimAnalysis) -> BoolArray:
@@ -282,8 +282,8 @@ def make_pinnule_state_figure(analysis: SwimAnalysis) -> Figure:
     T, S = np.meshgrid(t, s, indexing="ij")
     ax_a.scatter(S[~pose], T[~pose], s=2, color="0.75", lw=0, label="folded", gid="folded")
     ax_a.scatter(S[pose], T[pose], s=14, color="k", lw=0, label="unfolded", gid="unfolded")
-    for i in np.flatnonzero(power):
-        ax_a.axhspan(t[i] - kin.dt / 2, t[i] + kin.dt / 2, color=cmocean.cm.amp(0.25),
+    for frame in np.flatnonzero(power):
+        ax_a.axhspan(t[frame] - kin.dt / 2, t[frame] + kin.dt / 2, color=cmocean.cm.amp(0.25),
                      alpha=0.35, lw=0, zorder=0)
     ax_a.set_xlim(0.0, 1.0)
     ax_a.set_ylim(t[-1] + kin.dt / 2, t[0] - kin.dt / 2)  # time runs downward
@@ -530,7 +530,7 @@ def locomotion_figures(analysis: SwimAnalysis, sweep: SweepResult | None,
         File name stem (see :data:`FIGURE_NAMES`) -> written paths.
     """
     out = Path(out_dir)
-    jobs = [
+    jobs: list[tuple[str, Callable[..., list[Path]], SwimAnalysis | SweepResult]] = [
         ("arm_poses", plot_arm_poses, analysis),
         ("velocity_maps", plot_velocity_maps, analysis),
         ("pinnule_state", plot_pinnule_state, analysis),

@@ -13,7 +13,7 @@ import warnings
 from collections.abc import Mapping
 from pathlib import Path
 from types import ModuleType
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import xarray as xr
@@ -106,7 +106,7 @@ def mark_points(ax: GeoAxes, points: Mapping[str, tuple[float, float]], *,
                     textcoords="offset points", fontsize=8, zorder=6)
 
 
-def save_figure(fig: Figure, path: PathLike, **kwargs: object) -> Path:
+def save_figure(fig: Figure, path: PathLike, **kwargs: Any) -> Path:
     """Write *fig* atomically (temporary file, then rename) in the format of *path*'s suffix."""
     path = Path(path)
     with atomic_path(path, suffix=path.suffix or ".png") as tmp:

@@ -10,7 +10,7 @@ circles. The legend counts each class.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -19,13 +19,14 @@ from .maps import draw_backdrop, grid_extent, image_origin, polar_axes, save_fig
 
 if TYPE_CHECKING:
     import xarray as xr
+    from matplotlib.artist import Artist
 
     from .._typing import PathLike
 
 __all__ = ["plot_occurrence_map"]
 
 #: Marker style per record status (records without a position are not drawn).
-_STYLE = {
+_STYLE: dict[str, dict[str, Any]] = {
     "habitable": dict(marker="o", color="#1b7837", markeredgecolor="white", markersize=4.5),
     "not habitable": dict(marker="o", color="#c51b7d", markeredgecolor="white",
                           markersize=4.5),
@@ -70,7 +71,8 @@ def plot_occurrence_map(check: HabitatCheck, env: xr.Dataset, path: PathLike, *,
               origin=image_origin(env), transform=proj, cmap=ListedColormap(["#ffd700"]),
               vmin=0.0, vmax=1.0, interpolation="nearest", zorder=2)
     geo = ccrs.PlateCarree()
-    handles = [Patch(color="#ffd700", label=f"habitable ({int(check.habitable.sum())} cells)")]
+    n_habitable = int(check.habitable.sum())
+    handles: list[Artist] = [Patch(color="#ffd700", label=f"habitable ({n_habitable} cells)")]
     for name, style in _STYLE.items():
         sel = check.status == STATUS.index(name)
         if not sel.any():
@@ -79,7 +81,8 @@ def plot_occurrence_map(check: HabitatCheck, env: xr.Dataset, path: PathLike, *,
                 **style)
         handles.append(Line2D([], [], linestyle="none", label=f"record, {name} "
                               f"({int(sel.sum())})", **style))
-    if check.absence_status is not None:
+    if (check.absence_status is not None and check.absence_lon is not None
+            and check.absence_lat is not None):  # all three or none (habitat_check)
         sel = check.absence_status <= STATUS.index("not habitable")
         if sel.any():
             style = dict(marker="o", markerfacecolor="none", markeredgecolor="white",

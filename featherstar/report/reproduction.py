@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -82,9 +82,10 @@ def stroke_results(arm: TrackedArm, *, study: bool = True, swimmers: bool = True
     model = build_model(arm)
     a = analyse(model)
     sweep = frequency_sweep(model)
-    out = {"swim": a.as_dict() | {"peak_base_moment_mNm": a.peak_base_moment * 1e3},
-           "loads": _loads(a), "sweep": sweep.as_dict(), "payload_mrv_g": _payload_at_mrv(sweep),
-           "descriptor_misfit": descriptor_misfit(model.kinematics)}
+    out: dict[str, Any] = {  # JSON-like: the parts' dicts, numbers and None
+        "swim": a.as_dict() | {"peak_base_moment_mNm": a.peak_base_moment * 1e3},
+        "loads": _loads(a), "sweep": sweep.as_dict(), "payload_mrv_g": _payload_at_mrv(sweep),
+        "descriptor_misfit": descriptor_misfit(model.kinematics)}
     if study:
         out["pinnule_study"] = pinnule_angle_study(arm)
     if swimmers and sweep.mrv is not None:

@@ -68,7 +68,8 @@ def geostrophic_surface_current(levitus: xr.Dataset, reference_pressure: float =
     for name in ("TEMP", "SALT"):
         if name not in levitus.variables:
             raise InputError(f"variable {name!r} not in the T/S climatology (has "
-                             f"{sorted(levitus.data_vars)})", source=source, variable=name,
+                             f"{sorted(map(str, levitus.data_vars))})", source=source,
+                             variable=name,
                              fix="pass in-situ temperature TEMP and practical salinity SALT")
     temp, salt = levitus["TEMP"], levitus["SALT"]
     zdim, ydim, xdim = temp.dims

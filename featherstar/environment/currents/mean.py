@@ -8,6 +8,7 @@ directions).
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import overload
 
 import numpy as np
 import xarray as xr
@@ -116,9 +117,12 @@ def angle_in_radians(angle: xr.DataArray) -> xr.DataArray:
     """
     units = str(angle.attrs.get("units", "rad")).strip().lower()
     if units in ("degree", "degrees", "deg", "degrees_east", "degree_east"):
-        return np.deg2rad(angle).assign_attrs({**angle.attrs, "units": "rad"})
+        # a ufunc of a DataArray is a DataArray (__array_ufunc__); numpy's stubs say ndarray
+        return np.deg2rad(angle).assign_attrs(  # type: ignore[attr-defined]
+            {**angle.attrs, "units": "rad"})
     if units not in ("rad", "radian", "radians", "1", ""):
-        raise InputError(f"unknown angle units {units!r}", variable=angle.name,
+        raise InputError(f"unknown angle units {units!r}",
+                         variable=None if angle.name is None else str(angle.name),
                          fix="give the grid convergence in rad or degree")
     return angle
 
@@ -142,6 +146,15 @@ def grid_angle_to_bearing(angle: ArrayLike | xr.DataArray, convergence: ArrayLik
     return np.mod(90.0 - np.rad2deg(angle) + np.rad2deg(convergence), 360.0)
 
 
+@overload
+def speed_and_direction(u_x: xr.DataArray, u_y: xr.DataArray,
+                        convergence: ArrayLike | xr.DataArray
+                        ) -> tuple[xr.DataArray, xr.DataArray, xr.DataArray]: ...
+@overload
+def speed_and_direction(u_x: ArrayLike | xr.DataArray, u_y: ArrayLike | xr.DataArray,
+                        convergence: ArrayLike | xr.DataArray
+                        ) -> tuple[FloatArray | xr.DataArray, FloatArray | xr.DataArray,
+                                   FloatArray | xr.DataArray]: ...
 def speed_and_direction(u_x: ArrayLike | xr.DataArray, u_y: ArrayLike | xr.DataArray,
                         convergence: ArrayLike | xr.DataArray
                         ) -> tuple[FloatArray | xr.DataArray, FloatArray | xr.DataArray,
@@ -192,7 +205,7 @@ def _require(ds: xr.Dataset, names: Sequence[str], what: str) -> None:
                          fix="open the file with xarray.open_dataset or a featherstar reader")
     for n in names:
         if n not in ds.variables:
-            raise InputError(f"{what} has no variable {n!r} (has {sorted(ds.data_vars)})",
+            raise InputError(f"{what} has no variable {n!r} (has {sorted(map(str, ds.data_vars))})",
                              source=_source_of(ds), variable=n,
                              fix="pass the variable names with variables=(east, north)")
         dims = set(ds[n].dims)
@@ -210,7 +223,8 @@ def _to_m_per_s(da: xr.DataArray, source: PathLike | None) -> xr.DataArray:
         key = " ".join(str(units).strip().split())
         if key not in _UNIT_FACTORS:
             raise InputError(f"unknown velocity units {units!r}", source=source,
-                             variable=da.name, fix="use m s-1, cm s-1 or km d-1")
+                             variable=None if da.name is None else str(da.name),
+                             fix="use m s-1, cm s-1 or km d-1")
         factor = _UNIT_FACTORS[key]
     return da.astype(float) * factor if factor != 1.0 else da.astype(float)
 
@@ -231,9 +245,9 @@ def _month_labels(time: xr.DataArray) -> np.ndarray:
 
 
 def _empty_months(valid: xr.DataArray) -> list[str]:
-    any_valid = valid.any(dim=("y", "x"))
-    any_valid = np.asarray(any_valid.values if not hasattr(any_valid.data, "compute")
-                           else any_valid.compute().values)
+    per_month = valid.any(dim=("y", "x"))
+    any_valid = np.asarray(per_month.values if not hasattr(per_month.data, "compute")
+                           else per_month.compute().values)
     return [str(t) for t, ok in zip(valid["time"].values, any_valid, strict=True) if not ok]
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any, TypeVar, cast
 
 import numpy as np
 import pyproj
@@ -17,6 +18,9 @@ from scipy import spatial as _spatial
 from ..._typing import PathLike
 from ...errors import InputError
 from ..grid import GRID_CRS, check_grid, grid_template, provenance
+
+#: A DataArray or a Dataset, given and returned alike (geographic, regrid_to).
+_Field = TypeVar("_Field", xr.DataArray, xr.Dataset)
 
 __all__ = [
     "RESAMPLING",
@@ -79,7 +83,7 @@ def read_bytes(path: PathLike, dataset: str) -> bytes:
                          fix=f"corrupt or truncated: download {dataset} again") from None
 
 
-def open_netcdf(path: PathLike, dataset: str | None = None, **kwargs: object) -> xr.Dataset:
+def open_netcdf(path: PathLike, dataset: str | None = None, **kwargs: Any) -> xr.Dataset:
     """Open a NetCDF file with xarray, turning unreadable files into :class:`InputError`."""
     path = require_file(path, dataset)
     try:
@@ -92,7 +96,7 @@ def open_netcdf(path: PathLike, dataset: str | None = None, **kwargs: object) ->
         ) from None
 
 
-def open_raster(path: PathLike, dataset: str | None = None, **kwargs: object) -> xr.DataArray:
+def open_raster(path: PathLike, dataset: str | None = None, **kwargs: Any) -> xr.DataArray:
     """Open a GeoTIFF (or any GDAL raster) with rioxarray as a DataArray ``(band, y, x)``."""
     path = require_file(path, dataset)
     try:
@@ -105,7 +109,8 @@ def open_raster(path: PathLike, dataset: str | None = None, **kwargs: object) ->
         ) from None
     if isinstance(da, list):
         da = da[0]
-    return da
+    # a raster band opens as a DataArray (a Dataset only for multi-variable NetCDF/HDF files)
+    return cast(xr.DataArray, da)
 
 
 def require_variables(ds: xr.Dataset, names: Sequence[str], source: PathLike | None = None
@@ -171,8 +176,7 @@ def date_from_name(path: PathLike) -> np.datetime64 | None:
     return None
 
 
-def geographic(da: xr.DataArray | xr.Dataset, lat: str = "lat", lon: str = "lon"
-               ) -> xr.DataArray | xr.Dataset:
+def geographic(da: _Field, lat: str = "lat", lon: str = "lon") -> _Field:
     """Put a regular lat/lon field into the layout GDAL expects, with CRS EPSG:4326.
 
     Longitudes wrapped to [−180, 180) and sorted, latitudes decreasing. A grid spanning more
@@ -266,7 +270,8 @@ def check_no_empty_months(da: xr.DataArray, source: PathLike | None = None,
                              variable=str(da.name), fix="check the file or drop it")
         return
     other = [d for d in da.dims if d != dim]
-    empty = ~np.isfinite(da).any(dim=other).values
+    # np.isfinite of a DataArray is a DataArray (__array_ufunc__), numpy's stubs say ndarray
+    empty = ~np.isfinite(da).any(dim=other).values  # type: ignore[call-overload]
     if empty.any():
         labels = [str(t)[:10] for t in da[dim].values[empty]] if dim in da.coords else [
             str(i) for i in np.flatnonzero(empty)]
@@ -328,8 +333,7 @@ def _regrid_curvilinear(field: xr.DataArray, grid: xr.Dataset, method: str) -> x
     return xr.DataArray(out.reshape(shape), dims=(*other, "y", "x"), coords=coords)
 
 
-def regrid_to(field: xr.DataArray | xr.Dataset, grid: xr.Dataset, method: str = "bilinear"
-              ) -> xr.DataArray | xr.Dataset:
+def regrid_to(field: _Field, grid: xr.Dataset, method: str = "bilinear") -> _Field:
     """Reproject and resample a field onto the model grid.
 
     Uses rasterio/GDAL warping (``rio.reproject_match``) for fields on a regular grid in
@@ -364,9 +368,9 @@ def regrid_to(field: xr.DataArray | xr.Dataset, grid: xr.Dataset, method: str = 
             fix=f"use one of {', '.join(RESAMPLING)}",
         )
     if isinstance(field, xr.Dataset):
-        out = xr.Dataset({k: regrid_to(v, grid, method) for k, v in field.data_vars.items()})
-        out.attrs = dict(field.attrs)
-        return out.rio.write_crs(grid.rio.crs)
+        ds = xr.Dataset({k: regrid_to(v, grid, method) for k, v in field.data_vars.items()})
+        ds.attrs = dict(field.attrs)
+        return ds.rio.write_crs(grid.rio.crs)
     check_grid(grid, source="grid", crs=None)
     source = field.attrs.get("provenance", field.name)
     step = f"regridded ({method}) to {GRID_CRS} {grid.sizes['x']}x{grid.sizes['y']}"

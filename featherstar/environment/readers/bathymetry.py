@@ -92,7 +92,7 @@ def _gmt_native(ds: xr.Dataset, path: PathLike, crs: str | pyproj.CRS | None
         raise InputError("GMT grid has no CRS", source=path, variable="z",
                          fix="pass crs=... (IBCSO v1: IBCSO_V1_CRS = EPSG:3031, PS71)")
     nx, ny = (int(n) for n in np.asarray(ds["dimension"].values).ravel()[:2])
-    z = np.asarray(ds["z"].values, "float32").ravel()
+    z: np.ndarray = np.asarray(ds["z"].values, "float32").ravel()
     if z.size != nx * ny:
         raise InputError(f"z has {z.size} values, dimension says {nx} x {ny}", source=path,
                          variable="z", fix="truncated file: download it again")

@@ -18,7 +18,7 @@ returns the :class:`pyTMD.io.model` that points at them. Two distributions are r
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
@@ -73,8 +73,8 @@ def find_cats2008(directory: PathLike, version: str | None = None) -> tuple[str,
             raise InputError(f"unknown CATS2008 version {name!r}", variable="version",
                              fix=f"use one of {', '.join(CATS2008_LAYOUTS)}")
         for base in (directory, directory.parent):
-            found = [_existing(base / rel) for rel in CATS2008_LAYOUTS[name]]
-            if all(found):
+            found = [f for rel in CATS2008_LAYOUTS[name] if (f := _existing(base / rel))]
+            if len(found) == len(CATS2008_LAYOUTS[name]):
                 compressed = any(f.suffix == ".gz" for f in found)
                 return name, base, compressed
     from ..catalog import how_to_get
@@ -149,14 +149,15 @@ def cats2008_model(directory: PathLike, version: str | None = None, validate: bo
     import pyTMD.io
 
     name, base, compressed = find_cats2008(directory, version)
-    files = [_existing(base / rel) for rel in CATS2008_LAYOUTS[name]]
+    # every file exists: find_cats2008 chose this base for it
+    files = [cast(Path, _existing(base / rel)) for rel in CATS2008_LAYOUTS[name]]
     if validate:
         if name == "CATS2008":
             _check_otis_grid(files[0])
             _check_otis_transport(files[1])
         else:
             _check_tmd3(files[0])
-    groups = ("u", "v")
+    groups: tuple[str, ...] = ("u", "v")
     if name == "CATS2008" and _existing(base / "CATS2008/hf.CATS2008.out"):
         groups = ("z", "u", "v")
     elif name == "CATS2008-v2023":

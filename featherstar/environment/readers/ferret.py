@@ -136,7 +136,7 @@ def open_ferret(path: Path) -> xr.Dataset:
 
 def _variable(ds: xr.Dataset, name: str, path: PathLike | None) -> xr.DataArray:
     if name not in ds.variables:
-        raise InputError(f"variable {name!r} not in file (has {sorted(ds.data_vars)})",
+        raise InputError(f"variable {name!r} not in file (has {sorted(map(str, ds.data_vars))})",
                          source=path, variable=name, fix="reinstall ferret-datasets")
     return ds[name]
 
@@ -151,7 +151,7 @@ def ferret_geographic(values: ArrayLike, lat: ArrayLike, lon: ArrayLike, name: s
     """
     dims = ("lat", "lon") if lead is None else (lead[0], "lat", "lon")
     lat = np.asarray(lat, float)
-    coords = {"lat": lat, "lon": np.asarray(lon, float)}
+    coords: dict[str, ArrayLike] = {"lat": lat, "lon": np.asarray(lon, float)}
     if lead is not None:
         coords[lead[0]] = lead[1]
     da = xr.DataArray(np.asarray(values, "float32"), dims=dims, coords=coords)

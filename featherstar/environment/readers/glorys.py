@@ -29,6 +29,7 @@ doi:10.48670/moi-00021.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -124,7 +125,7 @@ def read_glorys_bottom(paths: PathLike | Sequence[PathLike],
         A file that is missing or not in the layout, wrong units, a month of *years* that no
         file holds, or no valid value at all.
     """
-    files = [Path(p) for p in ([paths] if isinstance(paths, str | Path) else paths)]
+    files = [Path(p) for p in ([paths] if isinstance(paths, str | os.PathLike) else paths)]
     if not files:
         raise InputError("no GLORYS file given", variable="paths",
                          fix=f"download {GLORYS_DATASET_ID} (see `featherstar data list`)")
@@ -136,7 +137,7 @@ def read_glorys_bottom(paths: PathLike | Sequence[PathLike],
         with ds:
             uo, vo = ds["uo"].transpose(*_DIMS), ds["vo"].transpose(*_DIMS)
             fu, fv = _factor(uo, path), _factor(vo, path)
-            if lat is None:
+            if lat is None or lon is None or total is None or count is None:  # the first file
                 lat, lon = ds["latitude"].values, ds["longitude"].values
                 shape = (lat.size, lon.size)
                 total, count = np.zeros((2, *shape)), np.zeros(shape, dtype=np.int64)
@@ -174,7 +175,7 @@ def read_glorys_bottom(paths: PathLike | Sequence[PathLike],
                              f"{shown}", source=files[0].parent, variable="time",
                              fix=f"download {GLORYS_DATASET_ID} for those months (see "
                                  "`featherstar data list`) or build other --years")
-    if not seen or not count.any():
+    if not seen or count is None or total is None or not count.any():
         raise InputError("no valid uo/vo value in the months asked for", source=files[0],
                          variable="uo", fix="check the files and the years")
     with np.errstate(invalid="ignore", divide="ignore"):

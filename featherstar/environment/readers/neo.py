@@ -27,7 +27,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Self
+from typing import Self, TypedDict
 
 import numpy as np
 import pandas as pd
@@ -91,15 +91,27 @@ NEO_CHL_PALETTE = PaletteScale(-1.9947, 0.015066, True, 1, 254)
 #: Cloud fraction palette (1), linear 0–1 over indices 0–254 (assumption; 255 = no data).
 NEO_CLOUD_PALETTE = PaletteScale.linear(0.0, 1.0, 0, 254)
 
-_PRODUCTS = {
-    "chlorophyll": dict(name="chlor_a", units="mg m-3", palette=NEO_CHL_PALETTE,
-                        standard_name="mass_concentration_of_chlorophyll_a_in_sea_water",
-                        long_name="MODIS-Aqua chlorophyll-a concentration", code="MY1DMM_CHLORA",
-                        dataset="neo_chlorophyll"),
-    "cloud_fraction": dict(name="cloud_fraction", units="1", palette=NEO_CLOUD_PALETTE,
-                           standard_name="cloud_area_fraction",
-                           long_name="MODIS cloud fraction", code="MODAL2_M_CLD_FR",
-                           dataset="neo_cloud_fraction"),
+class _Product(TypedDict):
+    """What the reader needs to know of one NEO product."""
+
+    name: str
+    units: str
+    palette: PaletteScale
+    standard_name: str
+    long_name: str
+    code: str
+    dataset: str
+
+
+_PRODUCTS: dict[str, _Product] = {
+    "chlorophyll": _Product(name="chlor_a", units="mg m-3", palette=NEO_CHL_PALETTE,
+                            standard_name="mass_concentration_of_chlorophyll_a_in_sea_water",
+                            long_name="MODIS-Aqua chlorophyll-a concentration",
+                            code="MY1DMM_CHLORA", dataset="neo_chlorophyll"),
+    "cloud_fraction": _Product(name="cloud_fraction", units="1", palette=NEO_CLOUD_PALETTE,
+                               standard_name="cloud_area_fraction",
+                               long_name="MODIS cloud fraction", code="MODAL2_M_CLD_FR",
+                               dataset="neo_cloud_fraction"),
 }
 
 

@@ -103,6 +103,6 @@ def read_pop_velocity(path: PathLike | None = None) -> xr.Dataset:
     res = xr.Dataset(out, coords={"lon": (("j", "i"), lon, {"units": "degrees_east"}),
                                   "lat": (("j", "i"), lat, {"units": "degrees_north"})},
                      attrs={"depth": depth, "provenance": prov})
-    for name in res.data_vars:
-        res[name].attrs["provenance"] = prov
+    for var in res.data_vars:
+        res[var].attrs["provenance"] = prov
     return res

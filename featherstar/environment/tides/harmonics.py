@@ -80,7 +80,8 @@ def prediction_times(start: str | np.datetime64 = THESIS_START, days: float = TH
                          variable="days", fix="pass a positive window and step")
     n = int(round(days * 24.0 / step_hours))
     step = np.timedelta64(int(round(step_hours * 3.6e12)), "ns")
-    return np.datetime64(start, "ns") + step * np.arange(n)
+    # numpy's stubs accept no unit for a datetime64 argument (numpy itself converts it)
+    return np.datetime64(start, "ns") + step * np.arange(n)  # type: ignore[call-overload]
 
 
 def tide_time(times: ArrayLike) -> FloatArray:
@@ -169,7 +170,8 @@ def bounded_depth(depth: ArrayLike | xr.DataArray, min_depth: float = MIN_TIDAL_
         raise InputError(f"min_depth must be >= 0, got {min_depth}", variable="min_depth",
                          fix="pass a depth in m, e.g. 10")
     if isinstance(depth, xr.DataArray):
-        return np.maximum(depth, float(min_depth)).where(depth > 0)
+        # a ufunc of a DataArray is a DataArray (__array_ufunc__); numpy's stubs say ndarray
+        return np.maximum(depth, float(min_depth)).where(depth > 0)  # type: ignore[union-attr]
     d = np.asarray(depth, float)
     with np.errstate(invalid="ignore"):
         return np.where(d > 0, np.maximum(d, float(min_depth)), np.nan)

@@ -6,6 +6,8 @@ See :mod:`featherstar.environment.tides` for the method and conventions.
 from __future__ import annotations
 
 import warnings
+from collections.abc import Mapping
+from typing import Any, cast
 
 import numpy as np
 import xarray as xr
@@ -31,7 +33,9 @@ def _model_transports(model: object) -> tuple[xr.Dataset, xr.Dataset]:
         try:
             with warnings.catch_warnings():  # pyTMD writes its CRS as a PROJ dict
                 warnings.filterwarnings("ignore", "You will likely lose", UserWarning)
-                return model.open_dataset(group="U"), model.open_dataset(group="V")
+                # pyTMD is untyped: the isinstance above cannot narrow *model*
+                return (model.open_dataset(group="U"),  # type: ignore[attr-defined]
+                        model.open_dataset(group="V"))  # type: ignore[attr-defined]
         except (FileNotFoundError, OSError) as exc:
             raise InputError(f"cannot open the tide model files: {exc}",
                              source=getattr(model, "directory", None), variable="U",
@@ -40,9 +44,10 @@ def _model_transports(model: object) -> tuple[xr.Dataset, xr.Dataset]:
         return model[0], model[1]
     getter = model.get if hasattr(model, "get") else None
     if getter is not None:
+        mapping = cast("Mapping[str, Any]", model)  # has .get: a mapping or a DataTree
         for ku, kv in (("U", "V"), ("u", "v")):
-            if ku in model and kv in model:
-                a, b = model[ku], model[kv]
+            if ku in mapping and kv in mapping:
+                a, b = mapping[ku], mapping[kv]
                 a = a.to_dataset() if hasattr(a, "to_dataset") else a
                 b = b.to_dataset() if hasattr(b, "to_dataset") else b
                 return a, b
@@ -69,7 +74,7 @@ def _interp_to_grid(ds: xr.Dataset, grid: xr.Dataset, extrapolate: bool,
 
 def tidal_fields_from_model(model: object, grid: xr.Dataset, *, depth: xr.DataArray | None = None,
                             extrapolate: bool = True,
-                            cutoff: float = 10.0, **kwargs: object) -> xr.Dataset:
+                            cutoff: float = 10.0, **kwargs: Any) -> xr.Dataset:
     """``tidal_speed`` and ``tidal_axis`` on the grid from a tide model (CATS2008).
 
     Parameters
