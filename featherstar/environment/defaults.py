@@ -1,9 +1,10 @@
-"""Settings of the environment build and of its offline default fields.
+"""The physics of the offline default fields of an environment build, and the years parser.
 
-:class:`DemoSettings` holds every parameter of a build — grid, years, the physics of the
-default fields (geostrophy, Ekman layer, COADS ice cover, the parametric climatologies of
-:mod:`.parametric` and the slope current of :mod:`.slope_current`), the tidal window and the
-habitability of P. kerguelensis — with the documented defaults. The ferret-datasets files
+:class:`FieldPhysics` holds the parameters only the default fields read — geostrophy, Ekman
+layer, COADS ice cover, the parametric climatologies of :mod:`.parametric`, the slope current
+of :mod:`.slope_current`, the tidal window, the Suess cap and the coastal boundary — with the
+documented defaults; it is the ``physics`` part of a build's :class:`~.config.BuildConfig`
+(grid, years, sources, habitability and execution). The ferret-datasets files
 the default fields read, and how to install them, are in :mod:`.readers.ferret`
 (:data:`~.readers.ferret.FERRET_DATA`, :data:`~.readers.ferret.FERRET_INSTALL`).
 """
@@ -14,7 +15,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import InputError
-from .grid import DEFAULT_HALF_WIDTH, DEFAULT_RESOLUTION
 from .parametric import (
     ChlorophyllClimatology,
     InterannualVariation,
@@ -24,7 +24,7 @@ from .parametric import (
 from .readers.ferret import FERRET_DATA, FERRET_INSTALL
 from .slope_current import AntarcticSlopeCurrent
 
-__all__ = ["COADS_BLEND", "DemoSettings", "FERRET_DATA", "FERRET_INSTALL", "SHELF_CURRENTS",
+__all__ = ["COADS_BLEND", "FERRET_DATA", "FERRET_INSTALL", "SHELF_CURRENTS", "FieldPhysics",
            "parse_years"]
 
 #: Width (Gaussian sigma) of the blending of the COADS ice cover into the parametric one, m.
@@ -34,15 +34,15 @@ SHELF_CURRENTS = ("parametric", "pop")
 
 
 @dataclass(frozen=True)
-class DemoSettings:
-    """Parameters of the demo build (all have the documented defaults of docs/decisions.md).
+class FieldPhysics:
+    """Physics of the offline default fields (defaults documented in docs/decisions.md).
+
+    The ``physics`` part of a build's :class:`~.config.BuildConfig`: the parameters of the
+    default (offline) fields, and the Suess cap and coastal boundary every build applies;
+    grid, years, sources, habitability and execution are in the config itself.
 
     Attributes
     ----------
-    resolution, half_width : float
-        Grid cell size and centre-to-edge distance, m (801 × 801 cells of 8 322.29 m).
-    years : (int, int)
-        First and last synthetic year.
     reference_pressure : float
         Level of no motion of the geostrophic currents, dbar (1000).
     ekman_coefficient : float
@@ -81,23 +81,17 @@ class DemoSettings:
         :func:`.tides.bounded_depth`).
     suess_cap : bool
         Cap the Suess ratio at 1 (SPEC §8).
-    arm_length, cost_of_living : float, optional
-        Habitability: feeding radius (m) and cost of living (cal d-1); None takes them from
-        the default species preset (P. kerguelensis: 0.142 m, 3.5 cal d-1 → 55.25 cal m-2
-        d-1, :func:`featherstar.morphology.species.default_habitability`).
-    chunk_x : int
-        Columns per dask chunk of the monthly NPP chain.
     coastal_boundary, coastal_width : bool, float
         Remove the onshore component of the surface current next to the coast (no flow into
         land): fully in the first 1.5 cells, then with an e-folding width in m
         (:func:`.currents.coastal_no_normal_flow`; the real build uses the same function).
-    workers : int, optional
-        Threads (default: CPU count).
+
+    Raises
+    ------
+    InputError
+        At construction, for a value out of its range (one line naming the parameter).
     """
 
-    resolution: float = DEFAULT_RESOLUTION
-    half_width: float = DEFAULT_HALF_WIDTH
-    years: tuple = (2003, 2018)
     reference_pressure: float = 1000.0
     ekman_coefficient: float = 0.0127
     ekman_angle: float = 45.0
@@ -117,12 +111,46 @@ class DemoSettings:
     tide_step_hours: float = 1.0
     tide_min_depth: float = 10.0
     suess_cap: bool = True
-    arm_length: float | None = None
-    cost_of_living: float | None = None
-    chunk_x: int = 401
-    workers: int | None = None
     coastal_boundary: bool = True
     coastal_width: float = 25e3
+
+    def __post_init__(self) -> None:
+        from ..validation import check_number
+
+        def put(name: str, value: object) -> None:
+            object.__setattr__(self, name, value)
+
+        for name, low, strict in _PHYSICS_RANGES:
+            put(name, check_number(getattr(self, name), f"physics.{name}", low=low,
+                                   low_open=strict))
+        put("ekman_angle", check_number(self.ekman_angle, "physics.ekman_angle", low=-90.0,
+                                        high=90.0, unit="degrees"))
+        shelf = str(self.shelf_currents).strip().lower()
+        if shelf not in SHELF_CURRENTS:
+            raise InputError(f"unknown shelf-band currents {self.shelf_currents!r}",
+                             variable="physics.shelf_currents",
+                             fix=f"use one of {', '.join(SHELF_CURRENTS)}")
+        put("shelf_currents", shelf)
+        for name in ("suess_cap", "coastal_boundary"):
+            if not isinstance(getattr(self, name), bool):
+                raise InputError(f"must be true or false, got {getattr(self, name)!r}",
+                                 variable=f"physics.{name}")
+        for name, kind in _PHYSICS_PARTS.items():
+            if not isinstance(getattr(self, name), kind):
+                raise InputError(f"must be a {kind.__name__}, got {getattr(self, name)!r}",
+                                 variable=f"physics.{name}")
+
+
+#: The numbers of :class:`FieldPhysics` with their lower bound (and whether it is excluded).
+_PHYSICS_RANGES = (("reference_pressure", 0.0, True), ("ekman_coefficient", 0.0, False),
+                   ("ekman_depth_coefficient", 0.0, False), ("ekman_layer_depth", 0.0, True),
+                   ("ice_ramp", 0.0, True), ("ice_salinity", 0.0, False),
+                   ("tide_days", 0.0, True), ("tide_step_hours", 0.0, True),
+                   ("tide_min_depth", 0.0, True), ("coastal_width", 0.0, True))
+#: The parametric parts of :class:`FieldPhysics` and their classes.
+_PHYSICS_PARTS = {"chlorophyll": ChlorophyllClimatology, "sea_ice": SeaIceClimatology,
+                  "tides": TidalClimatology, "slope_current": AntarcticSlopeCurrent,
+                  "variation": InterannualVariation}
 
 
 def parse_years(text: str | int | tuple[int | str, ...] | list[int | str]) -> tuple[int, int]:

@@ -51,6 +51,7 @@ __all__ = [
     "edge_at_longitudes",
     "ice_cover_from_edge",
     "january_difference",
+    "observed_ice_years",
     "observed_monthly",
     "polynya_mask",
     "read_aspect_table",
@@ -133,6 +134,12 @@ def read_packed_ice_edge(folder: PathLike | None = None) -> xr.DataArray:
         edge = ds["edge_lat"].load()
         edge.attrs.update({k: v for k, v in ds.attrs.items()}, file=str(path))
     return edge
+
+
+def observed_ice_years(folder: PathLike | None = None) -> tuple[int, int]:
+    """First and last year of the packaged NSIDC ice edge (the years the default ice allows)."""
+    edge = read_packed_ice_edge(folder)
+    return int(edge["year"].min()), int(edge["year"].max())
 
 
 def read_aspect_table(folder: PathLike | None = None) -> dict[tuple[str, str], float]:
