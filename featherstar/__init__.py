@@ -14,7 +14,7 @@ none of the science stack)::
     import featherstar as fs
 
     analysis = fs.LocomotionChain().run(fs.load_stroke("default"))
-    env = fs.build_environment(settings=fs.DemoSettings(resolution=100_000.0))
+    env = fs.build_environment(fs.BuildConfig(resolution=100_000.0))
     run = fs.simulate(env, fs.Scenario.from_species(origins=["AS"]))
 """
 
@@ -37,7 +37,7 @@ _FACE = {
     "load_stroke": "locomotion",
     "load_species": "morphology",
     # environment chain (Sec 4.7)
-    "DemoSettings": "environment",
+    "BuildConfig": "environment",
     "build_environment": "environment",
     "environment_info": "environment",
     "open_environment": "environment",
@@ -53,7 +53,7 @@ _FACE = {
 
 __all__ = [
     "AnalysisOptions",
-    "DemoSettings",
+    "BuildConfig",
     "LocomotionChain",
     "Scenario",
     "build_environment",

@@ -1,8 +1,9 @@
 """Southern Ocean environment on the model grid (thesis Sec 4.7, 5.7; SPEC §8).
 
 The public face: the builders (:func:`build_environment` with a per-field
-:class:`EnvironmentSources`, :func:`demo_environment`, :func:`real_environment`; settings
-:class:`DemoSettings`, TOML :func:`load_sources`) and the ENV.nc contract
+:class:`EnvironmentSources`, :func:`demo_environment`, :func:`real_environment`; one
+configuration per build :class:`BuildConfig` with its physics :class:`FieldPhysics`, TOML
+:meth:`BuildConfig.from_toml` / :func:`load_sources`) and the ENV.nc contract
 (:func:`open_environment`, :func:`load_environment`, :func:`validate_environment`,
 :func:`environment_info`, :func:`write_environment`) and the model grid
 (:func:`polar_stereographic_grid`, :data:`GRID_CRS`). Behind it: the grid helpers
@@ -13,6 +14,7 @@ tides), the offline default fields (:mod:`.default_fields`), the real ones
 """
 
 from .builder import build_environment, demo_environment, real_environment
+from .config import BuildConfig
 from .contract import (
     ENV_REQUIRED_VARIABLES,
     environment_info,
@@ -21,15 +23,16 @@ from .contract import (
     validate_environment,
     write_environment,
 )
-from .defaults import DemoSettings
+from .defaults import FieldPhysics
 from .grid import GRID_CRS, polar_stereographic_grid
 from .sources import EnvironmentSources, load_sources
 
 __all__ = [
     "ENV_REQUIRED_VARIABLES",
     "GRID_CRS",
-    "DemoSettings",
+    "BuildConfig",
     "EnvironmentSources",
+    "FieldPhysics",
     "build_environment",
     "demo_environment",
     "environment_info",

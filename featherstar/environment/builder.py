@@ -29,7 +29,8 @@ import xarray as xr
 
 from .. import __version__
 from .._typing import BoolArray, PathLike
-from .defaults import DemoSettings, parse_years
+from .config import BuildConfig
+from .defaults import FieldPhysics
 from .sources import EnvironmentSources
 
 if TYPE_CHECKING:
@@ -65,79 +66,74 @@ _YEARS_NOTE = ("years: the observed sea ice of each year (NSIDC-0051); the chlor
                "years modulated by the Antarctic Circumpolar Wave")
 
 
-def build_environment(sources: EnvironmentSources | None = None,
-                      settings: DemoSettings | None = None, *,
-                      bottom_currents: str | None = None) -> xr.Dataset:
-    """ENV.nc with each field from the source *sources* names for it.
+def build_environment(config: BuildConfig | None = None) -> xr.Dataset:
+    """ENV.nc of the build *config* describes, each field from the source it names.
 
     Parameters
     ----------
-    sources : EnvironmentSources, optional
-        Per field ``"default"`` or a real dataset, and the data / ferret folders (default:
-        every field default, the demo).
-    settings : DemoSettings, optional
-        Grid, years, the physics of the default fields, the tidal window and the habitability.
-    bottom_currents : {"glorys"}, optional
-        Add ``bottom_current_x/y``, the current of the swimmers' layer, from that reanalysis
-        in the data directory, averaged over the build's years
-        (:func:`.bottom_currents.add_bottom_currents`); None: no bottom layer (swimmers then
-        use the surface current, as in the thesis).
+    config : BuildConfig, optional
+        Grid, years, the source of each field and the data folders, the optional bottom
+        layer, the physics of the default fields, the habitability and the execution
+        (default: every field default, the demo; :meth:`BuildConfig.resolve` merges a
+        preset, a TOML file and explicit arguments).
 
     Returns
     -------
     xarray.Dataset
         ENV.nc (:func:`assemble_environment`); global ``source`` (``demo``, ``real`` or
         ``mixed``) and ``field_sources``; each variable's ``provenance`` names its inputs (the
-        parametric ones carry ``synthetic``).
+        parametric ones carry ``synthetic``). With ``config.bottom_currents``, also
+        ``bottom_current_x/y`` (:func:`.bottom_currents.add_bottom_currents`, averaged over
+        the build's years).
 
     Raises
     ------
     InputError
-        Before any work: every missing real file of the fields asked for, with how to get
-        each dataset, and every missing ferret file with the apt command.
+        Before any work: a build that would not fit in memory
+        (:meth:`BuildConfig.check_memory`), every missing real file of the fields asked for,
+        with how to get each dataset, and every missing ferret file with the apt command.
     """
     from .default_fields import demo_inputs, monthly_time
     from .grid import polar_stereographic_grid
     from .real_fields import real_bathymetry
 
-    sources = sources or EnvironmentSources()
-    settings = settings or DemoSettings()
-    first, last = parse_years(settings.years)
-    settings = dataclasses.replace(settings, years=(first, last))
+    config = config or BuildConfig()
+    if not isinstance(config, BuildConfig):
+        from ..errors import InputError
+
+        raise InputError(f"expected a BuildConfig, got {type(config).__name__}",
+                         variable="config", fix="pass BuildConfig(...) or "
+                         "BuildConfig.resolve(source, config_file, **settings)")
+    config.check_memory()
+    sources, physics = config.sources, config.physics
+    first, last = config.years
     default = sources.default_fields
     files, data_dir = _input_files(sources, (first, last))
     bottom_files = None
-    if bottom_currents is not None:  # checked before any work
-        from .bottom_currents import BOTTOM_SOURCES, glorys_files
+    if config.bottom_currents is not None:  # checked before any work
+        from .bottom_currents import glorys_files
 
-        if str(bottom_currents).strip().lower() not in BOTTOM_SOURCES:
-            from ..errors import InputError
-
-            raise InputError(f"unknown bottom-current source {bottom_currents!r}",
-                             variable="--bottom-currents",
-                             fix=f"use one of {', '.join(BOTTOM_SOURCES)}")
         bottom_files = glorys_files(sources.data_dir)
 
-    grid = polar_stereographic_grid(settings.resolution, settings.half_width)
+    grid = polar_stereographic_grid(config.resolution, config.half_width)
     time = monthly_time(first, last)
     depth = real_bathymetry(files, grid) if sources.is_real("bathymetry") else None
     inputs = None
     if default:
-        inputs = demo_inputs(settings, sources.ferret_dir, fields=default, depth=depth,
+        inputs = demo_inputs(config, sources.ferret_dir, fields=default, depth=depth,
                              parametric=sources.parametric_fields)
         if depth is None:
             depth = inputs["depth"]
-    chl, cloud, thickness, cover = _monthly_fields(sources, files, inputs, settings, grid, time,
-                                                   depth)
-    currents, ice_drift = _surface_currents(sources, files, inputs, settings, grid)
-    tides = _tides(sources, files, inputs, settings, grid, depth)
+    chl, cloud, thickness, cover = _monthly_fields(config, files, inputs, grid, time, depth)
+    currents, ice_drift = _surface_currents(sources, files, inputs, physics, grid)
+    tides = _tides(config, files, inputs, grid, depth)
 
     attrs = _build_attrs(sources, (first, last), data_dir)
     env = assemble_environment(
         grid, depth, chl, cloud, thickness, currents, tides, ice_drift=ice_drift,
-        ice_cover=cover, arm_length=settings.arm_length, cost_of_living=settings.cost_of_living,
-        suess_cap=settings.suess_cap, workers=settings.workers,
-        coastal_boundary=settings.coastal_boundary, coastal_width=settings.coastal_width,
+        ice_cover=cover, arm_length=config.arm_length, cost_of_living=config.cost_of_living,
+        suess_cap=physics.suess_cap, workers=config.workers,
+        coastal_boundary=physics.coastal_boundary, coastal_width=physics.coastal_width,
         attrs=attrs)
     if not sources.is_real("currents"):
         env["geostrophic_valid"] = inputs["geostrophic_valid"] & env["ocean"]
@@ -146,9 +142,10 @@ def build_environment(sources: EnvironmentSources | None = None,
     if bottom_files is not None:
         from .bottom_currents import add_bottom_currents
 
-        env = add_bottom_currents(env, bottom_currents, files=bottom_files, years=(first, last),
-                                  coastal_boundary=settings.coastal_boundary,
-                                  coastal_width=settings.coastal_width)
+        env = add_bottom_currents(env, config.bottom_currents, files=bottom_files,
+                                  years=(first, last),
+                                  coastal_boundary=physics.coastal_boundary,
+                                  coastal_width=physics.coastal_width)
     return env
 
 
@@ -178,9 +175,8 @@ def _input_files(sources: EnvironmentSources,
     return files, data_dir
 
 
-def _monthly_fields(sources: EnvironmentSources, files: dict, inputs: xr.Dataset | None,
-                    settings: DemoSettings, grid: xr.Dataset, time: pd.DatetimeIndex,
-                    depth: xr.DataArray
+def _monthly_fields(config: BuildConfig, files: dict, inputs: xr.Dataset | None,
+                    grid: xr.Dataset, time: pd.DatetimeIndex, depth: xr.DataArray
                     ) -> tuple[xr.DataArray | None, xr.DataArray | None,
                                xr.DataArray | None, xr.DataArray | None]:
     """Monthly chlorophyll, cloud fraction, ice thickness and ice cover, each from its source.
@@ -193,9 +189,10 @@ def _monthly_fields(sources: EnvironmentSources, files: dict, inputs: xr.Dataset
     from .observed import observed_monthly
     from .real_fields import real_ice_thickness, real_monthly
 
+    sources = config.sources
     chl = cloud = thickness = cover = None
     if inputs is not None:
-        p_chl, cloud, p_thick, p_cover = default_monthly(inputs, settings)
+        p_chl, cloud, p_thick, p_cover = default_monthly(inputs, config)
         if sources.is_parametric("ice"):
             thickness, cover = p_thick, p_cover
         if sources.is_parametric("chlorophyll"):
@@ -203,7 +200,7 @@ def _monthly_fields(sources: EnvironmentSources, files: dict, inputs: xr.Dataset
     observed = [f for f in ("chlorophyll", "ice") if getattr(sources, f) == "default"]
     if observed:
         ocean = depth.notnull() & (depth > 0)
-        obs = observed_monthly(grid, ocean, time, chunk_x=settings.chunk_x,
+        obs = observed_monthly(grid, ocean, time, chunk_x=config.chunk_x,
                                ice="ice" in observed, chlorophyll="chlorophyll" in observed,
                                ice_cover=cover)
         if "ice" in observed:
@@ -220,7 +217,7 @@ def _monthly_fields(sources: EnvironmentSources, files: dict, inputs: xr.Dataset
 
 
 def _surface_currents(sources: EnvironmentSources, files: dict, inputs: xr.Dataset | None,
-                      settings: DemoSettings, grid: xr.Dataset
+                      physics: FieldPhysics, grid: xr.Dataset
                       ) -> tuple[xr.Dataset, xr.Dataset | None]:
     """Monthly surface currents and, with the real currents, the ice drift of their gaps."""
     from .default_fields import default_currents
@@ -228,24 +225,25 @@ def _surface_currents(sources: EnvironmentSources, files: dict, inputs: xr.Datas
 
     if sources.is_real("currents"):
         return real_currents(files, grid)
-    return default_currents(inputs, settings.slope_current, settings.shelf_currents,
-                            settings.pop_file), None
+    return default_currents(inputs, physics.slope_current, physics.shelf_currents,
+                            physics.pop_file), None
 
 
-def _tides(sources: EnvironmentSources, files: dict, inputs: xr.Dataset | None,
-           settings: DemoSettings, grid: xr.Dataset, depth: xr.DataArray) -> xr.Dataset:
-    """Tidal fields over the prediction window of *settings*, real or parametric."""
+def _tides(config: BuildConfig, files: dict, inputs: xr.Dataset | None, grid: xr.Dataset,
+           depth: xr.DataArray) -> xr.Dataset:
+    """Tidal fields over the prediction window of *config*, real or parametric."""
     from .default_fields import default_tide_transports
     from .real_fields import real_tides
     from .tides import prediction_times, tidal_fields
 
-    times = prediction_times(settings.tide_start, settings.tide_days, settings.tide_step_hours)
-    if sources.is_real("tides"):
-        return real_tides(files, grid, depth, workers=settings.workers, times=times,
-                          min_depth=settings.tide_min_depth)
-    tu, tv, _ = default_tide_transports(inputs, settings)
+    physics = config.physics
+    times = prediction_times(physics.tide_start, physics.tide_days, physics.tide_step_hours)
+    if config.sources.is_real("tides"):
+        return real_tides(files, grid, depth, workers=config.workers, times=times,
+                          min_depth=physics.tide_min_depth)
+    tu, tv, _ = default_tide_transports(inputs, physics)
     return tidal_fields(tu, tv, depth, times=times, convergence=inputs,
-                        workers=settings.workers, min_depth=settings.tide_min_depth)
+                        workers=config.workers, min_depth=physics.tide_min_depth)
 
 
 def _build_attrs(sources: EnvironmentSources, years: tuple[int, int],
@@ -275,14 +273,15 @@ def _build_attrs(sources: EnvironmentSources, years: tuple[int, int],
     return attrs
 
 
-def demo_environment(settings: DemoSettings | None = None,
+def demo_environment(config: BuildConfig | None = None,
                      folder: PathLike | None = None) -> xr.Dataset:
     """The default environment (:mod:`.observed`, :mod:`.default_fields`; docs/decisions.md).
 
     Parameters
     ----------
-    settings : DemoSettings, optional
-        Resolution, years and the parameters of the climatologies.
+    config : BuildConfig, optional
+        Resolution, years and the parameters of the climatologies; its sources are replaced
+        by every field default.
     folder : str or Path, optional
         Folder of the ferret-datasets files; default :data:`.readers.ferret.FERRET_DATA`.
 
@@ -298,7 +297,9 @@ def demo_environment(settings: DemoSettings | None = None,
     InputError
         When a ferret file is missing (naming it and the apt command) or unreadable.
     """
-    return build_environment(EnvironmentSources(ferret_dir=folder), settings)
+    config = config or BuildConfig()
+    return build_environment(dataclasses.replace(
+        config, sources=EnvironmentSources(ferret_dir=folder), bottom_currents=None))
 
 
 def real_environment(data_dir: PathLike, years: str | tuple[int, int] = (2003, 2018),
@@ -321,13 +322,11 @@ def real_environment(data_dir: PathLike, years: str | tuple[int, int] = (2003, 2
     InputError
         Naming every missing file and how to get it (before any work is done).
     """
-    base = DemoSettings()
-    settings = dataclasses.replace(
-        base, years=years, resolution=base.resolution if resolution is None else resolution,
-        half_width=base.half_width if half_width is None else half_width,
-        arm_length=arm_length, cost_of_living=cost_of_living, suess_cap=suess_cap,
-        workers=workers)
-    return build_environment(EnvironmentSources.preset("real", data_dir=data_dir), settings)
+    config = BuildConfig.resolve("real", data_dir=data_dir, years=years, resolution=resolution,
+                                 half_width=half_width, arm_length=arm_length,
+                                 cost_of_living=cost_of_living, suess_cap=suess_cap,
+                                 workers=workers)
+    return build_environment(config)
 
 
 # ---------------------------------------------------------------------------------------------

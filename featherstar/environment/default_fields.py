@@ -49,8 +49,9 @@ import xarray as xr
 from .. import __version__
 from .._typing import FloatArray, PathLike
 from ..errors import InputError
+from .config import BuildConfig
 from .currents import ekman_layer_mean_drift, geostrophic_surface_current
-from .defaults import COADS_BLEND, SHELF_CURRENTS, DemoSettings
+from .defaults import COADS_BLEND, SHELF_CURRENTS, FieldPhysics
 from .grid import polar_stereographic_grid, provenance, rotate_from_grid
 from .parametric import SYNTHETIC_TAG
 from .readers.ferret import (
@@ -108,7 +109,7 @@ def _prov(source: str, processing: str, synthetic: bool = False) -> str:
     return provenance(source, f"featherstar {__version__}", what + processing)
 
 
-def demo_inputs(settings: DemoSettings | None = None, folder: PathLike | None = None, *,
+def demo_inputs(config: BuildConfig | None = None, folder: PathLike | None = None, *,
                 fields: Iterable[str] = tuple(DEFAULT_FIELD_FILES),
                 depth: xr.DataArray | None = None,
                 parametric: Iterable[str] = ()) -> xr.Dataset:
@@ -116,8 +117,9 @@ def demo_inputs(settings: DemoSettings | None = None, folder: PathLike | None = 
 
     Parameters
     ----------
-    settings : DemoSettings, optional
-        Grid and physical parameters.
+    config : BuildConfig, optional
+        Grid and physical parameters (:class:`.config.BuildConfig`; its sources are not
+        read: the folder and the fields are the arguments below).
     folder : str or Path, optional
         Folder of the ferret-datasets files (default :data:`.readers.ferret.FERRET_DATA`).
     fields : iterable of str, optional
@@ -145,14 +147,15 @@ def demo_inputs(settings: DemoSettings | None = None, folder: PathLike | None = 
     InputError
         When a ferret file is missing (with the apt command) or unreadable.
     """
-    settings = settings or DemoSettings()
+    config = config or BuildConfig()
+    physics = config.physics
     fields = tuple(fields)
     unknown = sorted(set(fields) - set(DEFAULT_FIELD_FILES))
     if unknown:
         raise InputError(f"unknown default field(s) {', '.join(unknown)}", variable="fields",
                          fix=f"use some of {', '.join(DEFAULT_FIELD_FILES)}")
     parametric = tuple(parametric)
-    grid = polar_stereographic_grid(settings.resolution, settings.half_width)
+    grid = polar_stereographic_grid(config.resolution, config.half_width)
     keys = offline_files(fields, parametric)
     paths = ferret_paths(folder, keys)
     ds = grid.copy()
@@ -170,11 +173,11 @@ def demo_inputs(settings: DemoSettings | None = None, folder: PathLike | None = 
                                            "provenance": depth.attrs.get("provenance", "")})
     if "currents" in fields:
         ds = ds.merge(default_geostrophy_ekman(grid, paths["levitus"], paths["winds"],
-                                               settings))
+                                               physics))
     if "clouds" in fields:
         ds = ds.merge(default_clouds(grid, paths["clouds"]))
     if parametric:
-        ds = ds.merge(default_coads_cover(grid, paths["coads"], settings))
+        ds = ds.merge(default_coads_cover(grid, paths["coads"], physics))
     ds.attrs = dict(grid.attrs)
     return ds
 
@@ -218,12 +221,12 @@ def default_bathymetry(grid: xr.Dataset, path: Path) -> xr.Dataset:
 
 
 def default_geostrophy_ekman(grid: xr.Dataset, levitus_path: Path, winds_path: Path,
-                             settings: DemoSettings) -> xr.Dataset:
+                             physics: FieldPhysics) -> xr.Dataset:
     """Levitus geostrophy (y, x) and the 0–30 m Ekman drift of the FNOC winds (month, y, x)."""
     from .readers import regrid_to
 
     lev = read_ferret(levitus_path, "levitus")
-    ug, vg, info = geostrophic_surface_current(lev, settings.reference_pressure,
+    ug, vg, info = geostrophic_surface_current(lev, physics.reference_pressure,
                                                source=levitus_path)
     geo = [regrid_to(ferret_geographic(a, info["lat"], info["lon"], n, {}), grid, "bilinear")
            for a, n in ((ug, "u"), (vg, "v"))]
@@ -231,10 +234,10 @@ def default_geostrophy_ekman(grid: xr.Dataset, levitus_path: Path, winds_path: P
     wind = read_ferret(winds_path, "winds")
     uw, vw, wlat, wlon = monthly_winds(wind, source=winds_path)
     ue, ve = ekman_layer_mean_drift(uw, vw, wlat[None, :, None],
-                                    layer_depth=settings.ekman_layer_depth,
-                                    coefficient=settings.ekman_coefficient,
-                                    depth_coefficient=settings.ekman_depth_coefficient,
-                                    angle=settings.ekman_angle)
+                                    layer_depth=physics.ekman_layer_depth,
+                                    coefficient=physics.ekman_coefficient,
+                                    depth_coefficient=physics.ekman_depth_coefficient,
+                                    angle=physics.ekman_angle)
     ek = [regrid_to(ferret_geographic(a, wlat, wlon, n, {}, lead=("month", _MONTH)), grid,
                     "bilinear") for a, n in ((ue, "u"), (ve, "v"))]
     dims, dims3 = ("y", "x"), ("month", "y", "x")
@@ -255,16 +258,16 @@ def default_geostrophy_ekman(grid: xr.Dataset, levitus_path: Path, winds_path: P
         "provenance": lprov})
     wprov = _prov(f"FNOC monthly winds 1982-1992 ({_FERRET} {winds_path.name})",
                   f"12 calendar-month means; Ekman spiral (surface drift "
-                  f"{settings.ekman_coefficient}*W/sqrt(sin|lat|) at {settings.ekman_angle} deg "
-                  f"to the left of the wind, Ekman depth {settings.ekman_depth_coefficient}*W/"
+                  f"{physics.ekman_coefficient}*W/sqrt(sin|lat|) at {physics.ekman_angle} deg "
+                  f"to the left of the wind, Ekman depth {physics.ekman_depth_coefficient}*W/"
                   f"sqrt(sin|lat|); Ekman 1905; Pond & Pickard 1983) averaged over the top "
-                  f"{settings.ekman_layer_depth:g} m as OSCAR's surface current (Bonjean & "
+                  f"{physics.ekman_layer_depth:g} m as OSCAR's surface current (Bonjean & "
                   "Lagerloef 2002); bilinear")
     for name, arr in (("u_ekman", ek[0]), ("v_ekman", ek[1])):
         comp = "eastward" if name.startswith("u") else "northward"
         ds[name] = (dims3, np.asarray(arr.values, float), {
             "long_name": f"{comp} Ekman drift, mean over the top "
-                         f"{settings.ekman_layer_depth:g} m", "units": "m s-1",
+                         f"{physics.ekman_layer_depth:g} m", "units": "m s-1",
             "provenance": wprov})
     return ds
 
@@ -286,7 +289,7 @@ def default_clouds(grid: xr.Dataset, path: Path) -> xr.Dataset:
         coords={"y": grid["y"].values, "x": grid["x"].values, "month": _MONTH})
 
 
-def default_coads_cover(grid: xr.Dataset, path: Path, settings: DemoSettings) -> xr.Dataset:
+def default_coads_cover(grid: xr.Dataset, path: Path, physics: FieldPhysics) -> xr.Dataset:
     """``coads_ice_cover`` (month, y, x) where COADS has freezing SST, smoothed.
 
     With its weight ``coads_weight`` (month, y, x) against the parametric cover.
@@ -294,8 +297,8 @@ def default_coads_cover(grid: xr.Dataset, path: Path, settings: DemoSettings) ->
     from .readers import regrid_to
 
     coads = read_ferret(path, "coads")
-    cov, ilat, ilon, t_freeze = coads_ice_cover(coads, ramp=settings.ice_ramp,
-                                                salinity=settings.ice_salinity, source=path)
+    cov, ilat, ilon, t_freeze = coads_ice_cover(coads, ramp=physics.ice_ramp,
+                                                salinity=physics.ice_salinity, source=path)
     cover = regrid_to(ferret_geographic(cov, ilat, ilon, "cover", {}, lead=("month", _MONTH)),
                       grid, "bilinear")
     cover, weight = _blend_weights(np.asarray(cover.values, float),
@@ -303,8 +306,8 @@ def default_coads_cover(grid: xr.Dataset, path: Path, settings: DemoSettings) ->
     dims3 = ("month", "y", "x")
     cprov = _prov(
         f"COADS monthly SST climatology (Woodruff et al. 1987; {_FERRET} {path.name})",
-        f"cover = clip((T_f + {settings.ice_ramp} K - SST)/{settings.ice_ramp} K, 0, 1), "
-        f"T_f = {t_freeze:.2f} degC (gsw.t_freezing, SA {settings.ice_salinity}); bilinear; "
+        f"cover = clip((T_f + {physics.ice_ramp} K - SST)/{physics.ice_ramp} K, 0, 1), "
+        f"T_f = {t_freeze:.2f} degC (gsw.t_freezing, SA {physics.ice_salinity}); bilinear; "
         f"normalised Gaussian smoothing (sigma {COADS_BLEND / 1e3:.0f} km) of the cells with "
         "SST")
     return xr.Dataset({
@@ -361,12 +364,12 @@ def coast_distance(inputs: xr.Dataset) -> np.ndarray:
     return coast_distance_of(inputs["ocean"].values, abs(x[1] - x[0]))
 
 
-def default_monthly(inputs: xr.Dataset, settings: DemoSettings
+def default_monthly(inputs: xr.Dataset, config: BuildConfig
                     ) -> tuple[xr.DataArray | None, xr.DataArray | None,
                                xr.DataArray | None, xr.DataArray | None]:
     """Lazy (time, y, x) chlorophyll, cloud fraction, ice thickness and ice cover.
 
-    The months are those of the synthetic years of *settings*.
+    The months are those of the years of *config* (a :class:`.config.BuildConfig`).
 
     Returns
     -------
@@ -376,10 +379,11 @@ def default_monthly(inputs: xr.Dataset, settings: DemoSettings
     """
     import dask.array as da
 
-    first, last = settings.years
+    physics = config.physics
+    first, last = config.years
     time = monthly_time(first, last)
     ny, nx = inputs.sizes["y"], inputs.sizes["x"]
-    cx = min(settings.chunk_x, nx)
+    cx = min(config.chunk_x, nx)
     chunks2 = (ny, cx)
     chunks3 = (12, ny, cx)
     t = (time.month.values - 0.5)[:, None, None]
@@ -391,8 +395,8 @@ def default_monthly(inputs: xr.Dataset, settings: DemoSettings
     ocean = da.from_array(np.asarray(inputs["ocean"].values), chunks=chunks2)[None]
     t = da.from_array(np.broadcast_to(t, (time.size, 1, 1)), chunks=(12, 1, 1))
     year = da.from_array(np.broadcast_to(year, (time.size, 1, 1)), chunks=(12, 1, 1))
-    var = settings.variation
-    ice = settings.sea_ice
+    var = physics.variation
+    ice = physics.sea_ice
     coords = {"time": time, "y": inputs["y"].values, "x": inputs["x"].values}
     dims = ("time", "y", "x")
 
@@ -411,14 +415,14 @@ def default_monthly(inputs: xr.Dataset, settings: DemoSettings
         cover = weight * coads + (1.0 - weight) * cover_param
         cover = da.where(ocean, cover, 0.0)
         thickness = cover * ice.thickness(t, lon, lat)
-        chl = settings.chlorophyll(t, depth, lon, year, var)
+        chl = physics.chlorophyll(t, depth, lon, year, var)
         chl = da.where(ocean & (cover < 0.5), chl, np.nan)
         vprov = (f"years {first}-{last} modulated by the Antarctic Circumpolar Wave (White & "
                  f"Peterson 1996): {var}")
         chl_a = arr(chl, "chl_sat", {
             "long_name": "surface chlorophyll-a", "units": "mg m-3",
             "provenance": _prov("featherstar.environment.parametric.ChlorophyllClimatology",
-                                f"{settings.chlorophyll}; NaN on land and under ice (cover >= 0.5)"
+                                f"{physics.chlorophyll}; NaN on land and under ice (cover >= 0.5)"
                                 f"; {vprov}", synthetic=True)})
         cover_a = arr(cover, "ice_cover", {
             "long_name": "sea-ice cover", "units": "1",
@@ -559,10 +563,10 @@ def default_currents(inputs: xr.Dataset,
     return ds.drop_vars([c for c in ("lon", "lat", "month") if c in ds.coords])
 
 
-def default_tide_transports(inputs: xr.Dataset, settings: DemoSettings
+def default_tide_transports(inputs: xr.Dataset, physics: FieldPhysics
                             ) -> tuple[xr.Dataset, xr.Dataset, str]:
     """Parametric transports (east/north, pyTMD layout) of :class:`TidalClimatology`."""
-    tc = settings.tides
+    tc = physics.tides
     depth = np.asarray(inputs["depth"].values, float)
     gamma = np.asarray(inputs["grid_convergence"].values, float)
     axis = tc.axis(depth, float(inputs.attrs["resolution"]), gamma)
