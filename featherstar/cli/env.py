@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Annotated
 
@@ -103,24 +102,6 @@ def _check_values(ds: object, path: Path) -> None:
 # --------------------------------------------------------------------------------------------
 # env build
 # --------------------------------------------------------------------------------------------
-#: Width of the thesis grid (801 cells of 8322.29 m), m; the builders cover this square.
-_BUILD_WIDTH = 801 * 8322.29
-
-
-def _check_build_size(resolution: float, first_last: tuple[int, int]) -> None:
-    """Refuse a build whose grid would not fit in memory (estimate in the message)."""
-    from ..validation import check_memory, check_number
-
-    resolution = check_number(resolution, "resolution", source="--resolution", low=0.0,
-                              low_open=True, unit="m", fix="pass e.g. --resolution 8322.29")
-    cells = (_BUILD_WIDTH / resolution) ** 2
-    years = max(int(first_last[1]) - int(first_last[0]) + 1, 1)
-    # ~60 float64 maps plus the per-year and per-month working stacks of the builders
-    check_memory(cells * 8.0 * (60 + 2 * years + 24),
-                 f"a {math.sqrt(cells):.0f} x {math.sqrt(cells):.0f} grid over {years} years",
-                 variable="--resolution", fix="choose a coarser --resolution, e.g. 8322.29")
-
-
 def _field_option(field: str, examples: str) -> OptionInfo:
     from ..environment.sources import PARAMETRIC_FIELDS
 
@@ -140,8 +121,9 @@ def build(
         "fields) or real (the thesis datasets in --data-dir); mixed: demo with the per-field "
         "choices below.")] = "demo",
     config: Annotated[Path | None, typer.Option(
-        "--config", help="TOML with [sources] per field and data_dir / ferret_dir (see "
-        "docs/decisions.md, Environment).")] = None,
+        "--config", help="TOML build configuration: grid, years, [sources] per field, data_dir / "
+        "ferret_dir, [physics], [habitability], [execution] (featherstar.environment.config)"
+        "; the options given here override it.")] = None,
     bathymetry: Annotated[str | None, _field_option("bathymetry", "ibcso, gebco")] = None,
     chlorophyll: Annotated[str | None, _field_option("chlorophyll", "modis")] = None,
     clouds: Annotated[str | None, _field_option("clouds", "ncep")] = None,
@@ -162,11 +144,12 @@ def build(
     ferret_dir: Annotated[Path | None, typer.Option(
         "--ferret-dir", help="The ferret-datasets folder of the default fields (default "
         "/usr/share/ferret-vis/data).")] = None,
-    years: Annotated[str, typer.Option(
-        "--years", help="First-last year (default fields: synthetic years).")] = "2003-2018",
-    resolution: Annotated[float, typer.Option(
-        "--resolution", help="Cell size, m (8322.29 gives the thesis's 801 x 801).")
-    ] = 8322.29,
+    years: Annotated[str | None, typer.Option(
+        "--years", help="First-last year (default 2003-2018, or the --config file's).")
+    ] = None,
+    resolution: Annotated[float | None, typer.Option(
+        "--resolution", help="Cell size, m (default 8322.29: the thesis's 801 x 801, or "
+        "the --config file's).")] = None,
     bottom_currents: Annotated[str | None, typer.Option(
         "--bottom-currents", help="Add the swimmers' bottom layer (bottom_current_x/y): "
         "glorys (CMEMS GLORYS12V1 monthly uo/vo in --data-dir, deepest valid level, mean "
@@ -174,16 +157,15 @@ def build(
         "current, as in the thesis).")] = None,
 ) -> None:
     """Build the environment (ENV.nc) of the dispersal model, each field default or real."""
-    import dataclasses
     import time
 
     from ..environment.builder import build_environment
+    from ..environment.config import BuildConfig
     from ..environment.contract import environment_info, write_environment
-    from ..environment.defaults import SHELF_CURRENTS, DemoSettings, parse_years
-    from ..environment.sources import EnvironmentSources, load_sources
+    from ..environment.defaults import SHELF_CURRENTS
     from ..io import Outputs
 
-    if currents is not None and currents.strip().lower() in SHELF_CURRENTS:
+    if currents is not None and currents.strip().lower() in SHELF_CURRENTS:  # the old meaning
         if shelf_currents is not None:
             raise InputError(f"--currents {currents} and --shelf-currents {shelf_currents}",
                              source="--currents", fix="give the shelf band once")
@@ -193,37 +175,23 @@ def build(
     for name, value in chosen.items():
         if value is not None:
             _check_choice(name, value)
-    sources = EnvironmentSources.preset(source)
-    if config is not None:
-        sources = load_sources(config, base=sources)
-    sources = dataclasses.replace(sources, **{k: v for k, v in chosen.items() if v is not None})
-    if shelf_currents not in (None, "parametric") and sources.is_real("currents"):
-        raise InputError(f"--shelf-currents {shelf_currents} applies to the default currents "
-                         "only", source="--shelf-currents",
-                         fix="the real currents are OSCAR everywhere")
-    if sources.kind == "demo" and bottom_currents is None:
-        ferret = ferret_dir or data_dir or sources.ferret_dir
-        sources = dataclasses.replace(sources, ferret_dir=ferret)
-    else:
-        sources = dataclasses.replace(sources, data_dir=data_dir or sources.data_dir,
-                                      ferret_dir=ferret_dir or sources.ferret_dir)
-    first_last = parse_years(years)
-    _check_build_size(resolution, first_last)
-    settings = DemoSettings(resolution=resolution, years=first_last)
-    if shelf_currents is not None:
-        settings = dataclasses.replace(settings, shelf_currents=shelf_currents)
+    cfg = BuildConfig.resolve(source, config, **chosen, years=years, resolution=resolution,
+                              shelf_currents=shelf_currents, data_dir=data_dir,
+                              ferret_dir=ferret_dir, bottom_currents=bottom_currents)
+    cfg.check_memory()
     outs = Outputs({"--data-dir": data_dir, "--ferret-dir": ferret_dir, "--config": config})
     outs.file(out, "--out", suffixes=NETCDF)
     t0 = time.perf_counter()
     with outs:
-        env = build_environment(sources, settings, bottom_currents=bottom_currents)
+        env = build_environment(cfg)
         write_environment(env, out)
     summary = environment_info(env)
+    sources, (first, last) = cfg.sources, cfg.years
     label = sources.kind if sources.kind != "mixed" else "mixed: " + ", ".join(
         f"{f} {getattr(sources, f)}" for f in sources.real_fields)
     console.print(
         f"wrote {out}: {summary['shape'][0]} x {summary['shape'][1]} cells of "
-        f"{summary['resolution']:.1f} m ({label}, years {first_last[0]}-{first_last[1]}) in "
+        f"{summary['resolution']:.1f} m ({label}, years {first}-{last}) in "
         f"{time.perf_counter() - t0:.1f} s; habitable share {summary['habitable_share']:.3f} "
         f"(south of 60 S {summary['habitable_share_south_of_60']:.3f}), mean NPP "
         f"{summary['mean_npp']:.3f} g_C m-2 d-1", highlight=False)

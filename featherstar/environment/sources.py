@@ -99,6 +99,10 @@ class EnvironmentSources:
     def __post_init__(self) -> None:
         for f in FIELDS:
             object.__setattr__(self, f, _choice(f, getattr(self, f)))
+        for key in ("data_dir", "ferret_dir"):  # one type, so a config's round trip is equal
+            value = getattr(self, key)
+            if value is not None:
+                object.__setattr__(self, key, Path(value).expanduser())
 
     @classmethod
     def preset(cls, source: str = "demo", **changes: str | Path | None) -> EnvironmentSources:
@@ -151,6 +155,10 @@ class EnvironmentSources:
 def load_sources(path: PathLike, base: EnvironmentSources | None = None) -> EnvironmentSources:
     """:class:`EnvironmentSources` from a TOML file (layout in the module docstring).
 
+    The file is read as a whole build configuration
+    (:meth:`.config.BuildConfig.from_toml`: the layout above is a subset of it), and its
+    sources returned.
+
     Parameters
     ----------
     path : str or Path
@@ -164,15 +172,7 @@ def load_sources(path: PathLike, base: EnvironmentSources | None = None) -> Envi
         Naming the file and key: unknown keys (with the closest known one), values that are
         not strings, unknown sources.
     """
-    from ..validation import Text, check_table, read_toml
+    from .config import BuildConfig
 
-    path = Path(path)
-    data = read_toml(path, what="environment sources")
-    check_table(data, {"data_dir": Text(), "ferret_dir": Text(),
-                       "sources": {f: Text() for f in FIELDS}}, source=path)
-    table = data.get("sources", {})
-    chosen = {f: _choice(f, table[f], source=path) for f in FIELDS if f in table}
-    for key in ("data_dir", "ferret_dir"):
-        if key in data:
-            chosen[key] = Path(data[key]).expanduser()
-    return replace(base or EnvironmentSources(), **chosen)
+    start = BuildConfig(sources=base or EnvironmentSources(), years=(2003, 2003))
+    return BuildConfig.from_toml(path, base=start).sources
