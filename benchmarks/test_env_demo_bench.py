@@ -13,7 +13,8 @@ import time
 import numpy as np
 import pytest
 
-from featherstar.environment import builder, defaults
+from featherstar.environment import builder
+from featherstar.environment.config import BuildConfig
 from featherstar.environment.contract import environment_info, write_environment
 from featherstar.environment.readers import ferret
 
@@ -21,7 +22,7 @@ HAVE_FERRET = all((ferret.FERRET_DATA / f).is_file() for f in ferret.FERRET_FILE
 
 
 def _build_and_write(path):
-    env = builder.demo_environment(defaults.DemoSettings(workers=2))
+    env = builder.demo_environment(BuildConfig(workers=2))
     write_environment(env, path)
     return env
 

@@ -131,9 +131,10 @@ def test_thesis_scenarios_years_sweep(benchmark, tmp_path):
     """The 15 thesis scenarios with ``env_year = "each"`` against the same 15 on the
     best-year map, both through the 2-worker ensemble on the default environment (at
     ``FEATHERSTAR_BENCH_RESOLUTION``; 801 x 801 by default)."""
-    from featherstar.environment.builder import DemoSettings, demo_environment
+    from featherstar.environment.builder import demo_environment
+    from featherstar.environment.config import BuildConfig
 
-    env = demo_environment(DemoSettings(resolution=RESOLUTION))
+    env = demo_environment(BuildConfig(resolution=RESOLUTION))
     base = load_scenarios(thesis_scenarios_path())
     _, single = _timed_ensemble(benchmark, env, base, tmp_path / "single")
     sweep = [s.replace(env_year="each") for s in base]

@@ -203,11 +203,11 @@ def run_demo(out: PathLike, *, environment: bool = True, dispersal: bool = True,
 def _demo_environment(out: Path, resolution: float | None,
                       console: Console) -> tuple[xr.Dataset, dict, list[Path]]:
     from ..environment.builder import demo_environment
+    from ..environment.config import BuildConfig
     from ..environment.contract import environment_info, write_environment
-    from ..environment.defaults import DemoSettings
     from .environment_maps import plot_environment
 
-    settings = DemoSettings() if resolution is None else DemoSettings(resolution=resolution)
+    settings = BuildConfig() if resolution is None else BuildConfig(resolution=resolution)
     with console.status("environment: building the default environment ..."):
         env = demo_environment(settings)
         write_environment(env, out / "env.nc")

@@ -42,13 +42,13 @@ def test_build_without_glorys_files_says_how_to_get_them(tmp_path):
 
 @pytest.mark.skipif(not HAVE_FERRET, reason="ferret-datasets not installed")
 def test_build_with_glorys_bottom_currents(tmp_path):
-    from featherstar.environment.defaults import DemoSettings
+    from featherstar.environment.config import BuildConfig
     from featherstar.environment.grid import polar_stereographic_grid
 
     folder = tmp_path / "glorys12_monthly"
     folder.mkdir()
     # a thin ring at the real 1/12 deg spacing round the centres of the 500 km cells at 60 S
-    grid = polar_stereographic_grid(500000.0, DemoSettings().half_width)
+    grid = polar_stereographic_grid(500000.0, BuildConfig().half_width)
     centre = float(grid["lat"].values.flat[np.argmin(np.abs(grid["lat"].values + 60.0))])
     first = -80.0 + np.floor((centre + 80.0) * 12.0) / 12.0 - 1.0 / 12.0
     lat, lon = axis(first, 4), axis(-180.0, 4320)

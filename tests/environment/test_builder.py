@@ -15,7 +15,7 @@ from featherstar.environment.contract import (
     environment_encoding,
     write_environment,
 )
-from featherstar.environment.defaults import DemoSettings
+from featherstar.environment.config import BuildConfig
 from featherstar.environment.readers import ferret
 from featherstar.environment.sources import FIELDS
 from featherstar.environment.synthetic import synthetic_environment
@@ -85,7 +85,7 @@ def test_sources_toml_errors_name_file_key_and_fix(tmp_path, text, pieces):
 def test_mixed_build_asks_only_for_the_files_of_its_real_fields(tmp_path):
     sources = EnvironmentSources(currents="oscar", data_dir=tmp_path)
     with pytest.raises(InputError) as err:
-        build_environment(sources, DemoSettings(resolution=500_000.0, years=(2003, 2003)))
+        build_environment(BuildConfig(sources=sources, resolution=500_000.0, years=(2003, 2003)))
     text = str(err.value)
     assert "oscar_vel2003.nc" in text and "icemotion_daily_sh_25km_2003" in text
     for other in ("IBCSO", "MY1DMM", "MODAL2", "heff", "CATS2008"):
@@ -96,7 +96,7 @@ def test_real_files_missing_for_a_field_do_not_matter_when_it_is_default(tmp_pat
     # nothing at all in the data directory and every field default: only ferret is needed
     sources = EnvironmentSources(data_dir=tmp_path, ferret_dir=tmp_path / "nowhere")
     with pytest.raises(InputError, match="ferret-datasets") as err:
-        build_environment(sources, DemoSettings(resolution=500_000.0))
+        build_environment(BuildConfig(sources=sources, resolution=500_000.0))
     assert "IBCSO" not in str(err.value)
 
 
@@ -104,7 +104,7 @@ def test_real_files_missing_for_a_field_do_not_matter_when_it_is_default(tmp_pat
 def test_mixed_build_from_ibcso_and_modis_only(tmp_path):
     _ibcso_and_modis(tmp_path)
     sources = EnvironmentSources(bathymetry="ibcso", chlorophyll="modis", data_dir=tmp_path)
-    env = build_environment(sources, DemoSettings(resolution=250_000.0, years=(2003, 2003)))
+    env = build_environment(BuildConfig(sources=sources, resolution=250_000.0, years=(2003, 2003)))
     for name in ENV_REQUIRED_VARIABLES:
         assert name in env and env[name].dims == ("y", "x"), name
         assert env[name].attrs.get("provenance"), name
@@ -186,7 +186,7 @@ def test_real_build_with_default_clouds_and_tides(tmp_path):
     shutil.rmtree(tmp_path / "cats2008")
     sources = EnvironmentSources.preset("real", clouds="default", tides="default",
                                         data_dir=tmp_path)
-    env = build_environment(sources, DemoSettings(resolution=250_000.0, years=(2003, 2003)))
+    env = build_environment(BuildConfig(sources=sources, resolution=250_000.0, years=(2003, 2003)))
     assert env.attrs["source"] == "mixed"
     assert "Esbensen" in env["cloud_fraction_mean"].attrs["provenance"]
     assert "synthetic" in env["tidal_speed"].attrs["provenance"]

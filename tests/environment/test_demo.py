@@ -9,7 +9,8 @@ from featherstar.environment import builder, default_fields, real_fields
 from featherstar.environment.builder import demo_environment
 from featherstar.environment.contract import ENV_REQUIRED_VARIABLES, environment_info
 from featherstar.environment.currents import ekman_surface_drift, geostrophic_surface_current
-from featherstar.environment.defaults import DemoSettings, parse_years
+from featherstar.environment.config import BuildConfig
+from featherstar.environment.defaults import FieldPhysics, parse_years
 from featherstar.environment.food import habitability_threshold
 from featherstar.environment.grid import rotate_from_grid
 from featherstar.environment.parametric import (
@@ -35,14 +36,14 @@ RES = 50_000.0
 def env():
     if not HAVE_FERRET:
         pytest.skip("ferret-datasets not installed")
-    return demo_environment(DemoSettings(resolution=RES))
+    return demo_environment(BuildConfig(resolution=RES))
 
 
 @pytest.fixture(scope="module")
 def inputs():
     if not HAVE_FERRET:
         pytest.skip("ferret-datasets not installed")
-    return default_fields.demo_inputs(DemoSettings(resolution=RES),
+    return default_fields.demo_inputs(BuildConfig(resolution=RES),
                                       parametric=("chlorophyll", "ice"))
 
 
@@ -332,7 +333,7 @@ def test_demo_inputs_ferret_fields(inputs):
 
 @needs_ferret
 def test_monthly_chlorophyll_is_realistic(inputs):
-    settings = DemoSettings(resolution=RES, years=(2003, 2003))
+    settings = BuildConfig(resolution=RES, years=(2003, 2003))
     chl, cloud, thickness, cover = default_fields.default_monthly(inputs, settings)
     chl, cover, thickness = (a.compute() for a in (chl, cover, thickness))
     depth = inputs["depth"].values
@@ -356,12 +357,12 @@ def test_years_vary_with_the_circumpolar_wave_and_not_without_it():
     from featherstar.environment.builder import build_environment
     from featherstar.environment.sources import EnvironmentSources
 
-    kw = dict(resolution=200_000.0, years=(2003, 2006), tide_days=2.0)
     parametric = EnvironmentSources(chlorophyll="parametric", ice="parametric")
-    varying = build_environment(parametric, DemoSettings(**kw))
-    flat = build_environment(parametric, DemoSettings(
-        **kw, variation=InterannualVariation(chlorophyll_amplitude=0.0,
-                                             ice_edge_amplitude=0.0)))
+    kw = dict(resolution=200_000.0, years=(2003, 2006), sources=parametric)
+    varying = build_environment(BuildConfig(**kw, physics=FieldPhysics(tide_days=2.0)))
+    flat = build_environment(BuildConfig(**kw, physics=FieldPhysics(
+        tide_days=2.0, variation=InterannualVariation(chlorophyll_amplitude=0.0,
+                                                      ice_edge_amplitude=0.0))))
     a = varying["seabed_energy_annual"].values
     b = flat["seabed_energy_annual"].values
     rel_a = np.nanmax(np.abs(a[1:] / a[:1] - 1.0))
@@ -453,7 +454,7 @@ def test_cloud_climatology_fills_south_by_latitude():
 def test_missing_ferret_files_say_how_to_install(tmp_path, monkeypatch):
     monkeypatch.setattr(ferret, "FERRET_DATA", tmp_path)
     with pytest.raises(InputError) as err:
-        demo_environment(DemoSettings(resolution=500_000.0))
+        demo_environment(BuildConfig(resolution=500_000.0))
     text = str(err.value)
     assert "apt-get install -y --no-install-recommends ferret-datasets" in text
     assert "etopo5.cdf" in text and "levitus_climatology.cdf" in text
@@ -466,7 +467,7 @@ def test_corrupt_ferret_file_is_named(tmp_path):
     for name in ferret.FERRET_FILES.values():
         (tmp_path / name).write_bytes(b"garbage")
     with pytest.raises(InputError, match="etopo5.cdf.*cannot be read"):
-        default_fields.demo_inputs(DemoSettings(resolution=500_000.0), folder=tmp_path)
+        default_fields.demo_inputs(BuildConfig(resolution=500_000.0), folder=tmp_path)
 
 
 def test_parse_years():

@@ -62,12 +62,13 @@ def test_uniform_pop_field_regrids_to_the_same_east_north_vector(tmp_path):
 
 
 def test_pop_shelf_band_replaces_the_currents_on_the_shelf_only(tmp_path):
-    from featherstar.environment import default_fields, defaults
+    from featherstar.environment import default_fields
+    from featherstar.environment.config import BuildConfig
     from featherstar.environment.readers import ferret
 
     if not all((ferret.FERRET_DATA / f).is_file() for f in ferret.FERRET_FILES.values()):
         pytest.skip("ferret-datasets not installed")
-    settings = defaults.DemoSettings(resolution=200_000.0)
+    settings = BuildConfig(resolution=200_000.0)
     inputs = default_fields.demo_inputs(settings)
     path = _pop_file(tmp_path / "pop.nc", u_cm=-7.0, v_cm=0.0)
     band = default_fields.pop_shelf_band(inputs, path=path)
