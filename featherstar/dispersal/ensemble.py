@@ -432,6 +432,7 @@ def _checked_inputs(env_path_or_ds: PathLike | xr.Dataset,
         if not isinstance(s, Scenario):
             raise InputError(f"expected Scenario objects, got {type(s).__name__}",
                              variable="scenarios")
+        s.check_memory()  # before any work; a Scenario itself is only parameters
     _check_names(scenarios)
     modes = sorted({s.productivity for s in scenarios})
     source = None if isinstance(env_path_or_ds, xr.Dataset) else env_path_or_ds

@@ -311,11 +311,6 @@ class Scenario:
         put("productivity", mode)
         put("env_year", _env_year(self.env_year, mode))
         put("years", int(_number("years", self.years, minimum=1, integer=True)))
-        from ..validation import check_memory
-
-        check_memory(self.years * 400.0, f"{self.years} simulated years (the event list)",
-                     variable="years", fix="simulate fewer years (runs stop early once "
-                     "nothing changes)")
         put("maturity_delay", _number("maturity_delay", self.maturity_delay, minimum=0.0))
         put("time_scale", _number("time_scale", self.time_scale, minimum=0.0, strict=True))
         radius = _number("snap_radius", self.snap_radius, minimum=0.0)
@@ -333,6 +328,25 @@ class Scenario:
             raise InputError(f"unknown swim layer {self.swim_layer!r}", variable="swim_layer",
                              fix=f"use one of {', '.join(SWIM_LAYERS)} (surface: the thesis)")
         put("swim_layer", layer)
+
+    # ---- the machine (checked where a run starts, not here: a Scenario is parameters) ----
+    def memory_estimate(self) -> float:
+        """Memory of the run's event list, bytes (~400 per simulated year)."""
+        return self.years * 400.0
+
+    def check_memory(self) -> None:
+        """Refuse a run whose event list would not fit in memory (called by the runners).
+
+        Raises
+        ------
+        InputError
+            When :meth:`memory_estimate` exceeds 80 % of the available memory.
+        """
+        from ..validation import check_memory
+
+        check_memory(self.memory_estimate(), f"{self.years} simulated years (the event list)",
+                     variable="years", fix="simulate fewer years (runs stop early once "
+                     "nothing changes)")
 
     # ---- derived quantities -------------------------------------------------------------
     @property

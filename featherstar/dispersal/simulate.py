@@ -441,8 +441,10 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
     Raises
     ------
     InputError
-        For an environment that does not satisfy the contract (missing variable, no annual
-        maps for ``"cycle"``) or without habitable cells.
+        For a run whose event list would not fit in memory
+        (:meth:`Scenario.check_memory`, before any work), an environment that does not
+        satisfy the contract (missing variable, no annual maps for ``"cycle"``) or without
+        habitable cells.
 
     Warns
     -----
@@ -452,6 +454,7 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
     if not isinstance(scenario, Scenario):
         raise InputError(f"expected a Scenario, got {type(scenario).__name__}",
                          variable="scenario")
+    scenario.check_memory()  # the machine is checked where a run starts
     validate_environment(env, productivity=scenario.productivity,
                          swim_layer=scenario.swim_layer)
     maps = scenario_energy_maps(env, scenario)  # checks env_year before the geometry
