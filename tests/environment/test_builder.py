@@ -10,12 +10,12 @@ from typer.testing import CliRunner
 
 from featherstar.cli.env import app
 from featherstar.environment import EnvironmentSources, build_environment, load_sources
+from featherstar.environment.config import BuildConfig
 from featherstar.environment.contract import (
     ENV_REQUIRED_VARIABLES,
     environment_encoding,
     write_environment,
 )
-from featherstar.environment.config import BuildConfig
 from featherstar.environment.readers import ferret
 from featherstar.environment.sources import FIELDS
 from featherstar.environment.synthetic import synthetic_environment

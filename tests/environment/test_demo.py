@@ -7,9 +7,9 @@ import xarray as xr
 
 from featherstar.environment import builder, default_fields, real_fields
 from featherstar.environment.builder import demo_environment
+from featherstar.environment.config import BuildConfig
 from featherstar.environment.contract import ENV_REQUIRED_VARIABLES, environment_info
 from featherstar.environment.currents import ekman_surface_drift, geostrophic_surface_current
-from featherstar.environment.config import BuildConfig
 from featherstar.environment.defaults import FieldPhysics, parse_years
 from featherstar.environment.food import habitability_threshold
 from featherstar.environment.grid import rotate_from_grid
