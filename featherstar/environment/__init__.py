@@ -14,7 +14,7 @@ tides), the offline default fields (:mod:`.default_fields`), the real ones
 """
 
 from .builder import build_environment, demo_environment, real_environment
-from .config import BuildConfig
+from .config import BuildConfig, load_sources
 from .contract import (
     ENV_REQUIRED_VARIABLES,
     environment_info,
@@ -25,7 +25,7 @@ from .contract import (
 )
 from .defaults import FieldPhysics
 from .grid import GRID_CRS, polar_stereographic_grid
-from .sources import EnvironmentSources, load_sources
+from .sources import EnvironmentSources
 
 __all__ = [
     "ENV_REQUIRED_VARIABLES",

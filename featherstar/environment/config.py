@@ -12,7 +12,7 @@ default fields (:class:`~.defaults.FieldPhysics`), the habitability of the speci
 
 The TOML file (:meth:`BuildConfig.from_toml`) has the layout of :meth:`~BuildConfig.to_dict`;
 every key is optional, and the ``data_dir`` / ``ferret_dir`` / ``[sources]`` of the older
-sources files (:func:`~.sources.load_sources`) are a subset of it::
+sources files (:func:`load_sources`) are a subset of it::
 
     resolution = 25000.0                     # m
     half_width = 3333076.28                  # m
@@ -56,7 +56,7 @@ from .defaults import FieldPhysics, parse_years
 from .grid import DEFAULT_HALF_WIDTH, DEFAULT_RESOLUTION
 from .sources import FIELDS, EnvironmentSources
 
-__all__ = ["BuildConfig"]
+__all__ = ["BuildConfig", "load_sources"]
 
 #: Keys of the ``[habitability]`` and ``[execution]`` tables (fields of :class:`BuildConfig`).
 HABITABILITY = ("arm_length", "cost_of_living")
@@ -376,3 +376,27 @@ class BuildConfig:
             if every_default and nested.get("bottom_currents", cfg.bottom_currents) is None:
                 nested["ferret_dir"] = nested.pop("data_dir")
         return cls.from_dict(nested, base=cfg)
+
+
+def load_sources(path: PathLike, base: EnvironmentSources | None = None) -> EnvironmentSources:
+    """:class:`EnvironmentSources` from a TOML file (layout in :mod:`.sources`).
+
+    The file is read as a whole build configuration
+    (:meth:`BuildConfig.from_toml`: that layout is a subset of it), and its
+    sources returned.
+
+    Parameters
+    ----------
+    path : str or Path
+        The TOML file.
+    base : EnvironmentSources, optional
+        What the keys the file leaves out keep (default: every field default).
+
+    Raises
+    ------
+    InputError
+        Naming the file and key: unknown keys (with the closest known one), values that are
+        not strings, unknown sources.
+    """
+    start = BuildConfig(sources=base or EnvironmentSources(), years=(2003, 2003))
+    return BuildConfig.from_toml(path, base=start).sources

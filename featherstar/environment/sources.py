@@ -10,7 +10,7 @@ dataset's own name: :data:`REAL_NAMES`; :mod:`.real_fields`). A user who has dow
 IBCSO and MODIS builds ``EnvironmentSources(bathymetry="ibcso", chlorophyll="modis")``; every
 field keeps its provenance and the ENV.nc records the choice (global ``field_sources``).
 
-A TOML file says the same (:func:`load_sources`)::
+A TOML file says the same (:func:`.config.load_sources`, part of a build configuration)::
 
     data_dir = "~/featherstar-data"          # optional: the thesis datasets
     ferret_dir = "/usr/share/ferret-vis/data" # optional: the ferret-datasets folder
@@ -32,8 +32,7 @@ from pathlib import Path
 from .._typing import PathLike
 from ..errors import InputError
 
-__all__ = ["FIELDS", "PARAMETRIC_FIELDS", "REAL_NAMES", "EnvironmentSources", "load_sources",
-           "source_choices"]
+__all__ = ["FIELDS", "PARAMETRIC_FIELDS", "REAL_NAMES", "EnvironmentSources", "source_choices"]
 
 #: The fields of a build whose source is chosen, in the order of the chain.
 FIELDS = ("bathymetry", "chlorophyll", "clouds", "ice", "currents", "tides")
@@ -150,29 +149,3 @@ class EnvironmentSources:
     def describe(self) -> str:
         """``"bathymetry=ibcso chlorophyll=default …"`` (the ``field_sources`` attribute)."""
         return " ".join(f"{f}={getattr(self, f)}" for f in FIELDS)
-
-
-def load_sources(path: PathLike, base: EnvironmentSources | None = None) -> EnvironmentSources:
-    """:class:`EnvironmentSources` from a TOML file (layout in the module docstring).
-
-    The file is read as a whole build configuration
-    (:meth:`.config.BuildConfig.from_toml`: the layout above is a subset of it), and its
-    sources returned.
-
-    Parameters
-    ----------
-    path : str or Path
-        The TOML file.
-    base : EnvironmentSources, optional
-        What the keys the file leaves out keep (default: every field default).
-
-    Raises
-    ------
-    InputError
-        Naming the file and key: unknown keys (with the closest known one), values that are
-        not strings, unknown sources.
-    """
-    from .config import BuildConfig
-
-    start = BuildConfig(sources=base or EnvironmentSources(), years=(2003, 2003))
-    return BuildConfig.from_toml(path, base=start).sources

@@ -8,10 +8,10 @@ import xarray as xr
 
 from featherstar.dispersal.scenario import Scenario
 from featherstar.environment import builder
-from featherstar.environment.config import BuildConfig
+from featherstar.environment.config import BuildConfig, load_sources
 from featherstar.environment.defaults import FieldPhysics
 from featherstar.environment.slope_current import AntarcticSlopeCurrent
-from featherstar.environment.sources import EnvironmentSources, load_sources
+from featherstar.environment.sources import EnvironmentSources
 from featherstar.errors import InputError
 
 
