@@ -79,7 +79,7 @@ def _schema() -> dict:
     physics: dict[str, Any] = {}
     for f in dataclasses.fields(FieldPhysics):
         default = getattr(FieldPhysics(), f.name)
-        if dataclasses.is_dataclass(default):
+        if dataclasses.is_dataclass(default) and not isinstance(default, type):
             physics[f.name] = schema_from_example(dataclasses.asdict(default))
         elif f.name == "pop_file":
             physics[f.name] = Text()
@@ -104,7 +104,7 @@ def _tuples(value: object) -> object:
     return value
 
 
-def _plain(value: object) -> object:
+def _plain(value: object) -> Any:
     """*value* as JSON / TOML types: tuples → lists, paths → strings, None dropped."""
     if isinstance(value, dict):
         return {k: _plain(v) for k, v in value.items() if v is not None}
@@ -295,7 +295,7 @@ class BuildConfig:
         changes: dict[str, Any] = {}
         for key, value in data.get("physics", {}).items():
             part = getattr(physics, key)
-            if dataclasses.is_dataclass(part):
+            if dataclasses.is_dataclass(part) and not isinstance(part, type):
                 value = dataclasses.replace(part, **{k: _tuples(v) for k, v in value.items()})
             changes[key] = value
         try:
