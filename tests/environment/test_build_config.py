@@ -196,3 +196,30 @@ def test_scenario_does_not_look_at_the_machine_but_simulate_does(monkeypatch):
         simulate(xr.Dataset(), scenario)
     with pytest.raises(InputError, match="years.*memory"):
         run_ensemble(xr.Dataset(), [scenario], serial=True, progress=False)
+
+
+# ---- the CLI: parse -> resolve -> build -> print --------------------------------------------
+def test_cli_passes_preset_file_and_options_to_one_build_config(tmp_path, monkeypatch):
+    from typer.testing import CliRunner
+
+    from featherstar.cli.env import app
+
+    seen = []
+
+    def fake_build(config):
+        seen.append(config)
+        raise InputError("stop here")
+
+    monkeypatch.setattr(builder, "build_environment", fake_build)
+    path = tmp_path / "build.toml"
+    path.write_text('resolution = 100000.0\nyears = "2004-2005"\n[physics]\ntide_days = 2.0\n',
+                    encoding="utf-8")
+    result = CliRunner().invoke(app, ["build", "--config", str(path), "--years", "2010",
+                                      "--currents", "pop", "--out", str(tmp_path / "E.nc")])
+    assert result.exit_code == 2 and "stop here" in result.output
+    (config,) = seen
+    assert (config.resolution, config.years) == (100_000.0, (2010, 2010))
+    assert config.physics.tide_days == 2.0 and config.physics.shelf_currents == "pop"
+    result = CliRunner().invoke(app, ["build", "--config", str(path), "--resolution", "-5",
+                                      "--out", str(tmp_path / "E.nc")])
+    assert result.exit_code == 2 and "resolution" in result.output and len(seen) == 1
