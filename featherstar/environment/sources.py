@@ -10,7 +10,7 @@ dataset's own name: :data:`REAL_NAMES`; :mod:`.real_fields`). A user who has dow
 IBCSO and MODIS builds ``EnvironmentSources(bathymetry="ibcso", chlorophyll="modis")``; every
 field keeps its provenance and the ENV.nc records the choice (global ``field_sources``).
 
-A TOML file says the same (:func:`load_sources`)::
+A TOML file says the same (:func:`.config.load_sources`, part of a build configuration)::
 
     data_dir = "~/featherstar-data"          # optional: the thesis datasets
     ferret_dir = "/usr/share/ferret-vis/data" # optional: the ferret-datasets folder
@@ -32,8 +32,7 @@ from pathlib import Path
 from .._typing import PathLike
 from ..errors import InputError
 
-__all__ = ["FIELDS", "PARAMETRIC_FIELDS", "REAL_NAMES", "EnvironmentSources", "load_sources",
-           "source_choices"]
+__all__ = ["FIELDS", "PARAMETRIC_FIELDS", "REAL_NAMES", "EnvironmentSources", "source_choices"]
 
 #: The fields of a build whose source is chosen, in the order of the chain.
 FIELDS = ("bathymetry", "chlorophyll", "clouds", "ice", "currents", "tides")
@@ -99,6 +98,10 @@ class EnvironmentSources:
     def __post_init__(self) -> None:
         for f in FIELDS:
             object.__setattr__(self, f, _choice(f, getattr(self, f)))
+        for key in ("data_dir", "ferret_dir"):  # one type, so a config's round trip is equal
+            value = getattr(self, key)
+            if value is not None:
+                object.__setattr__(self, key, Path(value).expanduser())
 
     @classmethod
     def preset(cls, source: str = "demo", **changes: str | Path | None) -> EnvironmentSources:
@@ -146,33 +149,3 @@ class EnvironmentSources:
     def describe(self) -> str:
         """``"bathymetry=ibcso chlorophyll=default …"`` (the ``field_sources`` attribute)."""
         return " ".join(f"{f}={getattr(self, f)}" for f in FIELDS)
-
-
-def load_sources(path: PathLike, base: EnvironmentSources | None = None) -> EnvironmentSources:
-    """:class:`EnvironmentSources` from a TOML file (layout in the module docstring).
-
-    Parameters
-    ----------
-    path : str or Path
-        The TOML file.
-    base : EnvironmentSources, optional
-        What the keys the file leaves out keep (default: every field default).
-
-    Raises
-    ------
-    InputError
-        Naming the file and key: unknown keys (with the closest known one), values that are
-        not strings, unknown sources.
-    """
-    from ..validation import Text, check_table, read_toml
-
-    path = Path(path)
-    data = read_toml(path, what="environment sources")
-    check_table(data, {"data_dir": Text(), "ferret_dir": Text(),
-                       "sources": {f: Text() for f in FIELDS}}, source=path)
-    table = data.get("sources", {})
-    chosen = {f: _choice(f, table[f], source=path) for f in FIELDS if f in table}
-    for key in ("data_dir", "ferret_dir"):
-        if key in data:
-            chosen[key] = Path(data[key]).expanduser()
-    return replace(base or EnvironmentSources(), **chosen)
