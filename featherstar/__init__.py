@@ -45,6 +45,8 @@ _FACE = {
     # dispersal chain (Sec 4.8)
     "Scenario": "dispersal",
     "comparison_table": "dispersal",
+    "connectivity": "dispersal",
+    "disperse": "dispersal",
     "load_scenarios": "dispersal",
     "run_ensemble": "dispersal",
     "simulate": "dispersal",
@@ -58,6 +60,8 @@ __all__ = [
     "Scenario",
     "build_environment",
     "comparison_table",
+    "connectivity",
+    "disperse",
     "environment_info",
     "load_scenarios",
     "load_species",

@@ -42,8 +42,12 @@ def test_the_face_names_resolve_to_their_sub_package_objects():
     assert sorted(featherstar.__all__) == featherstar.__all__
     for name in featherstar.__all__:
         assert getattr(featherstar, name) is not None
-    with pytest.raises(AttributeError, match="no attribute 'disperse'"):
-        featherstar.disperse  # noqa: B018  (named by issue 18, not written yet)
+    from featherstar.dispersal import connectivity, disperse
+
+    assert featherstar.disperse is disperse
+    assert featherstar.connectivity is connectivity
+    with pytest.raises(AttributeError, match="no attribute 'dispers'"):
+        featherstar.dispers  # noqa: B018  (a typo is not a face name)
 
 
 def _public_namespace(module: types.ModuleType) -> set[str]:

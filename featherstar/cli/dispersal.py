@@ -40,13 +40,14 @@ def _scenario(origins: Sequence[str], pelagic_days: float, no_swim: bool, tides:
     )
 
 
-NETCDF = (".nc", ".nc4", ".netcdf")
+#: How the library entries' messages name their parameters: by these options.
+LABELS = {"env": "--env", "out": "--out", "geotiff": "--geotiff", "figures": "--map",
+          "checkpoint": "--checkpoint", "regions": "--regions", "env_years": "--env-years"}
 
 CacheDir = Annotated[Path | None, typer.Option(
     "--cache-dir", help="Folder of the footprint cache (default $FEATHERSTAR_CACHE_DIR or the "
     "user cache folder, ~/.cache/featherstar); a folder that cannot be written keeps the "
     "footprints in memory.")]
-IMAGES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
 
 
 def footprint_progress() -> tuple[Progress, Callable[[int, int], None]]:
@@ -145,58 +146,23 @@ def disperse(
 
     Defaults: the P. kerguelensis preset of Tab 5.9 (swim 0.029 m s-1 at 12.3 cal h-1, 2.7 + 0.8 cal d-1, arm length 0.142 m, 75 pelagic days, currents and tides on, max-productivity year).
     """  # noqa: E501  (one line: typer keeps docstring line breaks in --help)
-    from ..dispersal import simulate, summarise, write_geotiff, write_run
-    from ..dispersal.checkpoint import is_checkpoint_file
-    from ..environment import load_environment
-    from ..io import Outputs
+    from ..dispersal import disperse as run_disperse
 
     scenario = _scenario(origin, pelagic_days, no_swim, tides, years, productivity,
                          maturity_delay, no_currents, snap_radius, species, drift, env_year,
                          swim_layer)
-    outs = Outputs({"--env": env, "--species": species})
-    outs.file(out, "--out", suffixes=NETCDF)
-    if geotiff:
-        stem = out.with_suffix("")
-        for name in ("arrival_time", "mechanism"):
-            outs.file(Path(f"{stem}_{name}.tif"), "--geotiff")
+    figures = {}
     if map_png is not None:
-        outs.file(map_png, "--map", suffixes=IMAGES)
-    if checkpoint is not None:
-        outs.file(checkpoint, "--checkpoint", suffixes=(".npz",), defer=False)
-        if not is_checkpoint_file(checkpoint):
-            raise InputError(f"{checkpoint} exists and is not a featherstar checkpoint",
-                             source="--checkpoint", fix="choose another --checkpoint "
-                             "path; the file is left as it is")
-    with outs:
-        ds = load_environment(env, productivity=scenario.productivity)
-        with relay_warnings():
-            footprints = None
-            if scenario.drift == "lagrangian" and scenario.pelagic_days > 0 \
-                    and scenario.currents:
-                from ..dispersal.lagrangian import cached_footprints
+        from ..report.dispersal_maps import plot_arrival_map
 
-                bar, update = footprint_progress()
-                with bar:
-                    footprints = cached_footprints(
-                        ds, env, pelagic_days=scenario.pelagic_days,
-                        tides=scenario.tides != "off", feeding_area=scenario.feeding_area,
-                        cost_of_living=scenario.cost_of_living, progress=update,
-                        cache_dir=cache_dir)
-            run = simulate(ds, scenario, checkpoint=checkpoint,
-                           checkpoint_every_years=checkpoint_every, remove_checkpoint=False,
-                           footprints=footprints)
-        summary = summarise(run)
-        write_run(run, out, summary=summary)
-        written = [out]
-        if geotiff:
-            written += write_geotiff(run, out)
-        if map_png is not None:
-            from ..report.dispersal_maps import plot_arrival_map
-
-            written.append(plot_arrival_map(run, ds, map_png))
-    # every output is in place: only now is the checkpoint no longer needed
-    if checkpoint is not None and checkpoint.is_file() and is_checkpoint_file(checkpoint):
-        checkpoint.unlink()
+        figures[map_png] = plot_arrival_map
+    bar, update = footprint_progress()
+    with relay_warnings(), bar:
+        result = run_disperse(env, scenario, cache_dir=cache_dir, out=out, geotiff=geotiff,
+                              figures=figures, checkpoint=checkpoint,
+                              checkpoint_every_years=checkpoint_every, progress=update,
+                              inputs={"--species": species}, labels=LABELS)
+    summary, written = result.summary, result.written
     if as_json:
         emit_json(summary)
         return
@@ -366,62 +332,26 @@ def connectivity_cmd(
                                                          "JSON.")] = False,
 ) -> None:
     """Larval connectivity of every habitable cell by particle tracking: the sparse cell-to-cell matrix and the region matrix with its heat map (docs/decisions.md)."""  # noqa: E501
-    from ..dispersal import Scenario
-    from ..dispersal.graph import check_tides
-    from ..dispersal.lagrangian import cached_footprints
-    from ..dispersal.lagrangian.connectivity import (
-        check_footprint_parameters,
-        footprint_targets,
-    )
-    from ..dispersal.lagrangian.regions import (
-        connectivity_dataset,
-        geojson_regions,
-        region_cells,
-        sector_regions,
-        write_connectivity,
-    )
-    from ..environment import load_environment
-    from ..io import Outputs
+    from ..dispersal import connectivity
 
     _check_workers(workers)
-    outs = Outputs({"--env": env, "--regions": regions})
-    outs.file(out, "--out", suffixes=NETCDF)
-    for sidecar in (out.with_suffix(".png"), out.with_suffix(".json")):
-        outs.file(sidecar, "--out")
-    check_footprint_parameters(pelagic_days, particles, dt)
-    tide_on = check_tides(tides) != "off"
-    with outs:
-        ds = load_environment(env)
-        years = None if env_years is None else _env_years(ds, env, env_years)
-        names, masks = (sector_regions(ds) if regions is None else
-                        geojson_regions(regions, ds))
-        species = Scenario.from_species()
-        with relay_warnings():
-            cells = region_cells(names, masks, footprint_targets(
-                ds, feeding_area=species.feeding_area, cost_of_living=species.cost_of_living),
-                source=regions)
-            bar, update = footprint_progress()
-            client_cm = _local_client(workers)
-            with client_cm as client, bar:
-                fp = cached_footprints(ds, env, pelagic_days=pelagic_days,
-                                       particles_per_cell=particles, dt=dt, tides=tide_on,
-                                       feeding_area=species.feeding_area,
-                                       cost_of_living=species.cost_of_living, client=client,
-                                       progress=update, cache_dir=cache_dir)
-        conn = connectivity_dataset(fp, ds, names, masks, region_source=str(
-            regions) if regions is not None else "named sectors (Zwally et al. 1983)")
-        if years is not None:
-            conn = _with_years(conn, fp, ds, species, years, masks)
-        written = write_connectivity(conn, out)
+    bar, update = footprint_progress()
+    with relay_warnings(), _local_client(workers) as client, bar:
+        result = connectivity(env, regions=regions, pelagic_days=pelagic_days,
+                              particles=particles, dt=dt, tides=tides,
+                              env_years=_env_years(env_years), cache_dir=cache_dir,
+                              client=client, out=out, progress=update, labels=LABELS)
     if as_json:
         import json
 
-        emit_json(json.loads(written[2].read_text()))
+        emit_json(json.loads(result.written[2].read_text()))
         return
-    console.print(f"wrote {', '.join(str(p) for p in written)}: {conn.sizes['link']} "
-                  f"links from {fp.sources.size} habitable cells, {len(names)} regions ("
-                  + ", ".join(f"{n} {c} cells" for n, c in zip(names, cells, strict=True))
-                  + ")", highlight=False)
+    conn, years = result.dataset, result.years
+    console.print(f"wrote {', '.join(str(p) for p in result.written)}: "
+                  f"{conn.sizes['link']} links from {result.footprints.sources.size} "
+                  f"habitable cells, {len(result.regions)} regions (" + ", ".join(
+                      f"{n} {c} cells" for n, c in zip(result.regions, result.region_cells,
+                                                       strict=True)) + ")", highlight=False)
     if years is not None:
         link = conn["region_link_share_of_years"].values
         always = int((link == 1.0).sum())
@@ -430,38 +360,15 @@ def connectivity_cmd(
                       highlight=False)
 
 
-def _with_years(conn: object, fp: object, ds: object, species: object, years: list[int],
-                masks: object) -> object:
-    """*conn* with each year's region matrix and the share of years each link exists."""
-    import numpy as np
-
-    from ..dispersal.environment import yearly_habitat
-    from ..dispersal.lagrangian.regions import with_years, yearly_region_matrices
-
-    all_years, habitat = yearly_habitat(ds, feeding_area=species.feeding_area,
-                                        cost_of_living=species.cost_of_living)
-    pick = [int(np.flatnonzero(all_years == y)[0]) for y in years]
-    share, _ = yearly_region_matrices(fp, habitat[pick], masks)
-    return with_years(conn, years, share)
-
-
-def _env_years(ds: object, env: Path, text: str) -> list[int]:
-    """The years of ``--env-years``: ``each`` (every year of *ds*) or a comma list."""
-    from ..environment.contract import environment_years
-
-    have = environment_years(ds, env)
-    if text.strip().lower() == "each":
-        return [int(y) for y in have]
+def _env_years(text: str | None) -> list[int] | str | None:
+    """``--env-years``: ``each`` or a comma list of years (checked against ENV.nc later)."""
+    if text is None or text.strip().lower() == "each":
+        return text
     try:
         years = [int(v) for v in text.split(",") if v.strip()]
     except ValueError:
         raise InputError(f"not a list of years: {text!r}", source="--env-years",
                          fix="give each, or years like 2003,2014") from None
-    if not years:
-        raise InputError("no year given", source="--env-years",
-                         fix="give each, or years like 2003,2014")
-    for y in years:
-        environment_years(ds, env, env_year=y)
     return years
 
 

@@ -5,6 +5,8 @@
 * :mod:`.graph` — 8-neighbour swimming and drift graphs (sparse, vectorised);
 * :mod:`.origins` — origins placed on the grid; :mod:`.reach` — one larval release;
 * :mod:`.simulate` — the pure, deterministic :func:`simulate` (exact earliest arrival);
+* :mod:`.run` — the entries :func:`disperse` (one run, footprints to files) and
+  :func:`connectivity` (the larval connectivity matrices);
 * :mod:`.outputs` — RUN.nc, GeoTIFF and the summary (the maps of Fig 5.35-5.38 are in
   :mod:`featherstar.report.dispersal_maps`);
 * :mod:`.scenario_files` — scenario files (TOML, sweeps); :mod:`.ensemble` — ensembles on
@@ -21,17 +23,22 @@ from .comparison import comparison_markdown, comparison_table
 from .ensemble import run_ensemble, write_ensemble
 from .outputs import RunSummary, summarise, write_geotiff, write_run
 from .reach import drift_reachable
+from .run import ConnectivityResult, DisperseResult, connectivity, disperse
 from .scenario import NAMED_ORIGINS, Scenario
 from .scenario_files import expand_env_years, load_scenarios, thesis_scenarios_path
 from .simulate import simulate
 from .years import write_years_table, years_table
 
 __all__ = [
+    "ConnectivityResult",
+    "DisperseResult",
     "NAMED_ORIGINS",
     "RunSummary",
     "Scenario",
     "comparison_markdown",
     "comparison_table",
+    "connectivity",
+    "disperse",
     "drift_reachable",
     "expand_env_years",
     "load_scenarios",
