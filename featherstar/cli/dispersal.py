@@ -21,7 +21,7 @@ if TYPE_CHECKING:
     from rich.progress import Progress
 
     from .._typing import PathLike
-    from ..dispersal.scenario import Scenario
+    from ..dispersal import Scenario
 
 
 def _scenario(origins: Sequence[str], pelagic_days: float, no_swim: bool, tides: str,
@@ -29,7 +29,7 @@ def _scenario(origins: Sequence[str], pelagic_days: float, no_swim: bool, tides:
               snap_radius: float, species: PathLike | None = None,
               drift: str = "lagrangian", env_year: int | None = None,
               swim_layer: str = "surface") -> Scenario:
-    from ..dispersal.scenario import Scenario
+    from ..dispersal import Scenario
 
     return Scenario.from_species(
         species,
@@ -84,9 +84,9 @@ def _local_client(workers: int | None) -> contextlib.AbstractContextManager[Clie
     """A dask Client on a new LocalCluster of *workers* processes, or a null context."""
     if workers is None:
         return contextlib.nullcontext(None)
-    from ..dispersal.ensemble import _client
+    from ..dispersal import dask_client
 
-    return _client(workers, None)
+    return dask_client(workers)
 
 
 @cli_errors

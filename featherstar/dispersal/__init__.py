@@ -10,7 +10,8 @@
 * :mod:`.outputs` — RUN.nc, GeoTIFF and the summary (the maps of Fig 5.35-5.38 are in
   :mod:`featherstar.report.dispersal_maps`);
 * :mod:`.scenario_files` — scenario files (TOML, sweeps); :mod:`.ensemble` — ensembles on
-  dask.distributed; :mod:`.comparison` — the comparison table; :mod:`.checkpoint` — run keys
+  dask.distributed (plan, executor, writer; :mod:`.cluster` — the dask client);
+  :mod:`.comparison` — the comparison table; :mod:`.checkpoint` — run keys
   and resumable checkpoints; :mod:`.years` — the per-year table of a years sweep;
 * :mod:`.lagrangian` — Lagrangian larval drift (field, engines, footprints, grid cross-check).
 
@@ -19,6 +20,7 @@ ensembles and their comparison, the drift-reachable habitat. The graphs, origins
 keys are the engine's parts: import them from their modules (``featherstar.dispersal.graph``).
 """
 
+from .cluster import dask_client
 from .comparison import comparison_markdown, comparison_table
 from .ensemble import run_ensemble, write_ensemble
 from .outputs import RunSummary, summarise, write_geotiff, write_run
@@ -38,6 +40,7 @@ __all__ = [
     "comparison_markdown",
     "comparison_table",
     "connectivity",
+    "dask_client",
     "disperse",
     "drift_reachable",
     "expand_env_years",

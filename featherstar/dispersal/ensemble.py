@@ -8,6 +8,10 @@ Scenario files are read by :mod:`.scenario_files`, the comparison table is built
   scattered once; each result is written atomically to ``out_dir/runs/<name>.nc`` as it
   arrives, with its :func:`~featherstar.dispersal.checkpoint.run_key` in the attributes, and a
   rerun skips every scenario whose file carries the same key (checkpoint and resume);
+* in three parts, each usable alone: :func:`plan_ensemble` (checked inputs, years sweeps
+  expanded, run keys, the runs already done), :func:`execute_plan` (serial, or on a
+  :func:`~featherstar.dispersal.cluster.dask_client`), :func:`write_plan` (the gathered
+  ensemble and its files);
 * :func:`ensemble_dataset`, :func:`write_ensemble` — the gathered Dataset with a
   ``scenario`` dimension.
 
@@ -23,9 +27,9 @@ from __future__ import annotations
 
 import contextlib
 import json
-import re
 import warnings
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, TypeAlias
 
@@ -48,7 +52,8 @@ if TYPE_CHECKING:
 
     from .lagrangian.connectivity import Footprints
 
-__all__ = ["ensemble_dataset", "ensemble_estimate", "run_ensemble", "write_ensemble"]
+__all__ = ["EnsemblePlan", "ensemble_dataset", "ensemble_estimate", "execute_plan",
+           "plan_ensemble", "run_ensemble", "write_ensemble", "write_plan"]
 
 #: Footprint parameters shared by Lagrangian-drift scenarios: (pelagic days, tides on,
 #: feeding area m², cost of living cal d-1).
@@ -93,101 +98,6 @@ def _store(run: xr.Dataset, path: Path, key: str, fingerprint: str) -> xr.Datase
     if stored is None:  # written but not readable as this run: never hand on a missing result
         raise OSError(f"{path}: the run file just written cannot be read back")
     return stored
-
-
-@contextlib.contextmanager
-def _quiet_distributed(level: int | None = None) -> Iterator[None]:
-    """Keep dask.distributed's INFO chatter and its shutdown tracebacks off the user's screen.
-
-    distributed sets its own loggers to INFO when it is imported, and a library elsewhere
-    (pyTMD) may have given the root logger a handler; the ``distributed`` loggers (only
-    these: never the root logger) are set to ERROR while the cluster lives, then restored.
-    """
-    import logging
-
-    level = logging.ERROR if level is None else level
-    names = ["distributed", "distributed.scheduler", "distributed.nanny", "distributed.worker",
-             "distributed.core", "distributed.batched", "distributed.http.proxy",
-             "distributed.comm", "distributed.client"]
-    names += [n for n in logging.root.manager.loggerDict if n.startswith("distributed.")]
-    saved = {n: logging.getLogger(n).level for n in dict.fromkeys(names)}
-    for n in saved:
-        logging.getLogger(n).setLevel(level)
-    try:
-        yield
-    finally:
-        for n, lvl in saved.items():
-            logging.getLogger(n).setLevel(lvl)
-
-
-@contextlib.contextmanager
-def _client(workers: int | None, scheduler: str | Client | None) -> Iterator[Client]:
-    """A distributed Client: connected to *scheduler*, or on a new LocalCluster (closed after).
-
-    The LocalCluster has no dashboard, and its scheduler's HTTP endpoint listens on a free
-    port of 127.0.0.1 only (never the dashboard's 8787); its logs are silenced.
-    """
-    import logging
-
-    from distributed import Client, LocalCluster
-
-    if scheduler is not None and not isinstance(scheduler, str):  # an existing Client
-        yield scheduler
-        return
-    if scheduler:
-        if not re.match(r"^(tcp|tls|inproc|ucx|ws|wss)://[^\s/]+(:\d+)?$", scheduler):
-            raise InputError(f"not a scheduler address: {scheduler!r}", source="--scheduler",
-                             fix="give e.g. tcp://host:8786")
-        try:
-            with _quiet_distributed():
-                client = Client(scheduler, timeout=5)
-        except (OSError, TimeoutError, ValueError) as exc:
-            raise InputError(f"cannot reach the dask scheduler at {scheduler} "
-                             f"({type(exc).__name__})", source="--scheduler",
-                             fix="start it (dask scheduler) or leave out --scheduler to use a "
-                             "local cluster") from None
-        with client:
-            yield client
-        return
-    with _quiet_distributed(), contextlib.ExitStack() as stack:
-        # a half-started cluster cannot be closed (distributed's atexit hook then fails with
-        # tracebacks): a Ctrl-C waits until it is up, then closes it; its workers ignore
-        # SIGINT (worker_setup), so that they end when it is closed, quietly
-        with critical_section(), _sigint_blocked():
-            cluster = stack.enter_context(LocalCluster(
-                n_workers=int(workers or 2), threads_per_worker=1, processes=True,
-                host="127.0.0.1", dashboard_address="127.0.0.1:0",
-                scheduler_kwargs={"dashboard": False}, silence_logs=logging.ERROR,
-                preload=["featherstar.dispersal.worker_setup"]))
-            client = stack.enter_context(Client(cluster))
-        yield client
-
-
-@contextlib.contextmanager
-def _sigint_blocked() -> Iterator[None]:
-    """Block SIGINT in this thread, and so in every thread and process started meanwhile.
-
-    The threads of a LocalCluster and its worker processes inherit the signal mask of the
-    thread that starts them: started inside this block they never receive the Ctrl-C that a
-    terminal sends to the whole process group (a worker killed while starting made the
-    cluster fail with "Nanny failed to start" and tracebacks). This thread gets the pending
-    SIGINT when the block ends. multiprocessing's resource tracker, which unblocks SIGINT in
-    the thread that first starts it, is started before.
-    """
-    import signal
-    import threading
-
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    from multiprocessing import resource_tracker
-
-    resource_tracker.ensure_running()
-    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
-    try:
-        yield
-    finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 def _progress_bar(enabled: bool,
@@ -237,15 +147,183 @@ def _lock_and_connect(out_dir: Path | None, connect: bool, workers: int | None,
     folder in use or an unreachable scheduler fails cleanly. The lock is re-entrant: the CLI,
     which already holds it, is not refused.
     """
+    from .cluster import dask_client
+
     stack = contextlib.ExitStack()
     try:
         if out_dir is not None:
             stack.enter_context(output_lock(out_dir, option="out_dir"))
-        client = stack.enter_context(_client(workers, scheduler)) if connect else None
+        client = stack.enter_context(dask_client(workers, scheduler)) if connect else None
     except BaseException:
         stack.close()
         raise
     return stack, client
+
+
+@dataclass
+class EnsemblePlan:
+    """What an ensemble will run: the checked inputs, run keys and the runs already done.
+
+    Made by :func:`plan_ensemble`, filled by :func:`execute_plan`, gathered by
+    :func:`write_plan`.
+
+    Attributes
+    ----------
+    env : xarray.Dataset
+        The validated environment.
+    scenarios : list of Scenario
+        The runs, years sweeps expanded.
+    fingerprint : str
+        The environment's fingerprint.
+    keys : list of str
+        :func:`~featherstar.dispersal.checkpoint.run_key` of each run.
+    paths : list of Path or None
+        ``out_dir/runs/<name>.nc`` of each run (None: in memory).
+    results : list of xarray.Dataset or None
+        The runs done (read back from *paths* when their key matches), None still to run.
+    out_dir : Path or None
+        The output folder.
+    checkpoint_every_years : float or None
+        Checkpoint interval inside each run (None: no checkpoints).
+    """
+
+    env: xr.Dataset
+    scenarios: list[Scenario]
+    fingerprint: str
+    keys: list[str]
+    paths: list[Path | None]
+    results: list[xr.Dataset | None]
+    out_dir: Path | None = None
+    checkpoint_every_years: float | None = None
+
+    @property
+    def todo(self) -> list[int]:
+        """Indices of the runs still to compute."""
+        return [i for i, r in enumerate(self.results) if r is None]
+
+    def checkpoint(self, i: int) -> tuple[str | None, float]:
+        """(checkpoint file, years between checkpoints) of run *i*."""
+        path = self.paths[i]
+        if self.checkpoint_every_years is None or path is None:
+            return (None, 10.0)
+        return (str(path.with_suffix(".ckpt.npz")), float(self.checkpoint_every_years))
+
+
+def plan_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scenario], *,
+                  out_dir: PathLike | None = None,
+                  checkpoint_every_years: float | None = None) -> EnsemblePlan:
+    """Check the inputs, expand years sweeps, key every run and pick up the runs done.
+
+    Parameters
+    ----------
+    env_path_or_ds, scenarios, out_dir, checkpoint_every_years
+        As :func:`run_ensemble`.
+
+    Returns
+    -------
+    EnsemblePlan
+    """
+    env, scenario_list = _checked_inputs(env_path_or_ds, list(scenarios))
+    fingerprint = environment_fingerprint(env)
+    keys = [run_key(s, fingerprint) for s in scenario_list]
+    if out_dir is None:
+        if checkpoint_every_years is not None:
+            raise InputError("checkpoints need an output folder", variable="out_dir",
+                             fix="give out_dir, or leave checkpoint_every_years unset")
+        paths: list[Path | None] = [None] * len(scenario_list)
+        results: list[xr.Dataset | None] = [None] * len(scenario_list)
+    else:
+        out_dir = Path(out_dir)
+        paths = [out_dir / "runs" / run_file_name(s) for s in scenario_list]
+        results = [_read_run(p, k) for p, k in zip(paths, keys, strict=True)]
+    return EnsemblePlan(env, scenario_list, fingerprint, keys, paths, results,
+                        None if out_dir is None else Path(out_dir), checkpoint_every_years)
+
+
+def execute_plan(plan: EnsemblePlan, *, client: Client | None = None, progress: bool = True,
+                 footprint_cache: PathLike | None = None,
+                 cache_dir: PathLike | None = None) -> list[str]:
+    """Compute the runs *plan* still lacks: in this process, or on *client*'s cluster.
+
+    Each result is stored (``runs/<name>.nc``, atomically, with its run key) as it arrives
+    and its checkpoint removed; the footprints are built once per parameter group.
+
+    Parameters
+    ----------
+    plan : EnsemblePlan
+        From :func:`plan_ensemble`; its ``results`` are filled in.
+    client : distributed.Client, optional
+        Run on its cluster (None: one after the other in this process).
+    progress, footprint_cache, cache_dir
+        As :func:`run_ensemble`.
+
+    Returns
+    -------
+    list of str
+        The runs' distinct warning messages, each prefixed with its scenario name.
+    """
+    from .graph import edge_geometry
+
+    scenarios, todo = plan.scenarios, plan.todo
+    messages: dict[str, None] = {}
+    with _progress_bar(progress, len(scenarios)) as bar:
+        if plan.out_dir is not None:
+            (plan.out_dir / "runs").mkdir(parents=True, exist_ok=True)
+        task = None if bar is None else bar.add_task("", total=len(scenarios),
+                                                     completed=len(scenarios) - len(todo))
+
+        def done(i: int, run: xr.Dataset, warns: list[str]) -> None:
+            path = plan.paths[i]
+            plan.results[i] = run if path is None else _store(run, path, plan.keys[i],
+                                                              plan.fingerprint)
+            ckpt_file = plan.checkpoint(i)[0]
+            if ckpt_file is not None and is_checkpoint_file(ckpt_file):
+                Path(ckpt_file).unlink(missing_ok=True)  # the result is safely on disk now
+            messages.update(dict.fromkeys(f"{scenarios[i].name}: {w}" for w in warns))
+            if bar is not None:
+                bar.update(task, advance=1, description=scenarios[i].name)
+
+        if not todo:
+            return list(messages)
+        env = plan.env
+        geometry = edge_geometry(env)  # the expensive geodesic part, once
+        groups = sorted({g for i in todo if (g := _footprint_group(scenarios[i])) is not None})
+        fps = _footprints(env, footprint_cache, groups, plan.fingerprint, client, cache_dir)
+        if client is None:
+            for i in todo:
+                done(i, *_simulate_task(env, geometry, scenarios[i], *plan.checkpoint(i),
+                                        fps.get(_footprint_group(scenarios[i]))))
+        else:
+            _run_on_cluster(client, env, geometry, fps, [
+                (i, scenarios[i], plan.checkpoint(i),
+                 f"featherstar-scenario-{plan.keys[i][:16]}-{i}") for i in todo], done)
+    return list(messages)
+
+
+def write_plan(plan: EnsemblePlan, *, write_outputs: bool = True) -> xr.Dataset:
+    """Gather a computed plan into the ensemble Dataset and write its files.
+
+    Parameters
+    ----------
+    plan : EnsemblePlan
+        After :func:`execute_plan` (every run done).
+    write_outputs : bool, optional
+        Write ``ensemble.nc``, ``comparison.csv``/``.md`` (and the years table) into the
+        plan's output folder, each atomically.
+
+    Returns
+    -------
+    xarray.Dataset
+        :func:`ensemble_dataset` of the runs.
+    """
+    if any(r is None for r in plan.results):
+        raise InputError(f"{len(plan.todo)} runs not computed yet", variable="plan",
+                         fix="run execute_plan first")
+    ensemble = ensemble_dataset(plan.results, plan.scenarios)
+    ensemble.attrs["environment_fingerprint"] = plan.fingerprint
+    if write_outputs and plan.out_dir is not None:
+        _write_outputs(ensemble, plan.out_dir, plan.env)
+    return ensemble
 
 
 def run_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scenario], *,
@@ -313,69 +391,18 @@ def run_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Scen
     UserWarning
         The runs' warnings (origin snapping, ignored checkpoints), each message once.
     """
-    from .graph import edge_geometry
-
-    scenarios = list(scenarios)
-    env, scenarios = _checked_inputs(env_path_or_ds, scenarios)
+    plan = plan_ensemble(env_path_or_ds, scenarios, out_dir=out_dir,
+                         checkpoint_every_years=checkpoint_every_years)
     if footprint_cache is None and not isinstance(env_path_or_ds, xr.Dataset):
         footprint_cache = env_path_or_ds
-    fingerprint = environment_fingerprint(env)
-    keys = [run_key(s, fingerprint) for s in scenarios]
-    if out_dir is None:
-        if checkpoint_every_years is not None:
-            raise InputError("checkpoints need an output folder", variable="out_dir",
-                             fix="give out_dir, or leave checkpoint_every_years unset")
-        paths = [None] * len(scenarios)
-        results = [None] * len(scenarios)
-    else:
-        out_dir = Path(out_dir)
-        runs_dir = out_dir / "runs"
-        paths = [runs_dir / run_file_name(s) for s in scenarios]
-        results = [_read_run(p, k) for p, k in zip(paths, keys, strict=True)]
-    todo = [i for i, r in enumerate(results) if r is None]
-    messages: dict[str, None] = {}
-
-    def ckpt(i: int) -> tuple[str | None, float]:
-        if checkpoint_every_years is None:
-            return (None, 10.0)
-        return (str(paths[i].with_suffix(".ckpt.npz")), float(checkpoint_every_years))
-
-    stack, client = _lock_and_connect(out_dir, bool(todo) and not serial, workers, scheduler)
-    with stack, _progress_bar(progress, len(scenarios)) as bar:
-        if out_dir is not None:
-            runs_dir.mkdir(parents=True, exist_ok=True)
-        task = None if bar is None else bar.add_task("", total=len(scenarios),
-                                                     completed=len(scenarios) - len(todo))
-
-        def done(i: int, run: xr.Dataset, warns: list[str]) -> None:
-            results[i] = run if paths[i] is None else _store(run, paths[i], keys[i],
-                                                             fingerprint)
-            ckpt_file = ckpt(i)[0]
-            if ckpt_file is not None and is_checkpoint_file(ckpt_file):
-                Path(ckpt_file).unlink(missing_ok=True)  # the result is safely on disk now
-            messages.update(dict.fromkeys(f"{scenarios[i].name}: {w}" for w in warns))
-            if bar is not None:
-                bar.update(task, advance=1, description=scenarios[i].name)
-
-        geometry = edge_geometry(env) if todo else None  # the expensive geodesic part, once
-        groups = sorted({g for i in todo if (g := _footprint_group(scenarios[i])) is not None})
-        if todo and serial:
-            fps = _footprints(env, footprint_cache, groups, fingerprint, None, cache_dir)
-            for i in todo:
-                done(i, *_simulate_task(env, geometry, scenarios[i], *ckpt(i),
-                                        fps.get(_footprint_group(scenarios[i]))))
-        elif todo and client is not None:
-            fps = _footprints(env, footprint_cache, groups, fingerprint, client, cache_dir)
-            _run_on_cluster(client, env, geometry, fps, [
-                (i, scenarios[i], ckpt(i), f"featherstar-scenario-{keys[i][:16]}-{i}")
-                for i in todo], done)
+    stack, client = _lock_and_connect(plan.out_dir, bool(plan.todo) and not serial, workers,
+                                      scheduler)
+    with stack:
+        messages = execute_plan(plan, client=client, progress=progress,
+                                footprint_cache=footprint_cache, cache_dir=cache_dir)
     for message in messages:
         warnings.warn(message, UserWarning, stacklevel=2)
-    ensemble = ensemble_dataset(results, scenarios)
-    ensemble.attrs["environment_fingerprint"] = fingerprint
-    if write_outputs and out_dir is not None:
-        _write_outputs(ensemble, out_dir, env)
-    return ensemble
+    return write_plan(plan, write_outputs=write_outputs)
 
 
 #: Seconds per habitable-or-not grid cell of one run (grid drift, measured on 41 x 41 and

@@ -447,7 +447,7 @@ def test_connectivity_cli_writes_the_product(tmp_path):
 
 @pytest.mark.slow
 def test_blocks_on_the_dask_cluster_equal_the_in_process_build():
-    from featherstar.dispersal.ensemble import _client
+    from featherstar.dispersal.cluster import dask_client as _client
 
     env = world(current=(0.03, 0.01), tidal_speed=0.05)
     targets = _targets(env)

@@ -4,7 +4,7 @@ import logging
 
 import pytest
 
-from featherstar.dispersal.ensemble import _client
+from featherstar.dispersal.cluster import dask_client as _client
 from featherstar.errors import InputError
 
 
