@@ -230,16 +230,16 @@ def _env_years(ds: xr.Dataset, env_path: Path | None, years: Sequence[int] | str
     """The years asked for: ``"each"`` (every year of *ds*) or a list, each checked."""
     from ..environment.contract import environment_years
 
-    have = environment_years(ds, env_path)
     if isinstance(years, str):
         if years.strip().lower() != "each":
             raise InputError(f"not a list of years: {years!r}", source=label,
                              fix="give each, or years like 2003,2014")
-        return [int(y) for y in have]
+        return [int(y) for y in environment_years(ds, env_path)]
     picked = [int(y) for y in years]
     if not picked:
         raise InputError("no year given", source=label, fix="give each, or years like "
                          "2003,2014")
+    environment_years(ds, env_path)
     for y in picked:
         environment_years(ds, env_path, env_year=y)
     return picked
