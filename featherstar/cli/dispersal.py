@@ -6,7 +6,6 @@ sweeps on dask.distributed.
 
 from __future__ import annotations
 
-import contextlib
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
@@ -17,7 +16,6 @@ from ..errors import InputError
 from .common import cli_errors, console, emit_json, err_console, relay_warnings
 
 if TYPE_CHECKING:
-    from distributed import Client
     from rich.progress import Progress
 
     from .._typing import PathLike
@@ -78,15 +76,6 @@ def _check_workers(workers: int | None) -> None:
         from ..validation import check_number
 
         check_number(workers, "--workers", low=1, high=1024, integer=True)
-
-
-def _local_client(workers: int | None) -> contextlib.AbstractContextManager[Client | None]:
-    """A dask Client on a new LocalCluster of *workers* processes, or a null context."""
-    if workers is None:
-        return contextlib.nullcontext(None)
-    from ..dispersal import dask_client
-
-    return dask_client(workers)
 
 
 @cli_errors
@@ -336,11 +325,11 @@ def connectivity_cmd(
 
     _check_workers(workers)
     bar, update = footprint_progress()
-    with relay_warnings(), _local_client(workers) as client, bar:
+    with relay_warnings(), bar:
         result = connectivity(env, regions=regions, pelagic_days=pelagic_days,
                               particles=particles, dt=dt, tides=tides,
                               env_years=_env_years(env_years), cache_dir=cache_dir,
-                              client=client, out=out, progress=update, labels=LABELS)
+                              workers=workers, out=out, progress=update, labels=LABELS)
     if as_json:
         import json
 

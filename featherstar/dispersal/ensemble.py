@@ -12,8 +12,8 @@ Scenario files are read by :mod:`.scenario_files`, the comparison table is built
   expanded, run keys, the runs already done), :func:`execute_plan` (serial, or on a
   :func:`~featherstar.dispersal.cluster.dask_client`), :func:`write_plan` (the gathered
   ensemble and its files);
-* :func:`ensemble_dataset`, :func:`write_ensemble` — the gathered Dataset with a
-  ``scenario`` dimension.
+* :func:`ensemble_dataset`, :func:`write_ensemble` (in :mod:`.ensemble_files`, the writer)
+  — the gathered Dataset with a ``scenario`` dimension.
 
 Results are bit-identical to the serial run: :func:`~featherstar.dispersal.simulate` is pure
 and deterministic, and the ensemble is always assembled from the run files as re-read from
@@ -26,23 +26,21 @@ back to the client, which writes every file, so a remote cluster needs no shared
 from __future__ import annotations
 
 import contextlib
-import json
 import warnings
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, TypeAlias
 
-import numpy as np
 import xarray as xr
 
 from .._typing import PathLike
 from ..errors import InputError
-from ..io import atomic_path, critical_section, output_lock, write_text_atomic
+from ..io import critical_section, output_lock
 from .checkpoint import environment_fingerprint, is_checkpoint_file, run_key
-from .comparison import SUMMARY_VARIABLES, comparison_markdown, comparison_table
+from .ensemble_files import ensemble_dataset, write_ensemble, write_ensemble_files
 from .graph import EdgeGeometry
-from .outputs import NAMED_SECTORS, summarise, write_run
+from .outputs import summarise, write_run
 from .scenario import Scenario
 from .scenario_files import _check_names, run_file_name
 
@@ -322,7 +320,7 @@ def write_plan(plan: EnsemblePlan, *, write_outputs: bool = True) -> xr.Dataset:
     ensemble = ensemble_dataset(plan.results, plan.scenarios)
     ensemble.attrs["environment_fingerprint"] = plan.fingerprint
     if write_outputs and plan.out_dir is not None:
-        _write_outputs(ensemble, plan.out_dir, plan.env)
+        write_ensemble_files(ensemble, plan.out_dir, plan.env)
     return ensemble
 
 
@@ -505,137 +503,3 @@ def _run_on_cluster(client: Client, env: xr.Dataset, geometry: EdgeGeometry | No
     finally:
         for fut in (*futures, geom_f, env_f, *fp_f.values()):
             fut.cancel()
-
-
-def _write_outputs(ensemble: xr.Dataset, out_dir: Path, env: xr.Dataset) -> None:
-    """ensemble.nc, comparison.csv/.md and the years table in *out_dir*, each atomically.
-
-    The years table (years.csv/.json/.md) is written when some run used one year's map.
-    """
-    from .years import write_years_table
-
-    write_ensemble(ensemble, out_dir / "ensemble.nc")
-    table = comparison_table(ensemble)
-    with atomic_path(out_dir / "comparison.csv", suffix=".csv") as tmp:
-        table.to_csv(tmp, index=False)
-    write_text_atomic(out_dir / "comparison.md", comparison_markdown(table))
-    write_years_table(ensemble, out_dir, env)
-
-
-def _nan(value: float | None) -> float:
-    return np.nan if value is None else float(value)
-
-
-def ensemble_dataset(runs: list[xr.Dataset], scenarios: list[Scenario]) -> xr.Dataset:
-    """Gather runs into one Dataset with a ``scenario`` dimension.
-
-    Parameters
-    ----------
-    runs : list of xarray.Dataset
-        Results of :func:`~featherstar.dispersal.simulate` on the same grid.
-    scenarios : list of Scenario
-        Their scenarios (same order).
-
-    Returns
-    -------
-    xarray.Dataset
-        ``arrival_time`` (scenario, y, x; years, NaN never), ``mechanism`` (int8: 0 origin,
-        1 swim, 2 drift, −1 never), ``habitable`` (bool); per scenario
-        :data:`SUMMARY_VARIABLES` (years, NaN when undefined), ``time_scale``,
-        ``n_habitable``, ``n_colonised``, ``converged``, ``stopped_year`` and
-        ``sector_arrival`` (scenario, sector; first arrival, years); coordinates
-        ``scenario`` (names), ``origins``, ``swim``, ``swim_speed``, ``pelagic_days``,
-        ``productivity``, ``env_year`` (the year of a run on one year's map, −1 none),
-        ``swim_layer``; attributes ``scenarios`` (JSON parameters), ``origins`` (JSON:
-        snapped origins per scenario) and ``swim_layer_notes`` (JSON: the distinct notes of
-        the runs on which current the swimmers used).
-    """
-    if len(runs) != len(scenarios):
-        raise InputError(f"{len(runs)} runs for {len(scenarios)} scenarios", variable="runs")
-    summaries = [summarise(r) for r in runs]
-    names = [s.name for s in scenarios]
-    first = runs[0]
-    maps = xr.concat([r[["arrival_time", "mechanism", "habitable"]] for r in runs],
-                     dim="scenario", coords="minimal", compat="override",
-                     combine_attrs="drop_conflicts")
-    ds = maps.assign_coords(scenario=("scenario", names))
-    ds.attrs = {}
-    ds["scenario"].attrs = {"long_name": "scenario name"}
-    long = {"colonised_share": ("colonised / habitable cells", "1"),
-            "years_to_50": ("time to 50 % of the reachable habitable cells", "year"),
-            "years_to_90": ("time to 90 % of the reachable habitable cells", "year"),
-            "years_to_all": ("time to all reachable habitable cells", "year"),
-            "ring_closed_years": ("time to close the circum-Antarctic ring", "year")}
-    for var in SUMMARY_VARIABLES:
-        ds[var] = ("scenario", np.array([_nan(s[var]) for s in summaries]),
-                   {"long_name": long[var][0], "units": long[var][1]})
-    ds["time_scale"] = ("scenario", np.array([s.time_scale for s in scenarios]),
-                        {"long_name": "factor of the scaled times (thesis: 16)", "units": "1"})
-    for var, text in (("n_habitable", "habitable cells"), ("n_colonised", "colonised cells")):
-        ds[var] = ("scenario", np.array([s[var] for s in summaries], dtype=np.int64),
-                   {"long_name": text})
-    ds["converged"] = ("scenario", np.array([s["converged"] for s in summaries], np.int8),
-                       {"long_name": "1 when nothing more could change"})
-    ds["stopped_year"] = ("scenario", np.array([_nan(s["stopped_year"]) for s in summaries]),
-                          {"long_name": "simulated years when the run stopped",
-                           "units": "year"})
-    sectors = list(NAMED_SECTORS)
-    ds = ds.assign_coords(sector=("sector", sectors))
-    ds["sector_arrival"] = (("scenario", "sector"), np.array(
-        [[_nan(s["sectors"][k]) for k in sectors] for s in summaries]).reshape(
-        len(names), len(sectors)), {"long_name": "first arrival in the sector",
-                                    "units": "year"})
-    ds = ds.assign_coords(
-        origins=("scenario", ["+".join(o if isinstance(o, str) else f"{o[0]:g},{o[1]:g}"
-                                       for o in s.origins) for s in scenarios]),
-        swim=("scenario", np.array([s.swims for s in scenarios])),
-        swim_speed=("scenario", np.array([s.swim_speed for s in scenarios])),
-        pelagic_days=("scenario", np.array([s.pelagic_days for s in scenarios])),
-        productivity=("scenario", [s.productivity for s in scenarios]),
-        env_year=("scenario", np.array([int(r.attrs.get("environment_year", -1))
-                                        for r in runs], dtype=np.int64)),
-        swim_layer=("scenario", [s.swim_layer for s in scenarios]))
-    ds["env_year"].attrs = {"long_name": "year of the environment whose annual map the run "
-                                         "used", "comment": "-1: the max/mean/min/cycled maps"}
-    ds["swim_speed"].attrs["units"] = "m s-1"
-    ds["pelagic_days"].attrs["units"] = "d"
-    ds.attrs.update({
-        "title": "FeatherStar dispersal ensemble",
-        "Conventions": "CF-1.8",
-        "scenarios": json.dumps([s.to_dict() for s in scenarios]),
-        "origins": json.dumps([json.loads(r.attrs.get("origins", "[]")) for r in runs]),
-        "swim_layer_notes": json.dumps(list(dict.fromkeys(
-            s["swim_layer_note"] for s in summaries if s["swim_layer_note"]))),
-        "days_per_year": first.attrs.get("days_per_year", 365.25),
-        "references": "thesis Sec 4.8, 5.8, Tab 5.9-5.10; SPEC section 9",
-    })
-    return ds
-
-
-def write_ensemble(ensemble: xr.Dataset, path: PathLike) -> Path:
-    """Write the ensemble Dataset as NetCDF atomically (bools as int8 flags).
-
-    Parameters
-    ----------
-    ensemble : xarray.Dataset
-        Result of :func:`ensemble_dataset`.
-    path : str or path
-        Output file (``ensemble.nc``).
-
-    Returns
-    -------
-    pathlib.Path
-    """
-    ds = ensemble.copy()
-    for name in ("habitable", "swim"):
-        ds[name] = ds[name].astype("int8").assign_attrs(
-            {**ensemble[name].attrs, "flag_values": np.array([0, 1], dtype=np.int8)})
-    for name in ds.variables:
-        ds[name].encoding = {}
-    encoding = {"arrival_time": {"dtype": "float64", "_FillValue": np.nan, "zlib": True},
-                "mechanism": {"dtype": "int8", "_FillValue": None, "zlib": True},
-                "habitable": {"dtype": "int8", "_FillValue": None, "zlib": True}}
-    path = Path(path)
-    with atomic_path(path, suffix=".nc") as tmp:
-        ds.to_netcdf(tmp, encoding=encoding)
-    return path

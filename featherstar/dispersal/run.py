@@ -9,6 +9,7 @@ option names, e.g. ``{"out": "--out"}``; default: the parameter names).
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -260,11 +261,24 @@ def _with_years(conn: xr.Dataset, fp: Footprints, ds: xr.Dataset, species: Scena
     return with_years(conn, years, share)
 
 
+def _cluster(client: Client | None, workers: int | None
+             ) -> contextlib.AbstractContextManager[Client | None]:
+    """*client* as it is, a new LocalCluster's client for *workers*, or None (in process)."""
+    if client is not None or workers is None:
+        return contextlib.nullcontext(client)
+    from ..validation import check_number
+    from .cluster import dask_client
+
+    check_number(workers, "workers", low=1, high=1024, integer=True)
+    return dask_client(workers)
+
+
 def connectivity(env: PathLike | xr.Dataset, *, regions: PathLike | None = None,
                  pelagic_days: float = 75.0, particles: int = 4, dt: float = 3600.0,
                  tides: str = "zigzag", env_years: Sequence[int] | str | None = None,
                  cache_dir: PathLike | None = None, client: Client | None = None,
-                 out: PathLike | None = None, progress: Progress | None = None,
+                 workers: int | None = None, out: PathLike | None = None,
+                 progress: Progress | None = None,
                  labels: Mapping[str, str] | None = None) -> ConnectivityResult:
     """Larval connectivity of every habitable cell (what ``featherstar connectivity`` does).
 
@@ -286,6 +300,10 @@ def connectivity(env: PathLike | xr.Dataset, *, regions: PathLike | None = None,
         Folder of the footprint cache.
     client : distributed.Client, optional
         Build the footprints on its workers (default: in this process).
+    workers : int, optional
+        Without *client*: build on a new LocalCluster of this many worker processes
+        (:func:`~featherstar.dispersal.cluster.dask_client`), started once the inputs and
+        outputs are checked and closed at the end.
     out : str or path, optional
         CONN.nc to write; CONN.png and CONN.json are written beside it. None: write nothing.
     progress : callable, optional
@@ -333,11 +351,12 @@ def connectivity(env: PathLike | xr.Dataset, *, regions: PathLike | None = None,
         cells = region_cells(names, masks, footprint_targets(
             ds, feeding_area=species.feeding_area, cost_of_living=species.cost_of_living),
             source=regions)
-        fp = cached_footprints(ds, env_path, pelagic_days=pelagic_days,
-                               particles_per_cell=particles, dt=dt, tides=tide_on,
-                               feeding_area=species.feeding_area,
-                               cost_of_living=species.cost_of_living, client=client,
-                               progress=progress, cache_dir=cache_dir)
+        with _cluster(client, workers) as on:
+            fp = cached_footprints(ds, env_path, pelagic_days=pelagic_days,
+                                   particles_per_cell=particles, dt=dt, tides=tide_on,
+                                   feeding_area=species.feeding_area,
+                                   cost_of_living=species.cost_of_living, client=on,
+                                   progress=progress, cache_dir=cache_dir)
         conn = connectivity_dataset(fp, ds, names, masks, region_source=str(
             regions) if regions is not None else "named sectors (Zwally et al. 1983)")
         if years is not None:

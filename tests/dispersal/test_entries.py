@@ -126,3 +126,8 @@ def test_run_ensemble_is_plan_execute_write(tmp_path):
     assert plan_ensemble(env, scen, out_dir=tmp_path).todo == []  # resumed from runs/
     again = run_ensemble(env, scen, out_dir=tmp_path, serial=True, progress=False)
     xr.testing.assert_identical(again["arrival_time"], ensemble["arrival_time"])
+
+
+def test_connectivity_checks_workers_before_starting_a_cluster(env_file):
+    with pytest.raises(InputError, match="workers"):
+        connectivity(env_file, pelagic_days=5.0, particles=1, workers=0)
