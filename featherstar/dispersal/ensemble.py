@@ -232,8 +232,9 @@ def plan_ensemble(env_path_or_ds: PathLike | xr.Dataset, scenarios: Iterable[Sce
         results: list[xr.Dataset | None] = [None] * len(scenario_list)
     else:
         out_dir = Path(out_dir)
-        paths = [out_dir / "runs" / run_file_name(s) for s in scenario_list]
-        results = [_read_run(p, k) for p, k in zip(paths, keys, strict=True)]
+        files = [out_dir / "runs" / run_file_name(s) for s in scenario_list]
+        paths, results = list(files), [_read_run(p, k) for p, k in zip(files, keys,
+                                                                        strict=True)]
     return EnsemblePlan(env, scenario_list, fingerprint, keys, paths, results,
                         None if out_dir is None else Path(out_dir), checkpoint_every_years)
 
@@ -278,7 +279,7 @@ def execute_plan(plan: EnsemblePlan, *, client: Client | None = None, progress: 
             if ckpt_file is not None and is_checkpoint_file(ckpt_file):
                 Path(ckpt_file).unlink(missing_ok=True)  # the result is safely on disk now
             messages.update(dict.fromkeys(f"{scenarios[i].name}: {w}" for w in warns))
-            if bar is not None:
+            if bar is not None and task is not None:
                 bar.update(task, advance=1, description=scenarios[i].name)
 
         if not todo:
@@ -289,8 +290,9 @@ def execute_plan(plan: EnsemblePlan, *, client: Client | None = None, progress: 
         fps = _footprints(env, footprint_cache, groups, plan.fingerprint, client, cache_dir)
         if client is None:
             for i in todo:
+                group = _footprint_group(scenarios[i])
                 done(i, *_simulate_task(env, geometry, scenarios[i], *plan.checkpoint(i),
-                                        fps.get(_footprint_group(scenarios[i]))))
+                                        None if group is None else fps.get(group)))
         else:
             _run_on_cluster(client, env, geometry, fps, [
                 (i, scenarios[i], plan.checkpoint(i),
@@ -314,10 +316,11 @@ def write_plan(plan: EnsemblePlan, *, write_outputs: bool = True) -> xr.Dataset:
     xarray.Dataset
         :func:`ensemble_dataset` of the runs.
     """
-    if any(r is None for r in plan.results):
+    runs = [r for r in plan.results if r is not None]
+    if len(runs) < len(plan.results):
         raise InputError(f"{len(plan.todo)} runs not computed yet", variable="plan",
                          fix="run execute_plan first")
-    ensemble = ensemble_dataset(plan.results, plan.scenarios)
+    ensemble = ensemble_dataset(runs, plan.scenarios)
     ensemble.attrs["environment_fingerprint"] = plan.fingerprint
     if write_outputs and plan.out_dir is not None:
         write_ensemble_files(ensemble, plan.out_dir, plan.env)
@@ -437,7 +440,7 @@ def ensemble_estimate(env: xr.Dataset, scenarios: list[Scenario],
 
 
 def _checked_inputs(env_path_or_ds: PathLike | xr.Dataset,
-                    scenarios: list) -> tuple[xr.Dataset, list[Scenario]]:
+                    scenarios: list[Scenario]) -> tuple[xr.Dataset, list[Scenario]]:
     """The validated environment, and the scenarios with their years sweeps expanded.
 
     A years sweep (``env_year = "each"``) becomes one run per year of that environment.
@@ -459,13 +462,14 @@ def _checked_inputs(env_path_or_ds: PathLike | xr.Dataset,
                              variable="scenarios")
     _check_names(scenarios)
     modes = sorted({s.productivity for s in scenarios})
-    source = None if isinstance(env_path_or_ds, xr.Dataset) else env_path_or_ds
-    if source is None:
+    source: PathLike | None = None
+    if isinstance(env_path_or_ds, xr.Dataset):
         env = env_path_or_ds
         for mode in modes:
             validate_environment(env, productivity=mode)
     else:
-        env = load_environment(env_path_or_ds, productivity=modes[0])
+        source = env_path_or_ds
+        env = load_environment(source, productivity=modes[0])
         for mode in modes[1:]:
             validate_environment(env, source=source, productivity=mode)
     for layer in sorted({s.swim_layer for s in scenarios}):
@@ -473,7 +477,7 @@ def _checked_inputs(env_path_or_ds: PathLike | xr.Dataset,
     if any(s.env_year is not None for s in scenarios):
         scenarios = expand_env_years(scenarios, environment_years(env, source) if any(
             s.env_year == EACH_YEAR for s in scenarios) else [])
-        for year in sorted({s.env_year for s in scenarios if s.env_year is not None}):
+        for year in sorted({int(s.env_year) for s in scenarios if s.env_year is not None}):
             environment_years(env, source, env_year=year)
     return env, scenarios
 

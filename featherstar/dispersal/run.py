@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Literal
 
+import numpy as np
 import xarray as xr
 
 from .._typing import PathLike
@@ -103,7 +104,7 @@ def _run_footprints(ds: xr.Dataset, env_path: Path | None, scenario: Scenario,
 def disperse(env: PathLike | xr.Dataset, scenario: Scenario, *,
              footprints: Literal["cache", "build"] | Footprints = "cache",
              cache_dir: PathLike | None = None, out: PathLike | None = None,
-             geotiff: bool = False, figures: Mapping[PathLike, Figure] | None = None,
+             geotiff: bool = False, figures: Mapping[Path, Figure] | None = None,
              checkpoint: PathLike | None = None, checkpoint_every_years: float = 10.0,
              progress: Progress | None = None,
              inputs: Mapping[str, PathLike | None] | None = None,
@@ -127,7 +128,7 @@ def disperse(env: PathLike | xr.Dataset, scenario: Scenario, *,
     geotiff : bool, optional
         Also write ``<out>_arrival_time.tif`` and ``<out>_mechanism.tif``.
     figures : mapping, optional
-        ``{path: draw}`` figures drawn with ``draw(run, env, path)`` inside the same output
+        ``{Path: draw}`` figures drawn with ``draw(run, env, path)`` inside the same output
         block, e.g. ``{"map.png": featherstar.report.dispersal_maps.plot_arrival_map}``.
     checkpoint : str or path, optional
         Checkpoint (.npz) of a long run: resumed from when it matches, removed once every
@@ -247,10 +248,8 @@ def _env_years(ds: xr.Dataset, env_path: Path | None, years: Sequence[int] | str
 
 
 def _with_years(conn: xr.Dataset, fp: Footprints, ds: xr.Dataset, species: Scenario,
-                years: list[int], masks: object) -> xr.Dataset:
+                years: list[int], masks: np.ndarray) -> xr.Dataset:
     """*conn* with each year's region matrix and the share of years each link exists."""
-    import numpy as np
-
     from .environment import yearly_habitat
     from .lagrangian.regions import with_years, yearly_region_matrices
 
