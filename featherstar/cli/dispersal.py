@@ -1,7 +1,10 @@
 """Dispersal commands: ``disperse``, ``scenarios``, ``connectivity``, ``compare-drift`` (SPEC §9).
 
 ``featherstar disperse`` is one dispersal run and ``featherstar scenarios`` runs scenario sets and
-sweeps on dask.distributed.
+sweeps on dask.distributed. Each command parses its options, calls one library entry
+(:func:`~featherstar.dispersal.disperse`, :func:`~featherstar.dispersal.run_ensemble`,
+:func:`~featherstar.dispersal.connectivity`) and prints its result; ``tests/cli/test_thin.py``
+holds them to it.
 """
 
 from __future__ import annotations
