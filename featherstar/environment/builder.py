@@ -35,6 +35,8 @@ from .sources import EnvironmentSources
 if TYPE_CHECKING:
     import pandas as pd
 
+    from .perturbation import Perturbation
+
 __all__ = ["assemble_environment", "build_environment", "demo_environment",
            "real_environment"]
 
@@ -66,7 +68,10 @@ _YEARS_NOTE = ("years: the observed sea ice of each year (NSIDC-0051); the chlor
 
 
 def build_environment(sources: EnvironmentSources | None = None,
-                      settings: DemoSettings | None = None) -> xr.Dataset:
+                      settings: DemoSettings | None = None, *,
+                      perturbation: Perturbation | None = None,
+                      depth: xr.DataArray | None = None,
+                      tides: xr.Dataset | None = None) -> xr.Dataset:
     """ENV.nc with each field from the source *sources* names for it.
 
     Parameters
@@ -76,13 +81,22 @@ def build_environment(sources: EnvironmentSources | None = None,
         every field default, the demo).
     settings : DemoSettings, optional
         Grid, years, the physics of the default fields, the tidal window and the habitability.
+    perturbation : Perturbation, optional
+        A what-if (:mod:`.perturbation`): the ice edge moved, the chlorophyll and currents
+        scaled, the slope current off (default: none).
+    depth : xarray.DataArray (y, x), optional
+        The depth of an earlier build on the same grid, reused instead of the bathymetry.
+    tides : xarray.Dataset, optional
+        The tidal fields of an earlier build on the same grid (:func:`.tides.tidal_fields`
+        layout), reused instead of recomputing them.
 
     Returns
     -------
     xarray.Dataset
         ENV.nc (:func:`assemble_environment`); global ``source`` (``demo``, ``real`` or
-        ``mixed``) and ``field_sources``; each variable's ``provenance`` names its inputs (the
-        parametric ones carry ``synthetic``).
+        ``mixed``), ``field_sources`` and ``build_config`` (the JSON build record a what-if
+        rebuilds from, :func:`.perturbation.build_config`); each variable's ``provenance``
+        names its inputs (the parametric ones carry ``synthetic``).
 
     Raises
     ------
@@ -98,24 +112,36 @@ def build_environment(sources: EnvironmentSources | None = None,
     settings = settings or DemoSettings()
     first, last = parse_years(settings.years)
     settings = dataclasses.replace(settings, years=(first, last))
+    record = settings  # the build record keeps the settings before any perturbation
+    if perturbation is not None:
+        settings = perturbation.settings(settings)
     default = sources.default_fields
     files, data_dir = _input_files(sources, (first, last))
 
     grid = polar_stereographic_grid(settings.resolution, settings.half_width)
     time = monthly_time(first, last)
-    depth = real_bathymetry(files, grid) if sources.is_real("bathymetry") else None
+    if depth is None and sources.is_real("bathymetry"):
+        depth = real_bathymetry(files, grid)
     inputs = None
     if default:
-        inputs = demo_inputs(settings, sources.ferret_dir, fields=default, depth=depth,
+        fields = [f for f in default if f != "bathymetry" or depth is None]
+        inputs = demo_inputs(settings, sources.ferret_dir, fields=fields, depth=depth,
                              parametric=sources.parametric_fields)
         if depth is None:
             depth = inputs["depth"]
+    shift = 0.0 if perturbation is None else perturbation.ice_edge_shift
     chl, cloud, thickness, cover = _monthly_fields(sources, files, inputs, settings, grid, time,
-                                                   depth)
+                                                   depth, ice_edge_shift=shift)
     currents, ice_drift = _surface_currents(sources, files, inputs, settings, grid)
-    tides = _tides(sources, files, inputs, settings, grid, depth)
+    if perturbation is not None:
+        chl, currents, ice_drift = _scaled(perturbation, chl, currents, ice_drift)
+    if tides is None:
+        tides = _tides(sources, files, inputs, settings, grid, depth)
+
+    from .perturbation import build_config
 
     attrs = _build_attrs(sources, (first, last), data_dir)
+    attrs["build_config"] = build_config(sources, record, data_dir)
     env = assemble_environment(
         grid, depth, chl, cloud, thickness, currents, tides, ice_drift=ice_drift,
         ice_cover=cover, arm_length=settings.arm_length, cost_of_living=settings.cost_of_living,
@@ -127,6 +153,25 @@ def build_environment(sources: EnvironmentSources | None = None,
         env["geostrophic_valid"].attrs = dict(inputs["geostrophic_valid"].attrs,
                                               grid_mapping="spatial_ref")
     return env
+
+
+def _scaled(perturbation: Perturbation, chl: xr.DataArray, currents: xr.Dataset,
+            ice_drift: xr.Dataset | None
+            ) -> tuple[xr.DataArray, xr.Dataset, xr.Dataset | None]:
+    """The chlorophyll and the currents (and ice drift) times the factors of *perturbation*."""
+    f_chl, f_cur = perturbation.chlorophyll_factor, perturbation.current_speed_factor
+    if f_chl != 1.0:
+        chl = (chl * f_chl).assign_attrs(chl.attrs)
+    if f_cur != 1.0:
+        def scale(ds: xr.Dataset) -> xr.Dataset:
+            out = ds.copy()
+            for name in ds.data_vars:
+                out[name] = (ds[name] * f_cur).assign_attrs(ds[name].attrs)
+            return out
+
+        currents = scale(currents)
+        ice_drift = None if ice_drift is None else scale(ice_drift)
+    return chl, currents, ice_drift
 
 
 def _input_files(sources: EnvironmentSources,
@@ -157,14 +202,15 @@ def _input_files(sources: EnvironmentSources,
 
 def _monthly_fields(sources: EnvironmentSources, files: dict, inputs: xr.Dataset | None,
                     settings: DemoSettings, grid: xr.Dataset, time: pd.DatetimeIndex,
-                    depth: xr.DataArray
+                    depth: xr.DataArray, *, ice_edge_shift: float = 0.0
                     ) -> tuple[xr.DataArray | None, xr.DataArray | None,
                                xr.DataArray | None, xr.DataArray | None]:
     """Monthly chlorophyll, cloud fraction, ice thickness and ice cover, each from its source.
 
     The default chlorophyll and ice are the packaged observations (:mod:`.observed`), the
     parametric ones those of :func:`.default_fields.default_monthly`. The ice cover exists
-    with the default and the parametric ice (None with a real one).
+    with the default and the parametric ice (None with a real one). *ice_edge_shift* moves
+    the observed ice edge (degrees latitude, positive north; :func:`.observed.observed_monthly`).
     """
     from .default_fields import default_monthly
     from .observed import observed_monthly
@@ -182,7 +228,7 @@ def _monthly_fields(sources: EnvironmentSources, files: dict, inputs: xr.Dataset
         ocean = depth.notnull() & (depth > 0)
         obs = observed_monthly(grid, ocean, time, chunk_x=settings.chunk_x,
                                ice="ice" in observed, chlorophyll="chlorophyll" in observed,
-                               ice_cover=cover)
+                               ice_cover=cover, ice_edge_shift=ice_edge_shift)
         if "ice" in observed:
             thickness, cover = obs["ice_thickness"], obs["ice_cover"]
         if "chlorophyll" in observed:

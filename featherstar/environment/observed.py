@@ -348,8 +348,8 @@ def _year_edges(edge: xr.DataArray, time: pd.DatetimeIndex) -> FloatArray:
 def observed_monthly(grid: xr.Dataset, ocean: xr.DataArray, time: pd.DatetimeIndex, *,
                      folder: PathLike | None = None, chunk_x: int = 401,
                      ice: bool = True, chlorophyll: bool = True,
-                     ice_cover: xr.DataArray | None = None
-                     ) -> dict[str, xr.DataArray]:
+                     ice_cover: xr.DataArray | None = None,
+                     ice_edge_shift: float = 0.0) -> dict[str, xr.DataArray]:
     """Lazy (time, y, x) observed chlorophyll, ice cover and effective ice thickness.
 
     Parameters
@@ -369,6 +369,10 @@ def observed_monthly(grid: xr.Dataset, ocean: xr.DataArray, time: pd.DatetimeInd
     ice_cover : xarray.DataArray (time, y, x), optional
         The build's ice cover when it is not the observed one (the chlorophyll is masked
         where it is ≥ ½); default the observed cover.
+    ice_edge_shift : float
+        Degrees latitude (positive north) added to the edge of every month before the cover
+        is computed (a what-if, :mod:`.perturbation`); the polynya mask stays that of the
+        observed edge.
 
     Returns
     -------
@@ -392,7 +396,7 @@ def observed_monthly(grid: xr.Dataset, ocean: xr.DataArray, time: pd.DatetimeInd
     out: dict[str, xr.DataArray] = {}
 
     edge = read_packed_ice_edge(folder)
-    edges = _year_edges(edge, time)
+    edges = _year_edges(edge, time) + float(ice_edge_shift)
     edge_lon = np.asarray(edge["lon"].values, float)
     chl_raw = read_packed_chlorophyll(folder)
     sources = pd.DatetimeIndex(chl_raw["time"].values)
@@ -424,7 +428,9 @@ def observed_monthly(grid: xr.Dataset, ocean: xr.DataArray, time: pd.DatetimeInd
     ice_prov = _prov(f"NSIDC-0051 15 % sea-ice edge, monthly, {years} (packaged: "
                      f"{EDGE_FILE}; {edge.attrs.get('citation', '')})",
                      f"cover 0.15 at the edge rising to 1 over {EDGE_COVER_WIDTH} deg south; "
-                     f"opened where {src_names} saw open water south of its own month's edge "
+                     + (f"edge moved {ice_edge_shift:+g} deg latitude (what-if); "
+                        if ice_edge_shift else "")
+                     + f"opened where {src_names} saw open water south of its own month's edge "
                      "(coastal polynyas, summer-open shelf)")
     if ice:
         table = read_aspect_table(folder)
