@@ -301,3 +301,60 @@ def check_occurrences(
     if out is not None:
         console.print(f"wrote {out / 'occurrences.json'} and {out / 'occurrences.png'}",
                       highlight=False)
+
+
+# --------------------------------------------------------------------------------------------
+# env perturb (issue 19 item 2)
+# --------------------------------------------------------------------------------------------
+@app.command("perturb")
+@cli_errors
+def perturb(
+    path: Annotated[Path, typer.Argument(help="ENV.nc built by `featherstar env build`.")],
+    out: Annotated[Path, typer.Option("--out", help="Output NetCDF file (the what-if ENV).")],
+    ice_edge: Annotated[str | None, typer.Option(
+        "--ice-edge", help="Move the sea-ice edge by degrees latitude, positive north (more "
+        "ice), e.g. +2deg or -1deg; within +-10.")] = None,
+    chlorophyll: Annotated[str | None, typer.Option(
+        "--chlorophyll", help="Scale the surface chlorophyll, e.g. x0.8.")] = None,
+    current_speed: Annotated[str | None, typer.Option(
+        "--current-speed", help="Scale the surface currents, e.g. x1.2.")] = None,
+    slope_current: Annotated[str | None, typer.Option(
+        "--slope-current", help="on or off: the parametric Antarctic Slope and Coastal "
+        "Current (default currents only).")] = None,
+    data_dir: Annotated[Path | None, typer.Option(
+        "--data-dir", help="Where the real datasets of the original build are now (default: "
+        "the folder its build record names).")] = None,
+    ferret_dir: Annotated[Path | None, typer.Option(
+        "--ferret-dir", help="The ferret-datasets folder (default: the build record's, or "
+        "/usr/share/ferret-vis/data).")] = None,
+) -> None:
+    """Write a what-if environment (ice edge moved, chlorophyll or currents scaled, ...).
+
+    NPP, seabed energy and habitat are recomputed with the build's functions; the tides and
+    the bathymetry are reused from PATH.
+    """
+    import time
+
+    from ..environment.contract import environment_info, open_environment, write_environment
+    from ..environment.perturbation import Perturbation, perturb_environment
+    from ..io import Outputs
+
+    p = Perturbation.from_options(ice_edge, chlorophyll, current_speed, slope_current)
+    outs = Outputs({"PATH": path, "--data-dir": data_dir, "--ferret-dir": ferret_dir})
+    outs.file(out, "--out", suffixes=NETCDF)
+    t0 = time.perf_counter()
+    import warnings
+
+    base = open_environment(path)
+    with base, outs, warnings.catch_warnings():
+        # the std of the land cells (all NaN) in dask's reductions: not a user matter
+        warnings.filterwarnings("ignore", "invalid value encountered", RuntimeWarning)
+        before = environment_info(base, source=path)
+        env = perturb_environment(base.load(), p, source=path,
+                                  sources={"data_dir": data_dir, "ferret_dir": ferret_dir})
+        write_environment(env, out)
+    after = environment_info(env)
+    console.print(
+        f"wrote {out} ({p.describe()}) in {time.perf_counter() - t0:.1f} s; habitable share "
+        f"{before['habitable_share']:.3f} -> {after['habitable_share']:.3f}, mean NPP "
+        f"{before['mean_npp']:.3f} -> {after['mean_npp']:.3f} g_C m-2 d-1", highlight=False)

@@ -29,7 +29,8 @@ app = typer.Typer(
 locomotion.register(app)
 
 # sub-command groups of the other engines: (module, name)
-_GROUPS = (("track", "track"), ("env", "env"), ("data", "data"), ("dispersal", None))
+_GROUPS = (("track", "track"), ("env", "env"), ("data", "data"), ("dispersal", None),
+           ("compare", None))
 for _module, _name in _GROUPS:
     try:
         _mod = importlib.import_module(f"featherstar.cli.{_module}")
