@@ -19,6 +19,7 @@ keys are the engine's parts: import them from their modules (``featherstar.dispe
 
 from .comparison import comparison_markdown, comparison_table
 from .ensemble import run_ensemble, write_ensemble
+from .env_compare import EnvironmentComparison, compare_environments
 from .outputs import RunSummary, summarise, write_geotiff, write_run
 from .reach import drift_reachable
 from .scenario import NAMED_ORIGINS, Scenario
@@ -27,9 +28,11 @@ from .simulate import simulate
 from .years import write_years_table, years_table
 
 __all__ = [
+    "EnvironmentComparison",
     "NAMED_ORIGINS",
     "RunSummary",
     "Scenario",
+    "compare_environments",
     "comparison_markdown",
     "comparison_table",
     "drift_reachable",

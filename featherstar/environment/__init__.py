@@ -5,7 +5,8 @@ The public face: the builders (:func:`build_environment` with a per-field
 :class:`DemoSettings`, TOML :func:`load_sources`) and the ENV.nc contract
 (:func:`open_environment`, :func:`load_environment`, :func:`validate_environment`,
 :func:`environment_info`, :func:`write_environment`) and the model grid
-(:func:`polar_stereographic_grid`, :data:`GRID_CRS`). Behind it: the grid helpers
+(:func:`polar_stereographic_grid`, :data:`GRID_CRS`) and the what-if environments
+(:class:`Perturbation`, :func:`perturb_environment`). Behind it: the grid helpers
 (:mod:`.grid`), one reader per dataset (:mod:`.readers`) and their catalogue
 (:mod:`.catalog`), the models in their topic modules (light, production, food, currents,
 tides), the offline default fields (:mod:`.default_fields`), the real ones
@@ -23,6 +24,7 @@ from .contract import (
 )
 from .defaults import DemoSettings
 from .grid import GRID_CRS, polar_stereographic_grid
+from .perturbation import Perturbation, perturb_environment
 from .sources import EnvironmentSources, load_sources
 
 __all__ = [
@@ -30,12 +32,14 @@ __all__ = [
     "GRID_CRS",
     "DemoSettings",
     "EnvironmentSources",
+    "Perturbation",
     "build_environment",
     "demo_environment",
     "environment_info",
     "load_environment",
     "load_sources",
     "open_environment",
+    "perturb_environment",
     "polar_stereographic_grid",
     "real_environment",
     "validate_environment",

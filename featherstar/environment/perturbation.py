@@ -315,7 +315,7 @@ def check_edge_over_ocean(edge_lat: FloatArray, edge_lon: FloatArray, lat: Float
     np.minimum.at(southmost, k, np.asarray(lat, float)[cells])
     moved = np.asarray(edge_lat, float) + shift
     has = np.isfinite(southmost)[None] & np.isfinite(moved)
-    if has.any() and not (has & (moved > southmost[None])).any():
+    if has.any() and not (has & (moved >= southmost[None])).any():
         raise InputError(f"ice-edge shift {shift:+g} deg moves the edge onto land everywhere",
                          source=source or "--ice-edge",
                          fix="choose a smaller southward shift (no ocean cell would keep ice)")

@@ -1,6 +1,11 @@
 """Reports: figures of the thesis results."""
 
 from .dispersal_maps import plot_arrival_map, plot_habitat_map, plot_scenario_panel
+from .environment_compare import (
+    environment_comparison_markdown,
+    plot_comparison,
+    write_comparison,
+)
 from .figures import (
     locomotion_figures,
     plot_arm_poses,
@@ -12,9 +17,11 @@ from .figures import (
 )
 
 __all__ = [
+    "environment_comparison_markdown",
     "locomotion_figures",
     "plot_arrival_map",
     "plot_arm_poses",
+    "plot_comparison",
     "plot_cost_of_transport",
     "plot_habitat_map",
     "plot_joint_loads",
@@ -22,4 +29,5 @@ __all__ = [
     "plot_scenario_panel",
     "plot_thrust_distribution",
     "plot_velocity_maps",
+    "write_comparison",
 ]

@@ -2,7 +2,7 @@
 
 :func:`plot_comparison` draws one figure a reader can take into a report: the cells gained
 and lost (map), the habitable area by sector side by side (bars) and the change of the
-region connectivity matrix (heat map of B − A). :func:`comparison_markdown` gives the
+region connectivity matrix (heat map of B − A). :func:`environment_comparison_markdown` gives the
 tables, :func:`write_comparison` writes ``comparison.png``, ``comparison.md`` and
 ``comparison.json`` atomically.
 """
@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     from .._typing import PathLike
     from ..dispersal.env_compare import EnvironmentComparison
 
-__all__ = ["comparison_markdown", "plot_comparison", "write_comparison"]
+__all__ = ["environment_comparison_markdown", "plot_comparison", "write_comparison"]
 
 #: Colours of the gained / lost cells and of the two environments' bars.
 _GAINED, _LOST, _KEPT = "#1b9e77", "#d95f02", "#ffd700"
@@ -43,7 +43,7 @@ def _side(label: str, productivity: str) -> str:
     return label if productivity == "max" else f"{label} ({productivity})"
 
 
-def comparison_markdown(c: EnvironmentComparison, *, title: str | None = None,
+def environment_comparison_markdown(c: EnvironmentComparison, *, title: str | None = None,
                         level: int = 1) -> str:
     """The comparison as Markdown: what was compared, the sector table, runs, connectivity."""
     a, b = (_side(lab, p) for lab, p in zip(c.labels, c.productivity, strict=True))
@@ -163,7 +163,7 @@ def write_comparison(c: EnvironmentComparison, env: xr.Dataset, out: PathLike, *
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     png = plot_comparison(c, env, out / "comparison.png", dpi=dpi)
-    text = comparison_markdown(c) + f"\n![comparison]({png.name})\n"
+    text = environment_comparison_markdown(c) + f"\n![comparison]({png.name})\n"
     md = write_text_atomic(out / "comparison.md", text)
     data: dict[str, Any] = c.as_dict()
     js = write_json_atomic(out / "comparison.json", data)
