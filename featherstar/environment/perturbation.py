@@ -173,6 +173,20 @@ class Perturbation:
         }
         return "; ".join(words[k](v) for k, v in self.changes.items()) or "none"
 
+    def then(self, other: Perturbation) -> Perturbation:
+        """The perturbation followed by *other*: shifts add, factors multiply.
+
+        Raises
+        ------
+        InputError
+            When the sum leaves the ranges of :class:`Perturbation`.
+        """
+        return Perturbation(
+            ice_edge_shift=self.ice_edge_shift + other.ice_edge_shift,
+            chlorophyll_factor=self.chlorophyll_factor * other.chlorophyll_factor,
+            current_speed_factor=self.current_speed_factor * other.current_speed_factor,
+            slope_current=self.slope_current and other.slope_current)
+
     def settings(self, settings: DemoSettings) -> DemoSettings:
         """*settings* with the parametric ice edges moved and the slope current switched off."""
         out = settings
@@ -404,6 +418,9 @@ def perturb_environment(env: xr.Dataset, perturbation: Perturbation, *,
     workers : int, optional
         Threads of the NPP chain.
 
+    A file that is itself a what-if (global ``perturbation_json``) is rebuilt with both
+    perturbations (:meth:`Perturbation.then`): the build record is the original's.
+
     Returns
     -------
     xarray.Dataset
@@ -421,6 +438,15 @@ def perturb_environment(env: xr.Dataset, perturbation: Perturbation, *,
     from .builder import build_environment
 
     build_sources, settings = read_build_config(env, source)
+    prior = env.attrs.get("perturbation_json")
+    if prior is not None:  # a what-if of a what-if: both, from the original's build record
+        try:
+            earlier = Perturbation(**json.loads(str(prior)))
+        except (ValueError, TypeError):
+            raise InputError("unreadable perturbation record", source=source,
+                             variable="perturbation_json",
+                             fix="perturb the original environment instead") from None
+        perturbation = earlier.then(perturbation)
     moved = {k: v for k, v in (sources or {}).items() if v is not None}
     if moved:
         build_sources = dataclasses.replace(build_sources, **moved)
