@@ -1,7 +1,7 @@
 """Benchmark: a what-if environment (``env perturb``) at 801 x 801.
 
 Issue 19: a perturbed environment at 801 x 801 in at most 60 s. The original ENV.nc is built
-first (untimed); the timed work is :func:`featherstar.environment.perturbation.
+first (untimed); the timed work is :func:`featherstar.environment.whatif.
 perturb_environment` with every perturbation at once (ice edge +2°, chlorophyll x0.8, currents
 x1.2, slope current off) — the default fields re-read and regridded, 192 months of light, NPP
 and seabed energy, statistics and mean currents, the tides reused — plus writing the file.
@@ -14,8 +14,9 @@ import pytest
 
 from featherstar.environment import builder, defaults
 from featherstar.environment.contract import open_environment, write_environment
-from featherstar.environment.perturbation import Perturbation, perturb_environment
+from featherstar.environment.perturbation import Perturbation
 from featherstar.environment.readers import ferret
+from featherstar.environment.whatif import perturb_environment
 
 HAVE_FERRET = all((ferret.FERRET_DATA / f).is_file() for f in ferret.FERRET_FILES.values())
 

@@ -336,7 +336,8 @@ def perturb(
     import time
 
     from ..environment.contract import environment_info, open_environment, write_environment
-    from ..environment.perturbation import Perturbation, perturb_environment
+    from ..environment.perturbation import Perturbation
+    from ..environment.whatif import perturb_environment
     from ..io import Outputs
 
     p = Perturbation.from_options(ice_edge, chlorophyll, current_speed, slope_current)

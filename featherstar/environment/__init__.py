@@ -24,8 +24,9 @@ from .contract import (
 )
 from .defaults import DemoSettings
 from .grid import GRID_CRS, polar_stereographic_grid
-from .perturbation import Perturbation, perturb_environment
+from .perturbation import Perturbation
 from .sources import EnvironmentSources, load_sources
+from .whatif import perturb_environment
 
 __all__ = [
     "ENV_REQUIRED_VARIABLES",

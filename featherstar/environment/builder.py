@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import json
 import os
 from collections.abc import Callable, Mapping, Sequence
 from typing import TYPE_CHECKING
@@ -30,14 +31,14 @@ import xarray as xr
 from .. import __version__
 from .._typing import BoolArray, PathLike
 from .defaults import DemoSettings, parse_years
-from .sources import EnvironmentSources
+from .sources import FIELDS, EnvironmentSources
 
 if TYPE_CHECKING:
     import pandas as pd
 
     from .perturbation import Perturbation
 
-__all__ = ["assemble_environment", "build_environment", "demo_environment",
+__all__ = ["assemble_environment", "build_config", "build_environment", "demo_environment",
            "real_environment"]
 
 #: What each offline source of a field is made of, and whether it is observed or parametric
@@ -95,7 +96,7 @@ def build_environment(sources: EnvironmentSources | None = None,
     xarray.Dataset
         ENV.nc (:func:`assemble_environment`); global ``source`` (``demo``, ``real`` or
         ``mixed``), ``field_sources`` and ``build_config`` (the JSON build record a what-if
-        rebuilds from, :func:`.perturbation.build_config`); each variable's ``provenance``
+        rebuilds from, :func:`build_config`); each variable's ``provenance``
         names its inputs (the parametric ones carry ``synthetic``).
 
     Raises
@@ -137,8 +138,6 @@ def build_environment(sources: EnvironmentSources | None = None,
         chl, currents, ice_drift = _scaled(perturbation, chl, currents, ice_drift)
     if tides is None:
         tides = _tides(sources, files, inputs, settings, grid, depth)
-
-    from .perturbation import build_config
 
     attrs = _build_attrs(sources, (first, last), data_dir)
     attrs["build_config"] = build_config(sources, record, data_dir)
@@ -269,6 +268,28 @@ def _tides(sources: EnvironmentSources, files: dict, inputs: xr.Dataset | None,
     tu, tv, _ = default_tide_transports(inputs, settings)
     return tidal_fields(tu, tv, depth, times=times, convergence=inputs,
                         workers=settings.workers, min_depth=settings.tide_min_depth)
+
+
+def build_config(sources: EnvironmentSources, settings: DemoSettings,
+                 data_dir: PathLike | None) -> str:
+    """The JSON build record of ENV.nc (global ``build_config``): what a rebuild needs.
+
+    Resolution, half width, years, the shelf currents, the slope current, the source of each
+    field and the data directory of the real ones; every other setting is the default of
+    :class:`.defaults.DemoSettings` (the CLI does not change them).
+    """
+    first, last = settings.years
+    return json.dumps({
+        "resolution": float(settings.resolution), "half_width": float(settings.half_width),
+        "years": [int(first), int(last)], "shelf_currents": settings.shelf_currents,
+        "slope_current": dataclasses.asdict(settings.slope_current),
+        "sources": {f: getattr(sources, f) for f in FIELDS},
+        "data_dir": None if not sources.real_fields else str(data_dir),
+        "ferret_dir": None if sources.ferret_dir is None else str(sources.ferret_dir),
+        "coastal_boundary": settings.coastal_boundary,
+        "coastal_width": settings.coastal_width, "suess_cap": settings.suess_cap,
+        "arm_length": settings.arm_length, "cost_of_living": settings.cost_of_living,
+    }, sort_keys=True)
 
 
 def _build_attrs(sources: EnvironmentSources, years: tuple[int, int],

@@ -8,16 +8,14 @@ import pytest
 from featherstar.environment.builder import build_environment
 from featherstar.environment.contract import open_environment, write_environment
 from featherstar.environment.defaults import DemoSettings
-from featherstar.environment.perturbation import (
-    Perturbation,
+from featherstar.environment.perturbation import Perturbation, parse_factor, parse_shift
+from featherstar.environment.production import antoine_morel_chl_tot
+from featherstar.environment.readers import ferret
+from featherstar.environment.whatif import (
     check_edge_over_ocean,
-    parse_factor,
-    parse_shift,
     perturb_environment,
     read_build_config,
 )
-from featherstar.environment.production import antoine_morel_chl_tot
-from featherstar.environment.readers import ferret
 from featherstar.errors import InputError
 
 HAVE_FERRET = all((ferret.FERRET_DATA / f).is_file() for f in ferret.FERRET_FILES.values())
