@@ -53,6 +53,8 @@ def demo(
     workers: int = typer.Option(2, help="Local dask workers for the scenarios."),
     stroke: str = typer.Option("default", help="default | speed-calibrated | kinematic-only | "
                                                "FILE: the stroke of the locomotion part."),
+    whatif: bool = typer.Option(True, help="The what-if section: best against leanest year, "
+                                           "ice edge 2 deg further north."),
 ) -> None:
     """Run the main job on the embedded default data and write a report."""
     from ..io import Outputs
@@ -68,7 +70,7 @@ def demo(
     outs.folder(out, "--out")
     with outs:
         run_demo(out, environment=environment, dispersal=dispersal, resolution=resolution,
-                 workers=workers, stroke=stroke)
+                 workers=workers, stroke=stroke, whatif=whatif)
 
 
 @app.command()

@@ -16,6 +16,7 @@ if TYPE_CHECKING:
     from rich.console import Console
 
     from .._typing import PathLike
+    from ..dispersal.env_compare import EnvironmentComparison
     from ..locomotion import SweepResult, SwimAnalysis
 
 
@@ -130,7 +131,7 @@ def dispersal_report(table: pd.DataFrame, panel: Path, habitat: Path, out: Path,
 
 def run_demo(out: PathLike, *, environment: bool = True, dispersal: bool = True,
              resolution: float | None = None, workers: int = 2,
-             stroke: str | None = "default") -> Path:
+             stroke: str | None = "default", whatif: bool = True) -> Path:
     """The main job on the embedded default data, written to *out*.
 
     Locomotion on the shipped reference stroke; the default environment built from Debian's
@@ -150,6 +151,9 @@ def run_demo(out: PathLike, *, environment: bool = True, dispersal: bool = True,
     stroke : str, optional
         ``default``, ``speed-calibrated``, ``kinematic-only`` or a stroke file
         (:func:`featherstar.locomotion.load_stroke`).
+    whatif : bool
+        With the environment: the what-if section (best year against the leanest year, and
+        the ice edge 2° further north; :func:`whatif_report`).
     """
     from rich.console import Console
 
@@ -189,6 +193,10 @@ def run_demo(out: PathLike, *, environment: bool = True, dispersal: bool = True,
             table, panel, habitat, outcomes = _demo_dispersal(env, out, workers, console)
             results["dispersal"] = table.to_dict(orient="records")
             sections.append(dispersal_report(table, panel, habitat, out, outcomes))
+        if whatif:
+            text, summary = _demo_whatif(env, out, console)
+            results["whatif"] = summary
+            sections.append(text)
     write_json_atomic(out / "results.json", results)
     text = "\n".join(["# FeatherStar demo report", "",
                       "The main job on the embedded default data: the shipped reference stroke "
@@ -198,6 +206,52 @@ def run_demo(out: PathLike, *, environment: bool = True, dispersal: bool = True,
     path = write_text_atomic(out / "report.md", text)
     console.print(f"wrote {path}")
     return path
+
+
+def whatif_report(comparisons: dict[str, tuple[EnvironmentComparison, dict[str, Path]]],
+                  out: Path) -> str:
+    """Markdown section of the demo's what-ifs: each comparison's tables and figure."""
+    from .environment_compare import environment_comparison_markdown
+
+    lines = ["## What if? (issue 19: a lean year, a further-north ice edge)", "",
+             "The habitat of *P. kerguelensis* on the best-year map (the thesis's choice) "
+             "against the leanest year of the same environment, and against the environment "
+             "rebuilt with the sea-ice edge 2° of latitude further north "
+             "(`featherstar env perturb env.nc --ice-edge +2deg`: ice season, ice-algae and "
+             "ocean NPP, seabed energy and habitat recomputed, the tides reused). To keep the "
+             "demo short these comparisons are the habitat part only; `featherstar "
+             "compare-environments A.nc B.nc --out DIR` adds the 15 thesis scenarios and the "
+             "region connectivity.", ""]
+    for title, (comparison, files) in comparisons.items():
+        lines.append(environment_comparison_markdown(comparison, title=title, level=3))
+        lines.append(f"![{title}]({files['figure'].relative_to(out).as_posix()})")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def _demo_whatif(env: xr.Dataset, out: Path, console: Console) -> tuple[str, dict]:
+    from ..dispersal.env_compare import compare_environments
+    from ..environment.perturbation import Perturbation
+    from ..environment.whatif import perturb_environment
+    from .environment_compare import write_comparison
+
+    folder = out / "whatif"
+    comparisons = {}
+    with console.status("what-if: best year against the leanest year ..."):
+        lean = compare_environments(env, env, labels=("best year", "leanest year"),
+                                    productivity="max", productivity_b="leanest",
+                                    connectivity=False)
+        comparisons["Best year against the leanest year"] = (
+            lean, write_comparison(lean, env, folder / "leanest_year"))
+    with console.status("what-if: the ice edge 2 deg further north (rebuilding) ..."):
+        north = perturb_environment(env, Perturbation(ice_edge_shift=2.0),
+                                    source=out / "env.nc")
+        ice = compare_environments(env, north, labels=("env.nc", "ice edge +2°"),
+                                   paths=(out / "env.nc", None), connectivity=False)
+        comparisons["The sea-ice edge 2° further north"] = (
+            ice, write_comparison(ice, env, folder / "ice_edge_north"))
+    summary = {title: c.as_dict() for title, (c, _) in comparisons.items()}
+    return whatif_report(comparisons, out), summary
 
 
 def _demo_environment(out: Path, resolution: float | None,

@@ -67,3 +67,12 @@ def test_demo_with_environment_and_dispersal(tmp_path):
             assert row["colonised_share"] == pytest.approx((np.isfinite(t) & h).sum() / h.sum())
     assert 0 < hab < 1
     assert (tmp_path / "dispersal" / "panel.png").stat().st_size > 0
+    # the what-if section: best against leanest year, and the ice edge 2 deg further north
+    assert "## What if?" in text and text.count("Habitat by sector") == 2
+    for name in ("leanest_year", "ice_edge_north"):
+        assert (tmp_path / "whatif" / name / "comparison.png").stat().st_size > 0
+        assert f"whatif/{name}/comparison.png" in text
+    ice = res["whatif"]["The sea-ice edge 2° further north"]
+    assert "ice edge +2 deg" in ice["environments"]["ice edge +2°"]["perturbation"]
+    lean = res["whatif"]["Best year against the leanest year"]
+    assert lean["gained_cells"] == 0 and lean["lost_cells"] > 0  # a lean year only loses
