@@ -33,7 +33,8 @@ def compare_environments_cmd(
     )] = True,
     pelagic_days: Annotated[float, typer.Option(
         "--pelagic-days", help="Larval drift of the connectivity footprints, d.")] = 75.0,
-    dpi: Annotated[int, typer.Option("--dpi", help="Image resolution.")] = 130,
+    dpi: Annotated[int, typer.Option("--dpi", min=10, max=1200,
+                                     help="Image resolution.")] = 130,
 ) -> None:
     """Compare two environments: habitat, cells gained and lost, runs and connectivity.
 
@@ -42,18 +43,24 @@ def compare_environments_cmd(
     a JSON table).
     """
     from ..dispersal.env_compare import compare_environments
+    from ..dispersal.lagrangian.connectivity import check_footprint_parameters
+    from ..dispersal.scenario import Scenario
     from ..dispersal.scenario_files import load_scenarios, thesis_scenarios_path
     from ..environment import load_environment
     from ..io import Outputs
     from ..report.environment_compare import write_comparison
 
+    Scenario(productivity=productivity)            # the modes, before any file is read
+    if productivity_b is not None:
+        Scenario(productivity=productivity_b)
+    if connectivity:
+        check_footprint_parameters(pelagic_days, 4, 3600.0)
     outs = Outputs({"A": a, "B": b, "--scenario-file": scenario_file})
     outs.folder(out, "--out", defer=True)  # the figure and both tables, or none
     env_a, env_b = load_environment(a), load_environment(b)
     chosen = load_scenarios(scenario_file or thesis_scenarios_path()) if scenarios else None
     with outs, relay_warnings():
-        result = compare_environments(env_a, env_b, labels=(a.name, b.name) if a.name != b.name
-                                      else (str(a), str(b)), paths=(a, b),
+        result = compare_environments(env_a, env_b, labels=_labels(a, b), paths=(a, b),
                                       productivity=productivity, productivity_b=productivity_b,
                                       scenarios=chosen, connectivity=connectivity,
                                       pelagic_days=pelagic_days)
@@ -63,6 +70,15 @@ def compare_environments_cmd(
         f"wrote {', '.join(str(p) for p in written.values())}; habitable share "
         f"{100 * (total['share_a'] or 0):.1f} % -> {100 * (total['share_b'] or 0):.1f} %, "
         f"{total['gained']} cells gained, {total['lost']} lost", highlight=False)
+
+
+def _labels(a: Path, b: Path) -> tuple[str, str]:
+    """The file names, or the paths when the names are equal, or A / B when both are."""
+    if a.name != b.name:
+        return a.name, b.name
+    if str(a) != str(b):
+        return str(a), str(b)
+    return f"A ({a.name})", f"B ({b.name})"
 
 
 def register(app: typer.Typer) -> None:
