@@ -102,8 +102,10 @@ def read_build_config(env: xr.Dataset, source: PathLike | None = None
                                 half_width=float(cfg["half_width"]),
                                 years=tuple(int(y) for y in cfg["years"]),
                                 shelf_currents=cfg["shelf_currents"],
-                                slope_current=AntarcticSlopeCurrent(**cfg.get(
-                                    "slope_current", {})), **extra)
+                                slope_current=AntarcticSlopeCurrent(**{
+                                    k: tuple(v) if isinstance(v, list) else v
+                                    for k, v in cfg.get("slope_current", {}).items()}),
+                                **extra)
     except (ValueError, KeyError, TypeError) as exc:
         raise InputError(f"unreadable build record ({exc})", source=source,
                          variable="build_config",

@@ -113,6 +113,7 @@ def test_the_build_records_what_a_rebuild_needs(original):
     sources, settings = read_build_config(env, path)
     assert settings.years == (2003, 2004) and settings.half_width == cfg["half_width"]
     assert sources.describe() == env.attrs["field_sources"]
+    assert settings.slope_current == DemoSettings().slope_current     # tuples survive JSON
 
 
 @needs_ferret
