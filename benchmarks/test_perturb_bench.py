@@ -5,6 +5,10 @@ first (untimed); the timed work is :func:`featherstar.environment.whatif.
 perturb_environment` with every perturbation at once (ice edge +2°, chlorophyll x0.8, currents
 x1.2, slope current off) — the default fields re-read and regridded, 192 months of light, NPP
 and seabed energy, statistics and mean currents, the tides reused — plus writing the file.
+Measured on the shared 2-core development machine (load ~5): 58 s. Profile (ice edge only,
+60 s under cProfile): the dask NPP chain of the 192 months ~31 s, the eager cloud-factor clip
+of :func:`.light.antoine_morel_cloud_factor` ~7 s, the observed chlorophyll climatology and
+regridding ~11 s, the ferret inputs ~4 s, the grid ~2 s.
 """
 
 import time
