@@ -23,6 +23,7 @@ keys are the engine's parts: import them from their modules (``featherstar.dispe
 from .cluster import dask_client
 from .comparison import comparison_markdown, comparison_table
 from .ensemble import run_ensemble, write_ensemble
+from .env_compare import EnvironmentComparison, compare_environments
 from .outputs import RunSummary, summarise, write_geotiff, write_run
 from .reach import drift_reachable
 from .run import ConnectivityResult, DisperseResult, connectivity, disperse
@@ -34,9 +35,11 @@ from .years import write_years_table, years_table
 __all__ = [
     "ConnectivityResult",
     "DisperseResult",
+    "EnvironmentComparison",
     "NAMED_ORIGINS",
     "RunSummary",
     "Scenario",
+    "compare_environments",
     "comparison_markdown",
     "comparison_table",
     "connectivity",

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import json
 import os
 from collections.abc import Callable, Mapping, Sequence
 from typing import TYPE_CHECKING
@@ -35,6 +36,8 @@ from .sources import EnvironmentSources
 
 if TYPE_CHECKING:
     import pandas as pd
+
+    from .perturbation import Perturbation
 
 __all__ = ["assemble_environment", "build_environment", "demo_environment",
            "real_environment"]
@@ -66,7 +69,10 @@ _YEARS_NOTE = ("years: the observed sea ice of each year (NSIDC-0051); the chlor
                "years modulated by the Antarctic Circumpolar Wave")
 
 
-def build_environment(config: BuildConfig | None = None) -> xr.Dataset:
+def build_environment(config: BuildConfig | None = None, *,
+                      perturbation: Perturbation | None = None,
+                      depth: xr.DataArray | None = None,
+                      tides: xr.Dataset | None = None) -> xr.Dataset:
     """ENV.nc of the build *config* describes, each field from the source it names.
 
     Parameters
@@ -76,15 +82,24 @@ def build_environment(config: BuildConfig | None = None) -> xr.Dataset:
         layer, the physics of the default fields, the habitability and the execution
         (default: every field default, the demo; :meth:`BuildConfig.resolve` merges a
         preset, a TOML file and explicit arguments).
+    perturbation : Perturbation, optional
+        A what-if (:mod:`.perturbation`): the ice edge moved, the chlorophyll and currents
+        scaled, the slope current off (default: none).
+    depth : xarray.DataArray (y, x), optional
+        The depth of an earlier build on the same grid, reused instead of the bathymetry.
+    tides : xarray.Dataset, optional
+        The tidal fields of an earlier build on the same grid (:func:`.tides.tidal_fields`
+        layout), reused instead of recomputing them.
 
     Returns
     -------
     xarray.Dataset
         ENV.nc (:func:`assemble_environment`); global ``source`` (``demo``, ``real`` or
-        ``mixed``) and ``field_sources``; each variable's ``provenance`` names its inputs (the
-        parametric ones carry ``synthetic``). With ``config.bottom_currents``, also
-        ``bottom_current_x/y`` (:func:`.bottom_currents.add_bottom_currents`, averaged over
-        the build's years).
+        ``mixed``), ``field_sources`` and ``build_config`` (the JSON build record a what-if
+        rebuilds from: :meth:`BuildConfig.to_dict`); each variable's ``provenance`` names
+        its inputs (the parametric ones carry ``synthetic``). With
+        ``config.bottom_currents``, also ``bottom_current_x/y``
+        (:func:`.bottom_currents.add_bottom_currents`, averaged over the build's years).
 
     Raises
     ------
@@ -105,6 +120,9 @@ def build_environment(config: BuildConfig | None = None) -> xr.Dataset:
                          variable="config", fix="pass BuildConfig(...) or "
                          "BuildConfig.resolve(source, config_file, **settings)")
     config.check_memory()
+    record = config  # the build record keeps the config before any perturbation
+    if perturbation is not None:
+        config = perturbation.apply(config)
     sources, physics = config.sources, config.physics
     first, last = config.years
     default = sources.default_fields
@@ -117,18 +135,26 @@ def build_environment(config: BuildConfig | None = None) -> xr.Dataset:
 
     grid = polar_stereographic_grid(config.resolution, config.half_width)
     time = monthly_time(first, last)
-    depth = real_bathymetry(files, grid) if sources.is_real("bathymetry") else None
+    if depth is None and sources.is_real("bathymetry"):
+        depth = real_bathymetry(files, grid)
     inputs = None
     if default:
-        inputs = demo_inputs(config, sources.ferret_dir, fields=default, depth=depth,
+        fields = [f for f in default if f != "bathymetry" or depth is None]
+        inputs = demo_inputs(config, sources.ferret_dir, fields=fields, depth=depth,
                              parametric=sources.parametric_fields)
         if depth is None:
             depth = inputs["depth"]
-    chl, cloud, thickness, cover = _monthly_fields(config, files, inputs, grid, time, depth)
+    shift = 0.0 if perturbation is None else perturbation.ice_edge_shift
+    chl, cloud, thickness, cover = _monthly_fields(config, files, inputs, grid, time, depth,
+                                                   ice_edge_shift=shift)
     currents, ice_drift = _surface_currents(sources, files, inputs, physics, grid)
-    tides = _tides(config, files, inputs, grid, depth)
+    if perturbation is not None:
+        chl, currents, ice_drift = _scaled(perturbation, chl, currents, ice_drift)
+    if tides is None:
+        tides = _tides(config, files, inputs, grid, depth)
 
     attrs = _build_attrs(sources, (first, last), data_dir)
+    attrs["build_config"] = json.dumps(record.to_dict(), sort_keys=True)
     env = assemble_environment(
         grid, depth, chl, cloud, thickness, currents, tides, ice_drift=ice_drift,
         ice_cover=cover, arm_length=config.arm_length, cost_of_living=config.cost_of_living,
@@ -147,6 +173,25 @@ def build_environment(config: BuildConfig | None = None) -> xr.Dataset:
                                   coastal_boundary=physics.coastal_boundary,
                                   coastal_width=physics.coastal_width)
     return env
+
+
+def _scaled(perturbation: Perturbation, chl: xr.DataArray, currents: xr.Dataset,
+            ice_drift: xr.Dataset | None
+            ) -> tuple[xr.DataArray, xr.Dataset, xr.Dataset | None]:
+    """The chlorophyll and the currents (and ice drift) times the factors of *perturbation*."""
+    f_chl, f_cur = perturbation.chlorophyll_factor, perturbation.current_speed_factor
+    if f_chl != 1.0:
+        chl = (chl * f_chl).assign_attrs(chl.attrs)
+    if f_cur != 1.0:
+        def scale(ds: xr.Dataset) -> xr.Dataset:
+            out = ds.copy()
+            for name in ds.data_vars:
+                out[name] = (ds[name] * f_cur).assign_attrs(ds[name].attrs)
+            return out
+
+        currents = scale(currents)
+        ice_drift = None if ice_drift is None else scale(ice_drift)
+    return chl, currents, ice_drift
 
 
 def _input_files(sources: EnvironmentSources,
@@ -176,14 +221,16 @@ def _input_files(sources: EnvironmentSources,
 
 
 def _monthly_fields(config: BuildConfig, files: dict, inputs: xr.Dataset | None,
-                    grid: xr.Dataset, time: pd.DatetimeIndex, depth: xr.DataArray
+                    grid: xr.Dataset, time: pd.DatetimeIndex, depth: xr.DataArray, *,
+                    ice_edge_shift: float = 0.0
                     ) -> tuple[xr.DataArray | None, xr.DataArray | None,
                                xr.DataArray | None, xr.DataArray | None]:
     """Monthly chlorophyll, cloud fraction, ice thickness and ice cover, each from its source.
 
     The default chlorophyll and ice are the packaged observations (:mod:`.observed`), the
     parametric ones those of :func:`.default_fields.default_monthly`. The ice cover exists
-    with the default and the parametric ice (None with a real one).
+    with the default and the parametric ice (None with a real one). *ice_edge_shift* moves
+    the observed ice edge (degrees latitude, positive north; :func:`.observed.observed_monthly`).
     """
     from .default_fields import default_monthly
     from .observed import observed_monthly
@@ -202,7 +249,7 @@ def _monthly_fields(config: BuildConfig, files: dict, inputs: xr.Dataset | None,
         ocean = depth.notnull() & (depth > 0)
         obs = observed_monthly(grid, ocean, time, chunk_x=config.chunk_x,
                                ice="ice" in observed, chlorophyll="chlorophyll" in observed,
-                               ice_cover=cover)
+                               ice_cover=cover, ice_edge_shift=ice_edge_shift)
         if "ice" in observed:
             thickness, cover = obs["ice_thickness"], obs["ice_cover"]
         if "chlorophyll" in observed:

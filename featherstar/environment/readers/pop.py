@@ -15,7 +15,7 @@ it carries no global provenance attributes):
 
 The default environment uses it to hold the parametric Antarctic Slope / Coastal Current
 against a real (model) field, and as an optional source of the currents in the Antarctic shelf
-band (``DemoSettings.shelf_currents = "pop"``; docs/decisions.md, Default environment). Like
+band (``FieldPhysics.shelf_currents = "pop"``; docs/decisions.md, Default environment). Like
 every reader it returns the source's native grid, names and units; the builder converts units
 and regrids.
 
