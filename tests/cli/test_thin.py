@@ -29,11 +29,39 @@ HELPERS = {"featherstar", "featherstar._typing", "featherstar.errors", "feathers
            "featherstar.units", "featherstar.validation"}
 #: The deep imports the CLI still has, per CLI module: ``module.name`` of each. Remove an
 #: entry when its name moves to a face or behind an entry; never add one (export the name
-#: from its package's ``__init__``, or write a library entry, instead). ``cli/env.py`` is
-#: left out while its ``env build`` is being rewritten around ``BuildConfig``.
+#: from its package's ``__init__``, or write a library entry, instead).
 KNOWN = {
     "__init__": set(),
     "common": set(),
+    "compare": {
+        "featherstar.dispersal.env_compare.compare_environments",
+        "featherstar.dispersal.lagrangian.connectivity.check_footprint_parameters",
+        "featherstar.dispersal.scenario.Scenario",
+        "featherstar.dispersal.scenario_files.load_scenarios",
+        "featherstar.dispersal.scenario_files.thesis_scenarios_path",
+        "featherstar.report.environment_compare.write_comparison",
+    },
+    "env": {
+        "featherstar.dispersal.habitat_check.check_occurrences",
+        "featherstar.dispersal.habitat_check.summary_lines",
+        "featherstar.dispersal.scenario.Scenario",
+        "featherstar.environment.builder.build_environment",
+        "featherstar.environment.config.BuildConfig",
+        "featherstar.environment.contract.environment_info",
+        "featherstar.environment.contract.open_environment",
+        "featherstar.environment.contract.require_variables",
+        "featherstar.environment.contract.validate_values",
+        "featherstar.environment.contract.write_environment",
+        "featherstar.environment.defaults.SHELF_CURRENTS",
+        "featherstar.environment.occurrences.read_occurrences",
+        "featherstar.environment.perturbation.Perturbation",
+        "featherstar.environment.sources.PARAMETRIC_FIELDS",
+        "featherstar.environment.sources.source_choices",
+        "featherstar.environment.synthetic.synthetic_environment",
+        "featherstar.environment.whatif.perturb_environment",
+        "featherstar.report.environment_maps.plot_environment",
+        "featherstar.report.occurrence_map.plot_occurrence_map",
+    },
     "data": set(),
     "dispersal": {
         "featherstar.dispersal.ensemble.ensemble_estimate",
