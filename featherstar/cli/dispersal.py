@@ -136,7 +136,7 @@ def disperse(
 ) -> None:
     """Colonisation from an origin by swimming and yearly larval drift (SPEC §9).
 
-    Defaults: the P. kerguelensis preset of Tab 5.9 (swim 0.029 m s-1 at 12.3 cal h-1, 2.7 + 0.8 cal d-1, arm length 0.142 m, 75 pelagic days, currents and tides on, max-productivity year).
+    Defaults: the P. kerguelensis preset of Tab 5.9 (swim 0.029 m s-1 at 12.3 cal h-1, 2.7 + 0.8 cal d-1, feeding radius 0.142 m, 75 pelagic days, currents and tides on, max-productivity year).
     """  # noqa: E501  (one line: typer keeps docstring line breaks in --help)
     from ..dispersal import disperse as run_disperse
 

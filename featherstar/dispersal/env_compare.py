@@ -99,7 +99,7 @@ def habitat_mask(env: xr.Dataset, scenario: Scenario | None = None) -> BoolArray
     maps, _ = scenario_energy_maps(env, scenario)
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
     hab = habitable_cells(maps, ocean[None],
-                          arm_length=float(np.sqrt(scenario.feeding_area / np.pi)),
+                          feeding_radius=float(np.sqrt(scenario.feeding_area / np.pi)),
                           cost_of_living=scenario.cost_of_living)
     return np.asarray(hab, bool).any(axis=0)
 

@@ -62,7 +62,7 @@ def yearly_habitat(env: xr.Dataset, *, feeding_area: float, cost_of_living: floa
     maps = _clean(env, np.asarray(annual_energy(env).values, dtype=float))
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
     return years, habitable_cells(maps, ocean[None],
-                                  arm_length=float(np.sqrt(feeding_area / np.pi)),
+                                  feeding_radius=float(np.sqrt(feeding_area / np.pi)),
                                   cost_of_living=cost_of_living)
 
 

@@ -495,7 +495,7 @@ def swimming_hours(energy: ArrayLike, *, feeding_area: float, cost_of_living: fl
     return np.clip((feeding_area * energy - cost_of_living) / swim_cost, 0.0, 24.0)
 
 
-def habitable_cells(energy: ArrayLike, ocean: ArrayLike, *, arm_length: float,
+def habitable_cells(energy: ArrayLike, ocean: ArrayLike, *, feeding_radius: float,
                     cost_of_living: float) -> BoolArray:
     """Habitable ocean cells as a bool array (SPEC §8).
 
@@ -508,8 +508,8 @@ def habitable_cells(energy: ArrayLike, ocean: ArrayLike, *, arm_length: float,
         Seabed energy E_avl, cal m-2 d-1.
     ocean : array_like of bool
         Ocean cells (broadcast against *energy*).
-    arm_length : float
-        Arm length l, m (feeding area π·l²).
+    feeding_radius : float
+        Feeding radius l, m (feeding area π·l², Eq 4.105).
     cost_of_living : float
         E_living, cal d-1.
 
@@ -520,7 +520,7 @@ def habitable_cells(energy: ArrayLike, ocean: ArrayLike, *, arm_length: float,
     """
     energy = np.nan_to_num(np.asarray(energy, dtype=float), nan=-np.inf)
     return np.asarray(ocean, dtype=bool) & np.asarray(
-        is_habitable(energy, arm_length=arm_length, cost_of_living=cost_of_living))
+        is_habitable(energy, feeding_radius=feeding_radius, cost_of_living=cost_of_living))
 
 
 def swim_graph(geom: EdgeGeometry, hours: np.ndarray, habitable: np.ndarray,

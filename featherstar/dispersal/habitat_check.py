@@ -125,7 +125,7 @@ def habitat_of(env: xr.Dataset, scenario: Scenario | None = None
     scenario = Scenario() if scenario is None else scenario
     maps, _ = scenario_energy_maps(env, scenario)
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
-    hab = habitable_cells(maps, ocean[None], arm_length=scenario.arm_length,
+    hab = habitable_cells(maps, ocean[None], feeding_radius=scenario.feeding_radius,
                           cost_of_living=scenario.cost_of_living)
     return hab.any(axis=0), maps.max(axis=0)
 
@@ -232,7 +232,7 @@ def check_occurrences(env: xr.Dataset, records: OccurrenceRecords, *,
     absences : OccurrenceRecords, optional
         Absences: a third background for the AUC.
     scenario : Scenario, optional
-        Species (arm length, costs) and productivity mode of the habitat (default
+        Species (feeding radius, costs) and productivity mode of the habitat (default
         :class:`Scenario`: P. kerguelensis on the best-year map).
     sectors : dict, optional
         {name: (west, east)} longitude sectors (default :data:`.outputs.NAMED_SECTORS`).
@@ -312,7 +312,7 @@ def check_occurrences(env: xr.Dataset, records: OccurrenceRecords, *,
         "habitat": {
             "productivity": scenario.productivity,
             "threshold": scenario.cost_of_living / scenario.feeding_area,
-            "arm_length": scenario.arm_length,
+            "feeding_radius": scenario.feeding_radius,
             "cost_of_living": scenario.cost_of_living,
             "n_habitable": int(habitable.sum()),
             "n_habitable_south_of_60": int((habitable & domain).sum()),

@@ -137,7 +137,7 @@ def drift_reachable(env: xr.Dataset, scenario: Scenario | None = None, *,
     geom = geometry or edge_geometry(env)
     maps, _ = scenario_energy_maps(env, scenario)
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
-    hab = habitable_cells(maps, ocean[None], arm_length=scenario.arm_length,
+    hab = habitable_cells(maps, ocean[None], feeding_radius=scenario.feeding_radius,
                           cost_of_living=scenario.cost_of_living).any(axis=0)
     reach = np.isfinite(drift_times(env, hab, scenario, geometry=geom).values) | hab
     shape = geom.shape

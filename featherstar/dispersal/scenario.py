@@ -6,9 +6,12 @@ productivity mode, simulated years and maturity delay. It is immutable and valid
 construction, so an ensemble driver can hash, pickle and ship it to workers; every bad value
 raises :class:`featherstar.errors.InputError` naming the parameter and the fix.
 
-Defaults are the *P. kerguelensis* preset of Tab 5.9: swimming 0.029 m s-1 at 12.3 cal h-1
-(the MRV of Tab 5.7), metabolic 2.7 + reproductive 0.8 cal d-1 (Tab 5.8), arm length 0.142 m,
-75 pelagic days per year, currents and tides on, the max-productivity year map (Fig 5.35a).
+The species' defaults come from the species preset, read once
+(:func:`featherstar.morphology.species.preset_defaults`); for *P. kerguelensis* (Tab 5.9):
+swimming 0.029 m s-1 at 12.3 cal h-1 (the MRV of Tab 5.7), metabolic 2.7 + reproductive
+0.8 cal d-1 (Tab 5.8), feeding radius 0.142 m (the arm length as the radius of the feeding
+area, Eq 4.105). The other defaults: 75 pelagic days per year, currents and tides on, the
+max-productivity year map (Fig 5.35a).
 """
 
 from __future__ import annotations
@@ -22,6 +25,20 @@ from typing import TYPE_CHECKING, Any, get_args
 from .._typing import Drift, PathLike, Productivity, SwimLayer, Tides
 from ..errors import InputError
 from .graph import SWIM_LAYERS, TIDES_MODES, check_tides
+
+
+def _preset_field(key: str) -> Any:
+    """A field defaulting to the species preset's *key* (one source: the preset TOML).
+
+    See :func:`featherstar.morphology.species.preset_defaults`.
+    """
+    def default() -> float:
+        from ..morphology.species import preset_default
+
+        return preset_default(key)
+
+    return dataclasses.field(default_factory=default)
+
 
 if TYPE_CHECKING:
     from ..morphology import Species
@@ -185,8 +202,10 @@ class Scenario:
         Swimming speed through the water U_s, m s-1 (0.029, the MRV speed of Tab 5.7/5.9).
     swim_cost : float, optional
         Energy of swimming E_swim, cal h-1 (12.3).
-    arm_length : float, optional
-        Arm length l, m: radius of the circular feeding area π·l² (0.142 m → 0.0633 m²).
+    feeding_radius : float, optional
+        Feeding radius l, m: radius of the circular feeding area π·l² (0.142 m → 0.0633 m²);
+        Eq 4.105 takes the arm length for it. ``arm_length``, its old name, is accepted by
+        :meth:`from_dict` (scenario files).
     metabolic_cost, reproductive_cost : float, optional
         Costs of living, cal d-1 (2.7 and 0.8, Tab 5.8; SPEC §7).
     pelagic_days : float, optional
@@ -242,11 +261,11 @@ class Scenario:
     origins: tuple = ("AS",)
     name: str = ""
     swim: bool = True
-    swim_speed: float = 0.029
-    swim_cost: float = 12.3
-    arm_length: float = 0.142
-    metabolic_cost: float = 2.7
-    reproductive_cost: float = 0.8
+    swim_speed: float = _preset_field("swim_speed")
+    swim_cost: float = _preset_field("swim_cost")
+    feeding_radius: float = _preset_field("feeding_radius")
+    metabolic_cost: float = _preset_field("metabolic_cost")
+    reproductive_cost: float = _preset_field("reproductive_cost")
     pelagic_days: float = 75.0
     spawning_date: tuple = (12, 1)
     tides: Tides = "zigzag"
@@ -286,7 +305,8 @@ class Scenario:
                                  variable=flag)
         put("swim_speed", _number("swim_speed", self.swim_speed, minimum=0.0, maximum=2.0))
         put("swim_cost", _number("swim_cost", self.swim_cost, minimum=0.0, strict=True))
-        put("arm_length", _number("arm_length", self.arm_length, minimum=0.0, strict=True))
+        put("feeding_radius", _number("feeding_radius", self.feeding_radius, minimum=0.0,
+                                      strict=True))
         put("metabolic_cost", _number("metabolic_cost", self.metabolic_cost, minimum=0.0))
         put("reproductive_cost", _number("reproductive_cost", self.reproductive_cost,
                                          minimum=0.0))
@@ -357,7 +377,7 @@ class Scenario:
     @property
     def feeding_area(self) -> float:
         """Feeding area π·l², m² (Eq 4.105; 0.0633 m² for l = 0.142 m)."""
-        return math.pi * self.arm_length**2
+        return math.pi * self.feeding_radius**2
 
     @property
     def swims(self) -> bool:
@@ -405,20 +425,28 @@ class Scenario:
 
         sp = species if isinstance(species, Species) else load_species(species)
         params: dict[str, Any] = dict(
-            swim_speed=sp.swim_speed, swim_cost=sp.swim_cost, arm_length=sp.feeding_radius,
+            swim_speed=sp.swim_speed, swim_cost=sp.swim_cost, feeding_radius=sp.feeding_radius,
             metabolic_cost=sp.metabolic_cost, reproductive_cost=sp.reproductive_cost)
         params.update(changes)
         return cls(**params)
 
     @classmethod
     def from_dict(cls, data: Mapping) -> Scenario:
-        """Build from a mapping (e.g. a TOML table); unknown keys raise :class:`InputError`."""
+        """Build from a mapping (e.g. a TOML table); unknown keys raise :class:`InputError`.
+
+        ``arm_length`` is read as ``feeding_radius`` (its old name).
+        """
+        data = dict(data)
+        if "arm_length" in data:  # the old name of feeding_radius (older scenario files)
+            if "feeding_radius" in data:
+                raise InputError("both feeding_radius and its old name arm_length given",
+                                 variable="arm_length", fix="keep feeding_radius only")
+            data["feeding_radius"] = data.pop("arm_length")
         fields = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(data) - fields)
         if unknown:
             raise InputError(f"unknown scenario key(s) {', '.join(unknown)}",
                              variable=unknown[0], fix=f"use only {', '.join(sorted(fields))}")
-        data = dict(data)
         if "origins" in data and isinstance(data["origins"], list):
             data["origins"] = tuple(tuple(o) if isinstance(o, list) else o
                                     for o in data["origins"])

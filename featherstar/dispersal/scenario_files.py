@@ -143,7 +143,7 @@ def expand_sweep(sweep: Mapping, defaults: Mapping | None = None, *,
         labels = []
         for (axis, _), value in zip(axes, combo, strict=True):
             if axis == "swim_speed_scale":
-                speed = p.get("swim_speed", Scenario.swim_speed)
+                speed = p.get("swim_speed", Scenario().swim_speed)
                 try:
                     p["swim_speed"] = float(speed) * float(value)
                 except (TypeError, ValueError):

@@ -321,7 +321,7 @@ def _graphs(env: xr.Dataset, scenario: Scenario, geom: EdgeGeometry,
     maps, map_years = scenario_energy_maps(env, scenario) if maps is None else maps
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
     n = ocean.size
-    hab = habitable_cells(maps, ocean[None], arm_length=scenario.arm_length,
+    hab = habitable_cells(maps, ocean[None], feeding_radius=scenario.feeding_radius,
                           cost_of_living=scenario.cost_of_living).reshape(len(maps), n)
     swim = [None] * len(maps)
     if scenario.swims:

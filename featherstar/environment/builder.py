@@ -157,7 +157,7 @@ def build_environment(config: BuildConfig | None = None, *,
     attrs["build_config"] = json.dumps(record.to_dict(), sort_keys=True)
     env = assemble_environment(
         grid, depth, chl, cloud, thickness, currents, tides, ice_drift=ice_drift,
-        ice_cover=cover, arm_length=config.arm_length, cost_of_living=config.cost_of_living,
+        ice_cover=cover, feeding_radius=config.feeding_radius, cost_of_living=config.cost_of_living,
         suess_cap=physics.suess_cap, workers=config.workers,
         coastal_boundary=physics.coastal_boundary, coastal_width=physics.coastal_width,
         attrs=attrs)
@@ -351,7 +351,7 @@ def demo_environment(config: BuildConfig | None = None,
 
 def real_environment(data_dir: PathLike, years: str | tuple[int, int] = (2003, 2018),
                      resolution: float | None = None,
-                     half_width: float | None = None, *, arm_length: float | None = None,
+                     half_width: float | None = None, *, feeding_radius: float | None = None,
                      cost_of_living: float | None = None, suess_cap: bool = True,
                      workers: int | None = None) -> xr.Dataset:
     """ENV.nc from the thesis's real datasets (Sec 4.7) with the readers of :mod:`.readers`.
@@ -370,7 +370,7 @@ def real_environment(data_dir: PathLike, years: str | tuple[int, int] = (2003, 2
         Naming every missing file and how to get it (before any work is done).
     """
     config = BuildConfig.resolve("real", data_dir=data_dir, years=years, resolution=resolution,
-                                 half_width=half_width, arm_length=arm_length,
+                                 half_width=half_width, feeding_radius=feeding_radius,
                                  cost_of_living=cost_of_living, suess_cap=suess_cap,
                                  workers=workers)
     return build_environment(config)
@@ -391,7 +391,7 @@ def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.Data
                          currents: xr.Dataset, tides: xr.Dataset, *,
                          ice_drift: xr.Dataset | None = None,
                          ice_cover: xr.DataArray | None = None,
-                         arm_length: float | None = None,
+                         feeding_radius: float | None = None,
                          cost_of_living: float | None = None,
                          suess_cap: bool = True, min_months: int = 12,
                          workers: int | None = None,
@@ -416,7 +416,7 @@ def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.Data
         Monthly sea-ice drift to fill the current gaps.
     ice_cover : xarray.DataArray (time, y, x), optional
         Ice cover 0–1 (for the ``ice_cover_mean`` map only).
-    arm_length, cost_of_living : float
+    feeding_radius, cost_of_living : float
         Habitability (m, cal d-1).
     suess_cap : bool
         Cap the Suess ratio at 1.
@@ -450,7 +450,7 @@ def assemble_environment(grid: xr.Dataset, depth: xr.DataArray, chl_sat: xr.Data
     prod, done = _monthly_maps(grid, depth, ocean, chl_sat, cloud_fraction, ice_thickness,
                                ice_cover, suess_cap=suess_cap, workers=workers)
     annual = done["annual"].astype("float64")
-    stats = productivity_statistics(annual, ocean, grid["lat"], arm_length=arm_length,
+    stats = productivity_statistics(annual, ocean, grid["lat"], feeding_radius=feeding_radius,
                                     cost_of_living=cost_of_living)
     cur = _mean_currents(currents, ice_drift, grid, ocean_np, min_months=min_months,
                          coastal_boundary=coastal_boundary, coastal_width=coastal_width)

@@ -4,7 +4,7 @@ A build is fully described by a :class:`BuildConfig`: the grid (``resolution``,
 ``half_width``), the ``years``, the source of each field and the data folders
 (:class:`~.sources.EnvironmentSources`), the optional bottom layer, the physics of the
 default fields (:class:`~.defaults.FieldPhysics`), the habitability of the species
-(``arm_length``, ``cost_of_living``; None: the species preset) and the execution
+(``feeding_radius``, ``cost_of_living``; None: the species preset) and the execution
 (``workers``, ``chunk_x``). It is validated when it is made (one-line
 :class:`~featherstar.errors.InputError` naming the parameter), estimates its memory
 (:meth:`BuildConfig.memory_estimate`) and goes to and from a plain dict
@@ -30,7 +30,7 @@ sources files (:func:`load_sources`) are a subset of it::
     slope_speed = 0.08
 
     [habitability]                           # default: the species preset
-    arm_length = 0.142                       # m
+    feeding_radius = 0.142                   # m (old name arm_length, accepted)
     cost_of_living = 3.5                     # cal d-1
 
     [execution]
@@ -59,7 +59,7 @@ from .sources import FIELDS, EnvironmentSources
 __all__ = ["BuildConfig", "load_sources"]
 
 #: Keys of the ``[habitability]`` and ``[execution]`` tables (fields of :class:`BuildConfig`).
-HABITABILITY = ("arm_length", "cost_of_living")
+HABITABILITY = ("feeding_radius", "cost_of_living")
 EXECUTION = ("workers", "chunk_x")
 #: Top-level keys of the layout that are fields of :class:`BuildConfig` itself.
 _TOP = ("resolution", "half_width", "years", "bottom_currents")
@@ -90,11 +90,24 @@ def _schema() -> dict:
         "bottom_currents": Text(), "data_dir": Text(), "ferret_dir": Text(),
         "sources": {f: Text() for f in FIELDS},
         "physics": physics,
-        "habitability": {"arm_length": Number(low=0.0, low_open=True, unit="m"),
+        "habitability": {"feeding_radius": Number(low=0.0, low_open=True, unit="m"),
                          "cost_of_living": Number(low=0.0, unit="cal d-1")},
         "execution": {"workers": Number(low=1, integer=True),
                       "chunk_x": Number(low=1, integer=True)},
     }
+
+
+def _renamed(data: dict[str, Any], source: PathLike | None) -> dict[str, Any]:
+    """*data* with ``[habitability] arm_length`` (the old name) read as ``feeding_radius``."""
+    hab = data.get("habitability")
+    if not isinstance(hab, dict) or "arm_length" not in hab:
+        return data
+    if "feeding_radius" in hab:
+        raise InputError("both habitability.feeding_radius and its old name arm_length",
+                         source=source, variable="habitability.arm_length",
+                         fix="keep feeding_radius only")
+    hab = {("feeding_radius" if k == "arm_length" else k): v for k, v in hab.items()}
+    return {**data, "habitability": hab}
 
 
 def _tuples(value: object) -> object:
@@ -142,8 +155,9 @@ class BuildConfig:
     bottom_currents : {"glorys"}, optional
         Add the swimmers' bottom layer from that reanalysis in the data directory
         (:func:`.bottom_currents.add_bottom_currents`); None: no bottom layer.
-    arm_length, cost_of_living : float, optional
-        Habitability: feeding radius (m) and cost of living (cal d-1); None takes them from
+    feeding_radius, cost_of_living : float, optional
+        Habitability: feeding radius l (m; the arm length as the radius of the feeding area
+        π·l², Eq 4.105) and cost of living (cal d-1); None takes them from
         the default species preset (P. kerguelensis: 0.142 m, 3.5 cal d-1 → 55.25 cal m-2
         d-1, :func:`featherstar.morphology.species.default_habitability`).
     workers : int, optional
@@ -163,7 +177,7 @@ class BuildConfig:
     sources: EnvironmentSources = field(default_factory=EnvironmentSources)
     physics: FieldPhysics = field(default_factory=FieldPhysics)
     bottom_currents: str | None = None
-    arm_length: float | None = None
+    feeding_radius: float | None = None
     cost_of_living: float | None = None
     workers: int | None = None
     chunk_x: int = 401
@@ -193,8 +207,8 @@ class BuildConfig:
                                  variable="bottom_currents",
                                  fix=f"use one of {', '.join(BOTTOM_SOURCES)}")
             put("bottom_currents", bottom)
-        if self.arm_length is not None:
-            put("arm_length", check_number(self.arm_length, "arm_length", low=0.0,
+        if self.feeding_radius is not None:
+            put("feeding_radius", check_number(self.feeding_radius, "feeding_radius", low=0.0,
                                            low_open=True, unit="m"))
         if self.cost_of_living is not None:
             put("cost_of_living", check_number(self.cost_of_living, "cost_of_living",
@@ -284,6 +298,7 @@ class BuildConfig:
         """
         from ..validation import check_table
 
+        data = _renamed(data, source)
         check_table(data, _schema(), source=source)
         base = base or cls()
         top: dict[str, Any] = {k: data[k] for k in _TOP if k in data}

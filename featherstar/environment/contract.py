@@ -417,7 +417,7 @@ def _mean(values: FloatArray) -> float | None:
     return float(values.mean()) if values.size else None
 
 
-def environment_info(ds: xr.Dataset, *, arm_length: float | None = None,
+def environment_info(ds: xr.Dataset, *, feeding_radius: float | None = None,
                      cost_of_living: float | None = None,
                      source: PathLike | None = None) -> dict:
     """Summary of an environment (the keys of ``featherstar env info --json``).
@@ -426,8 +426,9 @@ def environment_info(ds: xr.Dataset, *, arm_length: float | None = None,
     ----------
     ds : xarray.Dataset
         An ENV.nc dataset (see :data:`VARIABLES`).
-    arm_length : float, optional
-        Arm length of the species, m (habitability, SPEC §8).
+    feeding_radius : float, optional
+        Feeding radius of the species (radius of the feeding area π·l², Eq 4.105), m
+        (habitability, SPEC §8).
     cost_of_living : float, optional
         Cost of living, cal d-1.
     source : str or path, optional
@@ -459,7 +460,7 @@ def environment_info(ds: xr.Dataset, *, arm_length: float | None = None,
     ocean = np.asarray(ds["ocean"].values).astype(bool)
     lat = np.asarray(ds["lat"].values, dtype=float)
     south = ocean & (lat <= -60.0)
-    threshold = habitability_threshold(arm_length, cost_of_living)
+    threshold = habitability_threshold(feeding_radius, cost_of_living)
 
     def share(name: str, mask: BoolArray) -> float | None:
         energy = np.asarray(ds[name].values, dtype=float)

@@ -144,26 +144,27 @@ def seabed_energy(npp: Numeric, depth: Numeric, *, suess_cap: bool = True,
     return out
 
 
-def _species_defaults(arm_length: float | None,
+def _species_defaults(feeding_radius: float | None,
                       cost_of_living: float | None) -> tuple[float, float]:
     """Fill None with the default species' feeding radius and cost of living."""
-    if arm_length is None or cost_of_living is None:
+    if feeding_radius is None or cost_of_living is None:
         from ..morphology.species import default_habitability
 
         radius, cost = default_habitability()
-        arm_length = radius if arm_length is None else arm_length
+        feeding_radius = radius if feeding_radius is None else feeding_radius
         cost_of_living = cost if cost_of_living is None else cost_of_living
-    return arm_length, cost_of_living
+    return feeding_radius, cost_of_living
 
 
-def habitability_threshold(arm_length: float | None = None,
+def habitability_threshold(feeding_radius: float | None = None,
                            cost_of_living: float | None = None) -> float:
     """Seabed energy needed to cover the cost of living, E_min = C/(π·l²) (SPEC §8).
 
     Parameters
     ----------
-    arm_length : float, optional
-        Arm length l (radius of the feeding area), m (default: the species preset's, 0.142).
+    feeding_radius : float, optional
+        Feeding radius l, m: radius of the circular feeding area π·l² (Eq 4.105 takes the arm
+        length for it; default: the species preset's, 0.142 m).
     cost_of_living : float, optional
         Metabolic + reproductive cost, cal d-1 (2.7 + 0.8 = 3.5, Tab 5.8).
 
@@ -172,25 +173,25 @@ def habitability_threshold(arm_length: float | None = None,
     float
         Threshold, cal m-2 d-1 (55.25 with the defaults: 3.5/0.0633 m²).
     """
-    arm_length, cost_of_living = _species_defaults(arm_length, cost_of_living)
-    if arm_length <= 0:
-        raise InputError("arm length must be positive", variable="arm_length")
-    return cost_of_living / (np.pi * arm_length**2)
+    feeding_radius, cost_of_living = _species_defaults(feeding_radius, cost_of_living)
+    if feeding_radius <= 0:
+        raise InputError("feeding radius must be positive", variable="feeding_radius")
+    return cost_of_living / (np.pi * feeding_radius**2)
 
 
 @overload
-def is_habitable(energy: xr.DataArray, *, arm_length: float | None = None,
+def is_habitable(energy: xr.DataArray, *, feeding_radius: float | None = None,
                  cost_of_living: float | None = None,
                  depth: Numeric | None = None,
                  depth_range: tuple[float | None, float | None] | None = None
                  ) -> xr.DataArray: ...
 @overload
-def is_habitable(energy: Numeric, *, arm_length: float | None = None,
+def is_habitable(energy: Numeric, *, feeding_radius: float | None = None,
                  cost_of_living: float | None = None,
                  depth: Numeric | None = None,
                  depth_range: tuple[float | None, float | None] | None = None
                  ) -> BoolArray | xr.DataArray | bool: ...
-def is_habitable(energy: Numeric, *, arm_length: float | None = None,
+def is_habitable(energy: Numeric, *, feeding_radius: float | None = None,
                  cost_of_living: float | None = None,
                  depth: Numeric | None = None,
                  depth_range: tuple[float | None, float | None] | None = None
@@ -201,8 +202,8 @@ def is_habitable(energy: Numeric, *, arm_length: float | None = None,
     ----------
     energy : float, ndarray or DataArray
         Seabed energy E_avl, cal m-2 d-1 (NaN: not habitable).
-    arm_length : float, optional
-        Arm length, m.
+    feeding_radius : float, optional
+        Feeding radius l (radius of the feeding area π·l², Eq 4.105), m.
     cost_of_living : float, optional
         Cost of living, cal d-1.
     depth : float, ndarray or DataArray, optional
@@ -214,8 +215,8 @@ def is_habitable(energy: Numeric, *, arm_length: float | None = None,
     -------
     bool, numpy.ndarray or xarray.DataArray of bool
     """
-    arm_length, cost_of_living = _species_defaults(arm_length, cost_of_living)
-    ok = np.pi * arm_length**2 * energy >= cost_of_living
+    feeding_radius, cost_of_living = _species_defaults(feeding_radius, cost_of_living)
+    ok = np.pi * feeding_radius**2 * energy >= cost_of_living
     if depth_range is not None:
         if depth is None:
             raise InputError("a depth range needs the depth field", variable="depth")
@@ -255,7 +256,7 @@ def productivity_statistics(
     ocean: xr.DataArray,
     latitude: xr.DataArray,
     *,
-    arm_length: float | None = None,
+    feeding_radius: float | None = None,
     cost_of_living: float | None = None,
     depth: xr.DataArray | None = None,
     depth_range: tuple[float | None, float | None] | None = None,
@@ -272,8 +273,8 @@ def productivity_statistics(
         Ocean cells of the grid, dims (y, x).
     latitude : xarray.DataArray
         Cell-centre latitude, degrees north.
-    arm_length : float, optional
-        Arm length, m.
+    feeding_radius : float, optional
+        Feeding radius l (radius of the feeding area π·l², Eq 4.105), m.
     cost_of_living : float, optional
         Cost of living, cal d-1.
     depth : xarray.DataArray, optional
@@ -297,16 +298,16 @@ def productivity_statistics(
     annual = energy if "year" in energy.dims else annual_mean(energy, time_dim=time_dim)
     ocean = ocean.astype(bool)
     annual = annual.where(ocean)
-    arm_length, cost_of_living = _species_defaults(arm_length, cost_of_living)
-    threshold = habitability_threshold(arm_length, cost_of_living)
-    habitable = is_habitable(annual, arm_length=arm_length, cost_of_living=cost_of_living,
+    feeding_radius, cost_of_living = _species_defaults(feeding_radius, cost_of_living)
+    threshold = habitability_threshold(feeding_radius, cost_of_living)
+    habitable = is_habitable(annual, feeding_radius=feeding_radius, cost_of_living=cost_of_living,
                              depth=depth, depth_range=depth_range) & ocean
     south = ocean & (latitude <= -60.0)
     spatial = [d for d in ocean.dims]
     share = habitable.sum(spatial) / ocean.sum()
     share_south = (habitable & south).sum(spatial) / south.sum()
     prov = _provenance(
-        f"habitable if pi*l^2*E >= C (l={arm_length} m, C={cost_of_living} cal d-1, "
+        f"habitable if pi*l^2*E >= C (l={feeding_radius} m, C={cost_of_living} cal d-1, "
         f"threshold {threshold:.2f} cal m-2 d-1, depth_range={depth_range})"
     )
     units = energy.attrs.get("units", "cal m-2 d-1")

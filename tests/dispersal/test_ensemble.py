@@ -64,7 +64,7 @@ def test_thesis_file_has_the_15_scenarios_of_tab_5_9_and_5_10():
     assert combos == expected
     for s in scenarios:  # the preset of Tab 5.9
         assert (s.swim_speed, s.swim_cost, s.metabolic_cost, s.reproductive_cost,
-                s.arm_length) == (0.029, 12.3, 2.7, 0.8, 0.142)
+                s.feeding_radius) == (0.029, 12.3, 2.7, 0.8, 0.142)
         assert s.tides == "zigzag" and s.currents and s.productivity == "max"
         assert s.time_scale == 16.0 and s.spawning_date == (12, 1)
     assert "thesis_scenarios.toml" in str(thesis_scenarios_path())

@@ -41,7 +41,7 @@ def test_bare_pair_and_string_origins():
     ({"pelagic_days": -1}, "pelagic_days"),
     ({"swim_speed": -0.1}, "swim_speed"),
     ({"swim_cost": 0}, "swim_cost"),
-    ({"arm_length": 0}, "arm_length"),
+    ({"feeding_radius": 0}, "feeding_radius"),
     ({"tides": "sometimes"}, "tides"),
     ({"productivity": "median"}, "productivity"),
     ({"years": 0}, "years"),
@@ -70,7 +70,7 @@ def test_from_species_takes_the_preset_and_a_users_file(tmp_path):
     preset = Scenario.from_species()
     sp = load_species()
     assert (preset.swim_speed, preset.swim_cost) == (sp.swim_speed, sp.swim_cost)
-    assert (preset.arm_length, preset.cost_of_living) == (sp.feeding_radius, sp.cost_of_living)
+    assert (preset.feeding_radius, preset.cost_of_living) == (sp.feeding_radius, sp.cost_of_living)
     assert preset == Scenario()          # the defaults are the preset's numbers (Tab 5.9)
     text, _ = species_text()
     text = text.replace("swim_speed = 0.029", "swim_speed = 0.018").replace(

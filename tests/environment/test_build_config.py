@@ -34,7 +34,7 @@ def _one_line(exc: pytest.ExceptionInfo) -> str:
     ({"workers": 0}, ["workers", "≥ 1"]),
     ({"workers": 2.5}, ["workers", "whole number"]),
     ({"chunk_x": 0}, ["chunk_x"]),
-    ({"arm_length": -0.1}, ["arm_length"]),
+    ({"feeding_radius": -0.1}, ["feeding_radius"]),
     ({"cost_of_living": -1.0}, ["cost_of_living"]),
     ({"bottom_currents": "hycom"}, ["bottom_currents", "glorys"]),
     ({"sources": "demo"}, ["sources", "EnvironmentSources"]),
@@ -77,7 +77,7 @@ def test_round_trip_through_json_is_equal(tmp_path):
         sources=EnvironmentSources(bathymetry="ibcso", data_dir=tmp_path),
         physics=FieldPhysics(ekman_angle=40.0, shelf_currents="pop",
                              slope_current=AntarcticSlopeCurrent(wap_lon=(-80.0, -60.0))),
-        arm_length=0.2, workers=2, chunk_x=64, bottom_currents="glorys")
+        feeding_radius=0.2, workers=2, chunk_x=64, bottom_currents="glorys")
     data = json.loads(json.dumps(config.to_dict()))
     assert data["physics"]["slope_current"]["wap_lon"] == [-80.0, -60.0]
     assert "cost_of_living" not in data["habitability"]  # None: the species preset
@@ -91,7 +91,7 @@ def test_toml_file_with_every_table(tmp_path):
                     '[sources]\nchlorophyll = "parametric"\n'
                     '[physics]\nshelf_currents = "pop"\ntide_days = 2.0\n'
                     '[physics.slope_current]\nslope_speed = 0.08\n'
-                    '[habitability]\narm_length = 0.2\ncost_of_living = 4.0\n'
+                    '[habitability]\nfeeding_radius = 0.2\ncost_of_living = 4.0\n'
                     '[execution]\nworkers = 3\n', encoding="utf-8")
     config = BuildConfig.from_toml(path)
     assert (config.resolution, config.years) == (100_000.0, (2004, 2005))
@@ -100,7 +100,7 @@ def test_toml_file_with_every_table(tmp_path):
     assert config.physics.shelf_currents == "pop" and config.physics.tide_days == 2.0
     assert config.physics.slope_current.slope_speed == 0.08
     assert config.physics.slope_current.coastal_speed == AntarcticSlopeCurrent().coastal_speed
-    assert (config.arm_length, config.cost_of_living, config.workers) == (0.2, 4.0, 3)
+    assert (config.feeding_radius, config.cost_of_living, config.workers) == (0.2, 4.0, 3)
 
 
 @pytest.mark.parametrize("text, words", [

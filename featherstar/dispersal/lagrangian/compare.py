@@ -57,7 +57,7 @@ def jaccard_within_one_cell(a: ArrayLike, b: ArrayLike, where: ArrayLike | None 
 def _habitable(env: xr.Dataset, scenario: Scenario) -> BoolArray:
     maps, _ = scenario_energy_maps(env, scenario)
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
-    return habitable_cells(maps, ocean[None], arm_length=scenario.arm_length,
+    return habitable_cells(maps, ocean[None], feeding_radius=scenario.feeding_radius,
                            cost_of_living=scenario.cost_of_living).any(axis=0)
 
 

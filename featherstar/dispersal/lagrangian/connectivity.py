@@ -113,7 +113,7 @@ def footprint_targets(env: xr.Dataset, *, feeding_area: float, cost_of_living: f
 
     maps, _ = energy_maps(env, "max")
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
-    return habitable_cells(maps, ocean[None], arm_length=float(np.sqrt(feeding_area / np.pi)),
+    return habitable_cells(maps, ocean[None], feeding_radius=float(np.sqrt(feeding_area / np.pi)),
                            cost_of_living=cost_of_living).any(axis=0)
 
 
