@@ -19,6 +19,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any, TypeVar, cast, get_args
 
 import numpy as np
@@ -29,6 +30,41 @@ from ..validation import parse_toml, read_text
 
 PRESETS = {"promachocrinus_kerguelensis": "promachocrinus_kerguelensis.toml"}
 DEFAULT_SPECIES = "promachocrinus_kerguelensis"
+#: Keys of ``[energetics]`` / ``[performance]`` whose one source is the default preset: every
+#: default of them (Species, SwimPerformance, Scenario, the build's habitability) reads it.
+PRESET_KEYS = {"feeding_radius": "energetics", "metabolic_cost": "energetics",
+               "reproductive_cost": "energetics", "swim_speed": "performance",
+               "swim_cost": "performance"}
+
+
+@functools.lru_cache(maxsize=1)
+def preset_defaults() -> MappingProxyType[str, float]:
+    """Feeding radius, costs and MRV swimming of the default preset, read once from its TOML.
+
+    P. kerguelensis: ``feeding_radius`` 0.142 m (the arm length taken as the radius of the
+    circular feeding area π·l² = 0.0633 m², Eq 4.105, Tab 5.9), ``metabolic_cost`` 2.7 and
+    ``reproductive_cost`` 0.8 cal d-1 (Tab 5.8), ``swim_speed`` 0.029 m s-1 and
+    ``swim_cost`` 12.3 cal h-1 (Tab 5.9).
+
+    Returns
+    -------
+    mapping
+        {key of :data:`PRESET_KEYS`: value} (read-only).
+    """
+    preset = resources.files("featherstar.morphology").joinpath("presets",
+                                                                 PRESETS[DEFAULT_SPECIES])
+    data = tomllib.loads(preset.read_text(encoding="utf-8"))
+    return MappingProxyType({k: float(data[table][k]) for k, table in PRESET_KEYS.items()})
+
+
+def preset_default(key: str) -> float:
+    """One value of :func:`preset_defaults` (the default of a field, read at each call)."""
+    return preset_defaults()[key]
+
+
+def _preset_field(key: str) -> Any:
+    """A dataclass field whose default is the default preset's *key*."""
+    return field(default_factory=functools.partial(preset_default, key))
 
 
 @dataclass(frozen=True)
@@ -88,8 +124,8 @@ class SwimPerformance:
         Range over a stroke ensemble [m s-1], [cal h-1], when one was run.
     """
 
-    swim_speed: float = 0.029
-    swim_cost: float = 12.3
+    swim_speed: float = _preset_field("swim_speed")
+    swim_cost: float = _preset_field("swim_cost")
     stroke: str = "thesis"
     source: str = "Owsianowski thesis Tab 5.9 (MRV)"
     date: str = ""
@@ -210,9 +246,10 @@ class Species:
     cirrus_length: float
     cirri_angle: float  # deg
     muscle_efficiency: float = 0.25
-    metabolic_cost: float = 2.7  # cal d-1
-    reproductive_cost: float = 0.8  # cal d-1
-    feeding_radius: float = 0.142  # m, radius of the circular feeding area (Tab 5.9)
+    metabolic_cost: float = _preset_field("metabolic_cost")  # cal d-1
+    reproductive_cost: float = _preset_field("reproductive_cost")  # cal d-1
+    # m: the arm length taken as the radius of the circular feeding area (Eq 4.105, Tab 5.9)
+    feeding_radius: float = _preset_field("feeding_radius")
     performance: SwimPerformance = field(default_factory=SwimPerformance)
     source: str | None = None
 
@@ -315,8 +352,10 @@ def species_from_dict(data: dict, source: PathLike | None = None) -> Species:
                              fix="keep them in [performance] only")
         perf = performance_from_dict(data["performance"], s)
     elif legacy:  # older species files: the MRV numbers in [energetics], no provenance
-        perf = performance_from_dict({"swim_speed": legacy.get("swim_speed", 0.029),
-                                      "swim_cost": legacy.get("swim_cost", 12.3),
+        perf = performance_from_dict({"swim_speed": legacy.get("swim_speed",
+                                                               preset_default("swim_speed")),
+                                      "swim_cost": legacy.get("swim_cost",
+                                                              preset_default("swim_cost")),
                                       "stroke": "unknown", "source": "[energetics]"}, s)
     else:
         perf = SwimPerformance()
@@ -353,15 +392,29 @@ def species_from_dict(data: dict, source: PathLike | None = None) -> Species:
         cirrus_length=float(_get(ci, "total_length", s, "cirri")),
         cirri_angle=float(ci.get("angle", 45.0)),
         muscle_efficiency=float(en.get("muscle_efficiency", 0.25)),
-        metabolic_cost=float(en.get("metabolic_cost", 2.7)),
-        reproductive_cost=float(en.get("reproductive_cost", 0.8)),
-        # the feeding area's radius; a species file without it feeds over its arm length
-        feeding_radius=float(en.get("feeding_radius", _get(b, "arm_length", s, "body"))),
+        metabolic_cost=float(en.get("metabolic_cost", preset_default("metabolic_cost"))),
+        reproductive_cost=float(en.get("reproductive_cost",
+                                       preset_default("reproductive_cost"))),
+        feeding_radius=_feeding_radius(en, b, s),
         performance=perf,
         source=None if source is None else str(source),
     )
     _validate(sp, source)
     return sp
+
+
+def _feeding_radius(en: dict, body: dict, src: PathLike | None) -> float:
+    """``[energetics] feeding_radius``: the radius l of the feeding area π·l² (Eq 4.105).
+
+    ``arm_length`` is its old name there (an accepted alias); a species file with neither
+    feeds over the arm length of its body.
+    """
+    if "feeding_radius" in en and "arm_length" in en:
+        raise InputError("both energetics.feeding_radius and its old name energetics.arm_length",
+                         source=src, variable="energetics.arm_length",
+                         fix="keep feeding_radius only")
+    value = en.get("feeding_radius", en.get("arm_length"))
+    return float(_get(body, "arm_length", src, "body") if value is None else value)
 
 
 def _validate(sp: Species, src: PathLike | None) -> None:
@@ -518,7 +571,6 @@ def load_species(path_or_name: str | Path | None = None) -> Species:
     return species_from_dict(data, source=src)
 
 
-@functools.lru_cache(maxsize=1)
 def default_habitability() -> tuple[float, float]:
     """(feeding radius m, cost of living cal d-1) of the default species preset.
 
@@ -530,8 +582,8 @@ def default_habitability() -> tuple[float, float]:
     feeding_radius, cost_of_living : float
         [m] and [cal d-1].
     """
-    sp = load_species(DEFAULT_SPECIES)
-    return sp.feeding_radius, sp.cost_of_living
+    d = preset_defaults()
+    return d["feeding_radius"], d["metabolic_cost"] + d["reproductive_cost"]
 
 
 def check_species_keys(data: dict, source: PathLike | None = None) -> None:
@@ -561,6 +613,7 @@ def check_species_keys(data: dict, source: PathLike | None = None) -> None:
     # swim_speed/swim_cost in [energetics] (files written before [performance] existed)
     schema["performance"].update({"swim_speed_range": Items(Number()),
                                   "swim_cost_range": Items(Number())})
-    schema["energetics"].update({"swim_speed": Number(), "swim_cost": Number()})
+    schema["energetics"].update({"swim_speed": Number(), "swim_cost": Number(),
+                                 "arm_length": Number()})  # old name of feeding_radius
     check_table(data, schema,
                 source=source)
