@@ -20,6 +20,7 @@ import json
 import warnings
 import zipfile
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 import xarray as xr
@@ -58,7 +59,9 @@ def environment_fingerprint(env: xr.Dataset) -> str:
         data variable and of ``x``, ``y``; attributes (titles, provenance dates) are left out.
     """
     h = hashlib.sha256()
-    names = sorted(set(env.data_vars) | ({"x", "y", "lon", "lat"} & set(env.variables)))
+    # netCDF variable names are strings (xarray types them Hashable)
+    names = sorted(cast("set[str]", set(env.data_vars))
+                   | ({"x", "y", "lon", "lat"} & set(env.variables)))
     for name in names:
         da = env[name]
         order = [d for d in da.dims if d not in ("y", "x")] + [d for d in ("y", "x")

@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import math
 import re
+from typing import Literal
 
 import numpy as np
 import pandas as pd
@@ -17,8 +18,9 @@ import xarray as xr
 __all__ = ["SUMMARY_VARIABLES", "comparison_markdown", "comparison_table"]
 
 #: Per-scenario summary variables of the ensemble Dataset (years; share dimensionless).
-SUMMARY_VARIABLES = ("colonised_share", "years_to_50", "years_to_90", "years_to_all",
-                     "ring_closed_years")
+SUMMARY_VARIABLES: tuple[Literal["colonised_share", "years_to_50", "years_to_90",
+                                 "years_to_all", "ring_closed_years"], ...] = (
+    "colonised_share", "years_to_50", "years_to_90", "years_to_all", "ring_closed_years")
 
 
 
@@ -51,7 +53,7 @@ def comparison_table(ensemble: xr.Dataset) -> pd.DataFrame:
             "pelagic_days": ensemble["pelagic_days"].values,
             "swim_speed": ensemble["swim_speed"].values,
             "colonised_share": ensemble["colonised_share"].values}
-    times = {v: ensemble[v].values for v in SUMMARY_VARIABLES[1:]}
+    times: dict[str, np.ndarray] = {v: ensemble[v].values for v in SUMMARY_VARIABLES[1:]}
     for k, sector in enumerate(ensemble["sector"].values.astype(str)):
         times[f"sector {sector}"] = ensemble["sector_arrival"].values[:, k]
     rows.update(times)
@@ -85,7 +87,9 @@ def comparison_markdown(table: pd.DataFrame) -> str:
     """
     scaled = [c for c in table.columns if c.endswith((" scaled",)) or re.search(r" x[\d.]+$", c)]
     raw = [re.sub(r" (x[\d.]+|scaled)$", "", c) for c in scaled]
-    factor = re.search(r"(x[\d.]+|scaled)$", scaled[0]).group(1) if scaled else ""
+    # every scaled column ends with " scaled" or " x<factor>" (the filter above), so it matches
+    unit = re.search(r"(x[\d.]+|scaled)$", scaled[0]) if scaled else None
+    factor = unit.group(1) if unit is not None else ""
     head = ["scenario", "origins", "swim", "swim layer", "pelagic d", "colonised share",
             *[c.replace("years_to_", "years to ").replace("_", " ") for c in raw], "converged"]
     lines = ["# Dispersal scenarios: comparison", "",

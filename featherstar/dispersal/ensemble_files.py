@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any, Literal
 
 import numpy as np
 import xarray as xr
@@ -98,8 +99,10 @@ def ensemble_dataset(runs: list[xr.Dataset], scenarios: list[Scenario]) -> xr.Da
                    {"long_name": long[var][0], "units": long[var][1]})
     ds["time_scale"] = ("scenario", np.array([s.time_scale for s in scenarios]),
                         {"long_name": "factor of the scaled times (thesis: 16)", "units": "1"})
-    for var, text in (("n_habitable", "habitable cells"), ("n_colonised", "colonised cells")):
-        ds[var] = ("scenario", np.array([s[var] for s in summaries], dtype=np.int64),
+    counts: tuple[tuple[Literal["n_habitable", "n_colonised"], str], ...] = (
+        ("n_habitable", "habitable cells"), ("n_colonised", "colonised cells"))
+    for count, text in counts:
+        ds[count] = ("scenario", np.array([s[count] for s in summaries], dtype=np.int64),
                    {"long_name": text})
     ds["converged"] = ("scenario", np.array([s["converged"] for s in summaries], np.int8),
                        {"long_name": "1 when nothing more could change"})
@@ -157,11 +160,12 @@ def write_ensemble(ensemble: xr.Dataset, path: PathLike) -> Path:
     for name in ("habitable", "swim"):
         ds[name] = ds[name].astype("int8").assign_attrs(
             {**ensemble[name].attrs, "flag_values": np.array([0, 1], dtype=np.int8)})
-    for name in ds.variables:
-        ds[name].encoding = {}
-    encoding = {"arrival_time": {"dtype": "float64", "_FillValue": np.nan, "zlib": True},
-                "mechanism": {"dtype": "int8", "_FillValue": None, "zlib": True},
-                "habitable": {"dtype": "int8", "_FillValue": None, "zlib": True}}
+    for variable in ds.variables:
+        ds[variable].encoding = {}
+    encoding: dict[str, dict[str, Any]] = {
+        "arrival_time": {"dtype": "float64", "_FillValue": np.nan, "zlib": True},
+        "mechanism": {"dtype": "int8", "_FillValue": None, "zlib": True},
+        "habitable": {"dtype": "int8", "_FillValue": None, "zlib": True}}
     path = Path(path)
     with atomic_path(path, suffix=".nc") as tmp:
         ds.to_netcdf(tmp, encoding=encoding)

@@ -101,7 +101,7 @@ def habitat_mask(env: xr.Dataset, scenario: Scenario | None = None) -> BoolArray
     hab = habitable_cells(maps, ocean[None],
                           arm_length=float(np.sqrt(scenario.feeding_area / np.pi)),
                           cost_of_living=scenario.cost_of_living)
-    return np.asarray(hab, bool).any(axis=0)
+    return np.asarray(hab, bool).any(axis=0)  # type: ignore[return-value]  # numpy stubs
 
 
 def sector_habitat(env: xr.Dataset, hab_a: BoolArray, hab_b: BoolArray
@@ -248,7 +248,7 @@ def compare_environments(a: xr.Dataset, b: xr.Dataset, *,
         meta[label] = {"path": None if path is None else str(path),
                        "source": env.attrs.get("source"), "years": env.attrs.get("years"),
                        "perturbation": env.attrs.get("perturbation", "none")}
-    return EnvironmentComparison(labels=tuple(labels), productivity=(productivity, p_b),
+    return EnvironmentComparison(labels=(labels[0], labels[1]), productivity=(productivity, p_b),
                                  sectors=rows, habitable_a=hab_a, habitable_b=hab_b,
                                  gained=hab_b & ~hab_a, lost=hab_a & ~hab_b,
                                  scenarios=runs, connectivity=conn, environments=meta)

@@ -59,7 +59,9 @@ def yearly_habitat(env: xr.Dataset, *, feeding_area: float, cost_of_living: floa
     from .graph import habitable_cells
 
     years = environment_years(env)
-    maps = _clean(env, np.asarray(annual_energy(env).values, dtype=float))
+    annual = annual_energy(env)
+    assert annual is not None, "environment_years raises without the annual maps"
+    maps = _clean(env, np.asarray(annual.values, dtype=float))
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
     return years, habitable_cells(maps, ocean[None],
                                   arm_length=float(np.sqrt(feeding_area / np.pi)),
@@ -161,6 +163,7 @@ def energy_maps(env: xr.Dataset, productivity: Productivity, env_year: int | Non
         annual = annual_energy(env)
         if annual is None:
             validate_environment(env, productivity="cycle")
+        assert annual is not None, "validate_environment raises without the annual maps"
         return _clean(env, np.asarray(annual.values, dtype=float)), environment_years(env)
     if env_year is not None or productivity in _RANKED:
         if feeding_area is None or cost_of_living is None:
@@ -171,7 +174,9 @@ def energy_maps(env: xr.Dataset, productivity: Productivity, env_year: int | Non
         year = scenario_year(env, productivity, env_year, feeding_area=feeding_area,
                              cost_of_living=cost_of_living)
         k = int(np.flatnonzero(environment_years(env) == year)[0])
-        maps = np.asarray(annual_energy(env).isel(year=k).values, dtype=float)[None]
+        annual = annual_energy(env)
+        assert annual is not None, "environment_years raises without the annual maps"
+        maps = np.asarray(annual.isel(year=k).values, dtype=float)[None]
         return _clean(env, maps), np.asarray([year])
     maps = np.asarray(env[f"seabed_energy_{productivity}"].transpose("y", "x").values,
                       dtype=float)[None]

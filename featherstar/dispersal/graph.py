@@ -373,11 +373,12 @@ def edge_currents(geom: EdgeGeometry, currents: bool = True,
         return zero, zero
     if layer == "surface":
         return geom.current_x, geom.current_y
-    if not geom.has_bottom:
+    bottom_x, bottom_y = geom.bottom_current_x, geom.bottom_current_y
+    if bottom_x is None or bottom_y is None:  # not geom.has_bottom, spelled out for mypy
         raise InputError("this edge geometry has no bottom currents", variable="geometry",
                          fix="build it from an ENV.nc with bottom_current_x/y "
                              "(featherstar.dispersal.graph.edge_geometry)")
-    return geom.bottom_current_x, geom.bottom_current_y
+    return bottom_x, bottom_y
 
 
 #: The run note when the swimmers use the surface layer because ENV.nc has no other.

@@ -127,7 +127,8 @@ def habitat_of(env: xr.Dataset, scenario: Scenario | None = None
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
     hab = habitable_cells(maps, ocean[None], arm_length=scenario.arm_length,
                           cost_of_living=scenario.cost_of_living)
-    return hab.any(axis=0), maps.max(axis=0)
+    # numpy's stubs type any(axis=) of an array as "scalar | array"
+    return hab.any(axis=0), maps.max(axis=0)  # type: ignore[return-value]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -187,8 +188,8 @@ def _block(cells: BoolArray, habitable: BoolArray, near: dict[int, BoolArray],
            shelf: BoolArray, absence_scores: FloatArray | None) -> dict:
     """Shares, chance rates and AUCs of the records in *rec_cells* against the *cells*."""
     r, c = rec_cells
-    out = {"n_records": int(r.size),
-           "n_cells": int(np.unique(r * habitable.shape[1] + c).size)}
+    out: dict[str, object] = {"n_records": int(r.size),
+                              "n_cells": int(np.unique(r * habitable.shape[1] + c).size)}
     out["share_habitable"] = _share(habitable[r, c])
     for k in WITHIN:
         out[f"share_within_{k}"] = _share(near[k][r, c])
@@ -297,8 +298,10 @@ def check_occurrences(env: xr.Dataset, records: OccurrenceRecords, *,
                       score, shelf, None if absence_scores is None or abs_mask is None
                       else absence_scores[abs_mask])
 
-    a_lon = None if absences is None else absences.lon[
-        a_placed.status <= STATUS.index("not habitable")]
+    a_lon: FloatArray | None = None
+    if absences is not None:
+        assert a_placed is not None, "placed above together with the absences"
+        a_lon = absences.lon[a_placed.status <= STATUS.index("not habitable")]
     summary = {
         "records": {
             "file": None if records.source is None else str(records.source),
@@ -326,6 +329,7 @@ def check_occurrences(env: xr.Dataset, records: OccurrenceRecords, *,
         "depth": _depths(records, used, placed, depth),
     }
     if absences is not None:
+        assert a_placed is not None and absence_scores is not None, "set above with absences"
         summary["absences"] = {
             "file": None if absences.source is None else str(absences.source),
             "n_rows": len(absences), "n_used": int(absence_scores.size),
@@ -333,7 +337,7 @@ def check_occurrences(env: xr.Dataset, records: OccurrenceRecords, *,
     return HabitatCheck(summary, habitable, score, records.lat, records.lon, status,
                         None if absences is None else absences.lat,
                         None if absences is None else absences.lon,
-                        None if absences is None else a_placed.status)
+                        None if a_placed is None else a_placed.status)
 
 
 def _depths(records: OccurrenceRecords, used: BoolArray, placed: _Placed,

@@ -234,7 +234,7 @@ def write_run(run: xr.Dataset, path: PathLike, *, summary: RunSummary | dict | N
         ds.attrs["summary"] = json.dumps(jsonable(summary))
     for name in ds.variables:
         ds[name].encoding.pop("grid_mapping", None)
-    encoding = {
+    encoding: dict[str, dict[str, Any]] = {
         "arrival_time": {"dtype": "float64", "_FillValue": np.nan, "zlib": True},
         "mechanism": {"dtype": "int8", "_FillValue": None, "zlib": True},
         "habitable": {"dtype": "int8", "_FillValue": None, "zlib": True},

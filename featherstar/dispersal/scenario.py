@@ -17,6 +17,7 @@ import dataclasses
 import datetime as _dt
 import math
 from collections.abc import Mapping
+from pathlib import Path
 from typing import TYPE_CHECKING, Any, get_args
 
 from .._typing import Drift, PathLike, Productivity, SwimLayer, Tides
@@ -93,7 +94,8 @@ def parse_origin(value: object) -> str | tuple[float, float]:
                              fix=f"use one of {names} or LAT,LON in degrees, e.g. -74.0,-106.6")
         value = parts
     try:
-        lat, lon = (float(v) for v in value)
+        # any user value: a non-pair or a non-number raises TypeError/ValueError, caught below
+        lat, lon = (float(v) for v in value)  # type: ignore[attr-defined]
     except (TypeError, ValueError):
         raise InputError(f"unknown origin {value!r}", variable="origin",
                          fix=f"use one of {names} or LAT,LON in degrees") from None
@@ -116,8 +118,9 @@ def _number(name: str, value: object, *, minimum: float | None = None, strict: b
         raise InputError(f"expected a number, got {value!r}", variable=name,
                          fix="give a number, not true/false")
     try:
-        v = int(value) if integer else float(value)
-        if integer and float(value) != v:
+        # any user value: a non-number raises TypeError/ValueError, caught below
+        v = int(value) if integer else float(value)  # type: ignore[call-overload,arg-type]
+        if integer and float(value) != v:  # type: ignore[arg-type]
             raise ValueError
     except (TypeError, ValueError):
         kind = "an integer" if integer else "a number"
@@ -141,7 +144,8 @@ def _spawning_date(value: object) -> tuple[int, int]:
         parts = value.strip().replace("/", "-").split("-")
         value = parts[-2:] if len(parts) >= 2 else parts
     try:
-        month, day = (int(v) for v in value)
+        # any user value: a non-pair or a non-integer raises TypeError/ValueError, caught below
+        month, day = (int(v) for v in value)  # type: ignore[attr-defined]
         _dt.date(2001, month, day)  # a non-leap year: 29 February is refused
     except (TypeError, ValueError):
         raise InputError(f"invalid spawning date {value!r}", variable="spawning_date",
@@ -403,7 +407,8 @@ class Scenario:
         """
         from ..morphology import Species, load_species
 
-        sp = species if isinstance(species, Species) else load_species(species)
+        sp = species if isinstance(species, Species) else load_species(
+            species if species is None or isinstance(species, str) else Path(species))
         params: dict[str, Any] = dict(
             swim_speed=sp.swim_speed, swim_cost=sp.swim_cost, arm_length=sp.feeding_radius,
             metabolic_cost=sp.metabolic_cost, reproductive_cost=sp.reproductive_cost)

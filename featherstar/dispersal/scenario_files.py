@@ -266,7 +266,7 @@ def run_file_name(scenario: Scenario) -> str:
 
 
 def _check_names(scenarios: Iterable[Scenario], source: PathLike | None = None) -> None:
-    seen = {}
+    seen: dict[str, str] = {}
     for k, s in enumerate(scenarios):
         if not s.name.strip():
             raise InputError(f"scenario {k} has no name", source=source, variable="name")

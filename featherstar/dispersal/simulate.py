@@ -182,6 +182,7 @@ def _restart_year(state: _State, t: float, aug: csr_matrix | None,
     """Cycling mode, 1 January at *t*: mature cells may start any edge of the new year."""
     if aug is None:
         return
+    assert edges_src is not None, "cycling runs build the edge sources with the graphs"
     m = edges_src.size
     dst = aug.indices[:m]
     sel = state.final[edges_src] & ~state.final[dst]
@@ -253,7 +254,7 @@ def _run(n: int, origins: np.ndarray, swim: list, drift: csr_matrix | Footprints
             first, t0, quiet_since = saved["event"], saved["t0"], saved["quiet_since"]
     saved_at = t0
     n_maps = len(swim)
-    srcs = [None] * n_maps
+    srcs: list[np.ndarray | None] = [None] * n_maps
     if cycling:  # source node of every swimming edge (rows < n of the augmented graphs)
         srcs = [None if g is None else np.repeat(np.arange(n, dtype=np.int32),
                                                  np.diff(g.indptr[:n + 1])) for g in swim]
@@ -318,16 +319,16 @@ class _Graphs:
 
 def _graphs(env: xr.Dataset, scenario: Scenario, geom: EdgeGeometry,
             maps: tuple[np.ndarray, np.ndarray | None] | None = None) -> _Graphs:
-    maps, map_years = scenario_energy_maps(env, scenario) if maps is None else maps
+    energy_maps, map_years = scenario_energy_maps(env, scenario) if maps is None else maps
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
     n = ocean.size
-    hab = habitable_cells(maps, ocean[None], arm_length=scenario.arm_length,
-                          cost_of_living=scenario.cost_of_living).reshape(len(maps), n)
-    swim = [None] * len(maps)
+    hab = habitable_cells(energy_maps, ocean[None], arm_length=scenario.arm_length,
+                          cost_of_living=scenario.cost_of_living).reshape(len(energy_maps), n)
+    swim: list[csr_matrix | None] = [None] * len(energy_maps)
     if scenario.swims:
         g = swim_ground_speed(geom, scenario.swim_speed, currents=scenario.currents,
                               tides=scenario.tides, layer=scenario.swim_layer)
-        for k, energy in enumerate(maps):
+        for k, energy in enumerate(energy_maps):
             hours = swimming_hours(energy, feeding_area=scenario.feeding_area,
                                    cost_of_living=scenario.cost_of_living,
                                    swim_cost=scenario.swim_cost)
@@ -336,7 +337,8 @@ def _graphs(env: xr.Dataset, scenario: Scenario, geom: EdgeGeometry,
     drift = None  # drift="lagrangian": the footprints, set by simulate
     if scenario.pelagic_days > 0 and scenario.currents and scenario.drift != "lagrangian":
         drift = drift_graph(geom, currents=scenario.currents, tides=scenario.tides)
-    return _Graphs(hab, swim, drift, map_years, np.asarray(maps[0], dtype=float).ravel())
+    return _Graphs(hab, swim, drift, map_years,
+                   np.asarray(energy_maps[0], dtype=float).ravel())
 
 
 def _lagrangian_footprints(env: xr.Dataset, scenario: Scenario, footprints: Footprints | None,
@@ -482,7 +484,7 @@ def simulate(env: xr.Dataset, scenario: Scenario, *,
     arrival, mech, converged, stopped = _run(geom.n_nodes, idx, graphs.swim, graphs.drift,
                                              graphs.habitable, scenario, cycling, ckpt)
     if ckpt is not None and remove_checkpoint:
-        Path(checkpoint).unlink(missing_ok=True)
+        Path(ckpt[0]).unlink(missing_ok=True)
     shape = geom.shape
     years = np.where(np.isfinite(arrival), arrival / DAYS_PER_YEAR, np.nan).reshape(shape)
     prov = provenance(

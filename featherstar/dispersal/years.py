@@ -58,9 +58,10 @@ def years_table(ensemble: xr.Dataset, env: xr.Dataset | None = None) -> pd.DataF
     pick = np.flatnonzero(year >= 0)
     sectors = ensemble["sector"].values.astype(str)
     reached = np.isfinite(ensemble["sector_arrival"].values[pick])
-    rows = {"scenario": ensemble["scenario"].values.astype(str)[pick],
-            "origins": ensemble["origins"].values.astype(str)[pick],
-            "env_year": year[pick].astype(np.int64)}
+    rows: dict[str, np.ndarray | list[float] | list[str]] = {
+        "scenario": ensemble["scenario"].values.astype(str)[pick],
+        "origins": ensemble["origins"].values.astype(str)[pick],
+        "env_year": year[pick].astype(np.int64)}
     if env is not None and "habitable_share_south_of_60" in env and \
             "year" in env["habitable_share_south_of_60"].dims:
         share = env["habitable_share_south_of_60"]

@@ -57,8 +57,9 @@ def jaccard_within_one_cell(a: ArrayLike, b: ArrayLike, where: ArrayLike | None 
 def _habitable(env: xr.Dataset, scenario: Scenario) -> BoolArray:
     maps, _ = scenario_energy_maps(env, scenario)
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
-    return habitable_cells(maps, ocean[None], arm_length=scenario.arm_length,
-                           cost_of_living=scenario.cost_of_living).any(axis=0)
+    return habitable_cells(  # type: ignore[return-value]  # numpy stubs: any(axis=) on 3-D
+        maps, ocean[None], arm_length=scenario.arm_length,
+        cost_of_living=scenario.cost_of_living).any(axis=0)
 
 
 def compare_drift(env: xr.Dataset, origins: Sequence[str | Sequence[float]] = DEFAULT_ORIGINS,
@@ -138,13 +139,15 @@ def compare_drift(env: xr.Dataset, origins: Sequence[str | Sequence[float]] = DE
     lagrangian_seconds = time.perf_counter() - start
 
     rows = []
+    overlaps: list[float] = []  # the rows' "jaccard", typed for the mean
     for k, cell in enumerate(cells):
+        overlaps.append(jaccard(grid[k], lag[k]))
         rows.append({
             "label": cell.label, "row": cell.row, "col": cell.col,
             "lat": cell.cell_lat, "lon": cell.cell_lon,
             "grid_cells": int(grid[k].sum()), "lagrangian_cells": int(lag[k].sum()),
             "common_cells": int((grid[k] & lag[k]).sum()),
-            "jaccard": jaccard(grid[k], lag[k]),
+            "jaccard": overlaps[-1],
             "jaccard_1cell": jaccard_within_one_cell(grid[k], lag[k], hab),
         })
     return {
@@ -160,6 +163,6 @@ def compare_drift(env: xr.Dataset, origins: Sequence[str | Sequence[float]] = DE
         "speedup": lagrangian_seconds / grid_seconds if grid_seconds > 0 else float("inf"),
         "speedup_drift_only": lagrangian_seconds / (grid_seconds - geometry_seconds)
         if grid_seconds > geometry_seconds else float("inf"),
-        "mean_jaccard": float(np.mean([r["jaccard"] for r in rows])) if rows else float("nan"),
+        "mean_jaccard": float(np.mean(overlaps)) if rows else float("nan"),
         "origins": rows,
     }

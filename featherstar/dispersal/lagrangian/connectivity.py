@@ -73,26 +73,28 @@ def check_footprint_parameters(pelagic_days: object, particles_per_cell: object,
         divide a day.
     """
     try:
-        p = float(pelagic_days)
+        p = float(pelagic_days)  # type: ignore[arg-type]  # any value: TypeError is the check
     except (TypeError, ValueError):
         raise InputError(f"expected a number of days, got {pelagic_days!r}",
                          variable="pelagic_days") from None
     if not (math.isfinite(p) and 0.0 <= p <= 365.0):
         raise InputError(f"must lie in 0-365 d, got {pelagic_days!r}", variable="pelagic_days",
                          fix="give the larval drift duration in days, e.g. 75")
-    if isinstance(particles_per_cell, bool) or not float(particles_per_cell).is_integer() \
-            or int(particles_per_cell) <= 0:
+    # any value: float()/int() raising TypeError/ValueError propagates as before
+    if (isinstance(particles_per_cell, bool)
+            or not float(particles_per_cell).is_integer()  # type: ignore[arg-type]
+            or int(particles_per_cell) <= 0):  # type: ignore[call-overload]
         raise InputError(f"must be a positive integer, got {particles_per_cell!r}",
                          variable="particles_per_cell", fix="release e.g. 4 particles per cell")
     try:
-        step = float(dt)
+        step = float(dt)  # type: ignore[arg-type]  # any value: TypeError is the check
     except (TypeError, ValueError):
         raise InputError(f"expected seconds, got {dt!r}", variable="dt") from None
     ratio = _SECONDS_PER_DAY / step if math.isfinite(step) and step > 0 else 0.0
     if not (ratio >= 1.0 and abs(ratio - round(ratio)) < 1e-9):
         raise InputError(f"time step {dt!r} s does not divide a day", variable="dt",
                          fix="use a divisor of 86 400 s, e.g. 3600 (hourly) or 1800")
-    return p, int(particles_per_cell), step
+    return p, int(particles_per_cell), step  # type: ignore[call-overload]  # checked above
 
 
 def footprint_targets(env: xr.Dataset, *, feeding_area: float, cost_of_living: float
@@ -113,8 +115,9 @@ def footprint_targets(env: xr.Dataset, *, feeding_area: float, cost_of_living: f
 
     maps, _ = energy_maps(env, "max")
     ocean = np.asarray(env["ocean"].transpose("y", "x").values).astype(bool)
-    return habitable_cells(maps, ocean[None], arm_length=float(np.sqrt(feeding_area / np.pi)),
-                           cost_of_living=cost_of_living).any(axis=0)
+    return habitable_cells(  # type: ignore[return-value]  # numpy stubs: any(axis=) on 3-D
+        maps, ocean[None], arm_length=float(np.sqrt(feeding_area / np.pi)),
+        cost_of_living=cost_of_living).any(axis=0)
 
 
 def footprint_parameters(*, pelagic_days: float, particles_per_cell: int, dt: float,
@@ -227,8 +230,9 @@ class Footprints:
                                                        other.rows(other.sources)[1:],
                                                        strict=True)]
         order = np.argsort(src, kind="stable")
+        tgt, days, share = cols
         return _assemble(self.shape, np.union1d(self.sources, other.sources), src[order],
-                         *(c[order] for c in cols), dict(self.params))
+                         tgt[order], days[order], share[order], dict(self.params))
 
     def to_arrays(self) -> dict:
         """Arrays of an ``.npz`` file (the params as JSON)."""
@@ -319,7 +323,8 @@ def _block(field: LagrangianField, cell_id: np.ndarray, nodes: np.ndarray, nx: i
     if threads is not None:
         import numba
 
-        numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+        most = numba.config.NUMBA_NUM_THREADS  # type: ignore[attr-defined]  # set at import
+        numba.set_num_threads(max(1, min(int(threads), most)))
     px, py, owner = release_in_cells(field, nodes // nx, nodes % nx, k)
     cells, seconds, counts = track_first_visits(field, px, py, n_steps=n_steps, dt=dt,
                                                 tide=tide, cell_id=cell_id)
@@ -409,7 +414,8 @@ def lagrangian_connectivity(env: xr.Dataset, targets: np.ndarray, *,
     n_steps = int(round(p * _SECONDS_PER_DAY / step))
     nx = shape[1]
     blocks = [nodes[i:i + block_cells] for i in range(0, nodes.size, max(1, block_cells))]
-    parts = [None] * len(blocks)
+    parts: list[tuple[IntArray, np.ndarray, np.ndarray, np.ndarray] | None] = \
+        [None] * len(blocks)
     done = 0
     if client is None or len(blocks) <= 1:
         for b, block in enumerate(blocks):
@@ -437,8 +443,10 @@ def lagrangian_connectivity(env: xr.Dataset, targets: np.ndarray, *,
                 fut.cancel()
             field_f.cancel()
             ids_f.cancel()
-    if parts:
-        src, tgt, days, share = (np.concatenate([q[i] for q in parts]) for i in range(4))
+    tracked = [q for q in parts if q is not None]
+    assert len(tracked) == len(parts), "every block is tracked above"
+    if tracked:
+        src, tgt, days, share = (np.concatenate([q[i] for q in tracked]) for i in range(4))
     else:
         src = np.zeros(0, np.int64)
         tgt, days, share = np.zeros(0, np.int32), np.zeros(0, np.float32), np.zeros(0,

@@ -91,9 +91,9 @@ def visited_cells(field: LagrangianField, tx: ArrayLike, ty: ArrayLike, owner: A
             if field.flip_rows:
                 br = ny - 1 - br
             keys.append(own[inb] * (ny * nx) + br[inb] * nx + bc[inb])
-    keys = np.unique(np.concatenate(keys))
+    flat = np.unique(np.concatenate(keys))
     out = np.zeros(n_owners * ny * nx, dtype=bool)
-    out[keys] = True
+    out[flat] = True
     return out.reshape(n_owners, ny, nx)
 
 

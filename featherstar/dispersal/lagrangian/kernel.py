@@ -209,6 +209,7 @@ def interleaved_field(field: LagrangianField, tide: bool) -> FloatArray:
     w = np.zeros(field.u.shape + (4,), dtype=np.float64)
     w[..., 0], w[..., 1] = field.u, field.v
     if tide and field.tide_u is not None:
+        assert field.tide_v is not None, "lagrangian_field sets tide_u and tide_v together"
         w[..., 2] = field.tide_u / TIDAL_FREQUENCY
         w[..., 3] = field.tide_v / TIDAL_FREQUENCY
     return w

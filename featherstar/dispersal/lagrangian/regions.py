@@ -29,6 +29,7 @@ from __future__ import annotations
 import json
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import xarray as xr
@@ -38,6 +39,9 @@ from ..._typing import ArrayLike, FloatArray, IntArray, PathLike
 from ...errors import InputError
 from ...io import atomic_path, write_json_atomic
 from .connectivity import Footprints
+
+if TYPE_CHECKING:
+    from shapely.geometry.base import BaseGeometry
 
 __all__ = [
     "connectivity_dataset",
@@ -166,7 +170,7 @@ def _region_name(feat: object, k: int, path: Path) -> str:
     return str(props.get("name") or props.get("NAME") or f"region {k + 1}")
 
 
-def _polygon(feat: dict, k: int, path: Path, fix: str) -> object:
+def _polygon(feat: dict, k: int, path: Path, fix: str) -> BaseGeometry:
     """The shapely polygon of feature *k*: a Polygon/MultiPolygon of finite coordinates."""
     from shapely.geometry import shape as to_shape
     from shapely.validation import explain_validity
@@ -178,6 +182,7 @@ def _polygon(feat: dict, k: int, path: Path, fix: str) -> object:
         raise InputError(f"feature {k} is a {got}, not a polygon", source=path,
                          variable=f"features[{k}].geometry",
                          fix="give only Polygon or MultiPolygon features")
+    assert isinstance(geom, dict), "only a dict geometry has a polygon type"
     leaves = _leaves(geom.get("coordinates"))
     if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in leaves):
         bad = next(v for v in leaves if not isinstance(v, int | float) or isinstance(v, bool))
