@@ -17,6 +17,7 @@ Layout: ``DATA_DIR/glorys12_monthly/*.nc`` (``featherstar data list`` gives the
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -137,7 +138,7 @@ def bottom_currents_on_grid(layer: xr.Dataset, grid: xr.Dataset, ocean: ArrayLik
 def add_bottom_currents(env: xr.Dataset, source: str = "glorys", *,
                         data_dir: PathLike | None = None,
                         years: tuple[int, int] | None = None,
-                        files: list[PathLike] | None = None,
+                        files: Sequence[PathLike] | None = None,
                         coastal_boundary: bool = True,
                         coastal_width: float = 25e3) -> xr.Dataset:
     """*env* with ``bottom_current_x/y`` from a reanalysis's bottom layer.

@@ -23,6 +23,7 @@ import functools
 import json
 import os
 from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -144,6 +145,7 @@ def build_environment(config: BuildConfig | None = None, *,
                              parametric=sources.parametric_fields)
         if depth is None:
             depth = inputs["depth"]
+    assert depth is not None  # the bathymetry is real (read above) or default (in the inputs)
     shift = 0.0 if perturbation is None else perturbation.ice_edge_shift
     chl, cloud, thickness, cover = _monthly_fields(config, files, inputs, grid, time, depth,
                                                    ice_edge_shift=shift)
@@ -162,10 +164,11 @@ def build_environment(config: BuildConfig | None = None, *,
         coastal_boundary=physics.coastal_boundary, coastal_width=physics.coastal_width,
         attrs=attrs)
     if not sources.is_real("currents"):
+        assert inputs is not None  # the default currents are a default field
         env["geostrophic_valid"] = inputs["geostrophic_valid"] & env["ocean"]
         env["geostrophic_valid"].attrs = dict(inputs["geostrophic_valid"].attrs,
                                               grid_mapping="spatial_ref")
-    if bottom_files is not None:
+    if bottom_files is not None and config.bottom_currents is not None:  # set together
         from .bottom_currents import add_bottom_currents
 
         env = add_bottom_currents(env, config.bottom_currents, files=bottom_files,
@@ -223,8 +226,7 @@ def _input_files(sources: EnvironmentSources,
 def _monthly_fields(config: BuildConfig, files: dict, inputs: xr.Dataset | None,
                     grid: xr.Dataset, time: pd.DatetimeIndex, depth: xr.DataArray, *,
                     ice_edge_shift: float = 0.0
-                    ) -> tuple[xr.DataArray | None, xr.DataArray | None,
-                               xr.DataArray | None, xr.DataArray | None]:
+                    ) -> tuple[xr.DataArray, xr.DataArray, xr.DataArray, xr.DataArray | None]:
     """Monthly chlorophyll, cloud fraction, ice thickness and ice cover, each from its source.
 
     The default chlorophyll and ice are the packaged observations (:mod:`.observed`), the
@@ -260,6 +262,8 @@ def _monthly_fields(config: BuildConfig, files: dict, inputs: xr.Dataset | None,
         cloud = real_monthly(files["cloud"], "cloud_fraction", grid, time)
     if sources.is_real("ice"):
         thickness, cover = real_ice_thickness(files, grid, time), None
+    # every source (default, parametric, real) gives these three
+    assert chl is not None and cloud is not None and thickness is not None
     return chl, cloud, thickness, cover
 
 
@@ -272,6 +276,7 @@ def _surface_currents(sources: EnvironmentSources, files: dict, inputs: xr.Datas
 
     if sources.is_real("currents"):
         return real_currents(files, grid)
+    assert inputs is not None  # the default currents are a default field
     return default_currents(inputs, physics.slope_current, physics.shelf_currents,
                             physics.pop_file), None
 
@@ -288,6 +293,7 @@ def _tides(config: BuildConfig, files: dict, inputs: xr.Dataset | None, grid: xr
     if config.sources.is_real("tides"):
         return real_tides(files, grid, depth, workers=config.workers, times=times,
                           min_depth=physics.tide_min_depth)
+    assert inputs is not None  # the default tides are a default field
     tu, tv, _ = default_tide_transports(inputs, physics)
     return tidal_fields(tu, tv, depth, times=times, convergence=inputs,
                         workers=config.workers, min_depth=physics.tide_min_depth)
@@ -346,7 +352,8 @@ def demo_environment(config: BuildConfig | None = None,
     """
     config = config or BuildConfig()
     return build_environment(dataclasses.replace(
-        config, sources=EnvironmentSources(ferret_dir=folder), bottom_currents=None))
+        config, sources=EnvironmentSources(ferret_dir=None if folder is None else Path(folder)),
+        bottom_currents=None))
 
 
 def real_environment(data_dir: PathLike, years: str | tuple[int, int] = (2003, 2018),
@@ -567,7 +574,7 @@ def _put_production_maps(put: Callable[..., None], prod: xr.Dataset,
     put("ice_thickness_std", done["ice_std"], long_name="effective sea-ice thickness, "
         "standard deviation of the months", units="m",
         provenance=ice_thickness.attrs.get("provenance", "") + "; std")
-    if "cover" in done:
+    if ice_cover is not None and "cover" in done:  # done has it with an ice cover
         put("ice_cover_mean", done["cover"], long_name="sea-ice cover, mean", units="1",
             provenance=ice_cover.attrs.get("provenance", "") + "; mean")
 

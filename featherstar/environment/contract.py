@@ -21,7 +21,7 @@ writes them) or ``seabed_energy`` with a ``year`` dimension.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Hashable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import get_args
@@ -349,7 +349,7 @@ def environment_years(env: xr.Dataset, source: PathLike | None = None, *,
     return years
 
 
-def _first_cell(mask: BoolArray, dims: Sequence[str]) -> str:
+def _first_cell(mask: BoolArray, dims: Sequence[Hashable]) -> str:
     index = np.unravel_index(int(np.flatnonzero(mask)[0]), mask.shape)
     return ", ".join(f"{d}={i}" for d, i in zip(dims, index, strict=True))
 
@@ -532,7 +532,7 @@ def environment_encoding(ds: xr.Dataset) -> dict:
     for name, var in ds.data_vars.items():
         if var.ndim == 0 or name == "spatial_ref":
             continue
-        e = {"zlib": True, "complevel": 1}
+        e: dict[str, bool | int | str] = {"zlib": True, "complevel": 1}
         if np.issubdtype(var.dtype, np.floating) and name not in ENV_REQUIRED_VARIABLES:
             e["dtype"] = "float32"
         enc[name] = e

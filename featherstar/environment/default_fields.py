@@ -299,9 +299,9 @@ def default_coads_cover(grid: xr.Dataset, path: Path, physics: FieldPhysics) -> 
     coads = read_ferret(path, "coads")
     cov, ilat, ilon, t_freeze = coads_ice_cover(coads, ramp=physics.ice_ramp,
                                                 salinity=physics.ice_salinity, source=path)
-    cover = regrid_to(ferret_geographic(cov, ilat, ilon, "cover", {}, lead=("month", _MONTH)),
-                      grid, "bilinear")
-    cover, weight = _blend_weights(np.asarray(cover.values, float),
+    regridded = regrid_to(ferret_geographic(cov, ilat, ilon, "cover", {},
+                                            lead=("month", _MONTH)), grid, "bilinear")
+    cover, weight = _blend_weights(np.asarray(regridded.values, float),
                                    COADS_BLEND / float(grid.attrs["resolution"]))
     dims3 = ("month", "y", "x")
     cprov = _prov(

@@ -123,7 +123,7 @@ def _delimiter(header: str, source: Path) -> str:
     try:
         return csv.Sniffer().sniff(header, delimiters=_DELIMITERS).delimiter
     except csv.Error:
-        best = max(counts, key=counts.get)
+        best = max(counts, key=counts.__getitem__)
         if counts[best] == 0:
             raise InputError("cannot tell the delimiter: the header has a single column "
                              f"({header.strip()[:60]!r})", source=source,
@@ -136,6 +136,15 @@ def _delimiter(header: str, source: Path) -> str:
 def _find(header: list[str], name: str) -> int | None:
     lowered = [h.strip().lower() for h in header]
     return lowered.index(name.lower()) if name.lower() in lowered else None
+
+
+def _coordinates(header: list[str]) -> tuple[str, str, int, int] | None:
+    """The first pair of :data:`COORDINATE_COLUMNS` in *header*: both names, both indices."""
+    for la, lo in COORDINATE_COLUMNS:
+        i, j = _find(header, la), _find(header, lo)
+        if i is not None and j is not None:
+            return la, lo, i, j
+    return None
 
 
 def _number(text: str) -> float | None:
@@ -184,19 +193,18 @@ def read_occurrences(path: PathLike) -> OccurrenceRecords:
     if first is None:
         raise InputError("empty file", source=path, fix="give a table with a header line")
     delimiter = _delimiter(lines[first], path)
-    quoting = csv.QUOTE_NONE if delimiter == "\t" else csv.QUOTE_MINIMAL
-    reader = csv.reader(lines[first:], delimiter=delimiter, quoting=quoting)
+    reader = csv.reader(lines[first:], delimiter=delimiter,
+                        quoting=csv.QUOTE_NONE if delimiter == "\t" else csv.QUOTE_MINIMAL)
     header = next(reader)
-    pair = next(((la, lo) for la, lo in COORDINATE_COLUMNS
-                 if _find(header, la) is not None and _find(header, lo) is not None), None)
-    if pair is None:
+    found = _coordinates(header)
+    if found is None:
         shown = ", ".join(h.strip() for h in header[:12]) + (", ..." if len(header) > 12
                                                              else "")
         raise InputError(f"no coordinate columns (found {shown})", source=path,
                          variable="decimalLatitude/decimalLongitude",
                          fix="name the columns decimalLatitude and decimalLongitude (Darwin "
                          "Core, as OBIS and GBIF export them) or lat and lon")
-    i_lat, i_lon = _find(header, pair[0]), _find(header, pair[1])
+    pair, i_lat, i_lon = found[:2], found[2], found[3]
     i_depth = {name: _find(header, name) for name in DEPTH_COLUMNS}
     id_cols = [(name, _find(header, name)) for name in ID_COLUMNS
                if _find(header, name) is not None]
@@ -234,10 +242,10 @@ def read_occurrences(path: PathLike) -> OccurrenceRecords:
     if not ids:
         raise InputError("no data rows under the header", source=path,
                          fix="give at least one occurrence record")
-    used_depth = next((n for n in DEPTH_COLUMNS if i_depth[n] is not None), None)
+    used_depth = next((i for i in i_depth.values() if i is not None), None)  # DEPTH_COLUMNS order
     columns = {"lat": header[i_lat].strip(), "lon": header[i_lon].strip(),
-               "depth": None if used_depth is None else header[i_depth[used_depth]].strip(),
-               "id": max(named_by, key=named_by.get),
+               "depth": None if used_depth is None else header[used_depth].strip(),
+               "id": max(named_by, key=named_by.__getitem__),
                "delimiter": "TAB" if delimiter == "\t" else delimiter}
     return OccurrenceRecords(path, ids, np.asarray(lat, float), np.asarray(lon, float),
                              np.asarray(depth, float), invalid, columns)

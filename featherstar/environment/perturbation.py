@@ -11,7 +11,7 @@ import dataclasses
 import math
 import re
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, SupportsFloat, SupportsIndex
 
 import numpy as np
 
@@ -28,6 +28,8 @@ MAX_EDGE_SHIFT = 10.0
 MAX_FACTOR = 10.0
 def _number(value: object, option: str, expected: str) -> float:
     try:
+        if not isinstance(value, str | bytes | SupportsFloat | SupportsIndex):
+            raise TypeError  # what float() rejects anyway
         out = float(value)
     except (TypeError, ValueError):
         raise InputError(f"{value!r} is not a number", source=option,

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn
 
 import xarray as xr
 
@@ -171,7 +171,8 @@ def _old_neo_archive(data_dir: Path, name: str, code: str, yrs: range) -> list[P
     folder = _dataset_dir(data_dir, name)
     found = [_first_existing(folder, [f"{code}_{y}-{m:02d}.FLOAT.TIFF"])
              for y in yrs for m in range(1, 13)]
-    return found if all(p is not None for p in found) else None
+    paths = [p for p in found if p is not None]
+    return paths if len(paths) == len(found) else None
 
 
 def _chlorophyll_files(data_dir: Path, yrs: range, missing: dict[str, list[str]]
@@ -184,7 +185,7 @@ def _chlorophyll_files(data_dir: Path, yrs: range, missing: dict[str, list[str]]
         return found
     neo = _old_neo_archive(data_dir, "neo_chlorophyll", "MY1DMM_CHLORA", yrs)
     if neo is not None:
-        return neo
+        return list[Path | None](neo)
     names = [l3m_monthly_name(y, m) for y in yrs for m in range(1, 13)]
     missing["oceancolor_l3m_chl"] = [str(folder / n) for n, p in zip(names, found, strict=True)
                                      if p is None]
@@ -201,8 +202,8 @@ def _cloud_files(data_dir: Path, missing: dict[str, list[str]]) -> list[Path | N
         return [path]
     neo_folder = _dataset_dir(data_dir, "neo_cloud_fraction")
     old = sorted(neo_folder.glob("MODAL2_M_CLD_FR_*.FLOAT.TIFF")) if neo_folder.is_dir() else []
-    if old:
-        return old  # an old archive: the months asked are checked when it is read
+    if old:  # an old archive: the months asked are checked when it is read
+        return list[Path | None](old)
     missing["ncep_cloud_cover"] = [str(folder / NCEP_CLOUD_FILE)]
     return [None]
 
@@ -385,12 +386,12 @@ def real_currents(files: dict, grid: xr.Dataset) -> tuple[xr.Dataset, xr.Dataset
                     "time")
     ice = regrid_to(ice.drop_vars([c for c in ("lon", "lat") if c in ice.coords]), grid,
                     "bilinear")
-    return tuple(d.drop_vars([c for c in ("lon", "lat") if c in d.coords]) for d in (oscar,
-                                                                                    ice))
+    oscar, ice = (d.drop_vars([c for c in ("lon", "lat") if c in d.coords]) for d in (oscar, ice))
+    return oscar, ice
 
 
 def real_tides(files: dict, grid: xr.Dataset, depth: xr.DataArray, *,
-               workers: int | None = None, **kwargs: object) -> xr.Dataset:
+               workers: int | None = None, **kwargs: Any) -> xr.Dataset:
     """CATS2008 tides through pyTMD on *grid* (transport ÷ bounded depth).
 
     The fields are those of :func:`.tides.tidal_fields_from_model`; *kwargs* go to it.

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 from .._typing import PathLike
 from ..errors import InputError
@@ -115,7 +116,9 @@ class EnvironmentSources:
             raise InputError(f"unknown source {source!r}", source="--source",
                              fix="use --source demo, real or mixed")
         base = cls(**dict.fromkeys(FIELDS, PRESETS[kind]))
-        return replace(base, **{k: v for k, v in changes.items() if v is not None})
+        # the fields differ in type (choice str, directory); __post_init__ checks each one
+        kept: dict[str, Any] = {k: v for k, v in changes.items() if v is not None}
+        return replace(base, **kept)
 
     def is_real(self, field: str) -> bool:
         """True when *field* comes from a real dataset (in the data directory)."""

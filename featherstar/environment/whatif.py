@@ -33,7 +33,7 @@ from __future__ import annotations
 import dataclasses
 import json
 from collections.abc import Mapping
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -200,7 +200,7 @@ def _record(env: xr.Dataset, p: Perturbation, origin: str) -> xr.Dataset:
     for key in p.changes:
         prefixes = _AFFECTED[key]
         for name in env.data_vars:
-            if name.startswith(prefixes):
+            if isinstance(name, str) and name.startswith(prefixes):
                 prov = env[name].attrs.get("provenance", "")
                 if "what-if:" not in prov:
                     env[name].attrs["provenance"] = f"{prov}; what-if: {text}"
@@ -256,11 +256,13 @@ def perturb_environment(env: xr.Dataset, perturbation: Perturbation, *,
                              variable="perturbation_json",
                              fix="perturb the original environment instead") from None
         perturbation = earlier.then(perturbation)
-    moved = {k: v for k, v in (sources or {}).items() if v is not None}
+    # the fields differ in type (choice str, directory); __post_init__ checks each one
+    moved: dict[str, Any] = {k: v for k, v in (sources or {}).items() if v is not None}
     if moved:
         build_sources = dataclasses.replace(build_sources, **moved)
-    config = dataclasses.replace(config, sources=build_sources,
-                                 **({} if workers is None else {"workers": workers}))
+    config = dataclasses.replace(config, sources=build_sources)
+    if workers is not None:
+        config = dataclasses.replace(config, workers=workers)
     _check_sources(perturbation, build_sources, source)
     if perturbation.ice_edge_shift:
         _check_edge(env, build_sources, config, perturbation.ice_edge_shift, source)
