@@ -92,7 +92,7 @@ def error_message(exc: BaseException) -> tuple[str, int]:
     if isinstance(exc, OSError):
         name = exc.filename if exc.filename is not None else ""
         what = exc.strerror or str(exc) or type(exc).__name__
-        fix = _OS_FIXES.get(exc.errno)
+        fix = None if exc.errno is None else _OS_FIXES.get(exc.errno)
         text = f"{name}: {what}" if name else what
         return (f"{text} ({fix})" if fix else text), 2
     if isinstance(exc, KeyboardInterrupt):

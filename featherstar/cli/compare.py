@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated, cast
 
 import typer
 
 from .common import cli_errors, console, relay_warnings
+
+if TYPE_CHECKING:
+    from .._typing import Productivity
 
 
 @cli_errors
@@ -50,9 +53,11 @@ def compare_environments_cmd(
     from ..io import Outputs
     from ..report.environment_compare import write_comparison
 
-    Scenario(productivity=productivity)            # the modes, before any file is read
-    if productivity_b is not None:
-        Scenario(productivity=productivity_b)
+    # the modes as given, checked by Scenario (InputError) before any file is read
+    mode, mode_b = cast("Productivity", productivity), cast("Productivity | None", productivity_b)
+    Scenario(productivity=mode)
+    if mode_b is not None:
+        Scenario(productivity=mode_b)
     if connectivity:
         check_footprint_parameters(pelagic_days, 4, 3600.0)
     outs = Outputs({"A": a, "B": b, "--scenario-file": scenario_file})
@@ -61,7 +66,7 @@ def compare_environments_cmd(
     chosen = load_scenarios(scenario_file or thesis_scenarios_path()) if scenarios else None
     with outs, relay_warnings():
         result = compare_environments(env_a, env_b, labels=_labels(a, b), paths=(a, b),
-                                      productivity=productivity, productivity_b=productivity_b,
+                                      productivity=mode, productivity_b=mode_b,
                                       scenarios=chosen, connectivity=connectivity,
                                       pelagic_days=pelagic_days)
         written = write_comparison(result, env_a, out, dpi=dpi)

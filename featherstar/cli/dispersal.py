@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, cast
 
 import typer
 
@@ -19,9 +19,10 @@ from ..errors import InputError
 from .common import cli_errors, console, emit_json, err_console, relay_warnings
 
 if TYPE_CHECKING:
+    import xarray as xr
     from rich.progress import Progress
 
-    from .._typing import PathLike
+    from .._typing import LagrangianEngine, PathLike, Tides
     from ..dispersal import Scenario
 
 
@@ -270,7 +271,7 @@ def scenarios(
 MAX_RUNS, MAX_SECONDS = 1000, 2 * 3600.0
 
 
-def _check_estimate(ds: object, scenario_list: list, workers: int, yes: bool,
+def _check_estimate(ds: xr.Dataset, scenario_list: list, workers: int, yes: bool,
                     config: Path, *, quiet: bool = False) -> None:
     """Print the run count, time and memory estimate; refuse a large sweep without --yes."""
     from ..dispersal.ensemble import ensemble_estimate
@@ -389,8 +390,10 @@ def compare_drift_cmd(
     ds = load_environment(env)
     with relay_warnings():
         result = compare_drift(ds, tuple(origin or DEFAULT_ORIGINS),
-                               pelagic_days=pelagic_days, engine=engine, dt=dt,
-                               particles_per_cell=particles_per_cell, tides=tides)
+                               pelagic_days=pelagic_days,
+                               engine=cast("LagrangianEngine", engine), dt=dt,  # it checks
+                               particles_per_cell=particles_per_cell,
+                               tides=cast("Tides", tides))  # checked by its Scenario
     if as_json:
         emit_json(result)
         return

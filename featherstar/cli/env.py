@@ -3,13 +3,18 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated, cast
 
 import typer
 from typer.models import OptionInfo
 
 from ..errors import InputError
 from .common import cli_errors, console, emit_json
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+    from .._typing import Productivity
 
 NETCDF = (".nc", ".nc4", ".netcdf")
 
@@ -91,7 +96,7 @@ def info(
         console.print(f"{key:>28}: {value}", highlight=False)
 
 
-def _check_values(ds: object, path: Path) -> None:
+def _check_values(ds: xr.Dataset, path: Path) -> None:
     """The value checks of ``disperse`` (finite, physically possible) on any ENV.nc read."""
     from ..environment.contract import require_variables, validate_values
 
@@ -169,7 +174,8 @@ def build(
         if shelf_currents is not None:
             raise InputError(f"--currents {currents} and --shelf-currents {shelf_currents}",
                              source="--currents", fix="give the shelf band once")
-        currents, shelf_currents = None, currents.strip().lower()
+        shelf_currents = currents.strip().lower()
+        currents = None
     chosen = {"bathymetry": bathymetry, "chlorophyll": chlorophyll, "clouds": clouds,
               "ice": ice, "currents": currents, "tides": tides}
     for name, value in chosen.items():
@@ -267,7 +273,7 @@ def check_occurrences(
     outs = Outputs({"PATH": path, "--records": records, "--absences": absences})
     if out is not None:
         outs.folder(out, "--out", defer=True)  # the JSON and the map, or neither
-    scenario = Scenario(productivity=productivity)
+    scenario = Scenario(productivity=cast("Productivity", productivity))  # it checks the mode
     presences = read_occurrences(records)
     missing = None if absences is None else read_occurrences(absences)
     ds = open_environment(path)

@@ -6,7 +6,7 @@ The commands of the thesis's ch. 4.1-4.6 and 6.3.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any, cast
 
 import typer
 from rich.table import Table
@@ -15,6 +15,7 @@ from ..errors import InputError
 from .common import cli_errors, console, emit_json
 
 if TYPE_CHECKING:
+    from .. import _typing
     from .._typing import PathLike
     from ..io import Outputs
     from ..kinematics import TrackedArm
@@ -66,7 +67,8 @@ def seawater(
     """Density and viscosity of seawater (Sec 4.3.1, Tab 5.6)."""
     from ..seawater import seawater_properties
 
-    props = seawater_properties(temperature, pressure, salinity, method=method)
+    props = seawater_properties(temperature, pressure, salinity,  # it checks the method
+                                method=cast("_typing.SeawaterMethod", method))
     out = props.as_dict()
     if json:
         emit_json(out)
@@ -203,7 +205,7 @@ def mrv(
 
         sweep = frequency_sweep(build_model(_arm(tracks, stroke, arm), species, opts))
         out = sweep.as_dict()
-        if outs is not None:
+        if outs is not None and write_performance is not None:  # set together
             with outs:
                 out["performance"] = _write_performance(sweep, tracks, stroke, species,
                                                         opts, write_performance,
@@ -328,8 +330,10 @@ def reference_fit(
                                    calibrate_speed=calibrate_speed, starts=starts,
                                    seed=seed, spread=spread, max_nfev=max_nfev,
                                    refine_nfev=refine_nfev, workers=workers)
-    out = fit.as_dict() | {"stroke": name, "default_descriptor_misfit": descriptor_misfit(
-        load_stroke_parameters("default"), crinoid)}
+    out: dict[str, Any] = fit.as_dict() | {  # JSON values: numbers, texts, lists, tables
+        "stroke": name,
+        "default_descriptor_misfit": descriptor_misfit(load_stroke_parameters("default"),
+                                                       crinoid)}
     if write:
         p1, p2 = write_reference(fit.params, fit.residuals, out_dir,
                                  calibrate_thrust=calibrate_thrust,
@@ -422,7 +426,8 @@ def _check_options(**values: float | None) -> None:
     """Command-line numbers: finite and within range, or one clear error naming the option."""
     from ..validation import check_number
 
-    limits = {"fps": dict(low=0.0, low_open=True, high=10_000.0, unit="frames s-1"),
+    limits: dict[str, dict[str, Any]] = {
+              "fps": dict(low=0.0, low_open=True, high=10_000.0, unit="frames s-1"),
               "pinnule_angle": dict(low=0.0, high=90.0, unit="deg"),
               "cirri_angle": dict(low=0.0, high=90.0, unit="deg"),
               "smooth_passes": dict(low=0, high=1000, integer=True),
@@ -526,10 +531,17 @@ def _options(*, fps: float | None = None, pinnule_angle: float | None = None,
     from ..hydrodynamics import HydroOptions
     from ..locomotion import AnalysisOptions
 
-    return AnalysisOptions(pinnule_angle=pinnule_angle, pinnules=pinnules, omega=omega,
-                           moment=moment, added_mass=added_mass, smooth_passes=smooth_passes,
-                           fps=fps, cirri_angle=cirri_angle, seawater_method=seawater_method,
-                           hydro=HydroOptions(pinnule_z=pinnule_z, pinnule_normal=pinnule_normal))
+    # the option strings as given: AnalysisOptions and HydroOptions check omega, moment and
+    # the pinnule switches, seawater_properties the method (each an InputError)
+    hydro = HydroOptions(pinnule_z=cast("_typing.PinnuleZ", pinnule_z),
+                         pinnule_normal=cast("_typing.PinnuleNormal", pinnule_normal))
+    return AnalysisOptions(pinnule_angle=pinnule_angle, pinnules=pinnules,
+                           omega=cast("_typing.Omega", omega),
+                           moment=cast("_typing.Moment", moment),
+                           added_mass=added_mass, smooth_passes=smooth_passes, fps=fps,
+                           cirri_angle=cirri_angle,
+                           seawater_method=cast("_typing.SeawaterMethod | None", seawater_method),
+                           hydro=hydro)
 
 
 def _arm(tracks: Path | None, stroke: str | None, arm: str | None) -> TrackedArm:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.table import Table
@@ -41,9 +41,10 @@ def _numbers(**values: float | None) -> None:
     """Command-line numbers: finite and in range, or one line naming the option."""
     from ..validation import check_number
 
-    limits = {"fps": dict(low=0.0, low_open=True, high=10_000.0, unit="frames s-1"),
-              "p_cutoff": dict(low=0.0, high=1.0),
-              "swim_speed": dict(low=0.0, high=2.0, unit="m s-1")}
+    limits: dict[str, dict[str, Any]] = {
+        "fps": dict(low=0.0, low_open=True, high=10_000.0, unit="frames s-1"),
+        "p_cutoff": dict(low=0.0, high=1.0),
+        "swim_speed": dict(low=0.0, high=2.0, unit="m s-1")}
     for name, value in values.items():
         if value is not None:
             check_number(value, "--" + name.replace("_", "-"), **limits[name])
@@ -113,7 +114,7 @@ def process(
     from ..tracking.pipeline import load_config, process_figure, process_points, write_result
 
     _numbers(fps=fps, p_cutoff=p_cutoff)
-    over = {}
+    over: dict[str, dict[str, object]] = {}
     if method is not None:
         over["rectification"] = {"method": method}
     if p_cutoff is not None:

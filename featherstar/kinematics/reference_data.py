@@ -107,12 +107,12 @@ def check_stroke_parameters(table: object, *, source: PathLike | None = None,
         a default), a value that is not a finite number or outside :func:`parameter_schema`.
     """
     schema = parameter_schema()
-    check_table(table, schema, source=source, where=where)
-    missing = [k for k in schema if k not in table]
+    checked = check_table(table, schema, source=source, where=where)  # a dict
+    missing = [k for k in schema if k not in checked]
     if missing:
         raise InputError(f"missing {', '.join(missing)}", source=source, variable=where,
                          fix=f"give all of {', '.join(schema)} (angles in rad)")
-    return StrokeParameters(**{k: float(table[k]) for k in schema})
+    return StrokeParameters(**{k: float(checked[k]) for k in schema})
 
 
 def load_reference_parameters(path: PathLike | None = None) -> tuple[StrokeParameters, dict]:

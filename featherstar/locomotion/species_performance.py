@@ -15,14 +15,14 @@ from ..errors import InputError
 from ..morphology import SwimPerformance, write_species_with_performance
 
 
-def swim_performance_from_mrv(mrv: MRVResult, stroke: str, *,
+def swim_performance_from_mrv(mrv: MRVResult | None, stroke: str, *,
                               ensemble: dict | None = None,
                               date: str | None = None) -> SwimPerformance:
     """The MRV of a sweep as :class:`~featherstar.morphology.SwimPerformance`.
 
     Parameters
     ----------
-    mrv : MRVResult
+    mrv : MRVResult or None
         From :func:`~featherstar.locomotion.frequency_sweep` (``.mrv``).
     stroke : str
         Name of the stroke (provenance).
