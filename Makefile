@@ -32,6 +32,7 @@ demo: install
 # The suite runs on every core, one test file per worker (module fixtures are built once).
 test: install
 	$(BIN)/ruff check .
+	$(BIN)/python -m mypy featherstar
 	$(BIN)/python -m pytest -q -n auto --dist loadfile
 
 bench: install
