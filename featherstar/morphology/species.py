@@ -58,7 +58,19 @@ def preset_defaults() -> MappingProxyType[str, float]:
 
 
 def preset_default(key: str) -> float:
-    """One value of :func:`preset_defaults` (the default of a field, read at each call)."""
+    """One value of :func:`preset_defaults` (the default of a field, read at each call).
+
+    Parameters
+    ----------
+    key : str
+        ``feeding_radius`` [m], ``metabolic_cost`` / ``reproductive_cost`` [cal d-1],
+        ``swim_speed`` [m s-1] or ``swim_cost`` [cal h-1].
+
+    Returns
+    -------
+    float
+        The default preset's value.
+    """
     return preset_defaults()[key]
 
 
