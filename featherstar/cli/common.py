@@ -35,8 +35,8 @@ R = TypeVar("R")
 #: Consoles for tables and progress; markup off so that user text is printed verbatim, and
 #: soft wrap so that a long path or message stays on one line (copyable, greppable) instead of
 #: being broken at the console width.
-console = Console(markup=False, highlight=False, soft_wrap=True)
-err_console = Console(stderr=True, markup=False, highlight=False, soft_wrap=True)
+console = Console(markup=False, highlight=False, emoji=False, soft_wrap=True)
+err_console = Console(stderr=True, markup=False, highlight=False, emoji=False, soft_wrap=True)
 
 #: Set this environment variable to get the Python traceback of an unexpected error.
 DEBUG_ENV = "FEATHERSTAR_DEBUG"

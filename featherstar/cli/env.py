@@ -289,7 +289,7 @@ def check_occurrences(
         emit_json(result.summary)
         return
     for line in summary_lines(result.summary):
-        console.print(line, highlight=False, emoji=False)  # record ids such as urn:x:1
+        console.print(line, highlight=False)
     if out is not None:
         console.print(f"wrote {out / 'occurrences.json'} and {out / 'occurrences.png'}",
                       highlight=False)

@@ -184,3 +184,4 @@ def test_the_dispersal_commands_call_their_entries():
     for command in ("disperse", "connectivity_cmd"):  # the chain is the entry's, not theirs
         assert not calls[command] & {"simulate", "cached_footprints", "load_environment",
                                      "write_run", "connectivity_dataset"}, command
+
