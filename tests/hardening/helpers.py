@@ -10,6 +10,22 @@ import featherstar
 
 #: Root of the source tree under test (the worktree, not an installed copy).
 ROOT = Path(featherstar.__file__).resolve().parents[1]
+#: A three-run scenario file (swim, drift only, short larvae) for the scenarios command.
+SCENARIOS = """
+[defaults]
+years = 12
+[[scenario]]
+name = "pole"
+origins = [[-90.0, 0.0]]
+[[scenario]]
+name = "drift-only"
+origins = [[-88.0, 45.0]]
+swim = false
+[[scenario]]
+name = "short-larvae"
+origins = [[-88.0, -90.0]]
+pelagic_days = 10
+"""
 
 
 def cli_env(**extra) -> dict:

@@ -18,7 +18,7 @@ import pytest
 
 from featherstar.environment.synthetic import synthetic_environment
 
-from .helpers import cli_env, snapshot
+from .helpers import SCENARIOS, cli_env, snapshot
 
 #: SIGINT to the process group DELAY seconds after writing a file named *TARGET* begins.
 HARNESS = textwrap.dedent("""
@@ -38,22 +38,6 @@ HARNESS = textwrap.dedent("""
         from featherstar.cli.main import app
         app(sys.argv[1:], prog_name="featherstar")
 """)
-
-SCENARIOS = """
-[defaults]
-years = 12
-[[scenario]]
-name = "pole"
-origins = [[-90.0, 0.0]]
-[[scenario]]
-name = "drift-only"
-origins = [[-88.0, 45.0]]
-swim = false
-[[scenario]]
-name = "short-larvae"
-origins = [[-88.0, -90.0]]
-pelagic_days = 10
-"""
 
 #: Longest accepted time from the SIGINT to the end of the process (a hang detector: the
 #: hang of issue 17 lasted until a second Ctrl-C).

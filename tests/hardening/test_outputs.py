@@ -22,7 +22,7 @@ from featherstar.io import Outputs, atomic_path, lock_path, output_lock, write_t
 from featherstar.tracking import video as video_module
 from featherstar.tracking.video import extract_frames, write_test_video
 
-from .helpers import cli_env, error_lines, run_cli, snapshot
+from .helpers import SCENARIOS, cli_env, error_lines, run_cli, snapshot
 
 KILL_AT_DRIFT = textwrap.dedent("""
     import os, signal, sys
@@ -56,22 +56,6 @@ KILL_WHILE_STORING = textwrap.dedent("""
     from featherstar.cli.main import app
     app(sys.argv[1:], prog_name="featherstar")
 """)
-
-SCENARIOS = """
-[defaults]
-years = 12
-[[scenario]]
-name = "pole"
-origins = [[-90.0, 0.0]]
-[[scenario]]
-name = "drift-only"
-origins = [[-88.0, 45.0]]
-swim = false
-[[scenario]]
-name = "short-larvae"
-origins = [[-88.0, -90.0]]
-pelagic_days = 10
-"""
 
 
 @pytest.fixture(scope="module")
